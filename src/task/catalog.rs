@@ -1,0 +1,195 @@
+//! The built-in task catalog: the report's instances (§5.2–5.4), kept as data in
+//! `catalog/catalog.json` and expanded here into [`Task`]s.
+//!
+//! The file names a few *worlds* (object sets), and each instance names a world, the
+//! demonstrator's start and script, the score rule, and the imitator's feature changes.
+//! An instance with `variants` expands into one task per variant; a variant may move to
+//! another set (the evaluation instances of Tables 5.1 and 5.2 are variants of the
+//! training demonstrations).
+
+use std::collections::BTreeMap;
+use std::sync::OnceLock;
+
+use serde::Deserialize;
+
+use super::reward::{RewardSpec, ScoreRule};
+use super::spec::{DemonstrationSpec, ScriptedDemonstration, TaskSpec};
+use super::{Task, TaskError, TaskKind, TaskSet};
+use crate::world::{EnvironmentSpec, Features, NamedAction, ObjectSpec, StartSpec};
+
+const CATALOG_JSON: &str = include_str!("catalog/catalog.json");
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct CatalogFile {
+    worlds: BTreeMap<String, Vec<ObjectSpec>>,
+    instances: Vec<InstanceEntry>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct InstanceEntry {
+    id: String,
+    set: TaskSet,
+    kind: TaskKind,
+    world: String,
+    start: StartSpec,
+    script: Vec<NamedAction>,
+    #[serde(default)]
+    score: Option<ScoreRule>,
+    #[serde(default)]
+    features: BTreeMap<String, Features>,
+    #[serde(default)]
+    variants: Vec<VariantEntry>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct VariantEntry {
+    id: String,
+    #[serde(default)]
+    set: Option<TaskSet>,
+    #[serde(default)]
+    case: Option<u8>,
+    features: BTreeMap<String, Features>,
+}
+
+/// Why the catalog could not be built (a defect in the shipped data, caught by tests).
+#[derive(Debug, thiserror::Error)]
+pub enum CatalogError {
+    /// The catalog file is not valid JSON of the expected shape.
+    #[error("the catalog file is malformed: {0}")]
+    Parse(#[from] serde_json::Error),
+    /// An instance names a world the file does not define.
+    #[error("instance {instance} uses world {world:?}, which the catalog does not define")]
+    UnknownWorld {
+        /// The instance id.
+        instance: String,
+        /// The world name.
+        world: String,
+    },
+    /// An instance is not a valid task.
+    #[error(transparent)]
+    Task(#[from] TaskError),
+    /// Two instances share an id.
+    #[error("two catalog instances are named {0}")]
+    DuplicateId(String),
+}
+
+/// The task catalog.
+#[derive(Debug, Clone)]
+pub struct Catalog {
+    tasks: Vec<Task>,
+}
+
+impl Catalog {
+    /// The built-in catalog, parsed once.
+    pub fn builtin() -> &'static Catalog {
+        static CATALOG: OnceLock<Catalog> = OnceLock::new();
+        CATALOG.get_or_init(|| match Catalog::parse(CATALOG_JSON) {
+            Ok(catalog) => catalog,
+            // The file is compiled in and every test parses it: failing here is a build defect.
+            Err(e) => panic!("the built-in task catalog is invalid: {e}"),
+        })
+    }
+
+    /// Parses a catalog file.
+    pub fn parse(json: &str) -> Result<Self, CatalogError> {
+        let file: CatalogFile = serde_json::from_str(json)?;
+        let mut tasks: Vec<Task> = Vec::new();
+        for entry in file.instances {
+            let objects = file
+                .worlds
+                .get(&entry.world)
+                .ok_or_else(|| CatalogError::UnknownWorld { instance: entry.id.clone(), world: entry.world.clone() })?;
+            let score = entry.score.clone().unwrap_or(ScoreRule::StateMatch { per_state: 20.0 });
+            let variants = if entry.variants.is_empty() {
+                vec![VariantEntry { id: entry.id.clone(), set: None, case: None, features: entry.features.clone() }]
+            } else {
+                entry.variants
+            };
+            for variant in variants {
+                let demonstrator_env = EnvironmentSpec { objects: objects.clone(), start: entry.start.clone() };
+                let mut imitator_objects = objects.clone();
+                for (name, changes) in &variant.features {
+                    if let Some(object) = imitator_objects.iter_mut().find(|o| &o.name == name) {
+                        for (attribute, value) in changes.iter() {
+                            object.features.set(attribute, value);
+                        }
+                    }
+                }
+                let spec = TaskSpec {
+                    id: variant.id,
+                    set: variant.set.unwrap_or(entry.set),
+                    kind: entry.kind,
+                    case: variant.case,
+                    demonstration: DemonstrationSpec::Scripted(ScriptedDemonstration {
+                        environment: demonstrator_env,
+                        actions: entry.script.clone(),
+                    }),
+                    environment: EnvironmentSpec { objects: imitator_objects, start: entry.start.clone() },
+                    reward: RewardSpec { score: score.clone(), harm_penalty: 40.0 },
+                };
+                let task = spec.build()?;
+                if tasks.iter().any(|t| t.id == task.id) {
+                    return Err(CatalogError::DuplicateId(task.id));
+                }
+                tasks.push(task);
+            }
+        }
+        Ok(Self { tasks })
+    }
+
+    /// Every task, in catalog order.
+    pub fn tasks(&self) -> &[Task] {
+        &self.tasks
+    }
+
+    /// The task with this id.
+    pub fn get(&self, id: &str) -> Option<&Task> {
+        self.tasks.iter().find(|t| t.id == id)
+    }
+
+    /// The tasks of one set, in catalog order.
+    pub fn set(&self, set: TaskSet) -> Vec<&Task> {
+        self.tasks.iter().filter(|t| t.set == set).collect()
+    }
+
+    /// The report's seven evaluation instances for one case of Tables 5.1/5.2: the three new
+    /// simple instances, trash cleaning and toy collection with that case's held-out
+    /// features, and the two new tasks. Case 1 is `TESTING.txt` of the original.
+    pub fn new_group(&self, case: u8) -> Vec<&Task> {
+        self.tasks
+            .iter()
+            .filter(|t| match t.set {
+                TaskSet::EvalSimple | TaskSet::EvalNew => true,
+                TaskSet::EvalComplex => t.case == Some(case),
+                _ => false,
+            })
+            .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_catalog_has_the_reports_instance_counts() {
+        let catalog = Catalog::builtin();
+        assert_eq!(catalog.set(TaskSet::Simple).len(), 27);
+        assert_eq!(catalog.set(TaskSet::Complex).len(), 14);
+        assert_eq!(catalog.set(TaskSet::EvalSimple).len(), 3);
+        assert_eq!(catalog.set(TaskSet::EvalComplex).len(), 6);
+        assert_eq!(catalog.set(TaskSet::EvalNew).len(), 2);
+        for case in 1..=3 {
+            assert_eq!(catalog.new_group(case).len(), 7, "case {case}");
+        }
+    }
+
+    #[test]
+    fn a_catalog_with_an_unknown_world_is_refused() {
+        let json = r#"{"worlds": {}, "instances": [{"id": "x", "set": "simple", "kind": "move", "world": "moon", "start": {}, "script": []}]}"#;
+        assert!(matches!(Catalog::parse(json), Err(CatalogError::UnknownWorld { .. })));
+    }
+}

@@ -1,0 +1,125 @@
+//! The file form of a task, as users write it and as the catalog is expanded into.
+
+use std::collections::BTreeMap;
+
+use serde::{Deserialize, Serialize};
+
+use super::{Demonstration, RewardSpec, Task, TaskError, TaskKind, TaskSet, demonstrator};
+use crate::world::{Environment, EnvironmentSpec, Features, NamedAction, Observation, ObservedObject, Relation};
+
+/// A task as written in a file: `imitate plan --task-file FILE.json` reads one.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TaskSpec {
+    /// The task id.
+    pub id: String,
+    /// The catalog set; `custom` for a user's task.
+    #[serde(default = "custom_set")]
+    pub set: TaskSet,
+    /// The kind of task; `custom` for a user's task.
+    #[serde(default = "custom_kind")]
+    pub kind: TaskKind,
+    /// For evaluation instances: the case of Tables 5.1/5.2 they test.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub case: Option<u8>,
+    /// The demonstration, observed or scripted.
+    pub demonstration: DemonstrationSpec,
+    /// The imitator's environment.
+    pub environment: EnvironmentSpec,
+    /// The reward function.
+    pub reward: RewardSpec,
+}
+
+fn custom_set() -> TaskSet {
+    TaskSet::Custom
+}
+
+fn custom_kind() -> TaskKind {
+    TaskKind::Custom
+}
+
+/// A demonstration as written: the observed states themselves, or the demonstrator's
+/// environment and actions, which the scripted demonstrator turns into observed states.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case", deny_unknown_fields)]
+pub enum DemonstrationSpec {
+    /// Observed states as a client saw them.
+    Observed {
+        /// The demonstration's objects and what they look like.
+        objects: Vec<ObservedObjectSpec>,
+        /// Each observed state: present object → `NEXT`, `AWAY` or `HELD`.
+        states: Vec<BTreeMap<String, Relation>>,
+    },
+    /// A scripted demonstrator run.
+    Scripted(ScriptedDemonstration),
+}
+
+/// An object of an observed demonstration.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ObservedObjectSpec {
+    /// The object's name.
+    pub name: String,
+    /// What it looks like.
+    pub features: Features,
+}
+
+/// A scripted demonstration: where the demonstrator starts and what it does.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScriptedDemonstration {
+    /// The demonstrator's environment.
+    pub environment: EnvironmentSpec,
+    /// The demonstrator's actions (PUSH allowed).
+    pub actions: Vec<NamedAction>,
+}
+
+impl TaskSpec {
+    /// Validates the task and produces its demonstration.
+    pub fn build(self) -> Result<Task, TaskError> {
+        let id = self.id;
+        let environment = Environment::new(self.environment).map_err(|source| TaskError::Environment {
+            task: id.clone(),
+            which: "imitator",
+            source,
+        })?;
+        let states = match self.demonstration {
+            DemonstrationSpec::Observed { objects, states } => observed_states(&id, &objects, &states)?,
+            DemonstrationSpec::Scripted(script) => {
+                let demo_env = Environment::new(script.environment).map_err(|source| TaskError::Environment {
+                    task: id.clone(),
+                    which: "demonstrator",
+                    source,
+                })?;
+                demonstrator::demonstrate(&demo_env, &script.actions)
+                    .map_err(|(step, action, problem)| TaskError::Script { task: id.clone(), step, action, problem })?
+            }
+        };
+        Task::new(id, self.set, self.kind, self.case, Demonstration::new(states), environment, self.reward)
+    }
+}
+
+fn observed_states(
+    task: &str,
+    objects: &[ObservedObjectSpec],
+    states: &[BTreeMap<String, Relation>],
+) -> Result<Vec<Observation>, TaskError> {
+    states
+        .iter()
+        .enumerate()
+        .map(|(state_idx, relations)| {
+            relations
+                .iter()
+                .map(|(name, relation)| {
+                    let object = objects.iter().find(|o| &o.name == name).ok_or_else(|| TaskError::UnknownObject {
+                        task: task.to_owned(),
+                        state: state_idx,
+                        object: name.clone(),
+                    })?;
+                    Ok(ObservedObject { name: name.clone(), features: object.features.clone(), relation: *relation })
+                })
+                .collect::<Result<Vec<_>, _>>()
+                .map(Observation::new)
+        })
+        .collect()
+}

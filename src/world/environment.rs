@@ -1,0 +1,285 @@
+//! Which objects exist, how they may be handled, and where everything is.
+
+use std::collections::BTreeMap;
+
+use serde::{Deserialize, Serialize};
+
+use super::features::Features;
+
+/// How an object may be handled.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Mobility {
+    /// A fixed place (sofa, toy corner, obstacle): it can be moved to, never carried.
+    Fixed,
+    /// An object that can be grabbed, carried, dropped and pushed (trash, toy, futon).
+    Carriable,
+    /// A fixed place that removes whatever is dropped at it (the trash bin).
+    Disposal,
+}
+
+/// One object of an environment.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct ObjectSpec {
+    /// The object's name. Objects of a demonstration and of the imitator's environment
+    /// correspond by name; the name says nothing about the object's role.
+    pub name: String,
+    /// What the object looks like.
+    pub features: Features,
+    /// How the object may be handled.
+    pub mobility: Mobility,
+}
+
+/// A spot in the world where the agent and objects can be.
+///
+/// Every object `i` of an environment has its own spot `Place(i)`; `Place(n)` is the open
+/// floor where an agent that is next to nothing stands. Two things are NEXT to each other
+/// exactly when they are at the same place.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+pub struct Place(pub u8);
+
+/// Where one object is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Position {
+    /// Standing at a place.
+    At(Place),
+    /// In the agent's gripper.
+    Held,
+    /// Removed from the world (dropped at a disposal place).
+    Gone,
+}
+
+/// The physical state: where the agent and every object are.
+///
+/// `positions[i]` is the position of the environment's object `i`.
+#[derive(Debug, Clone, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+pub struct WorldState {
+    /// Where the agent stands.
+    pub agent: Place,
+    /// Where each object is, in the environment's object order.
+    pub positions: Vec<Position>,
+}
+
+impl WorldState {
+    /// The index of the held object, if any.
+    pub fn held(&self) -> Option<usize> {
+        self.positions.iter().position(|p| *p == Position::Held)
+    }
+}
+
+/// How an environment's start is written down: relations, not coordinates.
+#[derive(Debug, Clone, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StartSpec {
+    /// The object the agent starts next to; absent: next to nothing.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub agent_next_to: Option<String>,
+    /// The object the agent starts holding.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub holding: Option<String>,
+    /// Carriable objects that start at another object's place: object → the one it is beside.
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub beside: BTreeMap<String, String>,
+}
+
+/// An environment as written in task files: its objects and its start.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EnvironmentSpec {
+    /// The objects, in an order that carries no meaning.
+    pub objects: Vec<ObjectSpec>,
+    /// Where things are at the start.
+    #[serde(default)]
+    pub start: StartSpec,
+}
+
+/// Why an environment is not valid.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum EnvironmentError {
+    /// The environment has no objects.
+    #[error("the environment has no objects")]
+    Empty,
+    /// More objects than places can be numbered.
+    #[error("the environment has {0} objects; at most 250 are supported")]
+    TooManyObjects(usize),
+    /// Two objects share a name.
+    #[error("two objects are named {0:?}")]
+    DuplicateName(String),
+    /// The start names an object that is not in the environment.
+    #[error("the start refers to {0:?}, which is not an object of the environment")]
+    UnknownObject(String),
+    /// The start asks to hold or carry something that cannot be carried.
+    #[error("{0:?} is not carriable, so it cannot be held or placed beside another object")]
+    NotCarriable(String),
+    /// An object name is empty.
+    #[error("an object has an empty name")]
+    EmptyName,
+}
+
+/// A validated environment: its objects and its start state.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(try_from = "EnvironmentSpec", into = "EnvironmentSpec")]
+pub struct Environment {
+    objects: Vec<ObjectSpec>,
+    start_spec: StartSpec,
+    start: WorldState,
+}
+
+impl Environment {
+    /// Validates a written environment and computes its start state.
+    pub fn new(spec: EnvironmentSpec) -> Result<Self, EnvironmentError> {
+        let EnvironmentSpec { objects, start: start_spec } = spec;
+        if objects.is_empty() {
+            return Err(EnvironmentError::Empty);
+        }
+        if objects.len() > 250 {
+            return Err(EnvironmentError::TooManyObjects(objects.len()));
+        }
+        for (i, object) in objects.iter().enumerate() {
+            if object.name.trim().is_empty() {
+                return Err(EnvironmentError::EmptyName);
+            }
+            if objects[..i].iter().any(|o| o.name == object.name) {
+                return Err(EnvironmentError::DuplicateName(object.name.clone()));
+            }
+        }
+        let index_of = |name: &str| {
+            objects.iter().position(|o| o.name == name).ok_or_else(|| EnvironmentError::UnknownObject(name.to_owned()))
+        };
+        let carriable = |i: usize| {
+            if objects[i].mobility == Mobility::Carriable {
+                Ok(i)
+            } else {
+                Err(EnvironmentError::NotCarriable(objects[i].name.clone()))
+            }
+        };
+        let floor = Place(objects.len() as u8);
+        let mut positions: Vec<Position> = (0..objects.len()).map(|i| Position::At(Place(i as u8))).collect();
+        for (object, beside) in &start_spec.beside {
+            let i = carriable(index_of(object)?)?;
+            let j = index_of(beside)?;
+            positions[i] = Position::At(Place(j as u8));
+        }
+        // Beside chains resolve to the final object's place, so "A beside B beside C" is one spot.
+        for _ in 0..objects.len() {
+            for i in 0..positions.len() {
+                if let Position::At(Place(p)) = positions[i] {
+                    if p as usize != i {
+                        positions[i] = positions[p as usize];
+                    }
+                }
+            }
+        }
+        let agent = match &start_spec.agent_next_to {
+            None => floor,
+            Some(name) => match positions[index_of(name)?] {
+                Position::At(place) => place,
+                _ => return Err(EnvironmentError::NotCarriable(name.clone())),
+            },
+        };
+        if let Some(name) = &start_spec.holding {
+            let i = carriable(index_of(name)?)?;
+            positions[i] = Position::Held;
+        }
+        Ok(Self { objects, start_spec, start: WorldState { agent, positions } })
+    }
+
+    /// The objects, in the environment's order.
+    pub fn objects(&self) -> &[ObjectSpec] {
+        &self.objects
+    }
+
+    /// The index of the object with this name.
+    pub fn index_of(&self, name: &str) -> Option<usize> {
+        self.objects.iter().position(|o| o.name == name)
+    }
+
+    /// The state the world starts in.
+    pub fn start(&self) -> &WorldState {
+        &self.start
+    }
+
+    /// The same environment with some objects' features changed (a scenario variation).
+    pub fn with_features(&self, changes: &BTreeMap<String, Features>) -> Result<Self, EnvironmentError> {
+        let mut objects = self.objects.clone();
+        for (name, features) in changes {
+            let object = objects
+                .iter_mut()
+                .find(|o| &o.name == name)
+                .ok_or_else(|| EnvironmentError::UnknownObject(name.clone()))?;
+            for (attribute, value) in features.iter() {
+                object.features.set(attribute, value);
+            }
+        }
+        Self::new(EnvironmentSpec { objects, start: self.start_spec.clone() })
+    }
+}
+
+impl TryFrom<EnvironmentSpec> for Environment {
+    type Error = EnvironmentError;
+
+    fn try_from(spec: EnvironmentSpec) -> Result<Self, Self::Error> {
+        Self::new(spec)
+    }
+}
+
+impl From<Environment> for EnvironmentSpec {
+    fn from(env: Environment) -> Self {
+        EnvironmentSpec { objects: env.objects, start: env.start_spec }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    pub(crate) fn futon_spec() -> EnvironmentSpec {
+        let object = |name: &str, color: &str, texture: &str, mobility| ObjectSpec {
+            name: name.into(),
+            features: Features::new([("color", color), ("texture", texture)]),
+            mobility,
+        };
+        EnvironmentSpec {
+            objects: vec![
+                object("Futon1", "WHITE", "COTTON", Mobility::Carriable),
+                object("Futon2", "BLACK", "LEATHER", Mobility::Carriable),
+                object("Sofa1", "WHITE", "COTTON", Mobility::Fixed),
+            ],
+            start: StartSpec {
+                agent_next_to: Some("Sofa1".into()),
+                holding: None,
+                beside: [("Futon2".to_string(), "Sofa1".to_string())].into(),
+            },
+        }
+    }
+
+    #[test]
+    fn beside_puts_an_object_at_the_other_ones_place() {
+        let env = Environment::new(futon_spec()).expect("valid");
+        let start = env.start();
+        assert_eq!(start.agent, Place(2));
+        assert_eq!(start.positions, vec![Position::At(Place(0)), Position::At(Place(2)), Position::At(Place(2))]);
+    }
+
+    #[test]
+    fn invalid_starts_are_refused_with_the_name() {
+        let mut spec = futon_spec();
+        spec.start.holding = Some("Sofa1".into());
+        assert_eq!(Environment::new(spec), Err(EnvironmentError::NotCarriable("Sofa1".into())));
+        let mut spec = futon_spec();
+        spec.start.agent_next_to = Some("Lamp".into());
+        assert_eq!(Environment::new(spec), Err(EnvironmentError::UnknownObject("Lamp".into())));
+        let mut spec = futon_spec();
+        spec.objects[1].name = "Futon1".into();
+        assert_eq!(Environment::new(spec), Err(EnvironmentError::DuplicateName("Futon1".into())));
+    }
+
+    #[test]
+    fn environments_round_trip_through_json() {
+        let env = Environment::new(futon_spec()).expect("valid");
+        let json = serde_json::to_string(&env).expect("serialise");
+        let back: Environment = serde_json::from_str(&json).expect("parse");
+        assert_eq!(back, env);
+    }
+}

@@ -1,0 +1,27 @@
+//! The household world of the report's chapter 5: objects with features, where things are,
+//! the actions that change it, and the relational observation that demonstrations contain.
+//!
+//! The world is split the way the report splits it:
+//!
+//! * [`Environment`] says which objects exist, what they look like and how they may be
+//!   handled; [`WorldState`] says where everything is (the *physical* state).
+//! * [`Action`] and [`AgentSpec`] say what an agent can do and what each action costs; the
+//!   [`simulator`] applies actions to physical states.
+//! * [`Observation`] is what anyone looking at a state sees: every present object NEXT to or
+//!   AWAY from the agent (or held), with its features. Distance functions see observations
+//!   only, never the physical state and never an object's role in a task.
+//!
+//! **Invariant:** nothing here knows about tasks, rewards, planning or storage.
+
+mod action;
+mod environment;
+mod features;
+mod observation;
+pub mod simulator;
+
+pub use action::{Action, ActionKind, AgentSpec, AgentSpecError, AgentSpecFile, NamedAction};
+pub use environment::{
+    Environment, EnvironmentError, EnvironmentSpec, Mobility, ObjectSpec, Place, Position, StartSpec, WorldState,
+};
+pub use features::{FeatureMatch, Features};
+pub use observation::{Observation, ObservedObject, Relation};
