@@ -6,6 +6,8 @@
 //! `ARCHITECTURE.md` for a map of the modules and which way their dependencies point.
 
 pub mod distance;
+pub mod evaluate;
 pub mod network;
+pub mod planner;
 pub mod task;
 pub mod world;

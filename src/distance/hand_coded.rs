@@ -10,8 +10,8 @@
 //!
 //! * recognised, same relation: 0;
 //! * recognised, HELD where the demonstrator had it NEXT while a [`CarryRule`] applies: a
-//!   small cost, and the relation of the place it is carried to is not counted; this is how
-//!   the report lets the imitator replace PUSH by grab, move and drop;
+//!   small cost, and the relations of the other objects are not counted while it is carried;
+//!   this is how the report lets the imitator replace PUSH by grab, move and drop;
 //! * recognised, different relation; present on one side only; or not recognised: the
 //!   mismatch cost.
 //!
@@ -37,10 +37,11 @@ pub struct FeatureWildcard {
 }
 
 /// "An object like `subject` that the demonstrator is NEXT to, while a place like `place` is
-/// still AWAY from the demonstrator, may be HELD by the imitator instead."
+/// still AWAY from the demonstrator, may be HELD by the imitator instead; meanwhile the other
+/// objects' relations are not counted."
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct CarryRule {
-    /// The place the object is being brought to; its relation is not counted while carrying.
+    /// The place the object is being brought to.
     pub place: FeatureMatch,
     /// The objects that may be carried instead of pushed.
     pub subject: FeatureMatch,
@@ -166,10 +167,10 @@ impl DistanceFunction for HandCodedDistance {
                 total += self.rules.mismatch;
             } else if o.relation == i.relation {
             } else if let Some((carried, rule)) = rule_carried {
+                // Carrying stands for the whole push: the demonstrator walks with the object,
+                // so where the other objects are relative to the agent is not counted.
                 if carried.name == o.name {
                     total += rule.cost;
-                } else if !rule.place.matches(&o.features) {
-                    total += self.rules.mismatch;
                 }
             } else {
                 total += self.rules.mismatch;

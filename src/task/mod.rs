@@ -15,9 +15,11 @@
 pub mod best;
 pub mod catalog;
 pub mod demonstrator;
+mod execute;
 pub mod reward;
 mod spec;
 
+pub use execute::{ExecuteError, Execution};
 pub use reward::{RewardSpec, Score, ScoreRule};
 pub use spec::{DemonstrationSpec, ObservedObjectSpec, ScriptedDemonstration, TaskSpec};
 

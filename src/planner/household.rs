@@ -1,0 +1,218 @@
+//! The planner bound to the household world: imitate a task's demonstration with an agent's
+//! own actions, guided by a [`DistanceFunction`].
+
+use std::collections::HashMap;
+
+use serde::Serialize;
+
+use super::astar::{self, PairDistance, PlanError, PlannerConfig, Search, StatePairSpace, ZeroHeuristic};
+use crate::distance::DistanceFunction;
+use crate::task::Task;
+use crate::task::best::{BestError, best_reward};
+use crate::world::{Action, AgentSpec, Environment, NamedAction, Observation, WorldState, simulator};
+
+/// Why a task cannot be imitated.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ImitationError {
+    /// The agent lacks actions the task needs: even at any cost it cannot finish the task.
+    #[error(
+        "the agent (actions: {actions}) cannot do task {task}: the best task score it can reach is {best_score} of {full_score}; it lacks actions the task needs"
+    )]
+    Incapable {
+        /// The task id.
+        task: String,
+        /// The agent's actions, comma-separated.
+        actions: String,
+        /// The best task score reachable.
+        best_score: f64,
+        /// The score of the finished task.
+        full_score: f64,
+    },
+    /// The exhaustive capability check gave up.
+    #[error(transparent)]
+    Best(#[from] BestError),
+    /// The search failed.
+    #[error("task {task}: {source}")]
+    Plan {
+        /// The task id.
+        task: String,
+        /// Why.
+        source: PlanError,
+    },
+}
+
+/// The household world as a space of internal states for A*.
+#[derive(Debug, Clone, Copy)]
+pub struct HouseholdSpace<'a> {
+    env: &'a Environment,
+    agent: &'a AgentSpec,
+    n_observed: usize,
+}
+
+impl StatePairSpace for HouseholdSpace<'_> {
+    type State = WorldState;
+    type Action = Action;
+
+    fn start(&self) -> WorldState {
+        self.env.start().clone()
+    }
+
+    fn n_observed(&self) -> usize {
+        self.n_observed
+    }
+
+    fn successors(&self, state: &WorldState, out: &mut Vec<(Action, WorldState, f64)>) {
+        out.extend(simulator::successors(self.env, self.agent, state));
+    }
+}
+
+/// State-pair distances of a task under a [`DistanceFunction`], each pair computed once per
+/// search.
+pub struct ObservedDistance<'a, D: ?Sized> {
+    env: &'a Environment,
+    demonstration: &'a [Observation],
+    distance: &'a D,
+    observations: HashMap<WorldState, Observation>,
+    cache: HashMap<(WorldState, usize), f64>,
+}
+
+impl<'a, D: DistanceFunction + ?Sized> ObservedDistance<'a, D> {
+    /// Distances of `task`'s state pairs under `distance`.
+    pub fn new(task: &'a Task, distance: &'a D) -> Self {
+        Self {
+            env: &task.environment,
+            demonstration: task.demonstration.states(),
+            distance,
+            observations: HashMap::new(),
+            cache: HashMap::new(),
+        }
+    }
+}
+
+impl<D: DistanceFunction + ?Sized> PairDistance<WorldState> for ObservedDistance<'_, D> {
+    fn distances(&mut self, observed_idx: usize, states: &[&WorldState]) -> Vec<f64> {
+        let missing: Vec<&WorldState> =
+            states.iter().copied().filter(|s| !self.cache.contains_key(&((*s).clone(), observed_idx))).collect();
+        if !missing.is_empty() {
+            for state in &missing {
+                if !self.observations.contains_key(*state) {
+                    self.observations.insert((*state).clone(), Observation::of(self.env, state));
+                }
+            }
+            let internals: Vec<&Observation> = missing.iter().map(|s| &self.observations[*s]).collect();
+            let values = self.distance.distances(&self.demonstration[observed_idx], &internals);
+            for (state, value) in missing.iter().zip(values) {
+                self.cache.insert(((*state).clone(), observed_idx), value);
+            }
+        }
+        states.iter().map(|s| self.cache[&((*s).clone(), observed_idx)]).collect()
+    }
+}
+
+/// One step of a policy: the action taken (none for a step to the next observed state
+/// without acting) and the state pair it leads to.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PolicyStep {
+    /// The action, if any.
+    pub action: Option<NamedAction>,
+    /// The internal state reached, as observed.
+    pub internal: Observation,
+    /// The observed state it is matched to.
+    pub observed_idx: usize,
+    /// The action's cost.
+    pub action_cost: f64,
+    /// The pair's distance.
+    pub distance: f64,
+}
+
+/// A policy and the search that found it.
+#[derive(Debug, Clone)]
+pub struct Plan {
+    /// The actions to execute, in order (no-action steps left out).
+    pub actions: Vec<Action>,
+    /// Every step of the policy, no-action steps included; the start pair is left out.
+    pub steps: Vec<PolicyStep>,
+    /// The policy's total cost: action costs plus distances (Eq. 4.2).
+    pub total_cost: f64,
+    /// The recorded search tree.
+    pub search: Search<WorldState, Action>,
+}
+
+/// A task that an agent can imitate: the capability check is done once, planning many times.
+#[derive(Debug, Clone, Copy)]
+pub struct Imitation<'a> {
+    task: &'a Task,
+    agent: &'a AgentSpec,
+}
+
+impl<'a> Imitation<'a> {
+    /// Checks that the agent can finish the task at all (an exhaustive search over its
+    /// actions must reach the task's full score).
+    pub fn new(task: &'a Task, agent: &'a AgentSpec) -> Result<Self, ImitationError> {
+        let best = best_reward(task, agent)?;
+        let full_score = task.reward.full_score(task.demonstration.states());
+        if best.best_task_score + 1e-9 < full_score {
+            let actions: Vec<&str> = agent.kinds().map(|k| k.name()).collect();
+            return Err(ImitationError::Incapable {
+                task: task.id.clone(),
+                actions: actions.join(", "),
+                best_score: best.best_task_score,
+                full_score,
+            });
+        }
+        Ok(Self { task, agent })
+    }
+
+    /// The task.
+    pub fn task(&self) -> &'a Task {
+        self.task
+    }
+
+    /// The agent.
+    pub fn agent(&self) -> &'a AgentSpec {
+        self.agent
+    }
+
+    /// The A* search space of this imitation.
+    pub fn space(&self) -> HouseholdSpace<'a> {
+        HouseholdSpace { env: &self.task.environment, agent: self.agent, n_observed: self.task.demonstration.len() }
+    }
+
+    /// Plans with `distance`.
+    pub fn plan<D: DistanceFunction + ?Sized>(
+        &self,
+        distance: &D,
+        config: &PlannerConfig,
+    ) -> Result<Plan, ImitationError> {
+        let mut pairs = ObservedDistance::new(self.task, distance);
+        self.plan_with(&mut pairs, config)
+    }
+
+    /// Plans with any state-pair distance (exploration samples its own).
+    pub fn plan_with<P: PairDistance<WorldState>>(
+        &self,
+        pairs: &mut P,
+        config: &PlannerConfig,
+    ) -> Result<Plan, ImitationError> {
+        let search = astar::search(&self.space(), pairs, &ZeroHeuristic, config)
+            .map_err(|source| ImitationError::Plan { task: self.task.id.clone(), source })?;
+        let env = &self.task.environment;
+        let path = search.policy();
+        let mut actions = Vec::new();
+        let mut steps = Vec::new();
+        for &id in &path[1..] {
+            let node = &search.nodes[id];
+            if let Some(action) = node.action {
+                actions.push(action);
+            }
+            steps.push(PolicyStep {
+                action: node.action.map(|a| a.named(env)),
+                internal: Observation::of(env, &node.state),
+                observed_idx: node.observed_idx,
+                action_cost: node.action_cost,
+                distance: node.distance,
+            });
+        }
+        Ok(Plan { actions, steps, total_cost: search.goal_cost(), search })
+    }
+}
