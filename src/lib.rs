@@ -9,5 +9,6 @@ pub mod distance;
 pub mod evaluate;
 pub mod network;
 pub mod planner;
+pub mod server;
 pub mod task;
 pub mod world;

@@ -1,0 +1,120 @@
+//! The subcommands of the `imitate` binary and how they print their results.
+
+/// `println!` that returns an error instead of panicking when stdout is closed (`| head`).
+macro_rules! say {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        writeln!(std::io::stdout().lock(), $($arg)*)?
+    }};
+}
+
+mod evaluate;
+mod plan;
+mod serve;
+mod tasks;
+
+use std::path::Path;
+
+use clap::{Parser, Subcommand, ValueEnum};
+
+use imitate::distance::{DistanceFunction, HandCodedDistance, RandomDistance};
+use imitate::task::catalog::Catalog;
+use imitate::task::{Task, TaskSpec};
+use imitate::world::AgentSpec;
+
+/// The error type of every subcommand: printed as `error: …` with a non-zero exit.
+pub type CliError = Box<dyn std::error::Error + Send + Sync>;
+
+/// A robot learns a task from a demonstration given by someone with a different body.
+#[derive(Debug, Parser)]
+#[command(name = "imitate", version, about)]
+pub struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// List the task catalog.
+    Tasks(tasks::TasksArgs),
+    /// Plan one task with a distance function and execute the policy in the simulator.
+    Plan(plan::PlanArgs),
+    /// Evaluate a distance function on the report's groups of instances.
+    Evaluate(evaluate::EvaluateArgs),
+    /// Run the HTTP service.
+    Serve(serve::ServeArgs),
+}
+
+/// Which distance function to plan with.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum DistanceChoice {
+    /// The report's hand-coded distance (§5.4).
+    HandCoded,
+    /// A fixed random value per state pair, seeded.
+    Random,
+}
+
+impl DistanceChoice {
+    fn build(self, seed: u64) -> Box<dyn DistanceFunction> {
+        match self {
+            DistanceChoice::HandCoded => Box::new(HandCodedDistance::new()),
+            DistanceChoice::Random => Box::new(RandomDistance::new(seed)),
+        }
+    }
+}
+
+/// Runs one parsed command line.
+pub fn run(cli: Cli) -> Result<(), CliError> {
+    match cli.command {
+        Command::Tasks(args) => tasks::run(&args),
+        Command::Plan(args) => plan::run(&args),
+        Command::Evaluate(args) => evaluate::run(&args),
+        Command::Serve(args) => serve::run(args),
+    }
+}
+
+/// Logs go to stderr, filtered by `RUST_LOG` (default: warnings, and info for `imitate`).
+pub fn init_tracing() {
+    let filter = tracing_subscriber::EnvFilter::try_from_default_env()
+        .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new("warn,imitate=info"));
+    tracing_subscriber::fmt().with_env_filter(filter).with_writer(std::io::stderr).init();
+}
+
+fn read_file(path: &Path) -> Result<String, CliError> {
+    std::fs::read_to_string(path).map_err(|e| format!("cannot read {}: {e}", path.display()).into())
+}
+
+/// The agent of `--agent FILE`, or the report's imitator.
+fn load_agent(path: Option<&Path>) -> Result<AgentSpec, CliError> {
+    match path {
+        None => Ok(AgentSpec::imitator()),
+        Some(path) => serde_json::from_str(&read_file(path)?)
+            .map_err(|e| format!("{}: not a valid agent: {e}", path.display()).into()),
+    }
+}
+
+/// A catalog task by id, or a task file.
+fn load_task(id: Option<&str>, file: Option<&Path>) -> Result<Task, CliError> {
+    match (id, file) {
+        (Some(id), None) => Catalog::builtin()
+            .get(id)
+            .cloned()
+            .ok_or_else(|| format!("unknown task {id:?}; `imitate tasks` lists the catalog").into()),
+        (None, Some(path)) => {
+            let spec: TaskSpec = serde_json::from_str(&read_file(path)?)
+                .map_err(|e| format!("{}: not a valid task: {e}", path.display()))?;
+            Ok(spec.build()?)
+        }
+        _ => Err("give either --task ID or --task-file FILE".into()),
+    }
+}
+
+fn print_json<T: serde::Serialize>(value: &T) -> Result<(), CliError> {
+    say!("{}", serde_json::to_string_pretty(value)?);
+    Ok(())
+}
+
+/// Whether an error is stdout having been closed by the reader, which is no failure.
+pub fn is_broken_pipe(error: &CliError) -> bool {
+    error.downcast_ref::<std::io::Error>().is_some_and(|e| e.kind() == std::io::ErrorKind::BrokenPipe)
+}

@@ -1,0 +1,114 @@
+//! `imitate plan`: the imitator's policy for one instance, executed in the simulator.
+
+use std::path::PathBuf;
+
+use clap::Args;
+use serde::Serialize;
+
+use imitate::evaluate::normalize;
+use imitate::planner::{Imitation, PlannerConfig, PolicyStep};
+use imitate::task::Score;
+use imitate::task::best::best_reward;
+
+use super::{CliError, DistanceChoice, load_agent, load_task, print_json};
+
+#[derive(Debug, Args)]
+pub struct PlanArgs {
+    /// A catalog task id (see `imitate tasks`).
+    #[arg(long, conflicts_with = "task_file")]
+    task: Option<String>,
+    /// A task file (JSON, see the README).
+    #[arg(long)]
+    task_file: Option<PathBuf>,
+    /// The distance function.
+    #[arg(long, value_enum)]
+    distance: DistanceChoice,
+    /// Seed of the random distance.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// The agent (JSON `{"actions": {"move": 6, …}}`); default: the report's imitator.
+    #[arg(long)]
+    agent: Option<PathBuf>,
+    /// The most nodes the search may expand.
+    #[arg(long, default_value_t = PlannerConfig::default().node_budget)]
+    node_budget: usize,
+    /// Print JSON instead of text.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Serialize)]
+struct PlanReport<'a> {
+    task: &'a str,
+    distance: &'a str,
+    actions: Vec<String>,
+    steps: &'a [PolicyStep],
+    total_cost: f64,
+    nodes_expanded: usize,
+    nodes_generated: usize,
+    score: Score,
+    best: f64,
+    normalized: f64,
+}
+
+pub fn run(args: &PlanArgs) -> Result<(), CliError> {
+    let task = load_task(args.task.as_deref(), args.task_file.as_deref())?;
+    let agent = load_agent(args.agent.as_deref())?;
+    let distance = args.distance.build(args.seed);
+    let imitation = Imitation::new(&task, &agent)?;
+    let plan = imitation.plan(distance.as_ref(), &PlannerConfig { node_budget: args.node_budget })?;
+    let execution = task.execute(&agent, &plan.actions)?;
+    let best = best_reward(&task, &agent)?.reward;
+    let report = PlanReport {
+        task: &task.id,
+        distance: distance.name(),
+        actions: plan.actions.iter().map(|a| a.named(&task.environment).to_string()).collect(),
+        steps: &plan.steps,
+        total_cost: plan.total_cost,
+        nodes_expanded: plan.search.expanded,
+        nodes_generated: plan.search.nodes.len(),
+        score: execution.score,
+        best,
+        normalized: normalize(execution.score.reward, best),
+    };
+    if args.json {
+        return print_json(&report);
+    }
+    say!(
+        "task {} ({}, {} observed states), distance {}",
+        task.id,
+        task.kind.name(),
+        task.demonstration.len(),
+        report.distance
+    );
+    say!("{:>4}  {:<20} {:>8} {:>8}  internal state | observed state (0-based)", "step", "action", "cost", "distance");
+    for (i, step) in plan.steps.iter().enumerate() {
+        let action = step.action.as_ref().map_or_else(|| "(none)".to_owned(), ToString::to_string);
+        say!(
+            "{:>4}  {:<20} {:>8.2} {:>8.2}  {} | {}",
+            i + 1,
+            action,
+            step.action_cost,
+            step.distance,
+            step.internal,
+            step.observed_idx
+        );
+    }
+    say!(
+        "total cost {:.2}; {} nodes expanded, {} generated",
+        plan.total_cost,
+        report.nodes_expanded,
+        report.nodes_generated
+    );
+    let s = execution.score;
+    say!(
+        "reward {:.2} (task score {:.2} − harm {:.2} − action cost {:.2}); best {:.2}; reward/best {:.2}",
+        s.reward,
+        s.task_score,
+        s.harm,
+        s.action_cost,
+        best,
+        report.normalized
+    );
+    Ok(())
+}
