@@ -1,0 +1,121 @@
+//! The command line as a user runs it: the real binary, its output and its exit code.
+
+use std::process::{Command, Output};
+
+use serde_json::Value;
+
+fn imitate(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_imitate")).args(args).output().expect("the binary runs")
+}
+
+fn json(args: &[&str]) -> Value {
+    let out = imitate(args);
+    assert!(out.status.success(), "{args:?}: {}", String::from_utf8_lossy(&out.stderr));
+    serde_json::from_slice(&out.stdout).expect("JSON on stdout")
+}
+
+fn fails_with(args: &[&str], message: &str) {
+    let out = imitate(args);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{args:?}: {stderr}");
+    assert!(stderr.contains(message), "{args:?}: expected {message:?} in {stderr:?}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+}
+
+#[test]
+fn tasks_lists_every_set_with_the_documented_fields() {
+    let all = json(&["tasks", "--json"]);
+    let rows = all.as_array().expect("an array");
+    assert_eq!(rows.len(), 52);
+    let count = |set: &str| rows.iter().filter(|r| r["set"] == set).count();
+    assert_eq!(
+        (count("simple"), count("complex"), count("eval-simple"), count("eval-complex"), count("eval-new")),
+        (27, 14, 3, 6, 2)
+    );
+    let toy = rows.iter().find(|r| r["id"] == "toy-blue").expect("listed");
+    assert_eq!(toy["kind"], "toy-collection");
+    assert_eq!(toy["demonstration_length"], 3);
+    assert_eq!(toy["objects"].as_array().map(Vec::len), Some(3));
+    let simple = json(&["tasks", "--set", "simple", "--json"]);
+    assert_eq!(simple.as_array().map(Vec::len), Some(27));
+}
+
+#[test]
+fn toy_collection_demonstrated_with_push_is_imitated_with_grab_move_drop() {
+    let plan = json(&["plan", "--task", "toy-blue", "--distance", "hand-coded", "--json"]);
+    let actions: Vec<&str> = plan["actions"].as_array().expect("actions").iter().filter_map(Value::as_str).collect();
+    assert_eq!(actions, ["move(Toy)", "grab(Toy)", "move(ToyCorner)", "drop"]);
+    assert_eq!(plan["score"]["task_score"], 80.0, "full task credit");
+    assert_eq!(plan["score"]["reward"], 58.0);
+    assert!(plan["nodes_expanded"].as_u64().expect("a count") > 0);
+}
+
+#[test]
+fn the_hand_coded_distance_earns_at_least_95_percent_of_the_best_reward_in_every_group() {
+    let report = json(&["evaluate", "--distance", "hand-coded", "--json"]);
+    let random = json(&["evaluate", "--distance", "random", "--seed", "1", "--json"]);
+    for group in ["simple", "complex", "new"] {
+        let g = &report["groups"][group];
+        let (mean, best) = (g["mean"].as_f64().expect("mean"), g["best"].as_f64().expect("best"));
+        assert!(mean >= 0.95 * best, "{group}: {mean} < 95 % of {best}");
+        let r = random["groups"][group]["mean"].as_f64().expect("mean");
+        assert!(r < 0.5 * best, "{group}: random {r} is not clearly below best {best}");
+    }
+    assert_eq!(report["groups"]["simple"]["n"], 27);
+    assert_eq!(report["groups"]["complex"]["n"], 14);
+    assert_eq!(report["groups"]["new"]["n"], 7);
+}
+
+#[test]
+fn the_same_seed_prints_the_same_evaluation() {
+    let a = imitate(&["evaluate", "--distance", "random", "--seed", "7"]);
+    let b = imitate(&["evaluate", "--distance", "random", "--seed", "7"]);
+    assert!(a.status.success());
+    assert_eq!(a.stdout, b.stdout);
+    let c = imitate(&["evaluate", "--distance", "random", "--seed", "8"]);
+    assert_ne!(a.stdout, c.stdout);
+}
+
+#[test]
+fn an_unknown_task_is_a_clear_error() {
+    fails_with(&["plan", "--task", "no-such-task", "--distance", "hand-coded"], "unknown task \"no-such-task\"");
+}
+
+#[test]
+fn a_demonstration_with_an_unknown_object_is_a_clear_error() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let path = dir.path().join("task.json");
+    let task = r#"{"id": "cup",
+        "demonstration": {"observed": {"objects": [{"name": "Cup", "features": {"color": "RED"}}],
+                                       "states": [{"Cup": "AWAY"}, {"Cup": "NEXT", "Lamp": "AWAY"}]}},
+        "environment": {"objects": [{"name": "Cup", "features": {"color": "RED"}, "mobility": "carriable"}]},
+        "reward": {"score": {"rule": "state-match", "per_state": 20}}}"#;
+    std::fs::write(&path, task).expect("write");
+    let path = path.to_str().expect("utf-8 path");
+    fails_with(&["plan", "--task-file", path, "--distance", "hand-coded"], "refers to \"Lamp\"");
+    std::fs::write(dir.path().join("task.json"), task.replace(r#", "Lamp": "AWAY""#, "")).expect("write");
+    let plan = json(&["plan", "--task-file", path, "--distance", "hand-coded", "--json"]);
+    assert_eq!(plan["actions"][0], "move(Cup)");
+}
+
+#[test]
+fn an_agent_without_the_needed_actions_is_a_clear_error() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let path = dir.path().join("agent.json");
+    std::fs::write(&path, r#"{"actions": {"move": 6, "drop": 5}}"#).expect("write");
+    let path = path.to_str().expect("utf-8 path");
+    fails_with(
+        &["plan", "--task", "trash-paper", "--distance", "hand-coded", "--agent", path],
+        "lacks actions the task needs",
+    );
+    std::fs::write(path, r#"{"actions": {"move": -6}}"#).expect("write");
+    fails_with(&["plan", "--task", "trash-paper", "--distance", "hand-coded", "--agent", path], "finite number ≥ 0");
+}
+
+#[test]
+fn a_search_past_its_node_budget_is_a_clear_error() {
+    fails_with(
+        &["plan", "--task", "new-double-trash", "--distance", "random", "--node-budget", "3"],
+        "budget of 3 nodes",
+    );
+}
