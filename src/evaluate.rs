@@ -157,6 +157,7 @@ pub fn evaluate_tasks(
 }
 
 #[cfg(test)]
+#[expect(clippy::float_cmp, reason = "the values compared are sums of small integers, exact in f64")]
 mod tests {
     use super::*;
     use crate::distance::{HandCodedDistance, RandomDistance};

@@ -182,6 +182,7 @@ impl DistanceFunction for HandCodedDistance {
 }
 
 #[cfg(test)]
+#[expect(clippy::float_cmp, reason = "the values compared are sums of small integers, exact in f64")]
 mod tests {
     use super::*;
     use crate::task::catalog::Catalog;

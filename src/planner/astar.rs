@@ -186,6 +186,15 @@ impl<S, A> Search<S, A> {
     }
 }
 
+/// A successor about to be generated: `(action, state, observed index, action cost, distance)`.
+struct Candidate<S, A> {
+    action: Option<A>,
+    state: S,
+    observed_idx: usize,
+    action_cost: f64,
+    distance: f64,
+}
+
 /// A queued node: lower `f` first, then lower sequence number (FIFO among equal `f`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Queued {
@@ -274,16 +283,34 @@ where
         let later = distance.distances(j + 1, &later_states);
 
         // Candidates in a fixed order: per action (s', j) then (s', j+1); last the no-action step.
-        let mut candidates: Vec<(Option<P::Action>, P::State, usize, f64, f64)> =
-            Vec::with_capacity(2 * successors.len() + 1);
+        let mut candidates: Vec<Candidate<P::State, P::Action>> = Vec::with_capacity(2 * successors.len() + 1);
         for (k, (action, next, cost)) in successors.iter().enumerate() {
             let cost = check(*cost)?;
-            candidates.push((Some(action.clone()), next.clone(), j, cost, check(same[k])?));
-            candidates.push((Some(action.clone()), next.clone(), j + 1, cost, check(later[k])?));
+            candidates.push(Candidate {
+                action: Some(action.clone()),
+                state: next.clone(),
+                observed_idx: j,
+                action_cost: cost,
+                distance: check(same[k])?,
+            });
+            candidates.push(Candidate {
+                action: Some(action.clone()),
+                state: next.clone(),
+                observed_idx: j + 1,
+                action_cost: cost,
+                distance: check(later[k])?,
+            });
         }
-        candidates.push((None, state.clone(), j + 1, 0.0, check(later[successors.len()])?));
+        candidates.push(Candidate {
+            action: None,
+            state: state.clone(),
+            observed_idx: j + 1,
+            action_cost: 0.0,
+            distance: check(later[successors.len()])?,
+        });
 
-        for (action, next, next_j, action_cost, pair_distance) in candidates {
+        for Candidate { action, state: next, observed_idx: next_j, action_cost, distance: pair_distance } in candidates
+        {
             let new_g = g + action_cost + pair_distance;
             let key = (next, next_j);
             let target = match index.get(&key) {
@@ -325,6 +352,7 @@ where
 }
 
 #[cfg(test)]
+#[expect(clippy::float_cmp, reason = "the values compared are sums of small integers, exact in f64")]
 mod tests {
     use super::*;
 

@@ -127,6 +127,7 @@ pub fn best_reward(task: &Task, agent: &AgentSpec) -> Result<BestReward, BestErr
 }
 
 #[cfg(test)]
+#[expect(clippy::float_cmp, reason = "the values compared are sums of small integers, exact in f64")]
 mod tests {
     use super::*;
     use crate::task::TaskSet;

@@ -165,6 +165,7 @@ impl RewardSpec {
 }
 
 #[cfg(test)]
+#[expect(clippy::float_cmp, reason = "the values compared are sums of small integers, exact in f64")]
 mod tests {
     use super::*;
     use crate::world::{Features, ObservedObject};
