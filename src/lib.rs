@@ -7,6 +7,7 @@
 
 pub mod distance;
 pub mod evaluate;
+pub mod learning;
 pub mod network;
 pub mod planner;
 pub mod server;
