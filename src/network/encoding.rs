@@ -1,0 +1,606 @@
+//! The state-pair encoding: how an (observed state, internal state) pair becomes the input
+//! vector of a distance network.
+//!
+//! The network sees what a distance function may see (§5.1.1): each object's relation to the
+//! agent and its features, on both sides of the pair. Objects are tied across the two sides
+//! by name only; nothing in the encoding names an object's role in a task.
+//!
+//! # Layout (encoding version [`ENCODING_VERSION`])
+//!
+//! * **Object slots.** The union of the object names present in the observed and in the
+//!   internal observation, sorted by name, gives one slot per name. Slots are filled in that
+//!   order and the remaining slots up to [`PairEncoder::max_objects`] stay all zeros.
+//! * **Per slot**: the *observed* side's block, then the *internal* side's block, each
+//!   [`PairEncoder::object_width`] wide:
+//!   * relation one-hot `[NEXT, AWAY, HELD, ABSENT]`, where ABSENT means the object is present
+//!     on the other side only (it has been disposed of on this side);
+//!   * then, per vocabulary attribute in declared order, a one-hot over the attribute's
+//!     declared values followed by its `other` bucket, which takes every undeclared value.
+//!
+//!   An ABSENT side carries no features (its feature blocks are zeros): the features of the
+//!   object on the other side belong to that side's world, and copying them over would hide
+//!   the very differences the distance has to learn. An object without an attribute at all
+//!   also has zeros in that attribute's block, which keeps "no value" apart from "a value
+//!   nobody declared". Attributes outside the vocabulary are ignored.
+//! * **Index formula**, with `B = object_width() = 4 + Σ_a (values_a + 1)`: slot `s` starts at
+//!   `2·B·s`; its observed block at `2·B·s`, its internal block at `2·B·s + B`; the whole
+//!   vector is `2·B·max_objects` wide.
+//!
+//! With the report's vocabulary ([`FeatureVocabulary::report`]) `B = 4 + 8 + 11 = 23`:
+//!
+//! | offset in a side block | meaning |
+//! | --- | --- |
+//! | 0, 1, 2, 3 | NEXT, AWAY, HELD, ABSENT |
+//! | 4 … 10 | color RED, BLUE, GREEN, YELLOW, BLACK, BROWN, WHITE |
+//! | 11 | color other |
+//! | 12 … 21 | texture METAL, GLASS, STONE, PAPER, PLASTIC, WOOD, COTTON, LEATHER, DENIM, TROPIC |
+//! | 22 | texture other |
+//!
+//! and with three slots the input is 138 wide: slot 0 observed 0–22, slot 0 internal 23–45,
+//! slot 1 observed 46–68, slot 1 internal 69–91, slot 2 observed 92–114, slot 2 internal
+//! 115–137. For example, index 23 + 6 = 29 is "the first object (by name) is GREEN in the
+//! internal state".
+//!
+//! # More objects than slots
+//!
+//! [`PairEncoder::encode`] refuses a pair with more names than slots
+//! ([`EncodingError::TooManyObjects`]). [`PairEncoder::encode_truncating`] instead keeps the
+//! first `max_objects` names in name order and drops the rest; the distance network uses it so
+//! that A* never fails on an unexpectedly large world, and it logs a warning when it drops
+//! objects.
+//!
+//! Any change to this layout must bump [`ENCODING_VERSION`]: saved networks record the version
+//! they were trained with and refuse to load under another.
+
+use std::cmp::Ordering;
+use std::collections::BTreeSet;
+
+use nalgebra::{DMatrix, DVector};
+use serde::{Deserialize, Serialize};
+
+use crate::world::{Observation, ObservedObject, Relation};
+
+/// The version of the layout described in this module, stored in every saved network.
+pub const ENCODING_VERSION: u32 = 1;
+
+/// Width of the relation one-hot `[NEXT, AWAY, HELD, ABSENT]` at the start of a side block.
+pub const RELATION_WIDTH: usize = 4;
+
+/// Offset of the ABSENT flag inside a side block.
+pub const ABSENT_OFFSET: usize = 3;
+
+/// Offset of a relation's flag inside a side block.
+pub fn relation_offset(relation: Relation) -> usize {
+    match relation {
+        Relation::Next => 0,
+        Relation::Away => 1,
+        Relation::Held => 2,
+    }
+}
+
+/// Why a vocabulary, an encoder or a state pair was refused.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum EncodingError {
+    /// An attribute was declared twice.
+    #[error("attribute `{0}` is declared twice in the feature vocabulary")]
+    DuplicateAttribute(String),
+    /// A value was declared twice for one attribute.
+    #[error("value `{value}` is declared twice for attribute `{attribute}`")]
+    DuplicateValue {
+        /// The attribute.
+        attribute: String,
+        /// The repeated value.
+        value: String,
+    },
+    /// An attribute or value name is empty.
+    #[error("the feature vocabulary contains an empty name")]
+    EmptyName,
+    /// The encoder has no object slot.
+    #[error("an encoder needs at least one object slot")]
+    NoSlots,
+    /// A state pair has more distinct object names than the encoder has slots.
+    #[error("the state pair has {objects} objects but the encoder has {max_objects} slots")]
+    TooManyObjects {
+        /// Distinct object names in the pair.
+        objects: usize,
+        /// Slots of the encoder.
+        max_objects: usize,
+    },
+}
+
+/// One attribute of a feature vocabulary and its declared values, in order.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct FeatureAttribute {
+    /// The attribute name, e.g. `color`.
+    pub name: String,
+    /// The declared values, e.g. `RED`, `BLUE`; anything else falls into `other`.
+    pub values: Vec<String>,
+}
+
+impl FeatureAttribute {
+    /// An attribute from its name and values.
+    pub fn new<V: Into<String>>(name: impl Into<String>, values: impl IntoIterator<Item = V>) -> Self {
+        Self { name: name.into(), values: values.into_iter().map(Into::into).collect() }
+    }
+
+    /// Width of this attribute's one-hot block: its values plus the `other` bucket.
+    pub fn width(&self) -> usize {
+        self.values.len() + 1
+    }
+
+    /// Offset inside the attribute's block for a value; undeclared values get `other`.
+    pub fn value_offset(&self, value: &str) -> usize {
+        self.values.iter().position(|v| v == value).unwrap_or(self.values.len())
+    }
+}
+
+/// The features a learner declares: ordered attributes, each with ordered values.
+///
+/// Declaration order fixes the encoding layout, so two learners with the same vocabulary get
+/// the same input indices.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(try_from = "Vec<FeatureAttribute>", into = "Vec<FeatureAttribute>")]
+pub struct FeatureVocabulary {
+    attributes: Vec<FeatureAttribute>,
+}
+
+impl FeatureVocabulary {
+    /// A vocabulary from its attributes; names must be non-empty and unique.
+    pub fn new(attributes: Vec<FeatureAttribute>) -> Result<Self, EncodingError> {
+        let mut attribute_names = BTreeSet::new();
+        for attribute in &attributes {
+            if attribute.name.is_empty() || attribute.values.iter().any(String::is_empty) {
+                return Err(EncodingError::EmptyName);
+            }
+            if !attribute_names.insert(attribute.name.as_str()) {
+                return Err(EncodingError::DuplicateAttribute(attribute.name.clone()));
+            }
+            let mut values = BTreeSet::new();
+            for value in &attribute.values {
+                if !values.insert(value.as_str()) {
+                    return Err(EncodingError::DuplicateValue {
+                        attribute: attribute.name.clone(),
+                        value: value.clone(),
+                    });
+                }
+            }
+        }
+        Ok(Self { attributes })
+    }
+
+    /// The report's vocabulary (§5.1): seven colours and ten textures.
+    pub fn report() -> Self {
+        Self {
+            attributes: vec![
+                FeatureAttribute::new("color", ["RED", "BLUE", "GREEN", "YELLOW", "BLACK", "BROWN", "WHITE"]),
+                FeatureAttribute::new(
+                    "texture",
+                    ["METAL", "GLASS", "STONE", "PAPER", "PLASTIC", "WOOD", "COTTON", "LEATHER", "DENIM", "TROPIC"],
+                ),
+            ],
+        }
+    }
+
+    /// The attributes in declaration order.
+    pub fn attributes(&self) -> &[FeatureAttribute] {
+        &self.attributes
+    }
+
+    /// Width of all feature blocks of one side of one slot.
+    pub fn width(&self) -> usize {
+        self.attributes.iter().map(FeatureAttribute::width).sum()
+    }
+}
+
+impl Default for FeatureVocabulary {
+    fn default() -> Self {
+        Self::report()
+    }
+}
+
+impl TryFrom<Vec<FeatureAttribute>> for FeatureVocabulary {
+    type Error = EncodingError;
+
+    fn try_from(attributes: Vec<FeatureAttribute>) -> Result<Self, Self::Error> {
+        Self::new(attributes)
+    }
+}
+
+impl From<FeatureVocabulary> for Vec<FeatureAttribute> {
+    fn from(vocabulary: FeatureVocabulary) -> Self {
+        vocabulary.attributes
+    }
+}
+
+/// Encodes state pairs into network inputs; see the module documentation for the layout.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(try_from = "PairEncoderFile")]
+pub struct PairEncoder {
+    vocabulary: FeatureVocabulary,
+    max_objects: usize,
+}
+
+/// The stored form of a [`PairEncoder`], validated on load.
+#[derive(Deserialize)]
+struct PairEncoderFile {
+    vocabulary: FeatureVocabulary,
+    max_objects: usize,
+}
+
+impl TryFrom<PairEncoderFile> for PairEncoder {
+    type Error = EncodingError;
+
+    fn try_from(file: PairEncoderFile) -> Result<Self, Self::Error> {
+        Self::new(file.vocabulary, file.max_objects)
+    }
+}
+
+impl Default for PairEncoder {
+    /// The report's vocabulary and three object slots.
+    fn default() -> Self {
+        Self { vocabulary: FeatureVocabulary::report(), max_objects: 3 }
+    }
+}
+
+/// One object slot of a state pair: the object on each side, if present there.
+struct Slot<'a> {
+    observed: Option<&'a ObservedObject>,
+    internal: Option<&'a ObservedObject>,
+}
+
+impl PairEncoder {
+    /// An encoder with this vocabulary and number of object slots (at least one).
+    pub fn new(vocabulary: FeatureVocabulary, max_objects: usize) -> Result<Self, EncodingError> {
+        if max_objects == 0 {
+            return Err(EncodingError::NoSlots);
+        }
+        Ok(Self { vocabulary, max_objects })
+    }
+
+    /// The feature vocabulary.
+    pub fn vocabulary(&self) -> &FeatureVocabulary {
+        &self.vocabulary
+    }
+
+    /// The number of object slots.
+    pub fn max_objects(&self) -> usize {
+        self.max_objects
+    }
+
+    /// Width of one side of one slot: relation one-hot plus feature blocks (`B`).
+    pub fn object_width(&self) -> usize {
+        RELATION_WIDTH + self.vocabulary.width()
+    }
+
+    /// Width of one slot: observed block then internal block.
+    pub fn slot_width(&self) -> usize {
+        2 * self.object_width()
+    }
+
+    /// Width of the whole input vector.
+    pub fn width(&self) -> usize {
+        self.max_objects * self.slot_width()
+    }
+
+    /// Index of the first entry of a slot's observed block.
+    pub fn observed_offset(&self, slot: usize) -> usize {
+        slot * self.slot_width()
+    }
+
+    /// Index of the first entry of a slot's internal block.
+    pub fn internal_offset(&self, slot: usize) -> usize {
+        slot * self.slot_width() + self.object_width()
+    }
+
+    /// Offset inside a side block of an attribute's one-hot block, if the attribute is declared.
+    pub fn attribute_offset(&self, attribute: &str) -> Option<usize> {
+        let mut offset = RELATION_WIDTH;
+        for declared in self.vocabulary.attributes() {
+            if declared.name == attribute {
+                return Some(offset);
+            }
+            offset += declared.width();
+        }
+        None
+    }
+
+    /// Encodes one state pair; refuses a pair with more objects than slots.
+    pub fn encode(&self, observed: &Observation, internal: &Observation) -> Result<DVector<f64>, EncodingError> {
+        let slots = self.checked_slots(observed, internal)?;
+        let mut input = DVector::zeros(self.width());
+        self.write_slots(&slots, |index| input[index] = 1.0);
+        Ok(input)
+    }
+
+    /// Encodes one state pair, keeping the first `max_objects` names in name order.
+    ///
+    /// Returns the input and how many objects were dropped.
+    pub fn encode_truncating(&self, observed: &Observation, internal: &Observation) -> (DVector<f64>, usize) {
+        let (slots, dropped) = self.truncated_slots(observed, internal);
+        let mut input = DVector::zeros(self.width());
+        self.write_slots(&slots, |index| input[index] = 1.0);
+        (input, dropped)
+    }
+
+    /// Encodes the pairs (observed, internal) for many internal states: one row per pair.
+    pub fn encode_batch(
+        &self,
+        observed: &Observation,
+        internals: &[&Observation],
+    ) -> Result<DMatrix<f64>, EncodingError> {
+        let mut inputs = DMatrix::zeros(internals.len(), self.width());
+        for (row, internal) in internals.iter().enumerate() {
+            let slots = self.checked_slots(observed, internal)?;
+            self.write_slots(&slots, |index| inputs[(row, index)] = 1.0);
+        }
+        Ok(inputs)
+    }
+
+    /// Like [`PairEncoder::encode_batch`], dropping objects beyond the slots as
+    /// [`PairEncoder::encode_truncating`] does; also returns the largest number dropped in a row.
+    pub fn encode_batch_truncating(&self, observed: &Observation, internals: &[&Observation]) -> (DMatrix<f64>, usize) {
+        let mut inputs = DMatrix::zeros(internals.len(), self.width());
+        let mut most_dropped = 0;
+        for (row, internal) in internals.iter().enumerate() {
+            let (slots, dropped) = self.truncated_slots(observed, internal);
+            most_dropped = most_dropped.max(dropped);
+            self.write_slots(&slots, |index| inputs[(row, index)] = 1.0);
+        }
+        (inputs, most_dropped)
+    }
+
+    /// The pair's first `max_objects` slots and how many objects did not fit.
+    fn truncated_slots<'a>(&self, observed: &'a Observation, internal: &'a Observation) -> (Vec<Slot<'a>>, usize) {
+        let mut slots = slots(observed, internal);
+        let dropped = slots.len().saturating_sub(self.max_objects);
+        slots.truncate(self.max_objects);
+        (slots, dropped)
+    }
+
+    /// The pair's slots, refusing a pair with more objects than slots.
+    fn checked_slots<'a>(
+        &self,
+        observed: &'a Observation,
+        internal: &'a Observation,
+    ) -> Result<Vec<Slot<'a>>, EncodingError> {
+        match self.truncated_slots(observed, internal) {
+            (slots, 0) => Ok(slots),
+            (_, dropped) => Err(EncodingError::TooManyObjects {
+                objects: self.max_objects + dropped,
+                max_objects: self.max_objects,
+            }),
+        }
+    }
+
+    /// Calls `set_one` with the index of every entry that is 1; all others stay 0.
+    fn write_slots(&self, slots: &[Slot<'_>], mut set_one: impl FnMut(usize)) {
+        for (slot_idx, slot) in slots.iter().enumerate() {
+            self.write_side(self.observed_offset(slot_idx), slot.observed, &mut set_one);
+            self.write_side(self.internal_offset(slot_idx), slot.internal, &mut set_one);
+        }
+    }
+
+    fn write_side(&self, offset: usize, object: Option<&ObservedObject>, set_one: &mut impl FnMut(usize)) {
+        let Some(object) = object else {
+            set_one(offset + ABSENT_OFFSET);
+            return;
+        };
+        set_one(offset + relation_offset(object.relation));
+        let mut attribute_offset = offset + RELATION_WIDTH;
+        for attribute in self.vocabulary.attributes() {
+            if let Some(value) = object.features.get(&attribute.name) {
+                set_one(attribute_offset + attribute.value_offset(value));
+            }
+            attribute_offset += attribute.width();
+        }
+    }
+}
+
+/// The union of object names on both sides, sorted by name, with each side's object.
+fn slots<'a>(observed: &'a Observation, internal: &'a Observation) -> Vec<Slot<'a>> {
+    // Both observations keep their objects sorted by name, so one merge walk gives the union.
+    let (observed, internal) = (observed.objects(), internal.objects());
+    let mut slots = Vec::with_capacity(observed.len().max(internal.len()));
+    let (mut observed_idx, mut internal_idx) = (0, 0);
+    loop {
+        let slot = match (observed.get(observed_idx), internal.get(internal_idx)) {
+            (None, None) => break,
+            (Some(o), None) => Slot { observed: Some(o), internal: None },
+            (None, Some(i)) => Slot { observed: None, internal: Some(i) },
+            (Some(o), Some(i)) => match o.name.cmp(&i.name) {
+                Ordering::Less => Slot { observed: Some(o), internal: None },
+                Ordering::Greater => Slot { observed: None, internal: Some(i) },
+                Ordering::Equal => Slot { observed: Some(o), internal: Some(i) },
+            },
+        };
+        if slot.observed.is_some() {
+            observed_idx += 1;
+        }
+        if slot.internal.is_some() {
+            internal_idx += 1;
+        }
+        slots.push(slot);
+    }
+    slots
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::world::Features;
+
+    fn object(name: &str, color: &str, texture: &str, relation: Relation) -> ObservedObject {
+        ObservedObject {
+            name: name.to_owned(),
+            features: Features::new([("color", color), ("texture", texture)]),
+            relation,
+        }
+    }
+
+    /// The indices set to 1, after checking that every entry is exactly 0 or 1.
+    fn ones(input: &DVector<f64>) -> Vec<usize> {
+        assert!(input.iter().all(|v| v.to_bits() == 0f64.to_bits() || v.to_bits() == 1f64.to_bits()));
+        input.iter().enumerate().filter(|(_, v)| v.to_bits() == 1f64.to_bits()).map(|(i, _)| i).collect()
+    }
+
+    #[test]
+    fn default_encoder_is_138_wide() {
+        let encoder = PairEncoder::default();
+        assert_eq!(encoder.object_width(), 23);
+        assert_eq!(encoder.slot_width(), 46);
+        assert_eq!(encoder.width(), 138);
+        assert_eq!(encoder.attribute_offset("color"), Some(4));
+        assert_eq!(encoder.attribute_offset("texture"), Some(12));
+        assert_eq!(encoder.attribute_offset("size"), None);
+    }
+
+    #[test]
+    fn layout_puts_relations_and_features_at_the_documented_indices() {
+        let encoder = PairEncoder::default();
+        let observed = Observation::new(vec![
+            object("b_trash", "GREEN", "PAPER", Relation::Held),
+            object("a_bin", "BLACK", "METAL", Relation::Next),
+        ]);
+        let internal = Observation::new(vec![
+            object("a_bin", "BLACK", "METAL", Relation::Away),
+            object("b_trash", "RED", "COTTON", Relation::Next),
+        ]);
+        let input = encoder.encode(&observed, &internal).expect("two objects fit three slots");
+        assert_eq!(
+            ones(&input),
+            vec![
+                // slot 0 = a_bin, observed: NEXT, BLACK (4 + 4), METAL (12 + 0)
+                0, 8, 12, //
+                // slot 0 internal (offset 23): AWAY, BLACK, METAL
+                24, 31, 35, //
+                // slot 1 = b_trash, observed (offset 46): HELD, GREEN (4 + 2), PAPER (12 + 3)
+                48, 52, 61, //
+                // slot 1 internal (offset 69): NEXT, RED (4 + 0), COTTON (12 + 6)
+                69, 73, 87,
+            ]
+        );
+        // slot 2 is padding
+        assert!(ones(&input).iter().all(|&index| index < 92));
+    }
+
+    #[test]
+    fn undeclared_values_fall_into_the_other_bucket() {
+        let encoder = PairEncoder::default();
+        let observed = Observation::new(vec![object("x", "PURPLE", "VELVET", Relation::Away)]);
+        let input = encoder.encode(&observed, &observed).expect("one object fits");
+        // AWAY, color other (4 + 7), texture other (12 + 10), on both sides
+        assert_eq!(ones(&input), vec![1, 11, 22, 24, 34, 45]);
+    }
+
+    #[test]
+    fn missing_attributes_leave_their_block_empty_and_unknown_attributes_are_ignored() {
+        let encoder = PairEncoder::default();
+        let thing = ObservedObject {
+            name: "x".to_owned(),
+            features: Features::new([("color", "RED"), ("size", "BIG")]),
+            relation: Relation::Next,
+        };
+        let observed = Observation::new(vec![thing]);
+        let input = encoder.encode(&observed, &observed).expect("one object fits");
+        assert_eq!(ones(&input), vec![0, 4, 23, 27]);
+    }
+
+    #[test]
+    fn an_object_on_one_side_only_is_absent_on_the_other() {
+        let encoder = PairEncoder::default();
+        let observed = Observation::new(vec![object("trash", "GREEN", "PAPER", Relation::Next)]);
+        let internal = Observation::new(vec![]);
+        let input = encoder.encode(&observed, &internal).expect("one object fits");
+        // observed NEXT GREEN PAPER; internal ABSENT with no features
+        assert_eq!(ones(&input), vec![0, 6, 15, 23 + ABSENT_OFFSET]);
+        let swapped = encoder.encode(&internal, &observed).expect("one object fits");
+        assert_eq!(ones(&swapped), vec![ABSENT_OFFSET, 23, 29, 38]);
+    }
+
+    #[test]
+    fn slots_follow_the_union_of_names_in_name_order() {
+        let encoder = PairEncoder::default();
+        let observed = Observation::new(vec![object("c", "RED", "WOOD", Relation::Away)]);
+        let internal = Observation::new(vec![object("a", "RED", "WOOD", Relation::Away)]);
+        let input = encoder.encode(&observed, &internal).expect("two objects fit");
+        // slot 0 = a: observed ABSENT, internal AWAY; slot 1 = c: observed AWAY, internal ABSENT
+        let set = ones(&input);
+        for index in [ABSENT_OFFSET, 23 + 1, 46 + 1, 69 + ABSENT_OFFSET] {
+            assert!(set.contains(&index), "{index} not set in {set:?}");
+        }
+    }
+
+    #[test]
+    fn width_follows_the_vocabulary_and_slot_count() {
+        let vocabulary = FeatureVocabulary::new(vec![FeatureAttribute::new("shape", ["ROUND"])]).expect("valid");
+        let encoder = PairEncoder::new(vocabulary, 5).expect("valid");
+        assert_eq!(encoder.object_width(), 4 + 2);
+        assert_eq!(encoder.width(), 5 * 2 * 6);
+        let objects: Vec<_> = (0..5)
+            .map(|i| ObservedObject {
+                name: format!("o{i}"),
+                features: Features::new([("shape", "ROUND")]),
+                relation: Relation::Away,
+            })
+            .collect();
+        let observation = Observation::new(objects);
+        let input = encoder.encode(&observation, &observation).expect("five objects fit five slots");
+        let set = ones(&input);
+        assert_eq!(set.len(), 5 * 2 * 2);
+        assert!(set.contains(&(encoder.internal_offset(4) + 1)));
+        assert!(set.contains(&(encoder.internal_offset(4) + RELATION_WIDTH)));
+    }
+
+    #[test]
+    fn too_many_objects_is_an_error_or_truncated_by_name() {
+        let encoder = PairEncoder::new(FeatureVocabulary::report(), 1).expect("valid");
+        let observed = Observation::new(vec![
+            object("b", "RED", "WOOD", Relation::Next),
+            object("a", "BLUE", "WOOD", Relation::Away),
+        ]);
+        assert_eq!(
+            encoder.encode(&observed, &observed),
+            Err(EncodingError::TooManyObjects { objects: 2, max_objects: 1 })
+        );
+        let (input, dropped) = encoder.encode_truncating(&observed, &observed);
+        assert_eq!(dropped, 1);
+        // "a" (AWAY, BLUE) is kept, "b" dropped
+        assert_eq!(ones(&input), vec![1, 5, 17, 24, 28, 40]);
+        let (batch, most_dropped) = encoder.encode_batch_truncating(&observed, &[&observed]);
+        assert_eq!(most_dropped, 1);
+        assert_eq!(batch.row(0).transpose(), input);
+    }
+
+    #[test]
+    fn batch_rows_equal_single_encodings() {
+        let encoder = PairEncoder::default();
+        let observed = Observation::new(vec![object("a", "RED", "WOOD", Relation::Next)]);
+        let first = Observation::new(vec![object("a", "RED", "WOOD", Relation::Held)]);
+        let second = Observation::new(vec![object("b", "WHITE", "GLASS", Relation::Away)]);
+        let batch = encoder.encode_batch(&observed, &[&first, &second]).expect("fits");
+        assert_eq!(batch.nrows(), 2);
+        for (row, internal) in [&first, &second].into_iter().enumerate() {
+            let single = encoder.encode(&observed, internal).expect("fits");
+            assert_eq!(batch.row(row).transpose(), single);
+        }
+    }
+
+    #[test]
+    fn vocabulary_and_encoder_are_validated() {
+        let twice = vec![FeatureAttribute::new("color", ["RED"]), FeatureAttribute::new("color", ["BLUE"])];
+        assert_eq!(FeatureVocabulary::new(twice), Err(EncodingError::DuplicateAttribute("color".to_owned())));
+        let value_twice = vec![FeatureAttribute::new("color", ["RED", "RED"])];
+        assert!(matches!(FeatureVocabulary::new(value_twice), Err(EncodingError::DuplicateValue { .. })));
+        assert_eq!(PairEncoder::new(FeatureVocabulary::report(), 0), Err(EncodingError::NoSlots));
+        let json = r#"{"vocabulary": [{"name": "color", "values": ["RED"]}], "max_objects": 0}"#;
+        assert!(serde_json::from_str::<PairEncoder>(json).is_err());
+    }
+
+    #[test]
+    fn encoder_round_trips_through_json() {
+        let encoder = PairEncoder::default();
+        let json = serde_json::to_string(&encoder).expect("serialisable");
+        let back: PairEncoder = serde_json::from_str(&json).expect("valid");
+        assert_eq!(back, encoder);
+    }
+}

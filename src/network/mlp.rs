@@ -1,0 +1,312 @@
+//! The multilayer perceptron of §4.6.2.1: one hidden layer of sigmoid units and a linear
+//! output made non-negative with softplus, so that A* gets distances ≥ 0.
+//!
+//! y(x) = softplus(Σⱼ wⱼ · g(Σᵢ wᵢⱼ xᵢ + H_b,j) + O_b), with g the sigmoid (Eqs. 4.8–4.11).
+//!
+//! Inputs are the rows of a matrix, so a whole successor set is one matrix product.
+
+use nalgebra::{DMatrix, DVector};
+use rand::{Rng, RngExt};
+use serde::{Deserialize, Serialize};
+
+use super::dataset::Dataset;
+use super::model::{Differentiable, ModelError, check_parameter_count, per_row_products, sigmoid, softplus};
+
+/// A one-hidden-layer perceptron with a softplus output.
+///
+/// Parameter order (for [`Differentiable::parameters`]): the input weights hidden unit by
+/// hidden unit (`n_inputs` weights into unit 0, then into unit 1, …), the hidden biases, the
+/// output weights, the output bias: `n_hidden · (n_inputs + 2) + 1` in all.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "MlpFile", into = "MlpFile")]
+pub struct Mlp {
+    /// `n_inputs × n_hidden`: column j holds the weights into hidden unit j, so that the
+    /// hidden pre-activations of a batch are one product `inputs · input_weights`.
+    input_weights: DMatrix<f64>,
+    hidden_biases: DVector<f64>,
+    output_weights: DVector<f64>,
+    output_bias: f64,
+}
+
+/// The stored form of an [`Mlp`]: explicit sizes and one weight list per hidden unit.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+struct MlpFile {
+    n_inputs: usize,
+    n_hidden: usize,
+    /// One row per hidden unit, `n_inputs` long.
+    input_weights: Vec<Vec<f64>>,
+    hidden_biases: Vec<f64>,
+    output_weights: Vec<f64>,
+    output_bias: f64,
+}
+
+impl Mlp {
+    /// A perceptron with random weights drawn from `rng`.
+    ///
+    /// Input weights and hidden biases are uniform in ±1/√n_inputs and output weights in
+    /// ±1/√n_hidden, so hidden units start in the sigmoid's sensitive range whatever the
+    /// input width; the report found plain random weights as good as Nguyen–Widrow
+    /// (§4.6.4). The output bias starts at 0.
+    pub fn new<R: Rng + ?Sized>(n_inputs: usize, n_hidden: usize, rng: &mut R) -> Result<Self, ModelError> {
+        if n_inputs == 0 {
+            return Err(ModelError::ZeroSize("input"));
+        }
+        if n_hidden == 0 {
+            return Err(ModelError::ZeroSize("hidden unit"));
+        }
+        let input_scale = 1.0 / (n_inputs as f64).sqrt();
+        let output_scale = 1.0 / (n_hidden as f64).sqrt();
+        let input_weights = DMatrix::from_fn(n_inputs, n_hidden, |_, _| rng.random_range(-input_scale..input_scale));
+        let hidden_biases = DVector::from_fn(n_hidden, |_, _| rng.random_range(-input_scale..input_scale));
+        let output_weights = DVector::from_fn(n_hidden, |_, _| rng.random_range(-output_scale..output_scale));
+        Ok(Self { input_weights, hidden_biases, output_weights, output_bias: 0.0 })
+    }
+
+    /// The number of hidden units.
+    pub fn n_hidden(&self) -> usize {
+        self.hidden_biases.len()
+    }
+
+    /// Hidden activations g(H_x) for training: one row per input, one column per hidden unit.
+    fn hidden(&self, inputs: &DMatrix<f64>) -> DMatrix<f64> {
+        let mut hidden = inputs * &self.input_weights;
+        for (mut column, bias) in hidden.column_iter_mut().zip(self.hidden_biases.iter()) {
+            column.apply(|v| *v = sigmoid(*v + bias));
+        }
+        hidden
+    }
+
+    /// Output pre-activations z for a batch of hidden activations.
+    fn output_net(&self, hidden: &DMatrix<f64>) -> DVector<f64> {
+        let mut net = hidden * &self.output_weights;
+        net.add_scalar_mut(self.output_bias);
+        net
+    }
+}
+
+impl Differentiable for Mlp {
+    fn n_inputs(&self) -> usize {
+        self.input_weights.nrows()
+    }
+
+    fn n_parameters(&self) -> usize {
+        self.n_hidden() * (self.n_inputs() + 2) + 1
+    }
+
+    fn parameters(&self) -> DVector<f64> {
+        let values = self
+            .input_weights
+            .iter()
+            .chain(self.hidden_biases.iter())
+            .chain(self.output_weights.iter())
+            .chain(std::iter::once(&self.output_bias));
+        DVector::from_iterator(self.n_parameters(), values.copied())
+    }
+
+    fn set_parameters(&mut self, parameters: &DVector<f64>) -> Result<(), ModelError> {
+        check_parameter_count(self.n_parameters(), parameters)?;
+        let (n_weights, n_hidden) = (self.input_weights.len(), self.n_hidden());
+        self.input_weights.as_mut_slice().copy_from_slice(&parameters.as_slice()[..n_weights]);
+        self.hidden_biases.copy_from(&parameters.rows(n_weights, n_hidden));
+        self.output_weights.copy_from(&parameters.rows(n_weights + n_hidden, n_hidden));
+        self.output_bias = parameters[parameters.len() - 1];
+        Ok(())
+    }
+
+    fn predict(&self, inputs: &DMatrix<f64>) -> DVector<f64> {
+        // One column per input, every entry its own dot product (see `per_row_products`).
+        let mut hidden = per_row_products(&self.input_weights, inputs);
+        for mut unit_outputs in hidden.column_iter_mut() {
+            for (v, bias) in unit_outputs.iter_mut().zip(self.hidden_biases.iter()) {
+                *v = sigmoid(*v + bias);
+            }
+        }
+        let mut output = hidden.tr_mul(&self.output_weights);
+        output.apply(|v| *v = softplus(*v + self.output_bias));
+        output
+    }
+
+    fn loss_and_gradient(&self, data: &Dataset) -> (f64, DVector<f64>) {
+        let n_examples = data.n_examples() as f64;
+        let hidden = self.hidden(data.inputs());
+        let net = self.output_net(&hidden);
+        // δᵢ = ∂E/∂zᵢ = 2 (yᵢ − tᵢ) / n · softplus′(zᵢ), and softplus′ is the sigmoid.
+        let mut loss = 0.0;
+        let output_delta = DVector::from_fn(net.len(), |i, _| {
+            let residual = softplus(net[i]) - data.targets()[i];
+            loss += residual * residual;
+            2.0 * residual / n_examples * sigmoid(net[i])
+        });
+        loss /= n_examples;
+
+        let output_weight_gradient = hidden.tr_mul(&output_delta);
+        let output_bias_gradient = output_delta.sum();
+        // Back through the output weights and the sigmoid: g′ = g (1 − g).
+        let mut hidden_delta = &output_delta * self.output_weights.transpose();
+        hidden_delta.zip_apply(&hidden, |delta, activation| *delta *= activation * (1.0 - activation));
+        let input_weight_gradient = data.inputs_transposed() * &hidden_delta;
+        let hidden_bias_gradient = hidden_delta.row_sum();
+
+        let gradient = input_weight_gradient
+            .iter()
+            .chain(hidden_bias_gradient.iter())
+            .chain(output_weight_gradient.iter())
+            .chain(std::iter::once(&output_bias_gradient));
+        (loss, DVector::from_iterator(self.n_parameters(), gradient.copied()))
+    }
+}
+
+impl TryFrom<MlpFile> for Mlp {
+    type Error = ModelError;
+
+    fn try_from(file: MlpFile) -> Result<Self, Self::Error> {
+        if file.n_inputs == 0 {
+            return Err(ModelError::ZeroSize("input"));
+        }
+        if file.n_hidden == 0 {
+            return Err(ModelError::ZeroSize("hidden unit"));
+        }
+        let sizes_agree = file.input_weights.len() == file.n_hidden
+            && file.input_weights.iter().all(|unit| unit.len() == file.n_inputs)
+            && file.hidden_biases.len() == file.n_hidden
+            && file.output_weights.len() == file.n_hidden;
+        if !sizes_agree {
+            return Err(ModelError::Shape(format!(
+                "an MLP with {} inputs and {} hidden units needs {} weight rows of {} and {} biases and output weights",
+                file.n_inputs, file.n_hidden, file.n_hidden, file.n_inputs, file.n_hidden
+            )));
+        }
+        let all_finite = file
+            .input_weights
+            .iter()
+            .flatten()
+            .chain(&file.hidden_biases)
+            .chain(&file.output_weights)
+            .all(|v| v.is_finite())
+            && file.output_bias.is_finite();
+        if !all_finite {
+            return Err(ModelError::NonFinite);
+        }
+        Ok(Self {
+            input_weights: DMatrix::from_fn(file.n_inputs, file.n_hidden, |input, unit| {
+                file.input_weights[unit][input]
+            }),
+            hidden_biases: DVector::from_vec(file.hidden_biases),
+            output_weights: DVector::from_vec(file.output_weights),
+            output_bias: file.output_bias,
+        })
+    }
+}
+
+impl From<Mlp> for MlpFile {
+    fn from(mlp: Mlp) -> Self {
+        Self {
+            n_inputs: mlp.n_inputs(),
+            n_hidden: mlp.n_hidden(),
+            input_weights: mlp.input_weights.column_iter().map(|unit| unit.iter().copied().collect()).collect(),
+            hidden_biases: mlp.hidden_biases.as_slice().to_vec(),
+            output_weights: mlp.output_weights.as_slice().to_vec(),
+            output_bias: mlp.output_bias,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::network::model::testing::gradient_relative_error;
+    use rand::SeedableRng;
+    use rand_chacha::ChaCha8Rng;
+
+    fn random_data(n_examples: usize, n_inputs: usize, seed: u64) -> Dataset {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let inputs = DMatrix::from_fn(n_examples, n_inputs, |_, _| rng.random_range(-1.0..1.0));
+        let targets = DVector::from_fn(n_examples, |_, _| rng.random_range(0.0..3.0));
+        Dataset::new(inputs, targets).expect("finite random examples")
+    }
+
+    #[test]
+    fn gradient_matches_central_differences() {
+        let data = random_data(40, 6, 1);
+        for seed in 0..5 {
+            let mut rng = ChaCha8Rng::seed_from_u64(seed);
+            let mut mlp = Mlp::new(6, 4, &mut rng).expect("valid sizes");
+            // Random weights well away from the initial scale, so the check covers
+            // saturated and non-saturated units alike.
+            let weights = DVector::from_fn(mlp.n_parameters(), |_, _| rng.random_range(-2.0..2.0));
+            mlp.set_parameters(&weights).expect("right length");
+            let error = gradient_relative_error(&mut mlp, &data);
+            assert!(error < 1e-5, "relative gradient error {error:e} with seed {seed}");
+        }
+    }
+
+    #[test]
+    fn loss_agrees_with_loss_and_gradient_and_outputs_are_non_negative() {
+        let data = random_data(25, 3, 2);
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        let mlp = Mlp::new(3, 5, &mut rng).expect("valid sizes");
+        let (loss, _) = mlp.loss_and_gradient(&data);
+        assert!((loss - mlp.loss(&data)).abs() < 1e-12);
+        assert!(mlp.predict(data.inputs()).iter().all(|y| *y >= 0.0 && y.is_finite()));
+    }
+
+    #[test]
+    fn batched_forward_pass_equals_one_row_at_a_time() {
+        let data = random_data(70, 4, 4);
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        let mlp = Mlp::new(4, 3, &mut rng).expect("valid sizes");
+        let batch = mlp.predict(data.inputs());
+        for row in 0..data.n_examples() {
+            let single = mlp.predict(&data.inputs().rows(row, 1).into_owned());
+            assert_eq!(single[0].to_bits(), batch[row].to_bits(), "row {row}");
+        }
+        // The training path computes the same outputs, up to rounding.
+        let (loss, _) = mlp.loss_and_gradient(&data);
+        assert!((loss - mlp.loss(&data)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn parameters_round_trip_in_the_documented_order() {
+        let mut rng = ChaCha8Rng::seed_from_u64(6);
+        let mut mlp = Mlp::new(3, 2, &mut rng).expect("valid sizes");
+        assert_eq!(mlp.n_parameters(), 2 * (3 + 2) + 1);
+        let ordered = DVector::from_fn(mlp.n_parameters(), |i, _| i as f64);
+        mlp.set_parameters(&ordered).expect("right length");
+        assert_eq!(mlp.parameters(), ordered);
+        // weights into hidden unit 1 are parameters 3, 4, 5; its bias is parameter 7
+        assert_eq!(mlp.input_weights.column(1).as_slice(), &[3.0, 4.0, 5.0]);
+        assert!((mlp.hidden_biases[1] - 7.0).abs() < 1e-15);
+        assert!((mlp.output_bias - 10.0).abs() < 1e-15);
+        assert_eq!(mlp.set_parameters(&DVector::zeros(3)), Err(ModelError::ParameterCount { expected: 11, found: 3 }));
+    }
+
+    #[test]
+    fn same_seed_same_weights() {
+        let first = Mlp::new(7, 5, &mut ChaCha8Rng::seed_from_u64(9)).expect("valid sizes");
+        let second = Mlp::new(7, 5, &mut ChaCha8Rng::seed_from_u64(9)).expect("valid sizes");
+        let other = Mlp::new(7, 5, &mut ChaCha8Rng::seed_from_u64(10)).expect("valid sizes");
+        let bits = |mlp: &Mlp| mlp.parameters().iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&first), bits(&second));
+        assert_ne!(bits(&first), bits(&other));
+    }
+
+    #[test]
+    fn json_round_trip_is_exact_and_shapes_are_checked() {
+        let mlp = Mlp::new(4, 3, &mut ChaCha8Rng::seed_from_u64(11)).expect("valid sizes");
+        let json = serde_json::to_string(&mlp).expect("serialisable");
+        let back: Mlp = serde_json::from_str(&json).expect("valid");
+        let bits = |mlp: &Mlp| mlp.parameters().iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&back), bits(&mlp));
+        let mut value: serde_json::Value = serde_json::from_str(&json).expect("valid JSON");
+        value["n_hidden"] = serde_json::json!(2);
+        let error = serde_json::from_value::<Mlp>(value).expect_err("shape mismatch");
+        assert!(error.to_string().contains("inconsistent network shape"), "{error}");
+    }
+
+    #[test]
+    fn zero_sizes_are_refused() {
+        let mut rng = ChaCha8Rng::seed_from_u64(0);
+        assert_eq!(Mlp::new(3, 0, &mut rng), Err(ModelError::ZeroSize("hidden unit")));
+        assert_eq!(Mlp::new(0, 3, &mut rng), Err(ModelError::ZeroSize("input")));
+    }
+}

@@ -1,0 +1,300 @@
+//! What a trainer needs from a network: a flat parameter vector, batched prediction and the
+//! mean squared error with its analytic gradient ([`Differentiable`]); and [`Model`], the
+//! network kinds a distance network can hold.
+
+use std::fmt;
+
+use nalgebra::{DMatrix, DVector};
+use serde::{Deserialize, Serialize};
+
+use super::dataset::{Dataset, mean_squared_error};
+use super::mlp::Mlp;
+use super::rbf::Rbf;
+
+/// Why a model was refused or could not be used on some inputs.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum ModelError {
+    /// A parameter vector of the wrong length.
+    #[error("expected {expected} parameters, got {found}")]
+    ParameterCount {
+        /// The model's parameter count.
+        expected: usize,
+        /// The length given.
+        found: usize,
+    },
+    /// Inputs of the wrong width.
+    #[error("the network takes {expected} inputs, the examples have {found}")]
+    InputWidth {
+        /// The model's input width.
+        expected: usize,
+        /// The width given.
+        found: usize,
+    },
+    /// A size that must be positive is zero.
+    #[error("a network needs at least one {0}")]
+    ZeroSize(&'static str),
+    /// Stored weights whose shapes disagree.
+    #[error("inconsistent network shape: {0}")]
+    Shape(String),
+    /// Stored weights that are NaN or infinite.
+    #[error("the network has a NaN or infinite weight")]
+    NonFinite,
+}
+
+/// A model with parameters `w` whose mean squared error E(w) on a [`Dataset`] has an analytic
+/// gradient: what scaled conjugate gradient and gradient descent need.
+///
+/// E(w) = (1/n) Σᵢ (y(xᵢ; w) − tᵢ)², over the n examples of the data set.
+pub trait Differentiable {
+    /// The width of one input row.
+    fn n_inputs(&self) -> usize;
+
+    /// The number of parameters.
+    fn n_parameters(&self) -> usize;
+
+    /// All parameters as one flat vector (each model documents its order).
+    fn parameters(&self) -> DVector<f64>;
+
+    /// Replaces all parameters; the vector must have [`Differentiable::n_parameters`] entries.
+    fn set_parameters(&mut self, parameters: &DVector<f64>) -> Result<(), ModelError>;
+
+    /// The outputs for many inputs at once, one row per input.
+    ///
+    /// A row's output must not depend on the other rows of the batch, bit for bit: the
+    /// planner asks for one state pair's distance in different successor sets and relies on
+    /// getting the same value each time.
+    ///
+    /// # Panics
+    ///
+    /// If `inputs` does not have [`Differentiable::n_inputs`] columns; callers check with
+    /// [`Differentiable::check_inputs`] once per data set rather than once per call.
+    fn predict(&self, inputs: &DMatrix<f64>) -> DVector<f64>;
+
+    /// The mean squared error E(w) and its gradient ∂E/∂w.
+    ///
+    /// # Panics
+    ///
+    /// As [`Differentiable::predict`], on a data set of the wrong width.
+    fn loss_and_gradient(&self, data: &Dataset) -> (f64, DVector<f64>);
+
+    /// The mean squared error alone, which a trial step needs without the gradient.
+    ///
+    /// # Panics
+    ///
+    /// As [`Differentiable::predict`], on a data set of the wrong width.
+    fn loss(&self, data: &Dataset) -> f64 {
+        mean_squared_error(&self.predict(data.inputs()), data.targets())
+    }
+
+    /// Whether inputs `n_inputs` wide fit the model.
+    fn check_inputs(&self, n_inputs: usize) -> Result<(), ModelError> {
+        if n_inputs == self.n_inputs() {
+            Ok(())
+        } else {
+            Err(ModelError::InputWidth { expected: self.n_inputs(), found: n_inputs })
+        }
+    }
+}
+
+/// The kinds of network (§4.6.2).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ModelKind {
+    /// Multilayer perceptron, one sigmoid hidden layer (§4.6.2.1).
+    Mlp,
+    /// Radial-basis-function network (§4.6.2.2).
+    Rbf,
+}
+
+impl fmt::Display for ModelKind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            ModelKind::Mlp => "mlp",
+            ModelKind::Rbf => "rbf",
+        })
+    }
+}
+
+/// A network of either kind, as a distance network holds it and as it is stored.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "lowercase")]
+pub enum Model {
+    /// A multilayer perceptron.
+    Mlp(Mlp),
+    /// A radial-basis-function network.
+    Rbf(Rbf),
+}
+
+impl Model {
+    /// Which kind of network this is.
+    pub fn kind(&self) -> ModelKind {
+        match self {
+            Model::Mlp(_) => ModelKind::Mlp,
+            Model::Rbf(_) => ModelKind::Rbf,
+        }
+    }
+
+    /// Hidden units (MLP) or centres (RBF).
+    pub fn n_hidden(&self) -> usize {
+        match self {
+            Model::Mlp(mlp) => mlp.n_hidden(),
+            Model::Rbf(rbf) => rbf.n_centres(),
+        }
+    }
+
+    fn as_differentiable(&self) -> &dyn Differentiable {
+        match self {
+            Model::Mlp(mlp) => mlp,
+            Model::Rbf(rbf) => rbf,
+        }
+    }
+
+    fn as_differentiable_mut(&mut self) -> &mut dyn Differentiable {
+        match self {
+            Model::Mlp(mlp) => mlp,
+            Model::Rbf(rbf) => rbf,
+        }
+    }
+}
+
+impl Differentiable for Model {
+    fn n_inputs(&self) -> usize {
+        self.as_differentiable().n_inputs()
+    }
+
+    fn n_parameters(&self) -> usize {
+        self.as_differentiable().n_parameters()
+    }
+
+    fn parameters(&self) -> DVector<f64> {
+        self.as_differentiable().parameters()
+    }
+
+    fn set_parameters(&mut self, parameters: &DVector<f64>) -> Result<(), ModelError> {
+        self.as_differentiable_mut().set_parameters(parameters)
+    }
+
+    fn predict(&self, inputs: &DMatrix<f64>) -> DVector<f64> {
+        self.as_differentiable().predict(inputs)
+    }
+
+    fn loss_and_gradient(&self, data: &Dataset) -> (f64, DVector<f64>) {
+        self.as_differentiable().loss_and_gradient(data)
+    }
+
+    fn loss(&self, data: &Dataset) -> f64 {
+        self.as_differentiable().loss(data)
+    }
+}
+
+impl From<Mlp> for Model {
+    fn from(mlp: Mlp) -> Self {
+        Model::Mlp(mlp)
+    }
+}
+
+impl From<Rbf> for Model {
+    fn from(rbf: Rbf) -> Self {
+        Model::Rbf(rbf)
+    }
+}
+
+/// The logistic sigmoid g(x) = 1 / (1 + e^−x) of Eq. 4.8, without overflow for large |x|.
+pub(crate) fn sigmoid(x: f64) -> f64 {
+    if x >= 0.0 {
+        1.0 / (1.0 + (-x).exp())
+    } else {
+        let e = x.exp();
+        e / (1.0 + e)
+    }
+}
+
+/// softplus(x) = ln(1 + e^x): the output activation that keeps distances ≥ 0 for A*.
+///
+/// Its derivative is [`sigmoid`]. Written so that large |x| neither overflows nor loses the
+/// small tail.
+pub(crate) fn softplus(x: f64) -> f64 {
+    x.max(0.0) + (-x.abs()).exp().ln_1p()
+}
+
+/// `weightsᵀ · inputsᵀ`: entry (j, i) is Σₖ inputs[i, k] · weights[k, j], the prediction
+/// path's matrix product.
+///
+/// Every entry is summed in ascending k on its own, so a row's result is the same bit for
+/// bit whatever batch it comes in; a general matrix product may sum in another order for
+/// another batch size (nalgebra switches kernels for small matrices). Zero inputs are
+/// skipped, which leaves every sum unchanged (weights are finite) and makes one-hot
+/// state-pair encodings, mostly zeros, several times cheaper. Training uses plain matrix
+/// products, where speed on large batches matters and a last-bit difference does not.
+pub(crate) fn per_row_products(weights: &DMatrix<f64>, inputs: &DMatrix<f64>) -> DMatrix<f64> {
+    let (n_rows, n_inputs) = inputs.shape();
+    let n_outputs = weights.ncols();
+    let mut products = DMatrix::zeros(n_outputs, n_rows);
+    // Column-major storage: inputs[(i, k)] at i + k·n_rows, weights[(k, j)] at k + j·n_inputs.
+    let (input_values, weight_values) = (inputs.as_slice(), weights.as_slice());
+    let product_values = products.as_mut_slice();
+    for k in 0..n_inputs {
+        for (i, &input) in input_values[k * n_rows..(k + 1) * n_rows].iter().enumerate() {
+            if input == 0.0 {
+                continue;
+            }
+            let row_products = &mut product_values[i * n_outputs..(i + 1) * n_outputs];
+            for (j, product) in row_products.iter_mut().enumerate() {
+                *product += input * weight_values[k + j * n_inputs];
+            }
+        }
+    }
+    products
+}
+
+/// Checks a stored parameter vector's length.
+pub(crate) fn check_parameter_count(expected: usize, parameters: &DVector<f64>) -> Result<(), ModelError> {
+    if parameters.len() == expected {
+        Ok(())
+    } else {
+        Err(ModelError::ParameterCount { expected, found: parameters.len() })
+    }
+}
+
+/// Test helpers shared by the models' gradient checks.
+#[cfg(test)]
+pub(crate) mod testing {
+    use super::*;
+
+    /// The largest relative error between the analytic gradient and central differences,
+    /// measured on the whole vector: ‖g − g_fd‖ / max(‖g‖, ‖g_fd‖).
+    pub(crate) fn gradient_relative_error<M: Differentiable>(model: &mut M, data: &Dataset) -> f64 {
+        let step = 1e-6;
+        let start = model.parameters();
+        let (_, analytic) = model.loss_and_gradient(data);
+        let mut numeric = DVector::zeros(start.len());
+        for i in 0..start.len() {
+            let mut shifted = start.clone();
+            shifted[i] = start[i] + step;
+            model.set_parameters(&shifted).expect("same length");
+            let up = model.loss(data);
+            shifted[i] = start[i] - step;
+            model.set_parameters(&shifted).expect("same length");
+            let down = model.loss(data);
+            numeric[i] = (up - down) / (2.0 * step);
+        }
+        model.set_parameters(&start).expect("same length");
+        (&analytic - &numeric).norm() / analytic.norm().max(numeric.norm())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn activations_are_stable_at_the_extremes() {
+        assert!((sigmoid(0.0) - 0.5).abs() < 1e-15);
+        assert!(sigmoid(-800.0) >= 0.0 && sigmoid(-800.0) < 1e-300);
+        assert!((sigmoid(800.0) - 1.0).abs() < 1e-15);
+        assert!((softplus(0.0) - 2f64.ln()).abs() < 1e-15);
+        assert!((softplus(800.0) - 800.0).abs() < 1e-12);
+        assert!(softplus(-800.0) >= 0.0 && softplus(-800.0).is_finite());
+        assert!((softplus(-30.0) - (-30f64).exp()).abs() < 1e-20);
+    }
+}
