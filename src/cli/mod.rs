@@ -9,6 +9,8 @@ macro_rules! say {
 }
 
 mod evaluate;
+mod experiment;
+pub mod net;
 mod plan;
 mod serve;
 mod tasks;
@@ -41,6 +43,11 @@ enum Command {
     Plan(plan::PlanArgs),
     /// Evaluate a distance function on the report's groups of instances.
     Evaluate(evaluate::EvaluateArgs),
+    /// Reproduce the report's experiments (Figures 5.5–5.8) and print the table.
+    Experiment(experiment::ExperimentArgs),
+    /// Fit and apply distance networks on example files.
+    #[command(subcommand)]
+    Net(net::NetCommand),
     /// Run the HTTP service.
     Serve(serve::ServeArgs),
 }
@@ -69,6 +76,8 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Tasks(args) => tasks::run(&args),
         Command::Plan(args) => plan::run(&args),
         Command::Evaluate(args) => evaluate::run(&args),
+        Command::Experiment(args) => experiment::run(&args),
+        Command::Net(command) => net::run(command),
         Command::Serve(args) => serve::run(args),
     }
 }

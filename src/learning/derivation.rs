@@ -8,7 +8,7 @@
 //! table ← current distances of every state pair of the given trees
 //! repeat (≤ d rounds):
 //!     π* ← A* on the table, with ε added to every pair of π_new    (margin-augmented)
-//!     if π* = π_new: stop, converged
+//!     if π* takes π_new's actions: stop, converged
 //!     gap ← cost(π_new) − cost(π*)                                   (both augmented)
 //!     raise the pairs of π* not on π_new, lower those of π_new not on π* (never below 0),
 //!     sharing the gap between them
@@ -37,6 +37,8 @@ pub struct PathPair {
     pub state: WorldState,
     /// The observed index.
     pub observed_idx: usize,
+    /// The action taken from the previous pair, if any.
+    pub action: Option<Action>,
     /// The action cost from the previous pair, in thousandths (exact, hashable).
     action_cost_milli: i64,
 }
@@ -52,6 +54,12 @@ impl PathPair {
     }
 }
 
+/// The actions of a policy path: what is executed, whatever observed states the pairs are
+/// matched to.
+pub fn path_actions(path: &[PathPair]) -> Vec<Action> {
+    path.iter().filter_map(|p| p.action).collect()
+}
+
 /// The policy of a search as the pairs it passes through, the start first.
 pub fn policy_path(search: &Search<WorldState, Action>) -> Vec<PathPair> {
     search
@@ -62,6 +70,7 @@ pub fn policy_path(search: &Search<WorldState, Action>) -> Vec<PathPair> {
             PathPair {
                 state: node.state.clone(),
                 observed_idx: node.observed_idx,
+                action: node.action,
                 action_cost_milli: (node.action_cost * 1000.0).round() as i64,
             }
         })
@@ -180,13 +189,16 @@ pub fn derive<P: PairDistance<WorldState>>(
     }
     let better_set: HashSet<Pair> = better_pairs.iter().cloned().collect();
     let better_action_cost: f64 = better.iter().skip(1).map(PathPair::action_cost).sum();
+    let better_actions = path_actions(better);
 
     let mut rounds = 0;
     let mut converged = false;
     while rounds < config.max_rounds {
         let search = astar::search(space, &mut table, &ZeroHeuristic, &config.planner)?;
         let found = policy_path(&search);
-        if found == better {
+        // The same actions matched to other observed states are the same policy: demanding one
+        // matching would make tasks that share state pairs fight over them.
+        if path_actions(&found) == better_actions {
             converged = true;
             break;
         }
@@ -294,7 +306,7 @@ mod tests {
             let mut lookup = Lookup { targets, fallback: ObservedDistance::new(task, &random) };
             let replanned = astar::search(&imitation.space(), &mut lookup, &ZeroHeuristic, &PlannerConfig::default())
                 .expect("plans");
-            assert_eq!(policy_path(&replanned), better, "{id}");
+            assert_eq!(path_actions(&policy_path(&replanned)), path_actions(&better), "{id}");
         }
     }
 

@@ -2,6 +2,16 @@
 //!
 //! * [`exploration`]: distances sampled around the network's (§4.4) and σ's decay (Eq. 4.6).
 //! * [`derivation`]: the least distance changes that make A* choose a better policy (§4.5).
+//! * [`learner`]: one imitator's training step, improvement and verification (Fig. 4.2).
+//! * [`config`]: the hyper-parameters.
 
+pub mod config;
+pub mod curriculum;
 pub mod derivation;
+pub mod experiment;
 pub mod exploration;
+pub mod learner;
+pub mod report;
+
+pub use config::{ConfigError, LearningConfig};
+pub use learner::{Counters, Learner, LearningError, StepOutcome};

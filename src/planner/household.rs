@@ -79,13 +79,24 @@ pub struct ObservedDistance<'a, D: ?Sized> {
 impl<'a, D: DistanceFunction + ?Sized> ObservedDistance<'a, D> {
     /// Distances of `task`'s state pairs under `distance`.
     pub fn new(task: &'a Task, distance: &'a D) -> Self {
+        Self::with_cache(task, distance, HashMap::new())
+    }
+
+    /// Like [`ObservedDistance::new`], starting from distances computed earlier for the same
+    /// task and distance function (see [`ObservedDistance::into_cache`]).
+    pub fn with_cache(task: &'a Task, distance: &'a D, cache: HashMap<(WorldState, usize), f64>) -> Self {
         Self {
             env: &task.environment,
             demonstration: task.demonstration.states(),
             distance,
             observations: HashMap::new(),
-            cache: HashMap::new(),
+            cache,
         }
+    }
+
+    /// The distances computed so far, to be reused while the distance function is unchanged.
+    pub fn into_cache(self) -> HashMap<(WorldState, usize), f64> {
+        self.cache
     }
 }
 

@@ -1,0 +1,123 @@
+//! `imitate experiment`: the report's experiments (§5.4, Figures 5.5–5.8).
+
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::sync::Mutex;
+
+use clap::Args;
+
+use imitate::learning::experiment::{ExperimentConfig, Progress, run_experiment};
+use imitate::learning::report;
+use imitate::task::catalog::Catalog;
+
+use super::{CliError, print_json, read_file};
+
+#[derive(Debug, Args)]
+pub struct ExperimentArgs {
+    /// Which cases of Tables 5.1/5.2 to run, e.g. `1,2,3`.
+    #[arg(long, value_delimiter = ',')]
+    cases: Option<Vec<u8>>,
+    /// Runs per case (default: the configuration's, 20 for the report's protocol).
+    #[arg(long)]
+    runs: Option<usize>,
+    /// The experiment's seed; the same seed prints the same table.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// A JSON configuration of cases and hyper-parameters (see the README).
+    #[arg(long)]
+    config: Option<PathBuf>,
+    /// The reduced protocol for smoke tests: both phases and every group, 2 runs a case.
+    #[arg(long)]
+    quick: bool,
+    /// Write report.json, report.md and SVG charts here.
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Threads (default: every core); results do not depend on it.
+    #[arg(long)]
+    threads: Option<usize>,
+    /// Print the report as JSON instead of the table.
+    #[arg(long)]
+    json: bool,
+}
+
+pub fn run(args: &ExperimentArgs) -> Result<(), CliError> {
+    let mut config = match &args.config {
+        Some(path) => serde_json::from_str::<ExperimentConfig>(&read_file(path)?)
+            .map_err(|e| format!("{}: not a valid experiment configuration: {e}", path.display()))?,
+        None if args.quick => ExperimentConfig::quick(),
+        None => ExperimentConfig::report(),
+    };
+    if args.quick && args.config.is_some() {
+        let quick = ExperimentConfig::quick();
+        config.runs = quick.runs;
+        config.phase1 = quick.phase1;
+        config.phase2 = quick.phase2;
+    }
+    if let Some(cases) = &args.cases {
+        config.select_cases(cases)?;
+    }
+    if let Some(runs) = args.runs {
+        config.runs = runs;
+    }
+    let threads = args.threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, usize::from));
+    let total = config.cases.len() * config.runs;
+    let terminal = std::io::stderr().is_terminal();
+    let status: Mutex<(usize, String)> = Mutex::new((0, String::new()));
+    let progress = |event: Progress| {
+        let Ok(mut status) = status.lock() else { return };
+        match event {
+            Progress::Phase { case, run, phase } => {
+                status.1 = format!("case {case} run {run}: phase {phase}");
+                if !terminal {
+                    tracing::info!(case, run, phase, "phase started");
+                }
+            }
+            Progress::RunDone { done, total } => {
+                status.0 = done;
+                if !terminal {
+                    tracing::info!(done, total, "run finished");
+                }
+            }
+        }
+        if terminal {
+            let width = 30;
+            let filled = status.0 * width / total.max(1);
+            eprint!(
+                "\r[{}{}] {}/{} runs  {:<32}",
+                "#".repeat(filled),
+                ".".repeat(width - filled),
+                status.0,
+                total,
+                status.1
+            );
+        }
+    };
+    let result = run_experiment(Catalog::builtin(), &config, args.seed, threads, &progress);
+    if terminal {
+        eprintln!();
+    }
+    let report = result?;
+    if let Some(dir) = &args.out {
+        std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+        let write = |name: &str, text: &str| {
+            let path = dir.join(name);
+            std::fs::write(&path, text).map_err(|e| format!("cannot write {}: {e}", path.display()))
+        };
+        write("report.json", &serde_json::to_string_pretty(&report)?)?;
+        write("report.md", &report::markdown(&report))?;
+        write("overall.svg", &report::svg_chart("Average reward over all runs", &report.all))?;
+        write("overall-stable.svg", &report::svg_chart("Average reward over the stable runs", &report.stable))?;
+        for (case, (all, stable)) in &report.per_case {
+            write(&format!("case-{case}.svg"), &report::svg_chart(&format!("Case {case}, all runs"), all))?;
+            write(
+                &format!("case-{case}-stable.svg"),
+                &report::svg_chart(&format!("Case {case}, stable runs"), stable),
+            )?;
+        }
+    }
+    if args.json {
+        return print_json(&report);
+    }
+    say!("{}", report::text(&report));
+    Ok(())
+}

@@ -1,0 +1,135 @@
+//! The learning hyper-parameters, checked once before anything uses them.
+
+use serde::{Deserialize, Serialize};
+
+use crate::network::{EncodingError, FeatureVocabulary, PairEncoder};
+use crate::planner::PlannerConfig;
+
+/// The hyper-parameters of one learner (Table 4.1 and §4.4–4.6 of the report).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct LearningConfig {
+    /// σ₀: the initial standard deviation of exploration.
+    pub sigma0: f64,
+    /// γ: σ is multiplied by γ every `sigma_every` steps (Eq. 4.6), 0 < γ < 1.
+    pub gamma: f64,
+    /// How many training steps pass between two decays of σ.
+    pub sigma_every: u64,
+    /// ε: the derivation margin.
+    pub margin: f64,
+    /// Hidden units of the distance network.
+    pub hidden_units: usize,
+    /// u: the most SCG epochs of one retraining.
+    pub max_updates: u64,
+    /// Retraining checks after every this many epochs whether the network already yields
+    /// every learned policy, and stops early if so.
+    pub check_every: u64,
+    /// d: the most derivation rounds of one improvement.
+    pub max_derivations: usize,
+    /// An improvement is given up early after this many derivation rounds in a row that
+    /// did not reduce the number of tasks whose best policy the network misses.
+    pub patience: usize,
+    /// The training error (MSE) at which retraining stops early.
+    pub training_goal: f64,
+    /// The features the network distinguishes; others fall into `other`.
+    pub vocabulary: FeatureVocabulary,
+    /// Object slots of the network's input.
+    pub max_objects: usize,
+    /// The most nodes one search may expand.
+    pub node_budget: usize,
+}
+
+impl Default for LearningConfig {
+    /// The original program's constants (σ₀ 30, γ 0.995 every 100 rounds, u 500, d 100)
+    /// except two: 20 hidden units instead of 10, and a margin ε of 2 instead of 0.6. A
+    /// 10-unit network fitted to a few hundred targets keeps a mean squared error of about
+    /// 0.1–0.3, errors of the order of 0.6, so the orderings a 0.6 margin protects do not
+    /// survive retraining; with 20 units and ε = 2 they do (measured with
+    /// `imitate experiment --quick`, RUST_LOG=imitate=debug).
+    fn default() -> Self {
+        Self {
+            sigma0: 30.0,
+            gamma: 0.995,
+            sigma_every: 100,
+            margin: 2.0,
+            hidden_units: 20,
+            max_updates: 500,
+            check_every: 25,
+            max_derivations: 100,
+            patience: 5,
+            training_goal: 1e-4,
+            vocabulary: FeatureVocabulary::report(),
+            max_objects: 3,
+            node_budget: PlannerConfig::default().node_budget,
+        }
+    }
+}
+
+/// Why a configuration is refused.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ConfigError {
+    /// A value is out of its range.
+    #[error("{name} must be {range}, got {value}")]
+    OutOfRange {
+        /// The setting.
+        name: &'static str,
+        /// What it must be.
+        range: &'static str,
+        /// What it was.
+        value: String,
+    },
+    /// The encoder cannot be built.
+    #[error(transparent)]
+    Encoding(#[from] EncodingError),
+}
+
+fn range(name: &'static str, range: &'static str, value: impl ToString, ok: bool) -> Result<(), ConfigError> {
+    if ok { Ok(()) } else { Err(ConfigError::OutOfRange { name, range, value: value.to_string() }) }
+}
+
+impl LearningConfig {
+    /// Checks every value.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        range("sigma0", "a finite number > 0", self.sigma0, self.sigma0.is_finite() && self.sigma0 > 0.0)?;
+        range("gamma", "in (0, 1)", self.gamma, self.gamma > 0.0 && self.gamma < 1.0)?;
+        range("sigma_every", "≥ 1", self.sigma_every, self.sigma_every >= 1)?;
+        range("margin", "a finite number ≥ 0", self.margin, self.margin.is_finite() && self.margin >= 0.0)?;
+        range("hidden_units", "≥ 1", self.hidden_units, self.hidden_units >= 1)?;
+        range("max_updates", "≥ 1", self.max_updates, self.max_updates >= 1)?;
+        range("check_every", "≥ 1", self.check_every, self.check_every >= 1)?;
+        range("max_derivations", "≥ 1", self.max_derivations, self.max_derivations >= 1)?;
+        range("patience", "≥ 1", self.patience, self.patience >= 1)?;
+        let goal = self.training_goal;
+        range("training_goal", "a finite number ≥ 0", goal, goal.is_finite() && goal >= 0.0)?;
+        range("max_objects", "≥ 1", self.max_objects, self.max_objects >= 1)?;
+        range("node_budget", "≥ 1", self.node_budget, self.node_budget >= 1)?;
+        self.encoder()?;
+        Ok(())
+    }
+
+    /// The state-pair encoder the network uses.
+    pub fn encoder(&self) -> Result<PairEncoder, EncodingError> {
+        PairEncoder::new(self.vocabulary.clone(), self.max_objects)
+    }
+
+    /// The planner's limits.
+    pub fn planner(&self) -> PlannerConfig {
+        PlannerConfig { node_budget: self.node_budget }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn invalid_values_are_refused_with_their_name() {
+        assert_eq!(LearningConfig::default().validate(), Ok(()));
+        let bad = LearningConfig { sigma0: 0.0, ..LearningConfig::default() };
+        assert!(matches!(bad.validate(), Err(ConfigError::OutOfRange { name: "sigma0", .. })));
+        let bad = LearningConfig { gamma: 1.0, ..LearningConfig::default() };
+        assert!(matches!(bad.validate(), Err(ConfigError::OutOfRange { name: "gamma", .. })));
+        let bad: Result<LearningConfig, _> = serde_json::from_str(r#"{"sigma": 3}"#);
+        assert!(bad.is_err(), "unknown fields are refused");
+    }
+}

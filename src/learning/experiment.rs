@@ -1,0 +1,582 @@
+//! The experiment protocol of §5.4: for each case of Tables 5.1/5.2, independent runs of the
+//! two-phase curriculum, each evaluated with Random, the network after the first phase (1st)
+//! and after the second (2nd), and Hand-coded, on the simple, complex and new groups.
+//!
+//! Runs are independent (each has its own seed, derived from the experiment's seed, the case
+//! and the run index) and run on a pool of threads; results are put back in run order, so
+//! they do not depend on the number of threads.
+
+use std::collections::BTreeMap;
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::time::Instant;
+
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+
+use super::config::{ConfigError, LearningConfig};
+use super::curriculum::{PhaseConfig, PhaseOutcome, run_phase};
+use super::learner::{Counters, Learner, LearningError};
+use crate::distance::{DistanceFunction, HandCodedDistance, RandomDistance};
+use crate::evaluate::{EvaluateError, Group, evaluate_tasks, mean_std};
+use crate::task::catalog::Catalog;
+use crate::task::{Task, TaskSet};
+use crate::world::{AgentSpec, Features};
+
+/// One varied feature of a complex task family: which values are trained on and which are
+/// held out for testing (a row of Table 5.1 or 5.2).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Variation {
+    /// The catalog task whose demonstration and environment the family varies.
+    pub base: String,
+    /// A short family name for the generated ids (`trash` → `trash-metal`).
+    pub family: String,
+    /// The objects whose feature changes (together).
+    pub objects: Vec<String>,
+    /// The attribute that changes.
+    pub attribute: String,
+    /// The values practised in the second phase.
+    pub train: Vec<String>,
+    /// The values held out for the `new` group.
+    pub test: Vec<String>,
+}
+
+/// One case: its variations.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CaseConfig {
+    /// The case number, as in `--cases 1,2,3`.
+    pub id: u8,
+    /// The varied features.
+    pub variations: Vec<Variation>,
+}
+
+/// The whole protocol.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ExperimentConfig {
+    /// The cases.
+    pub cases: Vec<CaseConfig>,
+    /// Runs per case.
+    pub runs: usize,
+    /// The learner's hyper-parameters.
+    pub learning: LearningConfig,
+    /// When the first phase (simple tasks) ends.
+    pub phase1: PhaseConfig,
+    /// When the second phase (complex tasks) ends; its stability decides a run's stability.
+    pub phase2: PhaseConfig,
+}
+
+fn variation(base: &str, family: &str, objects: &[&str], attribute: &str, train: &[&str], test: &[&str]) -> Variation {
+    let strings = |v: &[&str]| v.iter().map(|s| (*s).to_owned()).collect();
+    Variation {
+        base: base.into(),
+        family: family.into(),
+        objects: strings(objects),
+        attribute: attribute.into(),
+        train: strings(train),
+        test: strings(test),
+    }
+}
+
+impl ExperimentConfig {
+    /// The report's three cases (Tables 5.1 and 5.2), 20 runs each.
+    pub fn report() -> Self {
+        let futon = variation(
+            "futon-cotton",
+            "futon",
+            &["Futon1", "Sofa1"],
+            "texture",
+            &["COTTON", "LEATHER", "DENIM", "TROPIC"],
+            &[],
+        );
+        let case = |id, trash_train: &[&str], trash_test, toy_train: &[&str], toy_test| CaseConfig {
+            id,
+            variations: vec![
+                variation("trash-paper", "trash", &["ObjA"], "texture", trash_train, &[trash_test]),
+                variation("toy-blue", "toy", &["Toy"], "color", toy_train, &[toy_test]),
+                futon.clone(),
+            ],
+        };
+        Self {
+            cases: vec![
+                case(
+                    1,
+                    &["METAL", "GLASS", "STONE", "PAPER", "WOOD"],
+                    "COTTON",
+                    &["RED", "BLUE", "YELLOW", "WHITE"],
+                    "BROWN",
+                ),
+                case(2, &["METAL", "GLASS", "STONE", "PAPER"], "WOOD", &["BROWN", "BLUE", "YELLOW", "WHITE"], "RED"),
+                case(3, &["METAL", "WOOD", "STONE", "PAPER"], "GLASS", &["RED", "BLUE", "BROWN", "WHITE"], "YELLOW"),
+            ],
+            runs: 20,
+            learning: LearningConfig::default(),
+            phase1: PhaseConfig { stability_window: 2_000, max_steps: 20_000 },
+            phase2: PhaseConfig { stability_window: 6_000, max_steps: 60_000 },
+        }
+    }
+
+    /// The reduced protocol of `--quick`: both phases and every group, in seconds.
+    pub fn quick() -> Self {
+        Self {
+            runs: 2,
+            phase1: PhaseConfig { stability_window: 300, max_steps: 2_000 },
+            phase2: PhaseConfig { stability_window: 300, max_steps: 2_000 },
+            ..Self::report()
+        }
+    }
+
+    /// Keeps only the named cases; an unknown one is an error.
+    pub fn select_cases(&mut self, ids: &[u8]) -> Result<(), ExperimentError> {
+        for id in ids {
+            if !self.cases.iter().any(|c| c.id == *id) {
+                return Err(ExperimentError::UnknownCase(*id));
+            }
+        }
+        self.cases.retain(|c| ids.contains(&c.id));
+        Ok(())
+    }
+
+    /// Checks the protocol and builds every task it uses.
+    pub fn validate(&self, catalog: &Catalog) -> Result<(), ExperimentError> {
+        self.learning.validate()?;
+        if self.runs == 0 {
+            return Err(ExperimentError::NoRuns);
+        }
+        if self.cases.is_empty() {
+            return Err(ExperimentError::NoCases);
+        }
+        for (name, phase) in [("phase1", &self.phase1), ("phase2", &self.phase2)] {
+            if phase.stability_window == 0 || phase.max_steps == 0 {
+                return Err(ExperimentError::Phase(name));
+            }
+        }
+        for case in &self.cases {
+            case_tasks(catalog, case)?;
+        }
+        Ok(())
+    }
+}
+
+impl Default for ExperimentConfig {
+    fn default() -> Self {
+        Self::report()
+    }
+}
+
+/// Why an experiment cannot run.
+#[derive(Debug, thiserror::Error)]
+pub enum ExperimentError {
+    /// A case was asked for that the configuration does not define.
+    #[error("unknown case {0}; the configuration defines its cases (the report's are 1, 2 and 3)")]
+    UnknownCase(u8),
+    /// Zero runs.
+    #[error("an experiment needs at least one run per case")]
+    NoRuns,
+    /// No cases.
+    #[error("an experiment needs at least one case")]
+    NoCases,
+    /// A phase that could never end or never start.
+    #[error("{0}: the stability window and the step limit must be ≥ 1")]
+    Phase(&'static str),
+    /// A variation names a base task that is not in the catalog.
+    #[error("case {case}: no catalog task {base:?} to vary")]
+    UnknownBase {
+        /// The case.
+        case: u8,
+        /// The base task id.
+        base: String,
+    },
+    /// A variation names an object its base task does not have.
+    #[error("case {case}: task {base} has no object {object:?}")]
+    UnknownObject {
+        /// The case.
+        case: u8,
+        /// The base task id.
+        base: String,
+        /// The object.
+        object: String,
+    },
+    /// A variation trains on nothing.
+    #[error("case {case}: family {family} has no training values")]
+    NoTraining {
+        /// The case.
+        case: u8,
+        /// The family.
+        family: String,
+    },
+    /// Invalid hyper-parameters.
+    #[error(transparent)]
+    Config(#[from] ConfigError),
+    /// Learning failed.
+    #[error(transparent)]
+    Learning(#[from] LearningError),
+    /// Evaluation failed.
+    #[error(transparent)]
+    Evaluate(#[from] EvaluateError),
+}
+
+/// The tasks of one case: the second phase's training families and the `new` group.
+#[derive(Debug, Clone)]
+pub struct CaseTasks {
+    /// Per family, its training scenarios.
+    pub training: Vec<Vec<Task>>,
+    /// The seven evaluation instances: new simple ones, the held-out scenarios, new tasks.
+    pub new_group: Vec<Task>,
+}
+
+fn vary(
+    catalog: &Catalog,
+    case: u8,
+    v: &Variation,
+    value: &str,
+    id: String,
+    set: TaskSet,
+) -> Result<Task, ExperimentError> {
+    let base = catalog.get(&v.base).ok_or_else(|| ExperimentError::UnknownBase { case, base: v.base.clone() })?;
+    let changes: BTreeMap<String, Features> =
+        v.objects.iter().map(|o| (o.clone(), Features::new([(v.attribute.clone(), value.to_owned())]))).collect();
+    let environment = base.environment.with_features(&changes).map_err(|_| ExperimentError::UnknownObject {
+        case,
+        base: v.base.clone(),
+        object: v.objects.iter().find(|o| base.environment.index_of(o).is_none()).cloned().unwrap_or_default(),
+    })?;
+    Ok(Task { id, set, case: Some(case), environment, ..base.clone() })
+}
+
+/// Builds the tasks of one case from the catalog.
+pub fn case_tasks(catalog: &Catalog, case: &CaseConfig) -> Result<CaseTasks, ExperimentError> {
+    let mut training = Vec::new();
+    let mut held_out = Vec::new();
+    for v in &case.variations {
+        if v.train.is_empty() {
+            return Err(ExperimentError::NoTraining { case: case.id, family: v.family.clone() });
+        }
+        let family: Vec<Task> = v
+            .train
+            .iter()
+            .map(|value| {
+                let id = format!("{}-{}", v.family, value.to_lowercase());
+                vary(catalog, case.id, v, value, id, TaskSet::Complex)
+            })
+            .collect::<Result<_, _>>()?;
+        training.push(family);
+        for value in &v.test {
+            let id = format!("eval-{}-{}", v.family, value.to_lowercase());
+            held_out.push(vary(catalog, case.id, v, value, id, TaskSet::EvalComplex)?);
+        }
+    }
+    let mut new_group: Vec<Task> = catalog.set(TaskSet::EvalSimple).into_iter().cloned().collect();
+    new_group.extend(held_out);
+    new_group.extend(catalog.set(TaskSet::EvalNew).into_iter().cloned());
+    Ok(CaseTasks { training, new_group })
+}
+
+/// Mean reward/best per group for one distance function.
+pub type GroupScores = BTreeMap<String, f64>;
+
+/// Everything one run produced.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RunResult {
+    /// The case.
+    pub case: u8,
+    /// The run's index within the case.
+    pub run: usize,
+    /// The run's seed.
+    pub seed: u64,
+    /// Per distance (`random`, `1st`, `2nd`), mean reward/best per group.
+    pub scores: BTreeMap<String, GroupScores>,
+    /// The first phase.
+    pub phase1: PhaseOutcome,
+    /// The second phase.
+    pub phase2: PhaseOutcome,
+    /// Whether the second phase ended by the stability criterion.
+    pub stable: bool,
+    /// The learner's counters at the end.
+    pub counters: Counters,
+    /// Distance targets gathered.
+    pub n_targets: usize,
+    /// Wall time of the run in seconds (not reproducible, unlike everything else).
+    pub seconds: f64,
+}
+
+/// What the protocol reports while it runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Progress {
+    /// A run entered a phase.
+    Phase {
+        /// The case.
+        case: u8,
+        /// The run.
+        run: usize,
+        /// 1 or 2.
+        phase: u8,
+    },
+    /// A run finished.
+    RunDone {
+        /// Runs finished so far.
+        done: usize,
+        /// Runs in all.
+        total: usize,
+    },
+}
+
+fn run_seed(seed: u64, case: u8, run: usize) -> u64 {
+    let mut z = seed ^ (u64::from(case) << 56) ^ (run as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    z ^ (z >> 31)
+}
+
+fn group_scores(
+    catalog: &Catalog,
+    new_group: &[Task],
+    distance: &dyn DistanceFunction,
+    agent: &AgentSpec,
+    config: &LearningConfig,
+) -> Result<GroupScores, ExperimentError> {
+    let new_refs: Vec<&Task> = new_group.iter().collect();
+    let mut scores = GroupScores::new();
+    for group in Group::ALL {
+        let tasks = match group {
+            Group::New => new_refs.clone(),
+            _ => group.tasks(catalog, 1),
+        };
+        let summary = evaluate_tasks(&tasks, agent, distance, &config.planner())?;
+        scores.insert(group.name().to_owned(), summary.normalized_mean);
+    }
+    Ok(scores)
+}
+
+/// One run of the curriculum.
+pub fn run_once(
+    catalog: &Catalog,
+    config: &ExperimentConfig,
+    case: &CaseConfig,
+    run: usize,
+    seed: u64,
+    progress: &(dyn Fn(Progress) + Sync),
+) -> Result<RunResult, ExperimentError> {
+    let started = Instant::now();
+    let tasks = case_tasks(catalog, case)?;
+    let agent = AgentSpec::imitator();
+    let mut learner = Learner::new(agent.clone(), config.learning.clone(), seed)?;
+    let mut rng = ChaCha8Rng::seed_from_u64(seed.rotate_left(17) ^ 0x00c0_ffee);
+    let mut scores = BTreeMap::new();
+    scores.insert(
+        "random".to_owned(),
+        group_scores(catalog, &tasks.new_group, &RandomDistance::new(seed), &agent, &config.learning)?,
+    );
+
+    progress(Progress::Phase { case: case.id, run, phase: 1 });
+    let simple: Vec<Vec<Task>> = catalog.set(TaskSet::Simple).into_iter().map(|t| vec![t.clone()]).collect();
+    let phase1 = run_phase(&mut learner, &simple, &config.phase1, &mut rng, |_| {})?;
+    scores.insert(
+        "1st".to_owned(),
+        group_scores(catalog, &tasks.new_group, learner.network(), &agent, &config.learning)?,
+    );
+
+    progress(Progress::Phase { case: case.id, run, phase: 2 });
+    let phase2 = run_phase(&mut learner, &tasks.training, &config.phase2, &mut rng, |_| {})?;
+    scores.insert(
+        "2nd".to_owned(),
+        group_scores(catalog, &tasks.new_group, learner.network(), &agent, &config.learning)?,
+    );
+
+    Ok(RunResult {
+        case: case.id,
+        run,
+        seed,
+        scores,
+        phase1,
+        phase2,
+        stable: phase2.stable,
+        counters: learner.counters(),
+        n_targets: learner.n_targets(),
+        seconds: started.elapsed().as_secs_f64(),
+    })
+}
+
+/// Mean ± standard deviation of reward/best per distance and group, over some runs.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Aggregate {
+    /// How many runs.
+    pub n_runs: usize,
+    /// distance → group → (mean, std).
+    pub scores: BTreeMap<String, BTreeMap<String, (f64, f64)>>,
+    /// Table 4.1: mean practical experiences per run.
+    pub mean_practical_experiences: f64,
+    /// Table 4.1: the most derivation rounds of one improvement, over the runs.
+    pub max_derivations: u64,
+    /// Table 4.1: the most SCG epochs of one improvement, over the runs.
+    pub max_updates: u64,
+}
+
+/// The protocol's result.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ExperimentReport {
+    /// The experiment's seed.
+    pub seed: u64,
+    /// Every run, in case and run order.
+    pub runs: Vec<RunResult>,
+    /// Hand-coded reward/best per case and group (deterministic, so evaluated once a case).
+    pub hand_coded: BTreeMap<u8, GroupScores>,
+    /// Over all runs.
+    pub all: Aggregate,
+    /// Over the stable runs.
+    pub stable: Aggregate,
+    /// Per case, over all runs and over the stable runs.
+    pub per_case: BTreeMap<u8, (Aggregate, Aggregate)>,
+    /// Wall time in seconds.
+    pub seconds: f64,
+    /// Threads used.
+    pub threads: usize,
+}
+
+/// Aggregates runs; Hand-coded comes in as a distance with the same groups.
+pub fn aggregate(runs: &[&RunResult], hand_coded: &BTreeMap<u8, GroupScores>) -> Aggregate {
+    let mut scores: BTreeMap<String, BTreeMap<String, (f64, f64)>> = BTreeMap::new();
+    let distances = ["random", "1st", "2nd", "hand-coded"];
+    for distance in distances {
+        let mut per_group = BTreeMap::new();
+        for group in Group::ALL {
+            let values: Vec<f64> = runs
+                .iter()
+                .filter_map(|r| {
+                    if distance == "hand-coded" {
+                        hand_coded.get(&r.case).and_then(|g| g.get(group.name())).copied()
+                    } else {
+                        r.scores.get(distance).and_then(|g| g.get(group.name())).copied()
+                    }
+                })
+                .collect();
+            per_group.insert(group.name().to_owned(), mean_std(&values));
+        }
+        scores.insert(distance.to_owned(), per_group);
+    }
+    let experiences: Vec<f64> = runs.iter().map(|r| r.counters.practical_experiences as f64).collect();
+    Aggregate {
+        n_runs: runs.len(),
+        scores,
+        mean_practical_experiences: mean_std(&experiences).0,
+        max_derivations: runs.iter().map(|r| r.counters.max_derivations).max().unwrap_or(0),
+        max_updates: runs.iter().map(|r| r.counters.max_updates).max().unwrap_or(0),
+    }
+}
+
+/// Runs the whole protocol on `threads` threads.
+pub fn run_experiment(
+    catalog: &Catalog,
+    config: &ExperimentConfig,
+    seed: u64,
+    threads: usize,
+    progress: &(dyn Fn(Progress) + Sync),
+) -> Result<ExperimentReport, ExperimentError> {
+    config.validate(catalog)?;
+    let started = Instant::now();
+    let jobs: Vec<(&CaseConfig, usize)> =
+        config.cases.iter().flat_map(|case| (0..config.runs).map(move |run| (case, run))).collect();
+    let results: Mutex<Vec<Option<Result<RunResult, ExperimentError>>>> =
+        Mutex::new((0..jobs.len()).map(|_| None).collect());
+    let next = AtomicUsize::new(0);
+    let done = AtomicUsize::new(0);
+    let threads = threads.clamp(1, jobs.len().max(1));
+    std::thread::scope(|scope| {
+        for _ in 0..threads {
+            scope.spawn(|| {
+                loop {
+                    let i = next.fetch_add(1, Ordering::SeqCst);
+                    let Some(&(case, run)) = jobs.get(i) else { break };
+                    let result = run_once(catalog, config, case, run, run_seed(seed, case.id, run), progress);
+                    let failed = result.is_err();
+                    if let Ok(mut slots) = results.lock() {
+                        slots[i] = Some(result);
+                    }
+                    let finished = done.fetch_add(1, Ordering::SeqCst) + 1;
+                    progress(Progress::RunDone { done: finished, total: jobs.len() });
+                    if failed {
+                        // Stop handing out work: the experiment fails as a whole.
+                        next.store(jobs.len(), Ordering::SeqCst);
+                    }
+                }
+            });
+        }
+    });
+    let slots = results.into_inner().unwrap_or_else(std::sync::PoisonError::into_inner);
+    let mut runs = Vec::with_capacity(jobs.len());
+    for slot in slots.into_iter().flatten() {
+        runs.push(slot?);
+    }
+
+    let agent = AgentSpec::imitator();
+    let mut hand_coded = BTreeMap::new();
+    for case in &config.cases {
+        let tasks = case_tasks(catalog, case)?;
+        hand_coded.insert(
+            case.id,
+            group_scores(catalog, &tasks.new_group, &HandCodedDistance::new(), &agent, &config.learning)?,
+        );
+    }
+    let all_refs: Vec<&RunResult> = runs.iter().collect();
+    let stable_refs: Vec<&RunResult> = runs.iter().filter(|r| r.stable).collect();
+    let per_case = config
+        .cases
+        .iter()
+        .map(|case| {
+            let of_case: Vec<&RunResult> = runs.iter().filter(|r| r.case == case.id).collect();
+            let stable: Vec<&RunResult> = of_case.iter().copied().filter(|r| r.stable).collect();
+            (case.id, (aggregate(&of_case, &hand_coded), aggregate(&stable, &hand_coded)))
+        })
+        .collect();
+    Ok(ExperimentReport {
+        seed,
+        all: aggregate(&all_refs, &hand_coded),
+        stable: aggregate(&stable_refs, &hand_coded),
+        per_case,
+        runs,
+        hand_coded,
+        seconds: started.elapsed().as_secs_f64(),
+        threads,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_default_cases_hold_out_the_catalogs_evaluation_instances() {
+        let catalog = Catalog::builtin();
+        let config = ExperimentConfig::report();
+        for case in &config.cases {
+            let tasks = case_tasks(catalog, case).expect("builds");
+            let mut ours: Vec<(String, Vec<crate::world::ObjectSpec>)> =
+                tasks.new_group.iter().map(|t| (t.id.clone(), t.environment.objects().to_vec())).collect();
+            let mut catalogs: Vec<(String, Vec<crate::world::ObjectSpec>)> =
+                catalog.new_group(case.id).iter().map(|t| (t.id.clone(), t.environment.objects().to_vec())).collect();
+            ours.sort_by(|a, b| a.0.cmp(&b.0));
+            catalogs.sort_by(|a, b| a.0.cmp(&b.0));
+            assert_eq!(ours, catalogs, "case {}", case.id);
+            let trained: usize = tasks.training.iter().map(Vec::len).sum();
+            assert!(trained >= 12, "case {}: {trained}", case.id);
+        }
+    }
+
+    #[test]
+    fn invalid_protocols_are_refused() {
+        let catalog = Catalog::builtin();
+        let mut config = ExperimentConfig::quick();
+        assert!(matches!(config.select_cases(&[4]), Err(ExperimentError::UnknownCase(4))));
+        let none = ExperimentConfig { runs: 0, ..ExperimentConfig::quick() };
+        assert!(matches!(none.validate(catalog), Err(ExperimentError::NoRuns)));
+        let mut bad = ExperimentConfig::quick();
+        bad.learning.gamma = 1.5;
+        assert!(matches!(bad.validate(catalog), Err(ExperimentError::Config(_))));
+        let mut unknown = ExperimentConfig::quick();
+        unknown.cases[0].variations[0].objects = vec!["Lamp".into()];
+        assert!(matches!(unknown.validate(catalog), Err(ExperimentError::UnknownObject { .. })));
+    }
+}

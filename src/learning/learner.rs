@@ -1,0 +1,429 @@
+//! The learner: one imitator learning its distance network from practice (Algorithm 2.1,
+//! Fig. 4.2).
+//!
+//! One [`Learner::step`] on a task:
+//!
+//! 1. plan greedily with the network: the current policy, whose reward is the expected
+//!    reward R̄ₖ (executed once per policy and task: the simulator is deterministic, so an
+//!    action sequence already executed in an environment is never executed again);
+//! 2. plan with distances sampled around the network's (σ decays by γ, Eq. 4.6) and execute
+//!    that policy if it is new: one practical experience;
+//! 3. if it earned more than R̄ₖ: remember it as the task's best policy, then *improve*:
+//!    derive targets from it (§4.5), retrain on all targets so far for at most u SCG
+//!    epochs, and verify that A* with the retrained network yields the best policy of every
+//!    task learned so far; derive again from the tasks that fail, at most d rounds. If the
+//!    rounds run out, the network and targets go back to what they were, so an improvement
+//!    is never bought by forgetting.
+
+use std::collections::{BTreeMap, HashMap};
+
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use serde::Serialize;
+
+use super::config::{ConfigError, LearningConfig};
+use super::derivation::{DerivationConfig, PathPair, derive, policy_path};
+use super::exploration::{SampledDistance, SigmaSchedule};
+use crate::network::{
+    Dataset, DatasetError, DistanceNetwork, NetworkError, NoObserver, ScgConfig, StopConditions, StopReason,
+    TrainingError,
+};
+use crate::planner::household::ObservedDistance;
+use crate::planner::{Imitation, ImitationError, Plan};
+use crate::task::{ExecuteError, Task};
+use crate::world::{Action, AgentSpec, Observation, WorldState};
+
+/// Why learning stopped with an error.
+#[derive(Debug, thiserror::Error)]
+pub enum LearningError {
+    /// The configuration is invalid.
+    #[error("invalid learning configuration: {0}")]
+    Config(#[from] ConfigError),
+    /// Planning failed.
+    #[error(transparent)]
+    Imitation(#[from] ImitationError),
+    /// A planned policy could not be executed (a planner defect).
+    #[error("task {task}: {source}")]
+    Execute {
+        /// The task id.
+        task: String,
+        /// Why.
+        source: ExecuteError,
+    },
+    /// Training failed.
+    #[error(transparent)]
+    Training(#[from] TrainingError),
+    /// The network could not be built.
+    #[error(transparent)]
+    Network(#[from] NetworkError),
+    /// The training set is malformed (a defect).
+    #[error(transparent)]
+    Dataset(#[from] DatasetError),
+}
+
+/// The best policy found so far for one task.
+#[derive(Debug, Clone)]
+struct LearnedPolicy {
+    reward: f64,
+    actions: Vec<Action>,
+    path: Vec<PathPair>,
+    task: Task,
+}
+
+/// The learner's counters, in the terms of Table 4.1.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+pub struct Counters {
+    /// p: practical experiences (policies executed).
+    pub practical_experiences: u64,
+    /// Training steps taken.
+    pub steps: u64,
+    /// Better policies found.
+    pub improvements: u64,
+    /// Improvements whose verification succeeded (the network yields every best policy).
+    pub verified: u64,
+    /// Improvements given up after d derivation rounds.
+    pub failed: u64,
+    /// The most derivation rounds one improvement needed.
+    pub max_derivations: u64,
+    /// The most SCG epochs one improvement needed.
+    pub max_updates: u64,
+    /// All SCG epochs.
+    pub total_updates: u64,
+}
+
+/// What one training step did.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct StepOutcome {
+    /// The task practised.
+    pub task: String,
+    /// R̄ₖ: the reward of the current policy.
+    pub expected_reward: f64,
+    /// The reward of the exploratory policy (equal to R̄ₖ when it is the same policy).
+    pub explored_reward: f64,
+    /// Whether a better policy was found.
+    pub improved: bool,
+    /// Whether, having found one, the retrained network yields it (and every earlier one).
+    pub verified: bool,
+    /// σ used for exploration.
+    pub sigma: f64,
+}
+
+/// The distance targets gathered so far, one per distinct network input.
+#[derive(Debug, Clone, Default)]
+struct TargetSet {
+    index: HashMap<Vec<u32>, usize>,
+    rows: Vec<Vec<f64>>,
+    targets: Vec<f64>,
+}
+
+impl TargetSet {
+    /// Sets a target; `overwrite: false` only adds it when the input has none yet.
+    fn set(&mut self, input: &[f64], target: f64, overwrite: bool) {
+        // Inputs are one-hot blocks: the active indices identify a row exactly.
+        let key: Vec<u32> = input.iter().enumerate().filter(|(_, v)| **v != 0.0).map(|(i, _)| i as u32).collect();
+        match self.index.get(&key) {
+            Some(&i) if overwrite => self.targets[i] = target,
+            Some(_) => {}
+            None => {
+                self.index.insert(key, self.rows.len());
+                self.rows.push(input.to_vec());
+                self.targets.push(target);
+            }
+        }
+    }
+
+    fn len(&self) -> usize {
+        self.rows.len()
+    }
+
+    fn dataset(&self) -> Result<Dataset, DatasetError> {
+        Dataset::from_rows(&self.rows, &self.targets)
+    }
+}
+
+/// One imitator learning its distance.
+pub struct Learner {
+    agent: AgentSpec,
+    config: LearningConfig,
+    network: DistanceNetwork,
+    version: u64,
+    rng: ChaCha8Rng,
+    targets: TargetSet,
+    learned: BTreeMap<String, LearnedPolicy>,
+    rewards: HashMap<(String, Vec<Action>), f64>,
+    greedy: HashMap<String, (u64, Plan)>,
+    /// Per task, the network's distances of the pairs seen so far, valid for one version:
+    /// exploration asks for the same pairs step after step while the network is unchanged.
+    means: HashMap<String, (u64, HashMap<(WorldState, usize), f64>)>,
+    counters: Counters,
+}
+
+impl Learner {
+    /// A learner with an untrained network (weights from `seed`).
+    pub fn new(agent: AgentSpec, config: LearningConfig, seed: u64) -> Result<Self, LearningError> {
+        config.validate()?;
+        let encoder = config.encoder().map_err(ConfigError::from)?;
+        let network = DistanceNetwork::mlp(encoder, config.hidden_units, seed)?;
+        Ok(Self {
+            agent,
+            config,
+            network,
+            version: 0,
+            // The network's weights took `seed`; exploration gets a generator of its own.
+            rng: ChaCha8Rng::seed_from_u64(seed.wrapping_mul(0x9e37_79b9_7f4a_7c15).wrapping_add(1)),
+            targets: TargetSet::default(),
+            learned: BTreeMap::new(),
+            rewards: HashMap::new(),
+            greedy: HashMap::new(),
+            means: HashMap::new(),
+            counters: Counters::default(),
+        })
+    }
+
+    /// The network as it is now.
+    pub fn network(&self) -> &DistanceNetwork {
+        &self.network
+    }
+
+    /// How many times the network has been retrained.
+    pub fn version(&self) -> u64 {
+        self.version
+    }
+
+    /// The counters.
+    pub fn counters(&self) -> Counters {
+        self.counters
+    }
+
+    /// How many distance targets the learner has gathered.
+    pub fn n_targets(&self) -> usize {
+        self.targets.len()
+    }
+
+    /// σ for the next exploratory search.
+    pub fn sigma(&self) -> f64 {
+        SigmaSchedule { initial: self.config.sigma0, gamma: self.config.gamma, every: self.config.sigma_every }
+            .sigma(self.counters.steps)
+    }
+
+    /// The current (greedy) policy for a task, planned once per network version.
+    pub fn policy(&mut self, task: &Task) -> Result<Plan, LearningError> {
+        if let Some((version, plan)) = self.greedy.get(&task.id) {
+            if *version == self.version {
+                return Ok(plan.clone());
+            }
+        }
+        let imitation = Imitation::new(task, &self.agent)?;
+        let plan = imitation.plan(&self.network, &self.config.planner())?;
+        self.greedy.insert(task.id.clone(), (self.version, plan.clone()));
+        Ok(plan)
+    }
+
+    /// The reward of executing `actions` on `task`: a practical experience the first time,
+    /// remembered after that (the simulator is deterministic).
+    pub fn reward_of(&mut self, task: &Task, actions: &[Action]) -> Result<f64, LearningError> {
+        let key = (task.id.clone(), actions.to_vec());
+        if let Some(&reward) = self.rewards.get(&key) {
+            return Ok(reward);
+        }
+        let execution = task
+            .execute(&self.agent, actions)
+            .map_err(|source| LearningError::Execute { task: task.id.clone(), source })?;
+        self.counters.practical_experiences += 1;
+        self.rewards.insert(key, execution.score.reward);
+        Ok(execution.score.reward)
+    }
+
+    /// One training step on a task: exploit, explore, and improve if exploring paid off.
+    pub fn step(&mut self, task: &Task) -> Result<StepOutcome, LearningError> {
+        let sigma = self.sigma();
+        self.counters.steps += 1;
+        let current = self.policy(task)?;
+        let expected_reward = self.reward_of(task, &current.actions)?;
+        // The greedy policy may beat the recorded best by generalising from other tasks.
+        if self.learned.get(&task.id).is_none_or(|best| expected_reward > best.reward) {
+            self.remember(task, expected_reward, &current);
+        }
+
+        let imitation = Imitation::new(task, &self.agent)?;
+        let cache = match self.means.remove(&task.id) {
+            Some((version, cache)) if version == self.version => cache,
+            _ => HashMap::new(),
+        };
+        let mut mean = ObservedDistance::with_cache(task, &self.network, cache);
+        let mut sampled = SampledDistance::new(&mut mean, sigma, &mut self.rng);
+        let explored = imitation.plan_with(&mut sampled, &self.config.planner());
+        self.means.insert(task.id.clone(), (self.version, mean.into_cache()));
+        let explored = explored?;
+        let explored_reward = if explored.actions == current.actions {
+            expected_reward
+        } else {
+            self.reward_of(task, &explored.actions)?
+        };
+        let mut outcome = StepOutcome {
+            task: task.id.clone(),
+            expected_reward,
+            explored_reward,
+            improved: false,
+            verified: false,
+            sigma,
+        };
+        if explored_reward > expected_reward + 1e-9 {
+            outcome.improved = true;
+            self.counters.improvements += 1;
+            let previous = self.learned.get(&task.id).cloned();
+            self.remember(task, explored_reward, &explored);
+            outcome.verified = self.improve()?;
+            if !outcome.verified {
+                match previous {
+                    Some(p) => self.learned.insert(task.id.clone(), p),
+                    None => self.learned.remove(&task.id),
+                };
+            }
+        }
+        Ok(outcome)
+    }
+
+    fn remember(&mut self, task: &Task, reward: f64, plan: &Plan) {
+        let learned = LearnedPolicy {
+            reward,
+            actions: plan.actions.clone(),
+            path: policy_path(&plan.search),
+            task: task.clone(),
+        };
+        self.learned.insert(task.id.clone(), learned);
+    }
+
+    /// The learned tasks on which the network's policy now earns less than their best.
+    ///
+    /// A task whose policy changed is not failing when the new policy earns at least as much
+    /// (it then becomes the task's best): insisting on the old action sequence would make
+    /// tasks that share state pairs fight over them. Finding that out may execute the new
+    /// policy, which counts as a practical experience.
+    fn failing(&mut self) -> Result<Vec<String>, LearningError> {
+        let learned: Vec<(String, Task, Vec<Action>, f64)> =
+            self.learned.iter().map(|(id, l)| (id.clone(), l.task.clone(), l.actions.clone(), l.reward)).collect();
+        let mut failing = Vec::new();
+        for (id, task, actions, reward) in learned {
+            let plan = self.policy(&task)?;
+            if plan.actions == actions {
+                continue;
+            }
+            let new_reward = self.reward_of(&task, &plan.actions)?;
+            if new_reward + 1e-9 >= reward {
+                if new_reward > reward + 1e-9 {
+                    self.remember(&task, new_reward, &plan);
+                }
+                continue;
+            }
+            failing.push(id);
+        }
+        Ok(failing)
+    }
+
+    /// Whether the network's policy for every learned task is its best policy, or one known
+    /// (already executed) to earn as much. Unlike [`Learner::failing`], it executes nothing.
+    fn yields_every_policy(&mut self) -> Result<bool, LearningError> {
+        let learned: Vec<(Task, Vec<Action>, f64)> =
+            self.learned.values().map(|l| (l.task.clone(), l.actions.clone(), l.reward)).collect();
+        for (task, actions, reward) in learned {
+            let plan = self.policy(&task)?;
+            if plan.actions == actions {
+                continue;
+            }
+            match self.rewards.get(&(task.id.clone(), plan.actions.clone())) {
+                Some(&known) if known + 1e-9 >= reward => {}
+                _ => return Ok(false),
+            }
+        }
+        Ok(true)
+    }
+
+    /// Derive, retrain and verify until the network yields every learned best policy, at
+    /// most d rounds; on failure the network and targets are restored.
+    fn improve(&mut self) -> Result<bool, LearningError> {
+        let snapshot = (self.network.clone(), self.targets.clone(), self.version);
+        let mut rounds = 0u64;
+        let mut updates = 0u64;
+        let encoder = self.network.encoder().clone();
+        let derivation_config = DerivationConfig {
+            margin: self.config.margin,
+            max_rounds: self.config.max_derivations,
+            planner: self.config.planner(),
+        };
+        let mut fewest_failing = usize::MAX;
+        let mut rounds_without_progress = 0usize;
+        let verified = loop {
+            let failing = self.failing()?;
+            if failing.is_empty() {
+                break true;
+            }
+            if failing.len() < fewest_failing {
+                fewest_failing = failing.len();
+                rounds_without_progress = 0;
+            } else {
+                rounds_without_progress += 1;
+            }
+            if rounds >= self.config.max_derivations as u64 || rounds_without_progress >= self.config.patience {
+                break false;
+            }
+            rounds += 1;
+            tracing::trace!(round = rounds, ?failing, "verification failed");
+            for id in failing {
+                let learned = self.learned[&id].clone();
+                let current = self.policy(&learned.task)?;
+                let imitation = Imitation::new(&learned.task, &self.agent)?;
+                let mut pairs = ObservedDistance::new(&learned.task, &self.network);
+                let derivation =
+                    derive(&imitation.space(), &mut pairs, &[&current.search], &learned.path, &derivation_config)
+                        .map_err(|source| ImitationError::Plan { task: id.clone(), source })?;
+                let demo = learned.task.demonstration.states();
+                for target in &derivation.targets {
+                    let internal = Observation::of(&learned.task.environment, &target.pair.0);
+                    let (input, _) = encoder.encode_truncating(&demo[target.pair.1], &internal);
+                    self.targets.set(input.as_slice(), target.value, target.changed);
+                }
+            }
+            let data = self.targets.dataset()?;
+            // Train in chunks and stop as soon as the network yields every learned policy:
+            // most retrainings need far fewer than u epochs to restore the orderings, and
+            // checking (one greedy search per learned task) costs little next to an epoch.
+            let mut round_epochs = 0;
+            while round_epochs < self.config.max_updates {
+                let stop = StopConditions {
+                    max_epochs: self.config.check_every.min(self.config.max_updates - round_epochs),
+                    max_time: None,
+                    goal: self.config.training_goal,
+                    min_gradient: 1e-6,
+                };
+                let report = self.network.train(&data, &ScgConfig::default(), &stop, &mut NoObserver)?;
+                round_epochs += report.epochs;
+                self.version += 1;
+                tracing::debug!(
+                    round = rounds,
+                    examples = data.n_examples(),
+                    epochs = report.epochs,
+                    error = report.final_error,
+                    "retrained"
+                );
+                if report.stop_reason != StopReason::MaxEpochs || report.epochs == 0 || self.yields_every_policy()? {
+                    break;
+                }
+            }
+            updates += round_epochs;
+        };
+        self.counters.max_derivations = self.counters.max_derivations.max(rounds);
+        self.counters.max_updates = self.counters.max_updates.max(updates);
+        self.counters.total_updates += updates;
+        tracing::debug!(verified, rounds, updates, targets = self.targets.len(), "improvement");
+        if verified {
+            self.counters.verified += 1;
+        } else {
+            self.counters.failed += 1;
+            (self.network, self.targets, self.version) = snapshot;
+            // The restored network's cached policies are those of its own version again.
+            self.greedy.retain(|_, (version, _)| *version <= self.version);
+        }
+        Ok(verified)
+    }
+}

@@ -1,0 +1,179 @@
+//! The experiment's tables and charts, rendered to text: the table of Figure 5.8 (as plain
+//! text and Markdown) and SVG bar charts in the style of Figures 5.5–5.8. Nothing here
+//! writes files; the command line does.
+
+use std::fmt::Write as _;
+
+use super::experiment::{Aggregate, ExperimentReport};
+
+const DISTANCES: [(&str, &str); 4] =
+    [("random", "Random"), ("1st", "1st"), ("2nd", "2nd"), ("hand-coded", "Hand-coded")];
+const GROUPS: [&str; 3] = ["simple", "complex", "new"];
+
+fn cell(aggregate: &Aggregate, distance: &str, group: &str) -> String {
+    match aggregate.scores.get(distance).and_then(|g| g.get(group)) {
+        Some((mean, std)) if aggregate.n_runs > 0 => format!("{mean:.2} ± {std:.2}"),
+        _ => "–".to_owned(),
+    }
+}
+
+/// The table of Figure 5.8 for one aggregate, as aligned plain text.
+pub fn text_table(title: &str, aggregate: &Aggregate) -> String {
+    let mut out = String::new();
+    let _ = writeln!(out, "{title} ({} runs)", aggregate.n_runs);
+    let _ = writeln!(out, "{:<11} {:>13} {:>13} {:>13}", "", "simple", "complex", "new");
+    for (key, label) in DISTANCES {
+        let _ = writeln!(
+            out,
+            "{:<11} {:>13} {:>13} {:>13}",
+            label,
+            cell(aggregate, key, "simple"),
+            cell(aggregate, key, "complex"),
+            cell(aggregate, key, "new")
+        );
+    }
+    out
+}
+
+fn table41(aggregate: &Aggregate) -> String {
+    format!(
+        "mean practical experiences {:.1}, max derivations {}, max network updates {}",
+        aggregate.mean_practical_experiences, aggregate.max_derivations, aggregate.max_updates
+    )
+}
+
+/// The whole report as plain text, as `imitate experiment` prints it.
+pub fn text(report: &ExperimentReport) -> String {
+    let mut out = String::new();
+    let n = report.runs.len();
+    let stable = report.runs.iter().filter(|r| r.stable).count();
+    let _ = writeln!(out, "reward / best reward, mean ± standard deviation over runs (the report's Figure 5.8)");
+    out.push_str(&text_table("all runs", &report.all));
+    out.push('\n');
+    out.push_str(&text_table("stable runs", &report.stable));
+    let _ = writeln!(out, "\nstable runs: {stable} of {n}");
+    let _ = writeln!(out, "Table 4.1: {}", table41(&report.all));
+    let _ = writeln!(out, "wall time {:.1} s on {} threads", report.seconds, report.threads);
+    out
+}
+
+fn markdown_table(aggregate: &Aggregate) -> String {
+    let mut out = String::from("| | simple | complex | new |\n| --- | --- | --- | --- |\n");
+    for (key, label) in DISTANCES {
+        let _ = writeln!(
+            out,
+            "| {label} | {} | {} | {} |",
+            cell(aggregate, key, "simple"),
+            cell(aggregate, key, "complex"),
+            cell(aggregate, key, "new")
+        );
+    }
+    out
+}
+
+/// The report as Markdown: overall and per case, all runs and stable runs.
+pub fn markdown(report: &ExperimentReport) -> String {
+    let mut out = String::from("# Experiment report\n\n");
+    let _ = writeln!(
+        out,
+        "Seed {}, {} runs, wall time {:.1} s on {} threads. Cells: reward / best reward, mean ± standard deviation.\n",
+        report.seed,
+        report.runs.len(),
+        report.seconds,
+        report.threads
+    );
+    let stable = report.runs.iter().filter(|r| r.stable).count();
+    let _ = writeln!(out, "## Overall ({} runs)\n\n{}", report.all.n_runs, markdown_table(&report.all));
+    let _ = writeln!(out, "## Overall, stable runs ({stable})\n\n{}", markdown_table(&report.stable));
+    let _ = writeln!(out, "Table 4.1: {}.\n", table41(&report.all));
+    for (case, (all, stable)) in &report.per_case {
+        let _ = writeln!(out, "## Case {case} ({} runs)\n\n{}", all.n_runs, markdown_table(all));
+        let _ = writeln!(out, "### Case {case}, stable runs ({})\n\n{}", stable.n_runs, markdown_table(stable));
+    }
+    out
+}
+
+/// A bar chart in the style of Figures 5.5–5.8: groups of bars per distance function, one bar
+/// per task group, with standard-deviation error bars, on the report's −0.2 … 1.2 axis.
+pub fn svg_chart(title: &str, aggregate: &Aggregate) -> String {
+    let (width, height) = (640.0, 400.0);
+    let (left, right, top, bottom) = (60.0, 20.0, 40.0, 60.0);
+    let plot_w = width - left - right;
+    let plot_h = height - top - bottom;
+    let (y_min, y_max) = (-0.2, 1.2);
+    let y = |v: f64| top + plot_h * (y_max - v.clamp(y_min, y_max)) / (y_max - y_min);
+    let colours = ["#4c72b0", "#dd8452", "#55a868"];
+    let mut svg = String::new();
+    let _ = writeln!(
+        svg,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" viewBox="0 0 {width} {height}" font-family="sans-serif" font-size="12">"#
+    );
+    let _ = writeln!(svg, r#"<rect width="100%" height="100%" fill="white"/>"#);
+    let _ = writeln!(
+        svg,
+        r#"<text x="{}" y="22" text-anchor="middle" font-size="14">{}</text>"#,
+        width / 2.0,
+        escape(title)
+    );
+    for tick in [-0.2, 0.0, 0.2, 0.4, 0.6, 0.8, 1.0, 1.2] {
+        let ty = y(tick);
+        let _ =
+            writeln!(svg, r##"<line x1="{left}" x2="{}" y1="{ty:.1}" y2="{ty:.1}" stroke="#ddd"/>"##, width - right);
+        let _ = writeln!(svg, r#"<text x="{}" y="{:.1}" text-anchor="end">{tick:.1}</text>"#, left - 6.0, ty + 4.0);
+    }
+    let _ = writeln!(
+        svg,
+        r#"<text x="16" y="{:.1}" transform="rotate(-90 16 {:.1})" text-anchor="middle">reward / best</text>"#,
+        top + plot_h / 2.0,
+        top + plot_h / 2.0
+    );
+    let slot = plot_w / DISTANCES.len() as f64;
+    let bar = slot / 4.5;
+    for (d, (key, label)) in DISTANCES.iter().enumerate() {
+        let x0 = left + slot * d as f64 + slot / 2.0 - 1.5 * bar;
+        for (g, group) in GROUPS.iter().enumerate() {
+            let Some(&(mean, std)) = aggregate.scores.get(*key).and_then(|s| s.get(*group)) else { continue };
+            if aggregate.n_runs == 0 {
+                continue;
+            }
+            let x = x0 + bar * g as f64;
+            let (top_y, zero_y) = (y(mean.max(0.0)), y(mean.min(0.0)));
+            let _ = writeln!(
+                svg,
+                r#"<rect x="{x:.1}" y="{top_y:.1}" width="{:.1}" height="{:.1}" fill="{}"><title>{label} {group}: {mean:.2} ± {std:.2}</title></rect>"#,
+                bar - 2.0,
+                (zero_y - top_y).max(0.5),
+                colours[g]
+            );
+            let cx = x + (bar - 2.0) / 2.0;
+            let (hi, lo) = (y(mean + std), y(mean - std));
+            let _ = writeln!(svg, r#"<line x1="{cx:.1}" x2="{cx:.1}" y1="{hi:.1}" y2="{lo:.1}" stroke="black"/>"#);
+            for yy in [hi, lo] {
+                let _ = writeln!(
+                    svg,
+                    r#"<line x1="{:.1}" x2="{:.1}" y1="{yy:.1}" y2="{yy:.1}" stroke="black"/>"#,
+                    cx - 4.0,
+                    cx + 4.0
+                );
+            }
+        }
+        let _ = writeln!(
+            svg,
+            r#"<text x="{:.1}" y="{:.1}" text-anchor="middle">{label}</text>"#,
+            left + slot * d as f64 + slot / 2.0,
+            height - bottom + 18.0
+        );
+    }
+    for (g, group) in GROUPS.iter().enumerate() {
+        let lx = left + 10.0 + 120.0 * g as f64;
+        let ly = height - 16.0;
+        let _ = writeln!(svg, r#"<rect x="{lx}" y="{}" width="12" height="12" fill="{}"/>"#, ly - 10.0, colours[g]);
+        let _ = writeln!(svg, r#"<text x="{}" y="{ly}">{group} tasks</text>"#, lx + 16.0);
+    }
+    svg.push_str("</svg>\n");
+    svg
+}
+
+fn escape(text: &str) -> String {
+    text.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
+}
