@@ -15,8 +15,11 @@ use super::{CliError, DistanceChoice, load_agent, print_json};
 #[derive(Debug, Args)]
 pub struct EvaluateArgs {
     /// The distance function.
-    #[arg(long, value_enum)]
-    distance: DistanceChoice,
+    #[arg(long, value_enum, required_unless_present = "network", conflicts_with = "network")]
+    distance: Option<DistanceChoice>,
+    /// A saved distance network (from `imitate experiment --out`) instead of a baseline.
+    #[arg(long)]
+    network: Option<PathBuf>,
     /// Seed of the random distance.
     #[arg(long, default_value_t = 1)]
     seed: u64,
@@ -41,7 +44,7 @@ struct EvaluateReport<'a> {
 pub fn run(args: &EvaluateArgs) -> Result<(), CliError> {
     let catalog = Catalog::builtin();
     let agent = load_agent(args.agent.as_deref())?;
-    let distance = args.distance.build(args.seed);
+    let distance = super::build_distance(args.distance, args.network.as_deref(), args.seed)?;
     let mut groups = BTreeMap::new();
     for group in imitate::evaluate::Group::ALL {
         let summary =

@@ -29,7 +29,7 @@ pub struct ExperimentArgs {
     /// The reduced protocol for smoke tests: both phases and every group, 2 runs a case.
     #[arg(long)]
     quick: bool,
-    /// Write report.json, report.md and SVG charts here.
+    /// Write report.json, report.md, SVG charts and every run's final network here.
     #[arg(long)]
     out: Option<PathBuf>,
     /// Threads (default: every core); results do not depend on it.
@@ -107,6 +107,13 @@ pub fn run(args: &ExperimentArgs) -> Result<(), CliError> {
         write("report.md", &report::markdown(&report))?;
         write("overall.svg", &report::svg_chart("Average reward over all runs", &report.all))?;
         write("overall-stable.svg", &report::svg_chart("Average reward over the stable runs", &report.stable))?;
+        let networks = dir.join("networks");
+        std::fs::create_dir_all(&networks).map_err(|e| format!("cannot create {}: {e}", networks.display()))?;
+        for run in &report.runs {
+            if let Some(network) = &run.network {
+                network.save(&networks.join(format!("case-{}-run-{}.json", run.case, run.run)))?;
+            }
+        }
         for (case, (all, stable)) in &report.per_case {
             write(&format!("case-{case}.svg"), &report::svg_chart(&format!("Case {case}, all runs"), all))?;
             write(

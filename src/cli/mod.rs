@@ -70,6 +70,19 @@ impl DistanceChoice {
     }
 }
 
+/// The distance of `--distance` or `--network FILE`.
+fn build_distance(
+    choice: Option<DistanceChoice>,
+    network: Option<&Path>,
+    seed: u64,
+) -> Result<Box<dyn DistanceFunction>, CliError> {
+    match (choice, network) {
+        (_, Some(path)) => Ok(Box::new(imitate::network::DistanceNetwork::load(path)?)),
+        (Some(choice), None) => Ok(choice.build(seed)),
+        (None, None) => Err("give --distance or --network".into()),
+    }
+}
+
 /// Runs one parsed command line.
 pub fn run(cli: Cli) -> Result<(), CliError> {
     match cli.command {

@@ -21,8 +21,11 @@ pub struct PlanArgs {
     #[arg(long)]
     task_file: Option<PathBuf>,
     /// The distance function.
-    #[arg(long, value_enum)]
-    distance: DistanceChoice,
+    #[arg(long, value_enum, required_unless_present = "network", conflicts_with = "network")]
+    distance: Option<DistanceChoice>,
+    /// A saved distance network (from `imitate experiment --out`) instead of a baseline.
+    #[arg(long)]
+    network: Option<PathBuf>,
     /// Seed of the random distance.
     #[arg(long, default_value_t = 1)]
     seed: u64,
@@ -54,7 +57,7 @@ struct PlanReport<'a> {
 pub fn run(args: &PlanArgs) -> Result<(), CliError> {
     let task = load_task(args.task.as_deref(), args.task_file.as_deref())?;
     let agent = load_agent(args.agent.as_deref())?;
-    let distance = args.distance.build(args.seed);
+    let distance = super::build_distance(args.distance, args.network.as_deref(), args.seed)?;
     let imitation = Imitation::new(&task, &agent)?;
     let plan = imitation.plan(distance.as_ref(), &PlannerConfig { node_budget: args.node_budget })?;
     let execution = task.execute(&agent, &plan.actions)?;

@@ -41,17 +41,18 @@ pub struct LearningConfig {
 
 impl Default for LearningConfig {
     /// The original program's constants (σ₀ 30, γ 0.995 every 100 rounds, u 500, d 100)
-    /// except two: 20 hidden units instead of 10, and a margin ε of 2 instead of 0.6. A
+    /// except two: 20 hidden units instead of 10, and a margin ε of 4 instead of 0.6. A
     /// 10-unit network fitted to a few hundred targets keeps a mean squared error of about
     /// 0.1–0.3, errors of the order of 0.6, so the orderings a 0.6 margin protects do not
-    /// survive retraining; with 20 units and ε = 2 they do (measured with
-    /// `imitate experiment --quick`, RUST_LOG=imitate=debug).
+    /// survive retraining. With 20 units, margins of 2, 4, 6 and 10 all learned; 4 was the
+    /// fastest and generalised best to the `new` group in `imitate experiment --quick`
+    /// (the closing note of the learning-loop issue has the comparison).
     fn default() -> Self {
         Self {
             sigma0: 30.0,
             gamma: 0.995,
             sigma_every: 100,
-            margin: 2.0,
+            margin: 4.0,
             hidden_units: 20,
             max_updates: 500,
             check_every: 25,

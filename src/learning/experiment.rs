@@ -20,6 +20,7 @@ use super::curriculum::{PhaseConfig, PhaseOutcome, run_phase};
 use super::learner::{Counters, Learner, LearningError};
 use crate::distance::{DistanceFunction, HandCodedDistance, RandomDistance};
 use crate::evaluate::{EvaluateError, Group, evaluate_tasks, mean_std};
+use crate::network::DistanceNetwork;
 use crate::task::catalog::Catalog;
 use crate::task::{Task, TaskSet};
 use crate::world::{AgentSpec, Features};
@@ -289,6 +290,8 @@ pub struct RunResult {
     pub seed: u64,
     /// Per distance (`random`, `1st`, `2nd`), mean reward/best per group.
     pub scores: BTreeMap<String, GroupScores>,
+    /// Per distance, each instance's reward/best.
+    pub instances: BTreeMap<String, BTreeMap<String, f64>>,
     /// The first phase.
     pub phase1: PhaseOutcome,
     /// The second phase.
@@ -301,6 +304,9 @@ pub struct RunResult {
     pub n_targets: usize,
     /// Wall time of the run in seconds (not reproducible, unlike everything else).
     pub seconds: f64,
+    /// The network after the second phase (written by `--out`, not part of the JSON report).
+    #[serde(skip)]
+    pub network: Option<DistanceNetwork>,
 }
 
 /// What the protocol reports while it runs.
@@ -331,15 +337,17 @@ fn run_seed(seed: u64, case: u8, run: usize) -> u64 {
     z ^ (z >> 31)
 }
 
+/// Group means and each instance's reward/best for one distance function.
 fn group_scores(
     catalog: &Catalog,
     new_group: &[Task],
     distance: &dyn DistanceFunction,
     agent: &AgentSpec,
     config: &LearningConfig,
-) -> Result<GroupScores, ExperimentError> {
+) -> Result<(GroupScores, BTreeMap<String, f64>), ExperimentError> {
     let new_refs: Vec<&Task> = new_group.iter().collect();
     let mut scores = GroupScores::new();
+    let mut instances = BTreeMap::new();
     for group in Group::ALL {
         let tasks = match group {
             Group::New => new_refs.clone(),
@@ -347,8 +355,9 @@ fn group_scores(
         };
         let summary = evaluate_tasks(&tasks, agent, distance, &config.planner())?;
         scores.insert(group.name().to_owned(), summary.normalized_mean);
+        instances.extend(summary.instances.into_iter().map(|i| (i.id, i.normalized)));
     }
-    Ok(scores)
+    Ok((scores, instances))
 }
 
 /// One run of the curriculum.
@@ -366,37 +375,35 @@ pub fn run_once(
     let mut learner = Learner::new(agent.clone(), config.learning.clone(), seed)?;
     let mut rng = ChaCha8Rng::seed_from_u64(seed.rotate_left(17) ^ 0x00c0_ffee);
     let mut scores = BTreeMap::new();
-    scores.insert(
-        "random".to_owned(),
-        group_scores(catalog, &tasks.new_group, &RandomDistance::new(seed), &agent, &config.learning)?,
-    );
+    let mut instances = BTreeMap::new();
+    let mut record = |name: &str, (groups, each): (GroupScores, BTreeMap<String, f64>)| {
+        scores.insert(name.to_owned(), groups);
+        instances.insert(name.to_owned(), each);
+    };
+    record("random", group_scores(catalog, &tasks.new_group, &RandomDistance::new(seed), &agent, &config.learning)?);
 
     progress(Progress::Phase { case: case.id, run, phase: 1 });
     let simple: Vec<Vec<Task>> = catalog.set(TaskSet::Simple).into_iter().map(|t| vec![t.clone()]).collect();
     let phase1 = run_phase(&mut learner, &simple, &config.phase1, &mut rng, |_| {})?;
-    scores.insert(
-        "1st".to_owned(),
-        group_scores(catalog, &tasks.new_group, learner.network(), &agent, &config.learning)?,
-    );
+    record("1st", group_scores(catalog, &tasks.new_group, learner.network(), &agent, &config.learning)?);
 
     progress(Progress::Phase { case: case.id, run, phase: 2 });
     let phase2 = run_phase(&mut learner, &tasks.training, &config.phase2, &mut rng, |_| {})?;
-    scores.insert(
-        "2nd".to_owned(),
-        group_scores(catalog, &tasks.new_group, learner.network(), &agent, &config.learning)?,
-    );
+    record("2nd", group_scores(catalog, &tasks.new_group, learner.network(), &agent, &config.learning)?);
 
     Ok(RunResult {
         case: case.id,
         run,
         seed,
         scores,
+        instances,
         phase1,
         phase2,
         stable: phase2.stable,
         counters: learner.counters(),
         n_targets: learner.n_targets(),
         seconds: started.elapsed().as_secs_f64(),
+        network: Some(learner.network().clone()),
     })
 }
 
@@ -515,10 +522,8 @@ pub fn run_experiment(
     let mut hand_coded = BTreeMap::new();
     for case in &config.cases {
         let tasks = case_tasks(catalog, case)?;
-        hand_coded.insert(
-            case.id,
-            group_scores(catalog, &tasks.new_group, &HandCodedDistance::new(), &agent, &config.learning)?,
-        );
+        let (groups, _) = group_scores(catalog, &tasks.new_group, &HandCodedDistance::new(), &agent, &config.learning)?;
+        hand_coded.insert(case.id, groups);
     }
     let all_refs: Vec<&RunResult> = runs.iter().collect();
     let stable_refs: Vec<&RunResult> = runs.iter().filter(|r| r.stable).collect();

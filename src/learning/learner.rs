@@ -13,9 +13,10 @@
 //!    epochs, and verify that A* with the retrained network yields the best policy of every
 //!    task learned so far; derive again from the tasks that fail, at most d rounds. If the
 //!    rounds run out, the network and targets go back to what they were, so an improvement
-//!    is never bought by forgetting.
+//!    is never bought by forgetting, and the same policy is not tried again on the same
+//!    network version (it would fail the same way).
 
-use std::collections::{BTreeMap, HashMap};
+use std::collections::{BTreeMap, HashMap, HashSet};
 
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -81,8 +82,11 @@ pub struct Counters {
     pub improvements: u64,
     /// Improvements whose verification succeeded (the network yields every best policy).
     pub verified: u64,
-    /// Improvements given up after d derivation rounds.
+    /// Improvements given up after d derivation rounds (or sooner, without progress).
     pub failed: u64,
+    /// Better policies found again under the network version at which learning them had
+    /// failed: not tried again, and not counted as improvements.
+    pub known_failures: u64,
     /// The most derivation rounds one improvement needed.
     pub max_derivations: u64,
     /// The most SCG epochs one improvement needed.
@@ -155,6 +159,8 @@ pub struct Learner {
     /// Per task, the network's distances of the pairs seen so far, valid for one version:
     /// exploration asks for the same pairs step after step while the network is unchanged.
     means: HashMap<String, (u64, HashMap<(WorldState, usize), f64>)>,
+    /// Improvements that failed verification: (task, policy, network version).
+    failed_attempts: HashSet<(String, Vec<Action>, u64)>,
     counters: Counters,
 }
 
@@ -176,6 +182,7 @@ impl Learner {
             rewards: HashMap::new(),
             greedy: HashMap::new(),
             means: HashMap::new(),
+            failed_attempts: HashSet::new(),
             counters: Counters::default(),
         })
     }
@@ -268,7 +275,10 @@ impl Learner {
             verified: false,
             sigma,
         };
-        if explored_reward > expected_reward + 1e-9 {
+        let attempt = (task.id.clone(), explored.actions.clone(), self.version);
+        if explored_reward > expected_reward + 1e-9 && self.failed_attempts.contains(&attempt) {
+            self.counters.known_failures += 1;
+        } else if explored_reward > expected_reward + 1e-9 {
             outcome.improved = true;
             self.counters.improvements += 1;
             let previous = self.learned.get(&task.id).cloned();
@@ -279,6 +289,9 @@ impl Learner {
                     Some(p) => self.learned.insert(task.id.clone(), p),
                     None => self.learned.remove(&task.id),
                 };
+                // The network is back at the version it had: the same attempt would fail the
+                // same way, so it is not repeated until the network changes.
+                self.failed_attempts.insert(attempt);
             }
         }
         Ok(outcome)

@@ -1,5 +1,6 @@
 //! Training examples for a network: an input matrix with one example per row and a target
-//! per example.
+//! per example, and for mostly-zero inputs such as one-hot state-pair encodings a sparse view
+//! of the same inputs ([`SparseInputs`]) that lets training skip the zeros.
 
 use nalgebra::{DMatrix, DVector};
 
@@ -47,7 +48,85 @@ pub struct Dataset {
     /// `inputs` transposed, kept because every gradient needs Xᵀ·δ and a matrix product with
     /// a stored transpose is several times faster than one that transposes on the fly.
     inputs_transposed: DMatrix<f64>,
+    /// The non-zero inputs, present only when fewer than a quarter of the inputs are non-zero:
+    /// below that, skipping zeros beats a dense matrix product, and above it the view would
+    /// only cost memory.
+    sparse: Option<SparseInputs>,
     targets: DVector<f64>,
+}
+
+/// The non-zero inputs of a data set twice over: by example for the forward pass, and by
+/// input for the input-weight gradient, which sums over the examples in which an input is on.
+///
+/// One-hot state-pair encodings have about 16 ones in 138 inputs, so a network that visits
+/// only these does a tenth of the multiplications of a dense matrix product.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct SparseInputs {
+    by_row: SparseRows,
+    by_column: SparseRows,
+}
+
+impl SparseInputs {
+    /// The non-zero entries of `inputs` (whose transpose is `inputs_transposed`), or `None`
+    /// when at least a quarter of them are non-zero.
+    fn of_sparse(inputs: &DMatrix<f64>, inputs_transposed: &DMatrix<f64>) -> Option<Self> {
+        let n_non_zero = inputs.iter().filter(|v| **v != 0.0).count();
+        if 4 * n_non_zero >= inputs.len() {
+            return None;
+        }
+        Some(Self { by_row: SparseRows::of(inputs), by_column: SparseRows::of(inputs_transposed) })
+    }
+
+    /// One entry list per example: the inputs that are non-zero in it.
+    pub(crate) fn by_row(&self) -> &SparseRows {
+        &self.by_row
+    }
+
+    /// One entry list per input: the examples in which it is non-zero, as row numbers.
+    pub(crate) fn by_column(&self) -> &SparseRows {
+        &self.by_column
+    }
+}
+
+/// The non-zero entries of a matrix, row by row (compressed sparse rows).
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct SparseRows {
+    /// Row i's entries are `row_starts[i]..row_starts[i + 1]` of `cols` and `vals`; one more
+    /// entry than there are rows.
+    row_starts: Vec<usize>,
+    /// The column of each entry, ascending within a row, so that sums over a row's entries
+    /// run in the same order as over the dense row.
+    cols: Vec<usize>,
+    vals: Vec<f64>,
+}
+
+impl SparseRows {
+    /// The non-zero entries of `matrix`.
+    fn of(matrix: &DMatrix<f64>) -> Self {
+        let mut row_starts = Vec::with_capacity(matrix.nrows() + 1);
+        let (mut cols, mut vals) = (Vec::new(), Vec::new());
+        row_starts.push(0);
+        for row in matrix.row_iter() {
+            for (col, &value) in row.iter().enumerate() {
+                if value != 0.0 {
+                    cols.push(col);
+                    vals.push(value);
+                }
+            }
+            row_starts.push(cols.len());
+        }
+        Self { row_starts, cols, vals }
+    }
+
+    /// The number of rows.
+    pub(crate) fn n_rows(&self) -> usize {
+        self.row_starts.len() - 1
+    }
+
+    /// Each row's non-zero entries in row order: their columns, ascending, and their values.
+    pub(crate) fn rows(&self) -> impl ExactSizeIterator<Item = (&[usize], &[f64])> {
+        self.row_starts.windows(2).map(|bounds| (&self.cols[bounds[0]..bounds[1]], &self.vals[bounds[0]..bounds[1]]))
+    }
 }
 
 impl Dataset {
@@ -68,7 +147,8 @@ impl Dataset {
             }
         }
         let inputs_transposed = inputs.transpose();
-        Ok(Self { inputs, inputs_transposed, targets })
+        let sparse = SparseInputs::of_sparse(&inputs, &inputs_transposed);
+        Ok(Self { inputs, inputs_transposed, sparse, targets })
     }
 
     /// Examples from rows of inputs and their targets.
@@ -89,6 +169,12 @@ impl Dataset {
     /// The inputs transposed: one column per example.
     pub fn inputs_transposed(&self) -> &DMatrix<f64> {
         &self.inputs_transposed
+    }
+
+    /// The non-zero inputs, when the inputs are sparse enough for that to pay (fewer than a
+    /// quarter non-zero); `None` otherwise.
+    pub(crate) fn sparse_inputs(&self) -> Option<&SparseInputs> {
+        self.sparse.as_ref()
     }
 
     /// The targets, one per example.
@@ -155,5 +241,39 @@ mod tests {
         assert!((data.target_variance() - 1.25).abs() < 1e-12);
         let selected = data.select(&[3, 0]).expect("valid indices");
         assert_eq!(selected.targets().as_slice(), &[4.0, 1.0]);
+    }
+
+    #[test]
+    fn sparse_view_lists_the_non_zero_entries_of_sparse_inputs_only() {
+        let mut rows = vec![vec![0.0; 8]; 3];
+        rows[0][2] = 1.0;
+        rows[0][7] = -0.5;
+        rows[2][0] = 3.0;
+        let data = Dataset::from_rows(&rows, &[1.0, 2.0, 3.0]).expect("valid examples");
+        let sparse = data.sparse_inputs().expect("3 of 24 entries are non-zero");
+        let listed = |rows: &SparseRows| -> Vec<(Vec<usize>, Vec<f64>)> {
+            rows.rows().map(|(cols, vals)| (cols.to_vec(), vals.to_vec())).collect()
+        };
+        assert_eq!(sparse.by_row().n_rows(), 3);
+        assert_eq!(
+            listed(sparse.by_row()),
+            vec![(vec![2, 7], vec![1.0, -0.5]), (vec![], vec![]), (vec![0], vec![3.0])]
+        );
+        let mut by_column = vec![(vec![], vec![]); 8];
+        by_column[0] = (vec![2], vec![3.0]);
+        by_column[2] = (vec![0], vec![1.0]);
+        by_column[7] = (vec![0], vec![-0.5]);
+        assert_eq!(listed(sparse.by_column()), by_column);
+        // A selection is a data set of its own, with its own view.
+        let selected = data.select(&[2, 0]).expect("valid indices");
+        let selected_rows: Vec<Vec<usize>> =
+            selected.sparse_inputs().expect("still sparse").by_row().rows().map(|(cols, _)| cols.to_vec()).collect();
+        assert_eq!(selected_rows, vec![vec![0], vec![2, 7]]);
+
+        // Exactly a quarter non-zero is dense enough for the dense matrix product.
+        let quarter = Dataset::from_rows(&[vec![1.0, 0.0, 0.0, 0.0]], &[0.0]).expect("valid examples");
+        assert!(quarter.sparse_inputs().is_none());
+        let below = Dataset::from_rows(&[vec![1.0, 0.0, 0.0, 0.0, 0.0]], &[0.0]).expect("valid examples");
+        assert!(below.sparse_inputs().is_some());
     }
 }

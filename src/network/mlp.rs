@@ -3,14 +3,19 @@
 //!
 //! y(x) = softplus(Σⱼ wⱼ · g(Σᵢ wᵢⱼ xᵢ + H_b,j) + O_b), with g the sigmoid (Eqs. 4.8–4.11).
 //!
-//! Inputs are the rows of a matrix, so a whole successor set is one matrix product.
+//! Inputs are the rows of a matrix, so a whole successor set is one matrix product. Training
+//! on sparse inputs (one-hot state-pair encodings) uses the data set's sparse view instead:
+//! a hidden pre-activation is then the sum of a few weight columns, and the input-weight
+//! gradient collects only over the non-zero inputs.
 
 use nalgebra::{DMatrix, DVector};
 use rand::{Rng, RngExt};
 use serde::{Deserialize, Serialize};
 
-use super::dataset::Dataset;
-use super::model::{Differentiable, ModelError, check_parameter_count, per_row_products, sigmoid, softplus};
+use super::dataset::{Dataset, SparseInputs, SparseRows, mean_squared_error};
+use super::model::{
+    Differentiable, ModelError, check_parameter_count, per_row_products, sigmoid, softplus, sparse_per_row_products,
+};
 
 /// A one-hidden-layer perceptron with a softplus output.
 ///
@@ -67,7 +72,8 @@ impl Mlp {
         self.hidden_biases.len()
     }
 
-    /// Hidden activations g(H_x) for training: one row per input, one column per hidden unit.
+    /// Hidden activations g(H_x) for dense training: one row per input, one column per hidden
+    /// unit.
     fn hidden(&self, inputs: &DMatrix<f64>) -> DMatrix<f64> {
         let mut hidden = inputs * &self.input_weights;
         for (mut column, bias) in hidden.column_iter_mut().zip(self.hidden_biases.iter()) {
@@ -76,11 +82,119 @@ impl Mlp {
         hidden
     }
 
-    /// Output pre-activations z for a batch of hidden activations.
+    /// Output pre-activations z for a batch of hidden activations, one row per input.
     fn output_net(&self, hidden: &DMatrix<f64>) -> DVector<f64> {
         let mut net = hidden * &self.output_weights;
         net.add_scalar_mut(self.output_bias);
         net
+    }
+
+    /// Applies the hidden biases and the sigmoid to pre-activations with one column per
+    /// input, as prediction lays them out.
+    fn activate_columns(&self, hidden: &mut DMatrix<f64>) {
+        for mut unit_outputs in hidden.column_iter_mut() {
+            for (v, bias) in unit_outputs.iter_mut().zip(self.hidden_biases.iter()) {
+                *v = sigmoid(*v + bias);
+            }
+        }
+    }
+
+    /// Output pre-activations z for hidden activations with one column per input.
+    fn column_output_net(&self, hidden: &DMatrix<f64>) -> DVector<f64> {
+        let mut net = hidden.tr_mul(&self.output_weights);
+        net.add_scalar_mut(self.output_bias);
+        net
+    }
+
+    /// Hidden activations of sparse inputs, one column per input: the same bits as
+    /// [`Differentiable::predict`] computes for the dense rows.
+    fn sparse_hidden(&self, inputs: &SparseRows) -> DMatrix<f64> {
+        let mut hidden = sparse_per_row_products(&self.input_weights.transpose(), inputs);
+        self.activate_columns(&mut hidden);
+        hidden
+    }
+
+    /// Panics unless the data set has as many inputs as the network, which the sparse path
+    /// would otherwise not notice.
+    fn assert_fits(&self, data: &Dataset) {
+        assert_eq!(data.n_inputs(), self.n_inputs(), "the network takes {} inputs", self.n_inputs());
+    }
+
+    /// E(w) and ∂E/∂w through dense matrix products: fast on dense inputs, and the reference
+    /// the sparse path is tested against.
+    fn dense_loss_and_gradient(&self, data: &Dataset) -> (f64, DVector<f64>) {
+        let n_examples = data.n_examples() as f64;
+        let hidden = self.hidden(data.inputs());
+        let net = self.output_net(&hidden);
+        // δᵢ = ∂E/∂zᵢ = 2 (yᵢ − tᵢ) / n · softplus′(zᵢ), and softplus′ is the sigmoid.
+        let mut loss = 0.0;
+        let output_delta = DVector::from_fn(net.len(), |i, _| {
+            let residual = softplus(net[i]) - data.targets()[i];
+            loss += residual * residual;
+            2.0 * residual / n_examples * sigmoid(net[i])
+        });
+        loss /= n_examples;
+
+        let output_weight_gradient = hidden.tr_mul(&output_delta);
+        let output_bias_gradient = output_delta.sum();
+        // Back through the output weights and the sigmoid: g′ = g (1 − g).
+        let mut hidden_delta = &output_delta * self.output_weights.transpose();
+        hidden_delta.zip_apply(&hidden, |delta, activation| *delta *= activation * (1.0 - activation));
+        let input_weight_gradient = data.inputs_transposed() * &hidden_delta;
+        let hidden_bias_gradient = hidden_delta.row_sum();
+
+        let gradient = input_weight_gradient
+            .iter()
+            .chain(hidden_bias_gradient.iter())
+            .chain(output_weight_gradient.iter())
+            .chain(std::iter::once(&output_bias_gradient));
+        (loss, DVector::from_iterator(self.n_parameters(), gradient.copied()))
+    }
+
+    /// E(w) and ∂E/∂w visiting only the non-zero inputs.
+    ///
+    /// The forward pass is prediction's, bit for bit, so the loss equals [`Differentiable::loss`]
+    /// exactly. The input-weight gradient ∂E/∂w_kj = Σᵢ x_ik δ_ij is then a sum over the
+    /// examples in which input k is on, which is the forward pass's sparse product again with
+    /// the deltas in place of the weights and the inputs taken column by column; that keeps
+    /// the sums in registers instead of adding each example into memory.
+    fn sparse_loss_and_gradient(&self, data: &Dataset, inputs: &SparseInputs) -> (f64, DVector<f64>) {
+        let n_hidden = self.n_hidden();
+        let n_examples = data.n_examples() as f64;
+        let hidden = self.sparse_hidden(inputs.by_row());
+        let net = self.column_output_net(&hidden);
+        let predictions = net.map(softplus);
+        let loss = mean_squared_error(&predictions, data.targets());
+
+        let mut hidden_bias_gradient = DVector::<f64>::zeros(n_hidden);
+        let mut output_weight_gradient = DVector::<f64>::zeros(n_hidden);
+        let mut output_bias_gradient = 0.0;
+        // One column per example, as `hidden`.
+        let mut hidden_delta = DMatrix::<f64>::zeros(n_hidden, data.n_examples());
+        let examples =
+            hidden.as_slice().chunks_exact(n_hidden).zip(hidden_delta.as_mut_slice().chunks_exact_mut(n_hidden));
+        for (example, (activations, deltas)) in examples.enumerate() {
+            // The same expressions as the dense path, so the two differ only in summation order.
+            let residual = predictions[example] - data.targets()[example];
+            let output_delta = 2.0 * residual / n_examples * sigmoid(net[example]);
+            output_bias_gradient += output_delta;
+            let units = deltas.iter_mut().zip(activations).zip(self.output_weights.iter());
+            for (j, ((delta, &activation), &output_weight)) in units.enumerate() {
+                output_weight_gradient[j] += output_delta * activation;
+                *delta = output_delta * output_weight * (activation * (1.0 - activation));
+                hidden_bias_gradient[j] += *delta;
+            }
+        }
+        // n_hidden × n_inputs, column k the gradient of the weights out of input k; transposed
+        // it is in the parameter order, the weights into hidden unit 0 first.
+        let input_weight_gradient = sparse_per_row_products(&hidden_delta, inputs.by_column()).transpose();
+
+        let gradient = input_weight_gradient
+            .iter()
+            .chain(hidden_bias_gradient.iter())
+            .chain(output_weight_gradient.iter())
+            .chain(std::iter::once(&output_bias_gradient));
+        (loss, DVector::from_iterator(self.n_parameters(), gradient.copied()))
     }
 }
 
@@ -116,43 +230,31 @@ impl Differentiable for Mlp {
     fn predict(&self, inputs: &DMatrix<f64>) -> DVector<f64> {
         // One column per input, every entry its own dot product (see `per_row_products`).
         let mut hidden = per_row_products(&self.input_weights, inputs);
-        for mut unit_outputs in hidden.column_iter_mut() {
-            for (v, bias) in unit_outputs.iter_mut().zip(self.hidden_biases.iter()) {
-                *v = sigmoid(*v + bias);
-            }
-        }
-        let mut output = hidden.tr_mul(&self.output_weights);
-        output.apply(|v| *v = softplus(*v + self.output_bias));
+        self.activate_columns(&mut hidden);
+        let mut output = self.column_output_net(&hidden);
+        output.apply(|v| *v = softplus(*v));
         output
     }
 
     fn loss_and_gradient(&self, data: &Dataset) -> (f64, DVector<f64>) {
-        let n_examples = data.n_examples() as f64;
-        let hidden = self.hidden(data.inputs());
-        let net = self.output_net(&hidden);
-        // δᵢ = ∂E/∂zᵢ = 2 (yᵢ − tᵢ) / n · softplus′(zᵢ), and softplus′ is the sigmoid.
-        let mut loss = 0.0;
-        let output_delta = DVector::from_fn(net.len(), |i, _| {
-            let residual = softplus(net[i]) - data.targets()[i];
-            loss += residual * residual;
-            2.0 * residual / n_examples * sigmoid(net[i])
-        });
-        loss /= n_examples;
+        match data.sparse_inputs() {
+            Some(inputs) => {
+                self.assert_fits(data);
+                self.sparse_loss_and_gradient(data, inputs)
+            }
+            None => self.dense_loss_and_gradient(data),
+        }
+    }
 
-        let output_weight_gradient = hidden.tr_mul(&output_delta);
-        let output_bias_gradient = output_delta.sum();
-        // Back through the output weights and the sigmoid: g′ = g (1 − g).
-        let mut hidden_delta = &output_delta * self.output_weights.transpose();
-        hidden_delta.zip_apply(&hidden, |delta, activation| *delta *= activation * (1.0 - activation));
-        let input_weight_gradient = data.inputs_transposed() * &hidden_delta;
-        let hidden_bias_gradient = hidden_delta.row_sum();
-
-        let gradient = input_weight_gradient
-            .iter()
-            .chain(hidden_bias_gradient.iter())
-            .chain(output_weight_gradient.iter())
-            .chain(std::iter::once(&output_bias_gradient));
-        (loss, DVector::from_iterator(self.n_parameters(), gradient.copied()))
+    fn loss(&self, data: &Dataset) -> f64 {
+        let predictions = match data.sparse_inputs() {
+            Some(inputs) => {
+                self.assert_fits(data);
+                self.column_output_net(&self.sparse_hidden(inputs.by_row())).map(softplus)
+            }
+            None => self.predict(data.inputs()),
+        };
+        mean_squared_error(&predictions, data.targets())
     }
 }
 
@@ -215,6 +317,7 @@ impl From<Mlp> for MlpFile {
 mod tests {
     use super::*;
     use crate::network::model::testing::gradient_relative_error;
+    use crate::network::scg::{NoObserver, Scg, ScgConfig, StopConditions, train};
     use rand::SeedableRng;
     use rand_chacha::ChaCha8Rng;
 
@@ -223,6 +326,107 @@ mod tests {
         let inputs = DMatrix::from_fn(n_examples, n_inputs, |_, _| rng.random_range(-1.0..1.0));
         let targets = DVector::from_fn(n_examples, |_, _| rng.random_range(0.0..3.0));
         Dataset::new(inputs, targets).expect("finite random examples")
+    }
+
+    /// Rows with `n_ones` ones at distinct random columns, like state-pair encodings, and a
+    /// target that depends on where they are.
+    fn one_hot_data(n_examples: usize, n_inputs: usize, n_ones: usize, seed: u64) -> Dataset {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let mut inputs = DMatrix::zeros(n_examples, n_inputs);
+        for row in 0..n_examples {
+            let mut placed = 0;
+            while placed < n_ones {
+                let col = rng.random_range(0..n_inputs);
+                if inputs[(row, col)] == 0.0 {
+                    inputs[(row, col)] = 1.0;
+                    placed += 1;
+                }
+            }
+        }
+        let targets = DVector::from_fn(n_examples, |row, _| {
+            inputs.row(row).iter().take(n_inputs / 3).sum::<f64>() + rng.random_range(0.0..0.5)
+        });
+        Dataset::new(inputs, targets).expect("finite examples")
+    }
+
+    /// Mostly zeros, the rest not 1, so that the sparse path's multiplications count.
+    fn sparse_valued_data(n_examples: usize, n_inputs: usize, seed: u64) -> Dataset {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let inputs = DMatrix::from_fn(n_examples, n_inputs, |_, _| {
+            if rng.random_bool(0.1) { rng.random_range(-2.0..2.0) } else { 0.0 }
+        });
+        let targets = DVector::from_fn(n_examples, |_, _| rng.random_range(0.0..3.0));
+        Dataset::new(inputs, targets).expect("finite examples")
+    }
+
+    fn relative_difference(a: &DVector<f64>, b: &DVector<f64>) -> f64 {
+        (a - b).norm() / a.norm().max(b.norm())
+    }
+
+    #[test]
+    fn sparse_and_dense_paths_give_the_same_loss_and_gradient() {
+        for (data, n_hidden) in [(one_hot_data(500, 138, 13, 1), 20), (sparse_valued_data(200, 40, 2), 6)] {
+            let sparse = data.sparse_inputs().expect("sparse inputs get a sparse view");
+            for seed in 0..4 {
+                let mut rng = ChaCha8Rng::seed_from_u64(seed);
+                let mut mlp = Mlp::new(data.n_inputs(), n_hidden, &mut rng).expect("valid sizes");
+                if seed >= 2 {
+                    // Far from the initial scale, with saturated units.
+                    let weights = DVector::from_fn(mlp.n_parameters(), |_, _| rng.random_range(-3.0..3.0));
+                    mlp.set_parameters(&weights).expect("right length");
+                }
+                let (dense_loss, dense_gradient) = mlp.dense_loss_and_gradient(&data);
+                let (sparse_loss, sparse_gradient) = mlp.sparse_loss_and_gradient(&data, sparse);
+                assert!((sparse_loss - dense_loss).abs() <= 1e-12 * dense_loss, "{sparse_loss} vs {dense_loss}");
+                let difference = relative_difference(&sparse_gradient, &dense_gradient);
+                assert!(difference <= 1e-12, "relative gradient difference {difference:e} with seed {seed}");
+                // Entry by entry too, relative to the largest entry: no parameter is off.
+                let scale = dense_gradient.amax();
+                for (i, (s, d)) in sparse_gradient.iter().zip(dense_gradient.iter()).enumerate() {
+                    assert!((s - d).abs() <= 1e-12 * scale, "parameter {i}: {s} vs {d}");
+                }
+                // The trait method takes the sparse path on these data.
+                let (loss, gradient) = mlp.loss_and_gradient(&data);
+                assert_eq!(loss.to_bits(), sparse_loss.to_bits());
+                assert_eq!(gradient, sparse_gradient);
+            }
+        }
+    }
+
+    #[test]
+    fn sparse_loss_is_the_error_of_the_predictions_bit_for_bit() {
+        let data = one_hot_data(300, 138, 14, 3);
+        let mlp = Mlp::new(138, 20, &mut ChaCha8Rng::seed_from_u64(4)).expect("valid sizes");
+        let predicted = mean_squared_error(&mlp.predict(data.inputs()), data.targets());
+        assert_eq!(mlp.loss(&data).to_bits(), predicted.to_bits());
+        assert_eq!(mlp.loss_and_gradient(&data).0.to_bits(), predicted.to_bits());
+    }
+
+    #[test]
+    fn gradient_matches_central_differences_on_sparse_inputs() {
+        for (seed, data) in [one_hot_data(40, 30, 4, 5), sparse_valued_data(40, 30, 6)].into_iter().enumerate() {
+            assert!(data.sparse_inputs().is_some());
+            let mut rng = ChaCha8Rng::seed_from_u64(seed as u64);
+            let mut mlp = Mlp::new(30, 5, &mut rng).expect("valid sizes");
+            let weights = DVector::from_fn(mlp.n_parameters(), |_, _| rng.random_range(-2.0..2.0));
+            mlp.set_parameters(&weights).expect("right length");
+            let error = gradient_relative_error(&mut mlp, &data);
+            assert!(error < 1e-5, "relative gradient error {error:e} on data set {seed}");
+        }
+    }
+
+    #[test]
+    fn training_on_sparse_inputs_is_deterministic() {
+        let data = one_hot_data(200, 138, 13, 7);
+        let stop = StopConditions { max_epochs: 30, goal: 0.0, min_gradient: 0.0, max_time: None };
+        let trained = || {
+            let mut mlp = Mlp::new(138, 20, &mut ChaCha8Rng::seed_from_u64(8)).expect("valid sizes");
+            let report =
+                train(&mut mlp, &data, &mut Scg::new(ScgConfig::default()), &stop, &mut NoObserver).expect("trains");
+            assert!(report.final_error < report.initial_error);
+            mlp.parameters().iter().map(|v| v.to_bits()).collect::<Vec<_>>()
+        };
+        assert_eq!(trained(), trained());
     }
 
     #[test]
@@ -308,5 +512,54 @@ mod tests {
         let mut rng = ChaCha8Rng::seed_from_u64(0);
         assert_eq!(Mlp::new(3, 0, &mut rng), Err(ModelError::ZeroSize("hidden unit")));
         assert_eq!(Mlp::new(0, 3, &mut rng), Err(ModelError::ZeroSize("input")));
+    }
+}
+
+#[cfg(test)]
+mod timing_tmp {
+    use super::*;
+    use rand::SeedableRng;
+    use rand_chacha::ChaCha8Rng;
+    use std::time::Instant;
+
+    #[test]
+    #[ignore = "timing"]
+    fn time_paths() {
+        let mut rng = ChaCha8Rng::seed_from_u64(1);
+        let n = 5000;
+        let mut inputs = DMatrix::zeros(n, 138);
+        for row in 0..n {
+            for slot in 0..6 {
+                let base = slot * 23;
+                inputs[(row, base + rng.random_range(0..4))] = 1.0;
+                inputs[(row, base + 4 + rng.random_range(0..8))] = 1.0;
+                inputs[(row, base + 12 + rng.random_range(0..11))] = 1.0;
+            }
+        }
+        let targets = DVector::from_fn(n, |_, _| rng.random_range(0.0..6.0));
+        let data = Dataset::new(inputs, targets).expect("finite");
+        let mlp = Mlp::new(138, 20, &mut rng).expect("valid");
+        let sparse = data.sparse_inputs().expect("sparse");
+        let time = |f: &dyn Fn() -> f64| {
+            let mut best = f64::INFINITY;
+            let mut sink = 0.0;
+            for _ in 0..300 {
+                let t = Instant::now();
+                sink += f();
+                best = best.min(t.elapsed().as_secs_f64());
+            }
+            assert!(sink.is_finite());
+            best * 1e3
+        };
+        let dense = time(&|| mlp.dense_loss_and_gradient(&data).0);
+        let sparse_t = time(&|| mlp.sparse_loss_and_gradient(&data, sparse).0);
+        let hidden = time(&|| mlp.sparse_hidden(sparse.by_row())[0]);
+        let products = time(&|| {
+            crate::network::model::sparse_per_row_products(&mlp.input_weights.transpose(), sparse.by_row())[0]
+        });
+        let loss = time(&|| mlp.loss(&data));
+        eprintln!(
+            "min ms: dense {dense:.3} sparse {sparse_t:.3} sparse_hidden {hidden:.3} products {products:.3} loss {loss:.3}"
+        );
     }
 }

@@ -7,7 +7,7 @@ use std::fmt;
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 
-use super::dataset::{Dataset, mean_squared_error};
+use super::dataset::{Dataset, SparseRows, mean_squared_error};
 use super::mlp::Mlp;
 use super::rbf::Rbf;
 
@@ -200,13 +200,16 @@ impl From<Rbf> for Model {
 }
 
 /// The logistic sigmoid g(x) = 1 / (1 + e^−x) of Eq. 4.8, without overflow for large |x|.
+///
+/// Both halves need e^−|x| (e^−x for x ≥ 0, e^x below), so it is computed once and only the
+/// numerator depends on the sign: the compiler can then select instead of branching, which
+/// matters because training feeds it pre-activations of either sign in no predictable order.
+/// The result is the same bit for bit as the two-branch form 1 / (1 + e^−x) and
+/// e^x / (1 + e^x) that saved networks were trained with.
 pub(crate) fn sigmoid(x: f64) -> f64 {
-    if x >= 0.0 {
-        1.0 / (1.0 + (-x).exp())
-    } else {
-        let e = x.exp();
-        e / (1.0 + e)
-    }
+    let e = (-x.abs()).exp();
+    let numerator = if x >= 0.0 { 1.0 } else { e };
+    numerator / (1.0 + e)
 }
 
 /// softplus(x) = ln(1 + e^x): the output activation that keeps distances ≥ 0 for A*.
@@ -245,6 +248,73 @@ pub(crate) fn per_row_products(weights: &DMatrix<f64>, inputs: &DMatrix<f64>) ->
         }
     }
     products
+}
+
+/// [`per_row_products`] for inputs given as their non-zero entries, with the weights stored
+/// the other way round: `weights_by_input` is `n_outputs × n_inputs`, column k the weights
+/// out of input k, so that each non-zero input adds one contiguous column.
+///
+/// Entry (j, i) is computed with the same operations in the same order as there (from 0,
+/// adding input · weight over the non-zero inputs in ascending k), so the result is the same
+/// bit for bit as `per_row_products(&weights_by_input.transpose(), dense inputs)`, and
+/// training on sparse inputs sees exactly the hidden values that prediction computes.
+///
+/// The MLP's sparse gradient uses it too, with the deltas for weights and the inputs taken
+/// column by column.
+///
+/// # Panics
+///
+/// If an input column is not below `weights_by_input.ncols()`.
+pub(crate) fn sparse_per_row_products(weights_by_input: &DMatrix<f64>, inputs: &SparseRows) -> DMatrix<f64> {
+    let n_outputs = weights_by_input.nrows();
+    let mut products = DMatrix::zeros(n_outputs, inputs.n_rows());
+    if n_outputs == 0 {
+        return products;
+    }
+    let weights = weights_by_input.as_slice();
+    for (row_products, (cols, vals)) in products.as_mut_slice().chunks_exact_mut(n_outputs).zip(inputs.rows()) {
+        // Outputs in blocks small enough for their sums to stay in registers while the row's
+        // inputs go by, rather than each input reading and writing every sum in memory.
+        let mut start = 0;
+        let mut wide = row_products.chunks_exact_mut(8);
+        for block in &mut wide {
+            sum_block::<8>(block, start, n_outputs, weights, cols, vals);
+            start += block.len();
+        }
+        let mut narrow = wide.into_remainder().chunks_exact_mut(4);
+        for block in &mut narrow {
+            sum_block::<4>(block, start, n_outputs, weights, cols, vals);
+            start += block.len();
+        }
+        let rest = narrow.into_remainder();
+        for (j, product) in rest.iter_mut().enumerate() {
+            for (&col, &input) in cols.iter().zip(vals) {
+                *product += input * weights[col * n_outputs + start + j];
+            }
+        }
+    }
+    products
+}
+
+/// One block of [`sparse_per_row_products`], `WIDTH` long (a constant, so that the sums can
+/// live in registers): `block[j] = Σ input · weight(col, start + j)`, from 0 in input order.
+#[inline(always)]
+fn sum_block<const WIDTH: usize>(
+    block: &mut [f64],
+    start: usize,
+    n_outputs: usize,
+    weights: &[f64],
+    cols: &[usize],
+    vals: &[f64],
+) {
+    let mut sums = [0.0; WIDTH];
+    for (&col, &input) in cols.iter().zip(vals) {
+        let offset = col * n_outputs + start;
+        for (sum, weight) in sums.iter_mut().zip(&weights[offset..offset + WIDTH]) {
+            *sum += input * weight;
+        }
+    }
+    block.copy_from_slice(&sums);
 }
 
 /// Checks a stored parameter vector's length.
@@ -286,6 +356,41 @@ pub(crate) mod testing {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use rand::{RngExt, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    #[test]
+    fn sparse_products_are_the_dense_products_bit_for_bit() {
+        let mut rng = ChaCha8Rng::seed_from_u64(1);
+        // Mostly zeros, and the non-zero values not all 1 so that the multiplication counts.
+        let inputs =
+            DMatrix::from_fn(50, 30, |_, _| if rng.random_bool(0.1) { rng.random_range(-2.0..2.0) } else { 0.0 });
+        let data = Dataset::new(inputs, DVector::zeros(50)).expect("finite examples");
+        let weights = DMatrix::from_fn(30, 7, |_, _| rng.random_range(-1.0..1.0));
+        let dense = per_row_products(&weights, data.inputs());
+        let sparse =
+            sparse_per_row_products(&weights.transpose(), data.sparse_inputs().expect("a tenth non-zero").by_row());
+        let bits = |m: &DMatrix<f64>| m.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&sparse), bits(&dense));
+    }
+
+    #[test]
+    fn sigmoid_is_the_two_branch_form_bit_for_bit() {
+        let two_branch = |x: f64| {
+            if x >= 0.0 {
+                1.0 / (1.0 + (-x).exp())
+            } else {
+                let e = x.exp();
+                e / (1.0 + e)
+            }
+        };
+        let mut rng = ChaCha8Rng::seed_from_u64(2);
+        let extremes = [0.0, -0.0, 1e-300, -1e-300, 36.0, -36.0, 745.0, -745.0, 800.0, -800.0, f64::MAX, f64::MIN];
+        let random = (0..100_000).map(|_| rng.random_range(-40.0..40.0));
+        for x in extremes.into_iter().chain([f64::INFINITY, f64::NEG_INFINITY]).chain(random) {
+            assert_eq!(sigmoid(x).to_bits(), two_branch(x).to_bits(), "sigmoid({x:e})");
+        }
+    }
 
     #[test]
     fn activations_are_stable_at_the_extremes() {
