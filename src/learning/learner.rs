@@ -112,6 +112,9 @@ pub struct StepOutcome {
     pub sigma: f64,
 }
 
+/// The network's distance of each state pair seen so far, for one task.
+type PairCache = HashMap<(WorldState, usize), f64>;
+
 /// The distance targets gathered so far, one per distinct network input.
 #[derive(Debug, Clone, Default)]
 struct TargetSet {
@@ -158,7 +161,7 @@ pub struct Learner {
     greedy: HashMap<String, (u64, Plan)>,
     /// Per task, the network's distances of the pairs seen so far, valid for one version:
     /// exploration asks for the same pairs step after step while the network is unchanged.
-    means: HashMap<String, (u64, HashMap<(WorldState, usize), f64>)>,
+    means: HashMap<String, (u64, PairCache)>,
     /// Improvements that failed verification: (task, policy, network version).
     failed_attempts: HashSet<(String, Vec<Action>, u64)>,
     counters: Counters,

@@ -551,6 +551,11 @@ mod timing_tmp {
             assert!(sink.is_finite());
             best * 1e3
         };
+        if std::env::var("ONLY_SPARSE").is_ok() {
+            let t = time(&|| mlp.sparse_loss_and_gradient(&data, sparse).0);
+            eprintln!("min ms: sparse {t:.3}");
+            return;
+        }
         let dense = time(&|| mlp.dense_loss_and_gradient(&data).0);
         let sparse_t = time(&|| mlp.sparse_loss_and_gradient(&data, sparse).0);
         let hidden = time(&|| mlp.sparse_hidden(sparse.by_row())[0]);

@@ -276,21 +276,24 @@ pub(crate) fn sparse_per_row_products(weights_by_input: &DMatrix<f64>, inputs: &
         // Outputs in blocks small enough for their sums to stay in registers while the row's
         // inputs go by, rather than each input reading and writing every sum in memory.
         let mut start = 0;
-        let mut wide = row_products.chunks_exact_mut(8);
+        let mut wide = row_products.chunks_exact_mut(16);
         for block in &mut wide {
+            sum_block::<16>(block, start, n_outputs, weights, cols, vals);
+            start += block.len();
+        }
+        let mut medium = wide.into_remainder().chunks_exact_mut(8);
+        for block in &mut medium {
             sum_block::<8>(block, start, n_outputs, weights, cols, vals);
             start += block.len();
         }
-        let mut narrow = wide.into_remainder().chunks_exact_mut(4);
+        let mut narrow = medium.into_remainder().chunks_exact_mut(4);
         for block in &mut narrow {
             sum_block::<4>(block, start, n_outputs, weights, cols, vals);
             start += block.len();
         }
-        let rest = narrow.into_remainder();
-        for (j, product) in rest.iter_mut().enumerate() {
-            for (&col, &input) in cols.iter().zip(vals) {
-                *product += input * weights[col * n_outputs + start + j];
-            }
+        for block in narrow.into_remainder().chunks_exact_mut(1) {
+            sum_block::<1>(block, start, n_outputs, weights, cols, vals);
+            start += 1;
         }
     }
     products
