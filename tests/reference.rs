@@ -10,7 +10,7 @@ use std::path::PathBuf;
 
 use imitate::task::Task;
 use imitate::task::catalog::Catalog;
-use imitate::world::{Observation, Relation};
+use imitate::world::{Features, Observation, Relation};
 
 fn reference_dir() -> Option<PathBuf> {
     let dir = std::env::var_os("IMITATE_REFERENCE_DIR")
@@ -96,27 +96,22 @@ fn relations(observation: &Observation) -> BTreeSet<(String, String)> {
     set
 }
 
-fn demo_objects(task: &Task) -> BTreeSet<(String, String, String)> {
-    let first = &task.demonstration.states()[0];
-    first
-        .objects()
-        .iter()
-        .map(|o| {
-            let f = |a| o.features.get(a).unwrap_or("?").to_owned();
-            (o.name.clone(), f("color"), f("texture"))
+/// (name, colour, texture) of each object, as the original's files list them.
+fn triples<'a>(objects: impl Iterator<Item = (&'a str, &'a Features)>) -> BTreeSet<(String, String, String)> {
+    objects
+        .map(|(name, features)| {
+            let f = |a| features.get(a).unwrap_or("?").to_owned();
+            (name.to_owned(), f("color"), f("texture"))
         })
         .collect()
 }
 
+fn demo_objects(task: &Task) -> BTreeSet<(String, String, String)> {
+    triples(task.demonstration.states()[0].objects().iter().map(|o| (o.name.as_str(), &o.features)))
+}
+
 fn env_objects(task: &Task) -> BTreeSet<(String, String, String)> {
-    task.environment
-        .objects()
-        .iter()
-        .map(|o| {
-            let f = |a| o.features.get(a).unwrap_or("?").to_owned();
-            (o.name.clone(), f("color"), f("texture"))
-        })
-        .collect()
+    triples(task.environment.objects().iter().map(|o| (o.name.as_str(), &o.features)))
 }
 
 fn assert_same_demo(reference: &RefDemo, task: &Task) {

@@ -1,11 +1,9 @@
 //! `imitate tasks`: the catalog.
 
 use clap::{Args, ValueEnum};
-use serde::Serialize;
 
 use imitate::task::catalog::Catalog;
-use imitate::task::{Task, TaskSet};
-use imitate::world::ObjectSpec;
+use imitate::task::{Task, TaskSet, TaskSummary};
 
 use super::{CliError, print_json};
 
@@ -29,17 +27,6 @@ pub struct TasksArgs {
     json: bool,
 }
 
-#[derive(Serialize)]
-struct TaskRow<'a> {
-    id: &'a str,
-    set: TaskSet,
-    kind: imitate::task::TaskKind,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    case: Option<u8>,
-    objects: &'a [ObjectSpec],
-    demonstration_length: usize,
-}
-
 pub fn run(args: &TasksArgs) -> Result<(), CliError> {
     let catalog = Catalog::builtin();
     let wanted = match args.set {
@@ -52,17 +39,7 @@ pub fn run(args: &TasksArgs) -> Result<(), CliError> {
     };
     let tasks: Vec<&Task> = catalog.tasks().iter().filter(|t| wanted.is_none_or(|s| t.set == s)).collect();
     if args.json {
-        let rows: Vec<TaskRow> = tasks
-            .iter()
-            .map(|t| TaskRow {
-                id: &t.id,
-                set: t.set,
-                kind: t.kind,
-                case: t.case,
-                objects: t.environment.objects(),
-                demonstration_length: t.demonstration.len(),
-            })
-            .collect();
+        let rows: Vec<TaskSummary> = tasks.iter().map(|t| TaskSummary::from(*t)).collect();
         return print_json(&rows);
     }
     say!("{:<20} {:<13} {:<22} {:>6}  objects (imitator's features)", "id", "set", "kind", "states");

@@ -4,12 +4,10 @@ use axum::extract::{Path, State};
 use axum::http::Uri;
 use axum::routing::get;
 use axum::{Json, Router};
-use serde::Serialize;
 use serde_json::{Value, json};
 
 use super::{ApiError, AppState};
-use crate::task::{Task, TaskKind, TaskSet};
-use crate::world::ObjectSpec;
+use crate::task::{Task, TaskSummary};
 
 pub(super) fn router() -> Router<AppState> {
     Router::new()
@@ -23,32 +21,8 @@ async fn healthz() -> Json<Value> {
     Json(json!({ "status": "ok" }))
 }
 
-#[derive(Serialize)]
-struct CatalogRow<'a> {
-    id: &'a str,
-    set: TaskSet,
-    kind: TaskKind,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    case: Option<u8>,
-    objects: &'a [ObjectSpec],
-    demonstration_length: usize,
-}
-
-impl<'a> From<&'a Task> for CatalogRow<'a> {
-    fn from(t: &'a Task) -> Self {
-        Self {
-            id: &t.id,
-            set: t.set,
-            kind: t.kind,
-            case: t.case,
-            objects: t.environment.objects(),
-            demonstration_length: t.demonstration.len(),
-        }
-    }
-}
-
-async fn list_catalog(State(state): State<AppState>) -> Json<Vec<CatalogRow<'static>>> {
-    Json(state.catalog().tasks().iter().map(CatalogRow::from).collect())
+async fn list_catalog(State(state): State<AppState>) -> Json<Vec<TaskSummary<'static>>> {
+    Json(state.catalog().tasks().iter().map(TaskSummary::from).collect())
 }
 
 async fn get_catalog_task(

@@ -236,6 +236,37 @@ pub struct Task {
     pub reward: RewardSpec,
 }
 
+/// One line of a catalog listing: what `imitate tasks --json` and `GET /v1/catalog` show.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TaskSummary<'a> {
+    /// The task id.
+    pub id: &'a str,
+    /// The catalog set.
+    pub set: TaskSet,
+    /// The kind of task.
+    pub kind: TaskKind,
+    /// For evaluation instances: the case they test.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub case: Option<u8>,
+    /// The imitator's objects.
+    pub objects: &'a [crate::world::ObjectSpec],
+    /// How many observed states the demonstration has.
+    pub demonstration_length: usize,
+}
+
+impl<'a> From<&'a Task> for TaskSummary<'a> {
+    fn from(t: &'a Task) -> Self {
+        Self {
+            id: &t.id,
+            set: t.set,
+            kind: t.kind,
+            case: t.case,
+            objects: t.environment.objects(),
+            demonstration_length: t.demonstration.len(),
+        }
+    }
+}
+
 impl Task {
     /// A validated task: the demonstration has at least two states, refers only to objects
     /// of the imitator's environment, and the reward names only objects that exist.
