@@ -2,7 +2,7 @@
 //! (one state pair, and a successor set of 64 as A* asks for it) and SCG epochs per second on
 //! 5,000 examples, for an MLP (138 inputs = 2 sides × 3 objects × (4 + 8 + 11), 20 hidden
 //! units) and an RBF network with 20 centres; the MLP also on 1,000 examples, the size of an
-//! early curriculum step. The examples are real one-hot pair encodings (about 16 ones in 138),
+//! early curriculum step. The examples are real one-hot pair encodings (about 17 ones in 138),
 //! the sparsity that MLP training exploits.
 //!
 //! `cargo bench --bench network`. Criterion's "thrpt" line is state pairs per second for the

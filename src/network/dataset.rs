@@ -58,8 +58,8 @@ pub struct Dataset {
 /// The non-zero inputs of a data set twice over: by example for the forward pass, and by
 /// input for the input-weight gradient, which sums over the examples in which an input is on.
 ///
-/// One-hot state-pair encodings have about 16 ones in 138 inputs, so a network that visits
-/// only these does a tenth of the multiplications of a dense matrix product.
+/// One-hot state-pair encodings have a dozen or so ones in 138 inputs, so a network that
+/// visits only these does a tenth of the multiplications of a dense matrix product.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct SparseInputs {
     by_row: SparseRows,
@@ -98,10 +98,14 @@ pub(crate) struct SparseRows {
     /// run in the same order as over the dense row.
     cols: Vec<usize>,
     vals: Vec<f64>,
+    /// Whether every entry is exactly 1, as in one-hot encodings, so that products with the
+    /// entries can be skipped without changing a bit.
+    all_ones: bool,
 }
 
 impl SparseRows {
     /// The non-zero entries of `matrix`.
+    #[expect(clippy::float_cmp, reason = "only exactly 1 leaves a product unchanged")]
     fn of(matrix: &DMatrix<f64>) -> Self {
         let mut row_starts = Vec::with_capacity(matrix.nrows() + 1);
         let (mut cols, mut vals) = (Vec::new(), Vec::new());
@@ -115,7 +119,13 @@ impl SparseRows {
             }
             row_starts.push(cols.len());
         }
-        Self { row_starts, cols, vals }
+        let all_ones = vals.iter().all(|v| *v == 1.0);
+        Self { row_starts, cols, vals, all_ones }
+    }
+
+    /// Whether every non-zero entry is exactly 1.
+    pub(crate) fn all_ones(&self) -> bool {
+        self.all_ones
     }
 
     /// The number of rows.
@@ -255,6 +265,7 @@ mod tests {
             rows.rows().map(|(cols, vals)| (cols.to_vec(), vals.to_vec())).collect()
         };
         assert_eq!(sparse.by_row().n_rows(), 3);
+        assert!(!sparse.by_row().all_ones());
         assert_eq!(
             listed(sparse.by_row()),
             vec![(vec![2, 7], vec![1.0, -0.5]), (vec![], vec![]), (vec![0], vec![3.0])]
@@ -274,6 +285,7 @@ mod tests {
         let quarter = Dataset::from_rows(&[vec![1.0, 0.0, 0.0, 0.0]], &[0.0]).expect("valid examples");
         assert!(quarter.sparse_inputs().is_none());
         let below = Dataset::from_rows(&[vec![1.0, 0.0, 0.0, 0.0, 0.0]], &[0.0]).expect("valid examples");
-        assert!(below.sparse_inputs().is_some());
+        let one_hot = below.sparse_inputs().expect("one in five non-zero");
+        assert!(one_hot.by_row().all_ones() && one_hot.by_column().all_ones());
     }
 }

@@ -166,23 +166,28 @@ impl Mlp {
         let predictions = net.map(softplus);
         let loss = mean_squared_error(&predictions, data.targets());
 
-        let mut hidden_bias_gradient = DVector::<f64>::zeros(n_hidden);
-        let mut output_weight_gradient = DVector::<f64>::zeros(n_hidden);
+        let mut hidden_bias_gradient = vec![0.0; n_hidden];
+        let mut output_weight_gradient = vec![0.0; n_hidden];
         let mut output_bias_gradient = 0.0;
         // One column per example, as `hidden`.
         let mut hidden_delta = DMatrix::<f64>::zeros(n_hidden, data.n_examples());
         let examples =
             hidden.as_slice().chunks_exact(n_hidden).zip(hidden_delta.as_mut_slice().chunks_exact_mut(n_hidden));
-        for (example, (activations, deltas)) in examples.enumerate() {
+        let outputs = predictions.iter().zip(net.iter()).zip(data.targets().iter());
+        for ((activations, deltas), ((prediction, net), target)) in examples.zip(outputs) {
             // The same expressions as the dense path, so the two differ only in summation order.
-            let residual = predictions[example] - data.targets()[example];
-            let output_delta = 2.0 * residual / n_examples * sigmoid(net[example]);
+            let residual = prediction - target;
+            let output_delta = 2.0 * residual / n_examples * sigmoid(*net);
             output_bias_gradient += output_delta;
-            let units = deltas.iter_mut().zip(activations).zip(self.output_weights.iter());
-            for (j, ((delta, &activation), &output_weight)) in units.enumerate() {
-                output_weight_gradient[j] += output_delta * activation;
+            let units = deltas
+                .iter_mut()
+                .zip(activations)
+                .zip(self.output_weights.as_slice())
+                .zip(output_weight_gradient.iter_mut().zip(hidden_bias_gradient.iter_mut()));
+            for (((delta, &activation), &output_weight), (output_weight_gradient, hidden_bias_gradient)) in units {
+                *output_weight_gradient += output_delta * activation;
                 *delta = output_delta * output_weight * (activation * (1.0 - activation));
-                hidden_bias_gradient[j] += *delta;
+                *hidden_bias_gradient += *delta;
             }
         }
         // n_hidden × n_inputs, column k the gradient of the weights out of input k; transposed
@@ -512,59 +517,5 @@ mod tests {
         let mut rng = ChaCha8Rng::seed_from_u64(0);
         assert_eq!(Mlp::new(3, 0, &mut rng), Err(ModelError::ZeroSize("hidden unit")));
         assert_eq!(Mlp::new(0, 3, &mut rng), Err(ModelError::ZeroSize("input")));
-    }
-}
-
-#[cfg(test)]
-mod timing_tmp {
-    use super::*;
-    use rand::SeedableRng;
-    use rand_chacha::ChaCha8Rng;
-    use std::time::Instant;
-
-    #[test]
-    #[ignore = "timing"]
-    fn time_paths() {
-        let mut rng = ChaCha8Rng::seed_from_u64(1);
-        let n = 5000;
-        let mut inputs = DMatrix::zeros(n, 138);
-        for row in 0..n {
-            for slot in 0..6 {
-                let base = slot * 23;
-                inputs[(row, base + rng.random_range(0..4))] = 1.0;
-                inputs[(row, base + 4 + rng.random_range(0..8))] = 1.0;
-                inputs[(row, base + 12 + rng.random_range(0..11))] = 1.0;
-            }
-        }
-        let targets = DVector::from_fn(n, |_, _| rng.random_range(0.0..6.0));
-        let data = Dataset::new(inputs, targets).expect("finite");
-        let mlp = Mlp::new(138, 20, &mut rng).expect("valid");
-        let sparse = data.sparse_inputs().expect("sparse");
-        let time = |f: &dyn Fn() -> f64| {
-            let mut best = f64::INFINITY;
-            let mut sink = 0.0;
-            for _ in 0..300 {
-                let t = Instant::now();
-                sink += f();
-                best = best.min(t.elapsed().as_secs_f64());
-            }
-            assert!(sink.is_finite());
-            best * 1e3
-        };
-        if std::env::var("ONLY_SPARSE").is_ok() {
-            let t = time(&|| mlp.sparse_loss_and_gradient(&data, sparse).0);
-            eprintln!("min ms: sparse {t:.3}");
-            return;
-        }
-        let dense = time(&|| mlp.dense_loss_and_gradient(&data).0);
-        let sparse_t = time(&|| mlp.sparse_loss_and_gradient(&data, sparse).0);
-        let hidden = time(&|| mlp.sparse_hidden(sparse.by_row())[0]);
-        let products = time(&|| {
-            crate::network::model::sparse_per_row_products(&mlp.input_weights.transpose(), sparse.by_row())[0]
-        });
-        let loss = time(&|| mlp.loss(&data));
-        eprintln!(
-            "min ms: dense {dense:.3} sparse {sparse_t:.3} sparse_hidden {hidden:.3} products {products:.3} loss {loss:.3}"
-        );
     }
 }

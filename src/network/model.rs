@@ -266,6 +266,17 @@ pub(crate) fn per_row_products(weights: &DMatrix<f64>, inputs: &DMatrix<f64>) ->
 ///
 /// If an input column is not below `weights_by_input.ncols()`.
 pub(crate) fn sparse_per_row_products(weights_by_input: &DMatrix<f64>, inputs: &SparseRows) -> DMatrix<f64> {
+    // One-hot inputs are all ones, and 1 · w is w exactly: dropping the multiplication there
+    // saves a third of the inner loop's work and changes no bit.
+    if inputs.all_ones() {
+        sparse_products::<true>(weights_by_input, inputs)
+    } else {
+        sparse_products::<false>(weights_by_input, inputs)
+    }
+}
+
+/// [`sparse_per_row_products`], with `ONES` telling whether every input is 1.
+fn sparse_products<const ONES: bool>(weights_by_input: &DMatrix<f64>, inputs: &SparseRows) -> DMatrix<f64> {
     let n_outputs = weights_by_input.nrows();
     let mut products = DMatrix::zeros(n_outputs, inputs.n_rows());
     if n_outputs == 0 {
@@ -278,21 +289,21 @@ pub(crate) fn sparse_per_row_products(weights_by_input: &DMatrix<f64>, inputs: &
         let mut start = 0;
         let mut wide = row_products.chunks_exact_mut(16);
         for block in &mut wide {
-            sum_block::<16>(block, start, n_outputs, weights, cols, vals);
+            sum_block::<16, ONES>(block, start, n_outputs, weights, cols, vals);
             start += block.len();
         }
         let mut medium = wide.into_remainder().chunks_exact_mut(8);
         for block in &mut medium {
-            sum_block::<8>(block, start, n_outputs, weights, cols, vals);
+            sum_block::<8, ONES>(block, start, n_outputs, weights, cols, vals);
             start += block.len();
         }
         let mut narrow = medium.into_remainder().chunks_exact_mut(4);
         for block in &mut narrow {
-            sum_block::<4>(block, start, n_outputs, weights, cols, vals);
+            sum_block::<4, ONES>(block, start, n_outputs, weights, cols, vals);
             start += block.len();
         }
         for block in narrow.into_remainder().chunks_exact_mut(1) {
-            sum_block::<1>(block, start, n_outputs, weights, cols, vals);
+            sum_block::<1, ONES>(block, start, n_outputs, weights, cols, vals);
             start += 1;
         }
     }
@@ -302,7 +313,7 @@ pub(crate) fn sparse_per_row_products(weights_by_input: &DMatrix<f64>, inputs: &
 /// One block of [`sparse_per_row_products`], `WIDTH` long (a constant, so that the sums can
 /// live in registers): `block[j] = Σ input · weight(col, start + j)`, from 0 in input order.
 #[inline(always)]
-fn sum_block<const WIDTH: usize>(
+fn sum_block<const WIDTH: usize, const ONES: bool>(
     block: &mut [f64],
     start: usize,
     n_outputs: usize,
@@ -313,8 +324,8 @@ fn sum_block<const WIDTH: usize>(
     let mut sums = [0.0; WIDTH];
     for (&col, &input) in cols.iter().zip(vals) {
         let offset = col * n_outputs + start;
-        for (sum, weight) in sums.iter_mut().zip(&weights[offset..offset + WIDTH]) {
-            *sum += input * weight;
+        for (sum, &weight) in sums.iter_mut().zip(&weights[offset..offset + WIDTH]) {
+            *sum += if ONES { weight } else { input * weight };
         }
     }
     block.copy_from_slice(&sums);
