@@ -35,6 +35,10 @@ pub struct LearningConfig {
     pub vocabulary: FeatureVocabulary,
     /// Object slots of the network's input.
     pub max_objects: usize,
+    /// Whether the network's input has comparison blocks (same relation, same feature value
+    /// on both sides) after each object slot. Off by default: in `imitate experiment --quick
+    /// --cases 1,2` they did not help the `new` group (0.49 with, 0.61 without, 4 runs each).
+    pub comparisons: bool,
     /// The most nodes one search may expand.
     pub node_budget: usize,
 }
@@ -61,6 +65,7 @@ impl Default for LearningConfig {
             training_goal: 1e-4,
             vocabulary: FeatureVocabulary::report(),
             max_objects: 3,
+            comparisons: false,
             node_budget: PlannerConfig::default().node_budget,
         }
     }
@@ -110,7 +115,7 @@ impl LearningConfig {
 
     /// The state-pair encoder the network uses.
     pub fn encoder(&self) -> Result<PairEncoder, EncodingError> {
-        PairEncoder::new(self.vocabulary.clone(), self.max_objects)
+        Ok(PairEncoder::new(self.vocabulary.clone(), self.max_objects)?.with_comparisons(self.comparisons))
     }
 
     /// The planner's limits.

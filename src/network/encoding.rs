@@ -49,6 +49,14 @@
 //! that A* never fails on an unexpectedly large world, and it logs a warning when it drops
 //! objects.
 //!
+//! # Comparison blocks
+//!
+//! An encoder built [`PairEncoder::with_comparisons`] appends to every slot, after the
+//! internal block, `1 + attributes` entries: 1 when the object is present on both sides with
+//! the same relation, then per attribute 1 when both sides have the same value. Slot width is
+//! then `2·B + 1 + attributes` (49 with the report's vocabulary, 147 for three slots). Saved
+//! encoders without the flag have the layout above, unchanged.
+//!
 //! Any change to this layout must bump [`ENCODING_VERSION`]: saved networks record the version
 //! they were trained with and refuse to load under another.
 
@@ -218,6 +226,8 @@ impl From<FeatureVocabulary> for Vec<FeatureAttribute> {
 pub struct PairEncoder {
     vocabulary: FeatureVocabulary,
     max_objects: usize,
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    comparisons: bool,
 }
 
 /// The stored form of a [`PairEncoder`], validated on load.
@@ -225,20 +235,22 @@ pub struct PairEncoder {
 struct PairEncoderFile {
     vocabulary: FeatureVocabulary,
     max_objects: usize,
+    #[serde(default)]
+    comparisons: bool,
 }
 
 impl TryFrom<PairEncoderFile> for PairEncoder {
     type Error = EncodingError;
 
     fn try_from(file: PairEncoderFile) -> Result<Self, Self::Error> {
-        Self::new(file.vocabulary, file.max_objects)
+        Ok(Self::new(file.vocabulary, file.max_objects)?.with_comparisons(file.comparisons))
     }
 }
 
 impl Default for PairEncoder {
     /// The report's vocabulary and three object slots.
     fn default() -> Self {
-        Self { vocabulary: FeatureVocabulary::report(), max_objects: 3 }
+        Self { vocabulary: FeatureVocabulary::report(), max_objects: 3, comparisons: false }
     }
 }
 
@@ -254,7 +266,28 @@ impl PairEncoder {
         if max_objects == 0 {
             return Err(EncodingError::NoSlots);
         }
-        Ok(Self { vocabulary, max_objects })
+        Ok(Self { vocabulary, max_objects, comparisons: false })
+    }
+
+    /// The same encoder with (or without) a comparison block after each slot: whether the
+    /// object's relation, and each attribute's value, are the same on both sides.
+    ///
+    /// The one-hot blocks alone leave a network nothing to go on for a feature value it never
+    /// saw in training; "same relation" and "same colour" are relations between the two
+    /// sides that do not depend on the values, so what is learned about them carries over.
+    pub fn with_comparisons(mut self, comparisons: bool) -> Self {
+        self.comparisons = comparisons;
+        self
+    }
+
+    /// Whether each slot ends with a comparison block.
+    pub fn comparisons(&self) -> bool {
+        self.comparisons
+    }
+
+    /// Width of a slot's comparison block: 1 + attributes, or 0 without comparisons.
+    pub fn comparison_width(&self) -> usize {
+        if self.comparisons { 1 + self.vocabulary.attributes().len() } else { 0 }
     }
 
     /// The feature vocabulary.
@@ -274,7 +307,7 @@ impl PairEncoder {
 
     /// Width of one slot: observed block then internal block.
     pub fn slot_width(&self) -> usize {
-        2 * self.object_width()
+        2 * self.object_width() + self.comparison_width()
     }
 
     /// Width of the whole input vector.
@@ -377,6 +410,18 @@ impl PairEncoder {
         for (slot_idx, slot) in slots.iter().enumerate() {
             self.write_side(self.observed_offset(slot_idx), slot.observed, &mut set_one);
             self.write_side(self.internal_offset(slot_idx), slot.internal, &mut set_one);
+            if let (true, Some(o), Some(i)) = (self.comparisons, slot.observed, slot.internal) {
+                let offset = self.internal_offset(slot_idx) + self.object_width();
+                if o.relation == i.relation {
+                    set_one(offset);
+                }
+                for (k, attribute) in self.vocabulary.attributes().iter().enumerate() {
+                    let value = o.features.get(&attribute.name);
+                    if value.is_some() && value == i.features.get(&attribute.name) {
+                        set_one(offset + 1 + k);
+                    }
+                }
+            }
         }
     }
 
@@ -528,6 +573,33 @@ mod tests {
         for index in [ABSENT_OFFSET, 23 + 1, 46 + 1, 69 + ABSENT_OFFSET] {
             assert!(set.contains(&index), "{index} not set in {set:?}");
         }
+    }
+
+    #[test]
+    fn comparison_blocks_mark_equal_relations_and_values() {
+        use crate::world::Features;
+        let encoder = PairEncoder::default().with_comparisons(true);
+        assert_eq!(encoder.slot_width(), 49);
+        assert_eq!(encoder.width(), 147);
+        let object = |relation, texture: &str| ObservedObject {
+            name: "ObjA".into(),
+            features: Features::new([("color", "GREEN"), ("texture", texture)]),
+            relation,
+        };
+        let observed = Observation::new(vec![object(Relation::Next, "PAPER")]);
+        let internal = Observation::new(vec![object(Relation::Next, "COTTON")]);
+        let input = encoder.encode(&observed, &internal).expect("fits");
+        let block = 2 * encoder.object_width();
+        assert_eq!(&input.as_slice()[block..block + 3], &[1.0, 1.0, 0.0], "same relation, same colour, other texture");
+        let away = Observation::new(vec![object(Relation::Away, "PAPER")]);
+        let input = encoder.encode(&observed, &away).expect("fits");
+        assert_eq!(&input.as_slice()[block..block + 3], &[0.0, 1.0, 1.0]);
+        let round_trip: PairEncoder =
+            serde_json::from_str(&serde_json::to_string(&encoder).expect("json")).expect("parse");
+        assert_eq!(round_trip, encoder);
+        let plain: PairEncoder =
+            serde_json::from_str(&serde_json::to_string(&PairEncoder::default()).expect("json")).expect("parse");
+        assert!(!plain.comparisons());
     }
 
     #[test]
