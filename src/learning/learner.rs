@@ -287,6 +287,13 @@ impl Learner {
             let previous = self.learned.get(&task.id).cloned();
             self.remember(task, explored_reward, &explored);
             outcome.verified = self.improve()?;
+            tracing::debug!(
+                task = %task.id,
+                expected_reward,
+                explored_reward,
+                verified = outcome.verified,
+                "better policy found"
+            );
             if !outcome.verified {
                 match previous {
                     Some(p) => self.learned.insert(task.id.clone(), p),
