@@ -1,26 +1,10 @@
 //! The command line as a user runs it: the real binary, its output and its exit code.
 
-use std::process::{Command, Output};
+mod common;
+
+use common::{fails_with, imitate, json};
 
 use serde_json::Value;
-
-fn imitate(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_imitate")).args(args).output().expect("the binary runs")
-}
-
-fn json(args: &[&str]) -> Value {
-    let out = imitate(args);
-    assert!(out.status.success(), "{args:?}: {}", String::from_utf8_lossy(&out.stderr));
-    serde_json::from_slice(&out.stdout).expect("JSON on stdout")
-}
-
-fn fails_with(args: &[&str], message: &str) {
-    let out = imitate(args);
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(1), "{args:?}: {stderr}");
-    assert!(stderr.contains(message), "{args:?}: expected {message:?} in {stderr:?}");
-    assert!(!stderr.contains("panicked"), "{stderr}");
-}
 
 #[test]
 fn tasks_lists_every_set_with_the_documented_fields() {

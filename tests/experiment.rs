@@ -1,12 +1,12 @@
 //! `imitate experiment` as a user runs it, on a small protocol that still runs both phases
 //! and every evaluation group.
 
-use std::path::Path;
-use std::process::{Command, Output};
+mod common;
 
-fn imitate(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_imitate")).args(args).output().expect("the binary runs")
-}
+use common::imitate;
+
+use std::path::Path;
+use std::process::Output;
 
 /// A protocol small enough for a debug build: one case, one run, short phases.
 const SMALL: &str = r#"{

@@ -1,27 +1,13 @@
 //! `imitate net fit` and `imitate net predict` as a user runs them: the real binary, its
 //! output, the file it writes and its exit code.
 
+mod common;
+
+use common::{fails_with, imitate, json};
+
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
 use serde_json::Value;
-
-fn imitate(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_imitate")).args(args).output().expect("the binary runs")
-}
-
-fn json(args: &[&str]) -> Value {
-    let out = imitate(args);
-    assert!(out.status.success(), "{args:?}: {}", String::from_utf8_lossy(&out.stderr));
-    serde_json::from_slice(&out.stdout).expect("JSON on stdout")
-}
-
-fn fails_with(args: &[&str], message: &str) {
-    let out = imitate(args);
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(!out.status.success(), "{args:?} succeeded");
-    assert!(stderr.contains(message), "{args:?}: expected {message:?} in {stderr}");
-}
 
 fn path_str(path: &Path) -> &str {
     path.to_str().expect("temporary paths are UTF-8")
