@@ -36,8 +36,9 @@ pub struct LearningConfig {
     /// Object slots of the network's input.
     pub max_objects: usize,
     /// Whether the network's input has comparison blocks (same relation, same feature value
-    /// on both sides) after each object slot. Off by default: in `imitate experiment --quick
-    /// --cases 1,2` they did not help the `new` group (0.49 with, 0.61 without, 4 runs each).
+    /// on both sides) after each object slot. Off by default until a full comparison: with
+    /// 300-step windows, 4 runs of cases 1 and 2 gave 0.49 with and 0.61 without on the `new`
+    /// group, and 4 runs of all three cases gave 0.56 with and 0.52 without (within noise).
     pub comparisons: bool,
     /// The most nodes one search may expand.
     pub node_budget: usize,
