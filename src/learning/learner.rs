@@ -18,7 +18,7 @@
 
 use std::collections::{BTreeMap, HashMap, HashSet};
 
-use rand::SeedableRng;
+use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 
@@ -261,7 +261,8 @@ impl Learner {
             _ => HashMap::new(),
         };
         let mut mean = ObservedDistance::with_cache(task, &self.network, cache);
-        let mut sampled = SampledDistance::new(&mut mean, sigma, &mut self.rng);
+        let search_sigma = if self.config.spread_sigma { sigma * self.rng.random::<f64>() } else { sigma };
+        let mut sampled = SampledDistance::new(&mut mean, search_sigma, &mut self.rng);
         let explored = imitation.plan_with(&mut sampled, &self.config.planner());
         self.means.insert(task.id.clone(), (self.version, mean.into_cache()));
         let explored = explored?;
