@@ -10,7 +10,6 @@ use serde::Serialize;
 use crate::distance::DistanceFunction;
 use crate::planner::{Imitation, ImitationError, PlannerConfig};
 use crate::task::Task;
-use crate::task::best::best_reward;
 use crate::task::catalog::Catalog;
 use crate::task::{ExecuteError, TaskSet};
 use crate::world::AgentSpec;
@@ -123,7 +122,7 @@ pub fn evaluate_task(
     let execution = task
         .execute(agent, &plan.actions)
         .map_err(|source| EvaluateError::Execute { task: task.id.clone(), source })?;
-    let best = best_reward(task, agent).map_err(ImitationError::from)?.reward;
+    let best = imitation.best_reward();
     let reward = execution.score.reward;
     Ok(InstanceResult {
         id: task.id.clone(),

@@ -8,7 +8,6 @@ use serde::Serialize;
 use imitate::evaluate::normalize;
 use imitate::planner::{Imitation, PlannerConfig, PolicyStep};
 use imitate::task::Score;
-use imitate::task::best::best_reward;
 
 use super::{CliError, DistanceChoice, load_agent, load_task, print_json};
 
@@ -61,7 +60,7 @@ pub fn run(args: &PlanArgs) -> Result<(), CliError> {
     let imitation = Imitation::new(&task, &agent)?;
     let plan = imitation.plan(distance.as_ref(), &PlannerConfig { node_budget: args.node_budget })?;
     let execution = task.execute(&agent, &plan.actions)?;
-    let best = best_reward(&task, &agent)?.reward;
+    let best = imitation.best_reward();
     let report = PlanReport {
         task: &task.id,
         distance: distance.name(),

@@ -148,6 +148,20 @@ impl TargetSet {
     }
 }
 
+/// The task as an imitation, checked once per task (the check is an exhaustive search).
+fn checked_imitation<'a>(
+    best_rewards: &mut HashMap<String, f64>,
+    task: &'a Task,
+    agent: &'a AgentSpec,
+) -> Result<Imitation<'a>, LearningError> {
+    if let Some(&best) = best_rewards.get(&task.id) {
+        return Ok(Imitation::checked(task, agent, best));
+    }
+    let imitation = Imitation::new(task, agent)?;
+    best_rewards.insert(task.id.clone(), imitation.best_reward());
+    Ok(imitation)
+}
+
 /// One imitator learning its distance.
 pub struct Learner {
     agent: AgentSpec,
@@ -162,6 +176,9 @@ pub struct Learner {
     /// Per task, the network's distances of the pairs seen so far, valid for one version:
     /// exploration asks for the same pairs step after step while the network is unchanged.
     means: HashMap<String, (u64, PairCache)>,
+    /// The best reward of each task practised so far: the capability check of
+    /// [`Imitation::new`] is an exhaustive search, done once per task, not once per step.
+    best_rewards: HashMap<String, f64>,
     /// Improvements that failed verification: (task, policy, network version).
     failed_attempts: HashSet<(String, Vec<Action>, u64)>,
     counters: Counters,
@@ -185,6 +202,7 @@ impl Learner {
             rewards: HashMap::new(),
             greedy: HashMap::new(),
             means: HashMap::new(),
+            best_rewards: HashMap::new(),
             failed_attempts: HashSet::new(),
             counters: Counters::default(),
         })
@@ -223,7 +241,7 @@ impl Learner {
                 return Ok(plan.clone());
             }
         }
-        let imitation = Imitation::new(task, &self.agent)?;
+        let imitation = checked_imitation(&mut self.best_rewards, task, &self.agent)?;
         let plan = imitation.plan(&self.network, &self.config.planner())?;
         self.greedy.insert(task.id.clone(), (self.version, plan.clone()));
         Ok(plan)
@@ -255,7 +273,7 @@ impl Learner {
             self.remember(task, expected_reward, &current);
         }
 
-        let imitation = Imitation::new(task, &self.agent)?;
+        let imitation = checked_imitation(&mut self.best_rewards, task, &self.agent)?;
         let cache = match self.means.remove(&task.id) {
             Some((version, cache)) if version == self.version => cache,
             _ => HashMap::new(),
@@ -396,7 +414,7 @@ impl Learner {
             for id in failing {
                 let learned = self.learned[&id].clone();
                 let current = self.policy(&learned.task)?;
-                let imitation = Imitation::new(&learned.task, &self.agent)?;
+                let imitation = checked_imitation(&mut self.best_rewards, &learned.task, &self.agent)?;
                 let mut pairs = ObservedDistance::new(&learned.task, &self.network);
                 let derivation =
                     derive(&imitation.space(), &mut pairs, &[&current.search], &learned.path, &derivation_config)

@@ -154,6 +154,7 @@ pub struct Plan {
 pub struct Imitation<'a> {
     task: &'a Task,
     agent: &'a AgentSpec,
+    best_reward: f64,
 }
 
 impl<'a> Imitation<'a> {
@@ -171,7 +172,20 @@ impl<'a> Imitation<'a> {
                 full_score,
             });
         }
-        Ok(Self { task, agent })
+        Ok(Self { task, agent, best_reward: best.reward })
+    }
+
+    /// An imitation whose check [`Imitation::new`] already passed for this task and agent,
+    /// with the best reward it found: callers that plan the same task again and again (the
+    /// learner) keep that instead of repeating the exhaustive search.
+    pub fn checked(task: &'a Task, agent: &'a AgentSpec, best_reward: f64) -> Self {
+        Self { task, agent, best_reward }
+    }
+
+    /// The best reward any action sequence of the agent earns on the task
+    /// ([`crate::task::best`]), found by the check.
+    pub fn best_reward(&self) -> f64 {
+        self.best_reward
     }
 
     /// The task.
