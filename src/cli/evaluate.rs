@@ -10,19 +10,12 @@ use imitate::evaluate::{GroupSummary, evaluate_tasks};
 use imitate::planner::PlannerConfig;
 use imitate::task::catalog::Catalog;
 
-use super::{CliError, DistanceChoice, load_agent, print_json};
+use super::{CliError, DistanceArgs, load_agent, print_json};
 
 #[derive(Debug, Args)]
 pub struct EvaluateArgs {
-    /// The distance function.
-    #[arg(long, value_enum, required_unless_present = "network", conflicts_with = "network")]
-    distance: Option<DistanceChoice>,
-    /// A saved distance network (from `imitate experiment --out`) instead of a baseline.
-    #[arg(long)]
-    network: Option<PathBuf>,
-    /// Seed of the random distance.
-    #[arg(long, default_value_t = 1)]
-    seed: u64,
+    #[command(flatten)]
+    distance: DistanceArgs,
     /// Which case of Tables 5.1/5.2 the `new` group tests (1 is the original's TESTING set).
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u8).range(1..=3))]
     case: u8,
@@ -44,7 +37,7 @@ struct EvaluateReport<'a> {
 pub fn run(args: &EvaluateArgs) -> Result<(), CliError> {
     let catalog = Catalog::builtin();
     let agent = load_agent(args.agent.as_deref())?;
-    let distance = super::build_distance(args.distance, args.network.as_deref(), args.seed)?;
+    let distance = args.distance.build()?;
     let mut groups = BTreeMap::new();
     for group in imitate::evaluate::Group::ALL {
         let summary =

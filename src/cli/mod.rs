@@ -70,16 +70,28 @@ impl DistanceChoice {
     }
 }
 
-/// The distance of `--distance` or `--network FILE`.
-fn build_distance(
-    choice: Option<DistanceChoice>,
-    network: Option<&Path>,
+/// How `plan` and `evaluate` choose their distance: a baseline, or a saved network.
+#[derive(Debug, clap::Args)]
+pub struct DistanceArgs {
+    /// The distance function.
+    #[arg(long, value_enum, required_unless_present = "network", conflicts_with = "network")]
+    distance: Option<DistanceChoice>,
+    /// A saved distance network (from `imitate experiment --out`) instead of a baseline.
+    #[arg(long)]
+    network: Option<std::path::PathBuf>,
+    /// Seed of the random distance.
+    #[arg(long, default_value_t = 1)]
     seed: u64,
-) -> Result<Box<dyn DistanceFunction>, CliError> {
-    match (choice, network) {
-        (_, Some(path)) => Ok(Box::new(imitate::network::DistanceNetwork::load(path)?)),
-        (Some(choice), None) => Ok(choice.build(seed)),
-        (None, None) => Err("give --distance or --network".into()),
+}
+
+impl DistanceArgs {
+    /// The distance of `--distance` or `--network FILE`.
+    fn build(&self) -> Result<Box<dyn DistanceFunction>, CliError> {
+        match (self.distance, &self.network) {
+            (_, Some(path)) => Ok(Box::new(imitate::network::DistanceNetwork::load(path)?)),
+            (Some(choice), None) => Ok(choice.build(self.seed)),
+            (None, None) => Err("give --distance or --network".into()),
+        }
     }
 }
 

@@ -9,7 +9,7 @@ use imitate::evaluate::normalize;
 use imitate::planner::{Imitation, PlannerConfig, PolicyStep};
 use imitate::task::Score;
 
-use super::{CliError, DistanceChoice, load_agent, load_task, print_json};
+use super::{CliError, DistanceArgs, load_agent, load_task, print_json};
 
 #[derive(Debug, Args)]
 pub struct PlanArgs {
@@ -19,15 +19,8 @@ pub struct PlanArgs {
     /// A task file (JSON, see the README).
     #[arg(long)]
     task_file: Option<PathBuf>,
-    /// The distance function.
-    #[arg(long, value_enum, required_unless_present = "network", conflicts_with = "network")]
-    distance: Option<DistanceChoice>,
-    /// A saved distance network (from `imitate experiment --out`) instead of a baseline.
-    #[arg(long)]
-    network: Option<PathBuf>,
-    /// Seed of the random distance.
-    #[arg(long, default_value_t = 1)]
-    seed: u64,
+    #[command(flatten)]
+    distance: DistanceArgs,
     /// The agent (JSON `{"actions": {"move": 6, …}}`); default: the report's imitator.
     #[arg(long)]
     agent: Option<PathBuf>,
@@ -56,7 +49,7 @@ struct PlanReport<'a> {
 pub fn run(args: &PlanArgs) -> Result<(), CliError> {
     let task = load_task(args.task.as_deref(), args.task_file.as_deref())?;
     let agent = load_agent(args.agent.as_deref())?;
-    let distance = super::build_distance(args.distance, args.network.as_deref(), args.seed)?;
+    let distance = args.distance.build()?;
     let imitation = Imitation::new(&task, &agent)?;
     let plan = imitation.plan(distance.as_ref(), &PlannerConfig { node_budget: args.node_budget })?;
     let execution = task.execute(&agent, &plan.actions)?;
