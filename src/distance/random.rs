@@ -18,11 +18,6 @@ impl RandomDistance {
     pub fn new(seed: u64) -> Self {
         Self { seed, max: 30.0 }
     }
-
-    /// A random distance with values in `[0, max)`; `max` must be finite and > 0.
-    pub fn with_max(seed: u64, max: f64) -> Self {
-        Self { seed, max: if max.is_finite() && max > 0.0 { max } else { 30.0 } }
-    }
 }
 
 /// FNV-1a: tiny, fast, and, unlike std's `DefaultHasher`, specified, so values are stable

@@ -243,19 +243,6 @@ pub fn derive<P: PairDistance<WorldState>>(
     Ok(Derivation { targets, rounds, converged })
 }
 
-/// Scales a derivation's changes by Eq. 4.7's reward factor `(R_k − R̄_k) / max_k (R_k − R̄_k)`,
-/// in (0, 1]: the task that improved most moves the distances furthest.
-pub fn scale_changes(derivation: &mut Derivation, originals: &HashMap<Pair, f64>, factor: f64) {
-    let factor = factor.clamp(0.0, 1.0);
-    for target in &mut derivation.targets {
-        if target.changed {
-            if let Some(&original) = originals.get(&target.pair) {
-                target.value = original + factor * (target.value - original);
-            }
-        }
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
