@@ -407,14 +407,21 @@ mod tests {
         assert_eq!(mlp.loss_and_gradient(&data).0.to_bits(), predicted.to_bits());
     }
 
+    /// An MLP with random weights well away from the initial scale, so that gradient checks
+    /// cover saturated and non-saturated units alike.
+    fn mlp_with_large_random_weights(n_inputs: usize, n_hidden: usize, seed: u64) -> Mlp {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let mut mlp = Mlp::new(n_inputs, n_hidden, &mut rng).expect("valid sizes");
+        let weights = DVector::from_fn(mlp.n_parameters(), |_, _| rng.random_range(-2.0..2.0));
+        mlp.set_parameters(&weights).expect("right length");
+        mlp
+    }
+
     #[test]
     fn gradient_matches_central_differences_on_sparse_inputs() {
         for (seed, data) in [one_hot_data(40, 30, 4, 5), sparse_valued_data(40, 30, 6)].into_iter().enumerate() {
             assert!(data.sparse_inputs().is_some());
-            let mut rng = ChaCha8Rng::seed_from_u64(seed as u64);
-            let mut mlp = Mlp::new(30, 5, &mut rng).expect("valid sizes");
-            let weights = DVector::from_fn(mlp.n_parameters(), |_, _| rng.random_range(-2.0..2.0));
-            mlp.set_parameters(&weights).expect("right length");
+            let mut mlp = mlp_with_large_random_weights(30, 5, seed as u64);
             let error = gradient_relative_error(&mut mlp, &data);
             assert!(error < 1e-5, "relative gradient error {error:e} on data set {seed}");
         }
@@ -438,12 +445,7 @@ mod tests {
     fn gradient_matches_central_differences() {
         let data = random_data(40, 6, 1);
         for seed in 0..5 {
-            let mut rng = ChaCha8Rng::seed_from_u64(seed);
-            let mut mlp = Mlp::new(6, 4, &mut rng).expect("valid sizes");
-            // Random weights well away from the initial scale, so the check covers
-            // saturated and non-saturated units alike.
-            let weights = DVector::from_fn(mlp.n_parameters(), |_, _| rng.random_range(-2.0..2.0));
-            mlp.set_parameters(&weights).expect("right length");
+            let mut mlp = mlp_with_large_random_weights(6, 4, seed);
             let error = gradient_relative_error(&mut mlp, &data);
             assert!(error < 1e-5, "relative gradient error {error:e} with seed {seed}");
         }
