@@ -21,7 +21,7 @@
 
 use std::collections::{HashMap, HashSet};
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::planner::astar::{self, PairDistance, PlannerConfig, Search, ZeroHeuristic};
 use crate::planner::household::HouseholdSpace;
@@ -31,7 +31,7 @@ use crate::world::{Action, WorldState};
 pub type Pair = (WorldState, usize);
 
 /// One step of a policy path: the pair reached and the action cost paid to reach it.
-#[derive(Debug, Clone, PartialEq, Eq, Hash)]
+#[derive(Debug, Clone, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub struct PathPair {
     /// The internal state.
     pub state: WorldState,

@@ -15,12 +15,19 @@
 //!    rounds run out, the network and targets go back to what they were, so an improvement
 //!    is never bought by forgetting, and the same policy is not tried again on the same
 //!    network version (it would fail the same way).
+//!
+//! The service runs the same improvement in two jobs, with rewards posted by trainers rather
+//! than computed by the simulator: [`Learner::restore`] rebuilds a learner from what storage
+//! keeps ([`LearnerMemory`]), [`Learner::derive_improvement`] is the derivation job (the
+//! first round of targets) and [`Learner::retrain_improvement`] the retraining job (fit,
+//! verify, derive again). With [`RewardSource::Known`] verification never executes a policy:
+//! a changed policy passes only if a reward posted for it earns as much.
 
 use std::collections::{BTreeMap, HashMap, HashSet};
 
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::config::{ConfigError, LearningConfig};
 use super::derivation::{DerivationConfig, PathPair, derive, policy_path};
@@ -62,17 +69,129 @@ pub enum LearningError {
     Dataset(#[from] DatasetError),
 }
 
-/// The best policy found so far for one task.
+/// The best policy found so far for one task: what verification insists the network yields.
 #[derive(Debug, Clone)]
-struct LearnedPolicy {
-    reward: f64,
-    actions: Vec<Action>,
-    path: Vec<PathPair>,
-    task: Task,
+pub struct LearnedPolicy {
+    /// The task.
+    pub task: Task,
+    /// The reward the policy earned.
+    pub reward: f64,
+    /// Its actions.
+    pub actions: Vec<Action>,
+    /// The state pairs it passes through, the start first.
+    pub path: Vec<PathPair>,
+}
+
+/// Where the rewards of policies come from during verification.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RewardSource {
+    /// The built-in simulator executes any policy (experiments).
+    Simulator,
+    /// Only rewards already known count (the service: trainers post them).
+    Known,
+}
+
+/// One distance target as storage keeps it: the active indices of its one-hot input.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct StoredTarget {
+    /// The indices of the input that are 1; every other is 0.
+    pub active: Vec<u32>,
+    /// The distance the network should give the pair.
+    pub value: f64,
+}
+
+/// A policy already executed on a task, and what it earned.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct KnownReward {
+    /// The task id.
+    pub task_id: String,
+    /// The policy's actions.
+    pub actions: Vec<Action>,
+    /// Its reward.
+    pub reward: f64,
+}
+
+/// An improvement that failed verification at a network version: not tried again there.
+#[derive(Debug, Clone, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub struct FailedAttempt {
+    /// The task id.
+    pub task_id: String,
+    /// The better policy's actions.
+    pub actions: Vec<Action>,
+    /// The network version at which learning it failed.
+    pub version: u64,
+}
+
+/// Everything a learner knows, as storage keeps it between jobs.
+#[derive(Debug, Clone)]
+pub struct LearnerMemory {
+    /// The network version number.
+    pub version: u64,
+    /// The network of that version.
+    pub network: DistanceNetwork,
+    /// Every accepted distance target.
+    pub targets: Vec<StoredTarget>,
+    /// The best policy of each learned task.
+    pub learned: Vec<LearnedPolicy>,
+    /// Rewards already known.
+    pub rewards: Vec<KnownReward>,
+    /// Improvements that failed.
+    pub failed_attempts: Vec<FailedAttempt>,
+    /// The counters so far.
+    pub counters: Counters,
+}
+
+/// The state of an improvement between derivation rounds, carried from the derivation job
+/// to the retraining job.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ImprovementRun {
+    /// Derivation rounds so far.
+    pub rounds: u64,
+    /// SCG epochs so far.
+    pub updates: u64,
+    /// The fewest failing tasks seen after a round.
+    pub fewest_failing: u64,
+    /// Rounds since that number last fell.
+    pub rounds_without_progress: u64,
+}
+
+impl Default for ImprovementRun {
+    fn default() -> Self {
+        Self { rounds: 0, updates: 0, fewest_failing: u64::MAX, rounds_without_progress: 0 }
+    }
+}
+
+/// What [`Learner::derive_improvement`] found.
+#[derive(Debug, Clone, PartialEq)]
+pub enum DerivationOutcome {
+    /// The policy earns no more than the task's best: nothing to learn.
+    NotBetter,
+    /// Learning this policy already failed at this network version.
+    KnownFailure,
+    /// The network already yields it (and every learned policy): it is now the task's best.
+    AlreadyYielded,
+    /// Targets were derived; retraining comes next.
+    Derived {
+        /// The improvement's state.
+        run: ImprovementRun,
+        /// The targets derived (new ones, and old ones whose value changed).
+        targets: Vec<StoredTarget>,
+    },
+}
+
+/// What [`Learner::retrain_improvement`] did.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct RetrainOutcome {
+    /// Whether the network now yields every learned policy.
+    pub verified: bool,
+    /// Derivation rounds in all.
+    pub rounds: u64,
+    /// SCG epochs in all.
+    pub updates: u64,
 }
 
 /// The learner's counters, in the terms of Table 4.1.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct Counters {
     /// p: practical experiences (policies executed).
     pub practical_experiences: u64,
@@ -119,8 +238,11 @@ type PairCache = HashMap<(WorldState, usize), f64>;
 #[derive(Debug, Clone, Default)]
 struct TargetSet {
     index: HashMap<Vec<u32>, usize>,
+    keys: Vec<Vec<u32>>,
     rows: Vec<Vec<f64>>,
     targets: Vec<f64>,
+    /// Rows added or changed since the set was restored: what a job hands on or stores.
+    dirty: HashSet<usize>,
 }
 
 impl TargetSet {
@@ -129,14 +251,42 @@ impl TargetSet {
         // Inputs are one-hot blocks: the active indices identify a row exactly.
         let key: Vec<u32> = input.iter().enumerate().filter(|(_, v)| **v != 0.0).map(|(i, _)| i as u32).collect();
         match self.index.get(&key) {
-            Some(&i) if overwrite => self.targets[i] = target,
+            Some(&i) if overwrite => {
+                self.targets[i] = target;
+                self.dirty.insert(i);
+            }
             Some(_) => {}
             None => {
-                self.index.insert(key, self.rows.len());
+                let i = self.rows.len();
+                self.index.insert(key.clone(), i);
+                self.keys.push(key);
                 self.rows.push(input.to_vec());
                 self.targets.push(target);
+                self.dirty.insert(i);
             }
         }
+    }
+
+    /// Sets a stored target, overwriting.
+    fn set_stored(&mut self, width: usize, target: &StoredTarget) {
+        let mut input = vec![0.0; width];
+        for &i in &target.active {
+            if let Some(v) = input.get_mut(i as usize) {
+                *v = 1.0;
+            }
+        }
+        self.set(&input, target.value, true);
+    }
+
+    /// The rows added or changed since the last [`TargetSet::clean`], in row order.
+    fn dirty_targets(&self) -> Vec<StoredTarget> {
+        let mut rows: Vec<usize> = self.dirty.iter().copied().collect();
+        rows.sort_unstable();
+        rows.into_iter().map(|i| StoredTarget { active: self.keys[i].clone(), value: self.targets[i] }).collect()
+    }
+
+    fn clean(&mut self) {
+        self.dirty.clear();
     }
 
     fn len(&self) -> usize {
@@ -182,6 +332,7 @@ pub struct Learner {
     /// Improvements that failed verification: (task, policy, network version).
     failed_attempts: HashSet<(String, Vec<Action>, u64)>,
     counters: Counters,
+    reward_source: RewardSource,
 }
 
 impl Learner {
@@ -205,7 +356,104 @@ impl Learner {
             best_rewards: HashMap::new(),
             failed_attempts: HashSet::new(),
             counters: Counters::default(),
+            reward_source: RewardSource::Simulator,
         })
+    }
+
+    /// A learner rebuilt from what storage keeps; `seed` is the learner's own.
+    pub fn restore(
+        agent: AgentSpec,
+        config: LearningConfig,
+        seed: u64,
+        memory: LearnerMemory,
+        reward_source: RewardSource,
+    ) -> Result<Self, LearningError> {
+        let mut learner = Self::new(agent, config, seed)?;
+        let width = memory.network.encoder().width();
+        learner.network = memory.network;
+        learner.version = memory.version;
+        for target in &memory.targets {
+            learner.targets.set_stored(width, target);
+        }
+        learner.targets.clean();
+        learner.learned = memory.learned.into_iter().map(|l| (l.task.id.clone(), l)).collect();
+        learner.rewards = memory.rewards.into_iter().map(|r| ((r.task_id, r.actions), r.reward)).collect();
+        learner.failed_attempts =
+            memory.failed_attempts.into_iter().map(|f| (f.task_id, f.actions, f.version)).collect();
+        learner.counters = memory.counters;
+        learner.reward_source = reward_source;
+        Ok(learner)
+    }
+
+    /// The best policy of each learned task.
+    pub fn learned(&self) -> impl Iterator<Item = &LearnedPolicy> {
+        self.learned.values()
+    }
+
+    /// The targets added or changed since [`Learner::restore`].
+    pub fn new_targets(&self) -> Vec<StoredTarget> {
+        self.targets.dirty_targets()
+    }
+
+    /// Adds targets handed on by a derivation job (they count as new).
+    pub fn add_targets(&mut self, targets: &[StoredTarget]) {
+        let width = self.network.encoder().width();
+        for target in targets {
+            self.targets.set_stored(width, target);
+        }
+    }
+
+    /// The derivation job: `path` (the pairs of a policy that earned `reward` on `task`) is to
+    /// become the task's best; derives the first round of targets, or finds there is nothing
+    /// to learn.
+    pub fn derive_improvement(
+        &mut self,
+        task: &Task,
+        reward: f64,
+        path: Vec<PathPair>,
+    ) -> Result<DerivationOutcome, LearningError> {
+        let actions = super::derivation::path_actions(&path);
+        if self.learned.get(&task.id).is_some_and(|best| reward <= best.reward + 1e-9) {
+            return Ok(DerivationOutcome::NotBetter);
+        }
+        if self.failed_attempts.contains(&(task.id.clone(), actions.clone(), self.version)) {
+            self.counters.known_failures += 1;
+            return Ok(DerivationOutcome::KnownFailure);
+        }
+        self.rewards.insert((task.id.clone(), actions.clone()), reward);
+        self.counters.improvements += 1;
+        self.learned.insert(task.id.clone(), LearnedPolicy { task: task.clone(), reward, actions, path });
+        let mut run = ImprovementRun::default();
+        match self.derivation_round(&mut run)? {
+            Some(_) => {
+                self.counters.verified += 1;
+                Ok(DerivationOutcome::AlreadyYielded)
+            }
+            None => Ok(DerivationOutcome::Derived { run, targets: self.targets.dirty_targets() }),
+        }
+    }
+
+    /// The retraining job: fits the network to every target, verifies, and derives again
+    /// until verification passes or the rounds run out. The caller keeps the result only if
+    /// it is verified (and records a failed attempt otherwise).
+    pub fn retrain_improvement(&mut self, mut run: ImprovementRun) -> Result<RetrainOutcome, LearningError> {
+        let verified = loop {
+            self.retraining_round(&mut run)?;
+            if let Some(verified) = self.derivation_round(&mut run)? {
+                break verified;
+            }
+        };
+        self.finish_improvement(&run, verified);
+        Ok(RetrainOutcome { verified, rounds: run.rounds, updates: run.updates })
+    }
+
+    /// The reward a changed policy earns, for verification: executed by the simulator, or
+    /// only if already known.
+    fn verification_reward(&mut self, task: &Task, actions: &[Action]) -> Result<Option<f64>, LearningError> {
+        match self.reward_source {
+            RewardSource::Simulator => self.reward_of(task, actions).map(Some),
+            RewardSource::Known => Ok(self.rewards.get(&(task.id.clone(), actions.to_vec())).copied()),
+        }
     }
 
     /// The network as it is now.
@@ -351,7 +599,10 @@ impl Learner {
             if plan.actions == actions {
                 continue;
             }
-            let new_reward = self.reward_of(&task, &plan.actions)?;
+            let Some(new_reward) = self.verification_reward(&task, &plan.actions)? else {
+                failing.push(id);
+                continue;
+            };
             if new_reward + 1e-9 >= reward {
                 if new_reward > reward + 1e-9 {
                     self.remember(&task, new_reward, &plan);
@@ -385,87 +636,108 @@ impl Learner {
     /// most d rounds; on failure the network and targets are restored.
     fn improve(&mut self) -> Result<bool, LearningError> {
         let snapshot = (self.network.clone(), self.targets.clone(), self.version);
-        let mut rounds = 0u64;
-        let mut updates = 0u64;
+        let mut run = ImprovementRun::default();
+        let verified = loop {
+            if let Some(verified) = self.derivation_round(&mut run)? {
+                break verified;
+            }
+            self.retraining_round(&mut run)?;
+        };
+        self.finish_improvement(&run, verified);
+        if !verified {
+            (self.network, self.targets, self.version) = snapshot;
+            // The restored network's cached policies are those of its own version again.
+            self.greedy.retain(|_, (version, _)| *version <= self.version);
+        }
+        Ok(verified)
+    }
+
+    /// One verification and derivation round: `Some(verified)` when the improvement is over
+    /// (every learned policy yielded, or the rounds ran out, or no progress), `None` when new
+    /// targets were derived for the failing tasks.
+    fn derivation_round(&mut self, run: &mut ImprovementRun) -> Result<Option<bool>, LearningError> {
+        let failing = self.failing()?;
+        if failing.is_empty() {
+            return Ok(Some(true));
+        }
+        let n_failing = failing.len() as u64;
+        if n_failing < run.fewest_failing {
+            run.fewest_failing = n_failing;
+            run.rounds_without_progress = 0;
+        } else {
+            run.rounds_without_progress += 1;
+        }
+        if run.rounds >= self.config.max_derivations as u64 || run.rounds_without_progress >= self.config.patience as u64
+        {
+            return Ok(Some(false));
+        }
+        run.rounds += 1;
+        tracing::trace!(round = run.rounds, ?failing, "verification failed");
         let encoder = self.network.encoder().clone();
         let derivation_config = DerivationConfig {
             margin: self.config.margin,
             max_rounds: self.config.max_derivations,
             planner: self.config.planner(),
         };
-        let mut fewest_failing = usize::MAX;
-        let mut rounds_without_progress = 0usize;
-        let verified = loop {
-            let failing = self.failing()?;
-            if failing.is_empty() {
-                break true;
+        for id in failing {
+            let learned = self.learned[&id].clone();
+            let current = self.policy(&learned.task)?;
+            let imitation = checked_imitation(&mut self.best_rewards, &learned.task, &self.agent)?;
+            let mut pairs = ObservedDistance::new(&learned.task, &self.network);
+            let derivation =
+                derive(&imitation.space(), &mut pairs, &[&current.search], &learned.path, &derivation_config)
+                    .map_err(|source| ImitationError::Plan { task: id.clone(), source })?;
+            let demo = learned.task.demonstration.states();
+            for target in &derivation.targets {
+                let internal = Observation::of(&learned.task.environment, &target.pair.0);
+                let (input, _) = encoder.encode_truncating(&demo[target.pair.1], &internal);
+                self.targets.set(input.as_slice(), target.value, target.changed);
             }
-            if failing.len() < fewest_failing {
-                fewest_failing = failing.len();
-                rounds_without_progress = 0;
-            } else {
-                rounds_without_progress += 1;
+        }
+        Ok(None)
+    }
+
+    /// Retrains on every target, in chunks of `check_every` epochs, stopping as soon as the
+    /// network yields every learned policy: most retrainings need far fewer than u epochs to
+    /// restore the orderings, and checking (one greedy search per learned task) costs little
+    /// next to an epoch.
+    fn retraining_round(&mut self, run: &mut ImprovementRun) -> Result<(), LearningError> {
+        let data = self.targets.dataset()?;
+        let mut round_epochs = 0;
+        while round_epochs < self.config.max_updates {
+            let stop = StopConditions {
+                max_epochs: self.config.check_every.min(self.config.max_updates - round_epochs),
+                max_time: None,
+                goal: self.config.training_goal,
+                min_gradient: 1e-6,
+            };
+            let report = self.network.train(&data, &ScgConfig::default(), &stop, &mut NoObserver)?;
+            round_epochs += report.epochs;
+            self.version += 1;
+            tracing::debug!(
+                round = run.rounds,
+                examples = data.n_examples(),
+                epochs = report.epochs,
+                error = report.final_error,
+                "retrained"
+            );
+            if report.stop_reason != StopReason::MaxEpochs || report.epochs == 0 || self.yields_every_policy()? {
+                break;
             }
-            if rounds >= self.config.max_derivations as u64 || rounds_without_progress >= self.config.patience {
-                break false;
-            }
-            rounds += 1;
-            tracing::trace!(round = rounds, ?failing, "verification failed");
-            for id in failing {
-                let learned = self.learned[&id].clone();
-                let current = self.policy(&learned.task)?;
-                let imitation = checked_imitation(&mut self.best_rewards, &learned.task, &self.agent)?;
-                let mut pairs = ObservedDistance::new(&learned.task, &self.network);
-                let derivation =
-                    derive(&imitation.space(), &mut pairs, &[&current.search], &learned.path, &derivation_config)
-                        .map_err(|source| ImitationError::Plan { task: id.clone(), source })?;
-                let demo = learned.task.demonstration.states();
-                for target in &derivation.targets {
-                    let internal = Observation::of(&learned.task.environment, &target.pair.0);
-                    let (input, _) = encoder.encode_truncating(&demo[target.pair.1], &internal);
-                    self.targets.set(input.as_slice(), target.value, target.changed);
-                }
-            }
-            let data = self.targets.dataset()?;
-            // Train in chunks and stop as soon as the network yields every learned policy:
-            // most retrainings need far fewer than u epochs to restore the orderings, and
-            // checking (one greedy search per learned task) costs little next to an epoch.
-            let mut round_epochs = 0;
-            while round_epochs < self.config.max_updates {
-                let stop = StopConditions {
-                    max_epochs: self.config.check_every.min(self.config.max_updates - round_epochs),
-                    max_time: None,
-                    goal: self.config.training_goal,
-                    min_gradient: 1e-6,
-                };
-                let report = self.network.train(&data, &ScgConfig::default(), &stop, &mut NoObserver)?;
-                round_epochs += report.epochs;
-                self.version += 1;
-                tracing::debug!(
-                    round = rounds,
-                    examples = data.n_examples(),
-                    epochs = report.epochs,
-                    error = report.final_error,
-                    "retrained"
-                );
-                if report.stop_reason != StopReason::MaxEpochs || report.epochs == 0 || self.yields_every_policy()? {
-                    break;
-                }
-            }
-            updates += round_epochs;
-        };
-        self.counters.max_derivations = self.counters.max_derivations.max(rounds);
-        self.counters.max_updates = self.counters.max_updates.max(updates);
-        self.counters.total_updates += updates;
-        tracing::debug!(verified, rounds, updates, targets = self.targets.len(), "improvement");
+        }
+        run.updates += round_epochs;
+        Ok(())
+    }
+
+    fn finish_improvement(&mut self, run: &ImprovementRun, verified: bool) {
+        self.counters.max_derivations = self.counters.max_derivations.max(run.rounds);
+        self.counters.max_updates = self.counters.max_updates.max(run.updates);
+        self.counters.total_updates += run.updates;
+        tracing::debug!(verified, rounds = run.rounds, updates = run.updates, targets = self.targets.len(), "improvement");
         if verified {
             self.counters.verified += 1;
         } else {
             self.counters.failed += 1;
-            (self.network, self.targets, self.version) = snapshot;
-            // The restored network's cached policies are those of its own version again.
-            self.greedy.retain(|_, (version, _)| *version <= self.version);
         }
-        Ok(verified)
     }
 }

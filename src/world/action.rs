@@ -43,7 +43,10 @@ impl fmt::Display for ActionKind {
 }
 
 /// One action, with objects named by their index in the environment.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+///
+/// Its serde form (`{"Move": 0}`, `"Drop"`) is for storage, where the environment is known;
+/// users read and write [`NamedAction`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
 pub enum Action {
     /// `move(target)`.
     Move(usize),
