@@ -11,5 +11,7 @@ pub mod learning;
 pub mod network;
 pub mod planner;
 pub mod server;
+pub mod service;
+pub mod storage;
 pub mod task;
 pub mod world;

@@ -14,4 +14,7 @@ pub mod learner;
 pub mod report;
 
 pub use config::{ConfigError, LearningConfig};
-pub use learner::{Counters, Learner, LearningError, StepOutcome};
+pub use learner::{
+    Counters, DerivationOutcome, FailedAttempt, ImprovementRun, KnownReward, LearnedPolicy, Learner, LearnerMemory,
+    LearningError, RetrainOutcome, RewardSource, StepOutcome, StoredTarget,
+};

@@ -1,0 +1,236 @@
+//! The `episodes` table: the policies handed out and the rewards posted for them.
+
+use serde::Serialize;
+use sqlx::sqlite::SqliteRow;
+use sqlx::{Row, SqliteConnection};
+
+use super::{StorageError, from_json, now_ms, to_json};
+use crate::learning::KnownReward;
+use crate::learning::derivation::PathPair;
+use crate::world::Action;
+
+/// How an episode's policy was planned.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum EpisodeMode {
+    /// Greedy: A* on the network's distances.
+    Exploit,
+    /// A* on distances sampled around the network's.
+    Explore,
+}
+
+impl EpisodeMode {
+    /// The stored spelling.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            EpisodeMode::Exploit => "exploit",
+            EpisodeMode::Explore => "explore",
+        }
+    }
+
+    fn parse(text: &str) -> Self {
+        if text == "explore" { EpisodeMode::Explore } else { EpisodeMode::Exploit }
+    }
+}
+
+/// A planned episode, before it is stored.
+#[derive(Debug, Clone)]
+pub struct NewEpisode {
+    /// The learner.
+    pub learner_id: i64,
+    /// The task.
+    pub task_id: i64,
+    /// How it was planned.
+    pub mode: EpisodeMode,
+    /// The network version planned with.
+    pub network_version: i64,
+    /// σ of the sampled distances (0 for exploit).
+    pub sigma: f64,
+    /// The seed of the sampled distances.
+    pub search_seed: u64,
+    /// The policy.
+    pub actions: Vec<Action>,
+    /// Its state pairs.
+    pub path: Vec<PathPair>,
+    /// The greedy policy at the time.
+    pub greedy_actions: Vec<Action>,
+    /// The policy's cost (Eq. 4.2).
+    pub total_cost: f64,
+    /// Nodes A* expanded.
+    pub nodes_expanded: u64,
+    /// The practice job that runs it, if any.
+    pub job_id: Option<i64>,
+}
+
+/// One stored episode.
+#[derive(Debug, Clone)]
+pub struct EpisodeRow {
+    /// Its id.
+    pub id: i64,
+    /// What was planned.
+    pub planned: NewEpisode,
+    /// The reward, once posted.
+    pub reward: Option<f64>,
+    /// When the reward was posted.
+    pub rewarded_at: Option<i64>,
+    /// When it was planned.
+    pub created_at: i64,
+}
+
+fn row(row: &SqliteRow) -> Result<EpisodeRow, StorageError> {
+    Ok(EpisodeRow {
+        id: row.try_get("id")?,
+        planned: NewEpisode {
+            learner_id: row.try_get("learner_id")?,
+            task_id: row.try_get("task_id")?,
+            mode: EpisodeMode::parse(row.try_get("mode")?),
+            network_version: row.try_get("network_version")?,
+            sigma: row.try_get("sigma")?,
+            search_seed: row.try_get::<i64, _>("search_seed")? as u64,
+            actions: from_json("episode actions", row.try_get("actions")?)?,
+            path: from_json("episode path", row.try_get("path")?)?,
+            greedy_actions: from_json("episode greedy actions", row.try_get("greedy_actions")?)?,
+            total_cost: row.try_get("total_cost")?,
+            nodes_expanded: row.try_get::<i64, _>("nodes_expanded")? as u64,
+            job_id: row.try_get("job_id")?,
+        },
+        reward: row.try_get("reward")?,
+        rewarded_at: row.try_get("rewarded_at")?,
+        created_at: row.try_get("created_at")?,
+    })
+}
+
+/// Stores a planned episode.
+pub async fn insert(conn: &mut SqliteConnection, e: &NewEpisode) -> Result<EpisodeRow, StorageError> {
+    let r = sqlx::query(
+        "INSERT INTO episodes (learner_id, task_id, mode, network_version, sigma, search_seed, actions, path,
+                               greedy_actions, total_cost, nodes_expanded, job_id, created_at)
+         VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9, $10, $11, $12, $13) RETURNING *",
+    )
+    .bind(e.learner_id)
+    .bind(e.task_id)
+    .bind(e.mode.as_str())
+    .bind(e.network_version)
+    .bind(e.sigma)
+    .bind(e.search_seed as i64)
+    .bind(to_json(&e.actions))
+    .bind(to_json(&e.path))
+    .bind(to_json(&e.greedy_actions))
+    .bind(e.total_cost)
+    .bind(e.nodes_expanded as i64)
+    .bind(e.job_id)
+    .bind(now_ms())
+    .fetch_one(conn)
+    .await?;
+    row(&r)
+}
+
+/// One episode.
+pub async fn get(conn: &mut SqliteConnection, id: i64) -> Result<Option<EpisodeRow>, StorageError> {
+    let r = sqlx::query("SELECT * FROM episodes WHERE id = $1").bind(id).fetch_optional(conn).await?;
+    r.as_ref().map(row).transpose()
+}
+
+/// A page of a learner's episodes, by id.
+pub async fn list(
+    conn: &mut SqliteConnection,
+    learner_id: i64,
+    after: i64,
+    limit: i64,
+) -> Result<Vec<EpisodeRow>, StorageError> {
+    let rows = sqlx::query("SELECT * FROM episodes WHERE learner_id = $1 AND id > $2 ORDER BY id LIMIT $3")
+        .bind(learner_id)
+        .bind(after)
+        .bind(limit)
+        .fetch_all(conn)
+        .await?;
+    rows.iter().map(row).collect()
+}
+
+/// Records the reward of an episode that has none yet; false if it already had one.
+pub async fn set_reward(conn: &mut SqliteConnection, id: i64, reward: f64) -> Result<bool, StorageError> {
+    let done = sqlx::query("UPDATE episodes SET reward = $2, rewarded_at = $3 WHERE id = $1 AND reward IS NULL")
+        .bind(id)
+        .bind(reward)
+        .bind(now_ms())
+        .execute(conn)
+        .await?;
+    Ok(done.rows_affected() == 1)
+}
+
+/// The best known reward of one policy on one task, if it was ever rewarded.
+pub async fn known_reward(
+    conn: &mut SqliteConnection,
+    learner_id: i64,
+    task_id: i64,
+    actions: &[Action],
+) -> Result<Option<f64>, StorageError> {
+    let reward: Option<f64> = sqlx::query_scalar(
+        "SELECT MAX(reward) FROM episodes WHERE learner_id = $1 AND task_id = $2 AND actions = $3 AND reward IS NOT NULL",
+    )
+    .bind(learner_id)
+    .bind(task_id)
+    .bind(to_json(&actions))
+    .fetch_one(conn)
+    .await?;
+    Ok(reward)
+}
+
+/// Every rewarded policy of a learner (the best reward of each), for verification.
+pub async fn known_rewards(conn: &mut SqliteConnection, learner_id: i64) -> Result<Vec<KnownReward>, StorageError> {
+    let rows = sqlx::query(
+        "SELECT task_id, actions, MAX(reward) AS reward FROM episodes
+         WHERE learner_id = $1 AND reward IS NOT NULL GROUP BY task_id, actions",
+    )
+    .bind(learner_id)
+    .fetch_all(conn)
+    .await?;
+    rows.iter()
+        .map(|r| {
+            Ok(KnownReward {
+                task_id: r.try_get::<i64, _>("task_id")?.to_string(),
+                actions: from_json("episode actions", r.try_get("actions")?)?,
+                reward: r.try_get("reward")?,
+            })
+        })
+        .collect()
+}
+
+/// Counts of a learner's episodes: (handed out, rewarded).
+pub async fn counts(conn: &mut SqliteConnection, learner_id: i64) -> Result<(i64, i64), StorageError> {
+    let r = sqlx::query("SELECT COUNT(*) AS n, COUNT(reward) AS rewarded FROM episodes WHERE learner_id = $1")
+        .bind(learner_id)
+        .fetch_one(conn)
+        .await?;
+    Ok((r.try_get("n")?, r.try_get("rewarded")?))
+}
+
+/// The rewarded episodes of a learner, oldest first, at most `limit` of the latest:
+/// (id, task id, mode, network version, reward, rewarded at).
+pub async fn reward_history(
+    conn: &mut SqliteConnection,
+    learner_id: i64,
+    limit: i64,
+) -> Result<Vec<(i64, i64, EpisodeMode, i64, f64, i64)>, StorageError> {
+    let rows = sqlx::query(
+        "SELECT id, task_id, mode, network_version, reward, rewarded_at FROM (
+             SELECT * FROM episodes WHERE learner_id = $1 AND reward IS NOT NULL ORDER BY id DESC LIMIT $2
+         ) ORDER BY id",
+    )
+    .bind(learner_id)
+    .bind(limit)
+    .fetch_all(conn)
+    .await?;
+    rows.iter()
+        .map(|r| {
+            Ok((
+                r.try_get("id")?,
+                r.try_get("task_id")?,
+                EpisodeMode::parse(r.try_get("mode")?),
+                r.try_get("network_version")?,
+                r.try_get("reward")?,
+                r.try_get("rewarded_at")?,
+            ))
+        })
+        .collect()
+}

@@ -1,0 +1,340 @@
+//! The `jobs` table: the queue of off-line work and its leases.
+//!
+//! A worker claims a job by taking its lease (`lease_owner`, `lease_until`) and renews the
+//! lease while it works. Every later write of the job checks that the worker still owns the
+//! lease, so a stale worker whose lease expired and whose job was taken over cannot overwrite
+//! the new owner's work. Derivation and retraining jobs of one learner run one at a time, so
+//! its network versions form a line; practice jobs only plan episodes and post rewards, so
+//! they run beside them.
+
+use serde::Serialize;
+use sqlx::sqlite::SqliteRow;
+use sqlx::{Row, SqliteConnection};
+
+use super::{StorageError, from_json, now_ms, to_json};
+
+/// What a job does.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum JobKind {
+    /// Derive distance targets from a better policy (§4.5).
+    Derivation,
+    /// Retrain the network on the targets and verify (Fig. 4.2).
+    Retraining,
+    /// Run episodes of catalog tasks against the built-in simulator.
+    Practice,
+}
+
+impl JobKind {
+    /// The stored spelling.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            JobKind::Derivation => "derivation",
+            JobKind::Retraining => "retraining",
+            JobKind::Practice => "practice",
+        }
+    }
+
+    fn parse(text: &str) -> Result<Self, StorageError> {
+        serde_json::from_value(serde_json::Value::String(text.to_owned()))
+            .map_err(|source| StorageError::Corrupt { what: "job kind", source })
+    }
+}
+
+/// Where a job is in its life.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum JobStatus {
+    /// Waiting for a worker (or for its retry time).
+    Queued,
+    /// A worker holds its lease.
+    Running,
+    /// Done, with a result.
+    Succeeded,
+    /// Given up, with an error.
+    Failed,
+}
+
+impl JobStatus {
+    /// The stored spelling.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            JobStatus::Queued => "queued",
+            JobStatus::Running => "running",
+            JobStatus::Succeeded => "succeeded",
+            JobStatus::Failed => "failed",
+        }
+    }
+
+    /// Every status.
+    pub const ALL: [JobStatus; 4] = [JobStatus::Queued, JobStatus::Running, JobStatus::Succeeded, JobStatus::Failed];
+
+    fn parse(text: &str) -> Result<Self, StorageError> {
+        serde_json::from_value(serde_json::Value::String(text.to_owned()))
+            .map_err(|source| StorageError::Corrupt { what: "job status", source })
+    }
+}
+
+/// One stored job.
+#[derive(Debug, Clone, Serialize)]
+pub struct JobRow {
+    /// Its id.
+    pub id: i64,
+    /// The learner it works for.
+    pub learner_id: i64,
+    /// What it does.
+    pub kind: JobKind,
+    /// Where it is.
+    pub status: JobStatus,
+    /// Its input.
+    pub payload: serde_json::Value,
+    /// Its output, once succeeded.
+    pub result: Option<serde_json::Value>,
+    /// The last error.
+    pub error: Option<String>,
+    /// How far it got, while running.
+    pub progress: Option<serde_json::Value>,
+    /// Attempts so far (a takeover after a lost lease counts).
+    pub attempts: i64,
+    /// Attempts allowed.
+    pub max_attempts: i64,
+    /// Not to be claimed before (ms since the epoch): the retry backoff.
+    pub run_after: i64,
+    /// The worker holding the lease.
+    pub lease_owner: Option<String>,
+    /// When the lease ends.
+    pub lease_until: Option<i64>,
+    /// When it was queued.
+    pub created_at: i64,
+    /// When it first started.
+    pub started_at: Option<i64>,
+    /// When it succeeded or failed.
+    pub finished_at: Option<i64>,
+}
+
+fn row(r: &SqliteRow) -> Result<JobRow, StorageError> {
+    let result: Option<String> = r.try_get("result")?;
+    let progress: Option<String> = r.try_get("progress")?;
+    Ok(JobRow {
+        id: r.try_get("id")?,
+        learner_id: r.try_get("learner_id")?,
+        kind: JobKind::parse(r.try_get("kind")?)?,
+        status: JobStatus::parse(r.try_get("status")?)?,
+        payload: from_json("job payload", r.try_get("payload")?)?,
+        result: result.map(|t| from_json("job result", &t)).transpose()?,
+        error: r.try_get("error")?,
+        progress: progress.map(|t| from_json("job progress", &t)).transpose()?,
+        attempts: r.try_get("attempts")?,
+        max_attempts: r.try_get("max_attempts")?,
+        run_after: r.try_get("run_after")?,
+        lease_owner: r.try_get("lease_owner")?,
+        lease_until: r.try_get("lease_until")?,
+        created_at: r.try_get("created_at")?,
+        started_at: r.try_get("started_at")?,
+        finished_at: r.try_get("finished_at")?,
+    })
+}
+
+/// Queues a job.
+pub async fn enqueue(
+    conn: &mut SqliteConnection,
+    learner_id: i64,
+    kind: JobKind,
+    payload: &serde_json::Value,
+    max_attempts: i64,
+) -> Result<JobRow, StorageError> {
+    let now = now_ms();
+    let r = sqlx::query(
+        "INSERT INTO jobs (learner_id, kind, status, payload, attempts, max_attempts, run_after, created_at)
+         VALUES ($1, $2, 'queued', $3, 0, $4, $5, $5) RETURNING *",
+    )
+    .bind(learner_id)
+    .bind(kind.as_str())
+    .bind(to_json(payload))
+    .bind(max_attempts)
+    .bind(now)
+    .fetch_one(conn)
+    .await?;
+    row(&r)
+}
+
+/// One job.
+pub async fn get(conn: &mut SqliteConnection, id: i64) -> Result<Option<JobRow>, StorageError> {
+    let r = sqlx::query("SELECT * FROM jobs WHERE id = $1").bind(id).fetch_optional(conn).await?;
+    r.as_ref().map(row).transpose()
+}
+
+/// A page of jobs, by id, optionally of one learner and one status.
+pub async fn list(
+    conn: &mut SqliteConnection,
+    learner_id: Option<i64>,
+    status: Option<JobStatus>,
+    after: i64,
+    limit: i64,
+) -> Result<Vec<JobRow>, StorageError> {
+    let rows = sqlx::query(
+        "SELECT * FROM jobs WHERE ($1 IS NULL OR learner_id = $1) AND ($2 IS NULL OR status = $2) AND id > $3
+         ORDER BY id LIMIT $4",
+    )
+    .bind(learner_id)
+    .bind(status.map(JobStatus::as_str))
+    .bind(after)
+    .bind(limit)
+    .fetch_all(conn)
+    .await?;
+    rows.iter().map(row).collect()
+}
+
+/// Claims the next job that may run now, taking its lease for `lease_ms`: a queued job
+/// whose retry time has come, or a running one whose lease expired (its worker died). A
+/// taken-over job that has used up its attempts is marked failed instead. Run it inside a
+/// `BEGIN IMMEDIATE` transaction.
+pub async fn claim(conn: &mut SqliteConnection, worker: &str, lease_ms: i64) -> Result<Option<JobRow>, StorageError> {
+    loop {
+        let now = now_ms();
+        let candidate = sqlx::query(
+            "SELECT * FROM jobs j
+             WHERE ((j.status = 'queued' AND j.run_after <= $1) OR (j.status = 'running' AND j.lease_until < $1))
+               AND (j.kind = 'practice' OR NOT EXISTS (
+                   SELECT 1 FROM jobs o WHERE o.learner_id = j.learner_id AND o.id <> j.id
+                       AND o.kind <> 'practice' AND o.status = 'running' AND o.lease_until >= $1))
+             ORDER BY CASE WHEN j.kind = 'retraining' THEN 0 ELSE 1 END, j.id
+             LIMIT 1",
+        )
+        .bind(now)
+        .fetch_optional(&mut *conn)
+        .await?;
+        let Some(candidate) = candidate.as_ref().map(row).transpose()? else {
+            return Ok(None);
+        };
+        if candidate.attempts >= candidate.max_attempts {
+            let error = candidate.error.clone().unwrap_or_else(|| "the worker running it stopped answering".to_owned());
+            sqlx::query(
+                "UPDATE jobs SET status = 'failed', error = $2, lease_owner = NULL, lease_until = NULL,
+                     finished_at = $3 WHERE id = $1",
+            )
+            .bind(candidate.id)
+            .bind(format!("gave up after {} attempts: {error}", candidate.attempts))
+            .bind(now)
+            .execute(&mut *conn)
+            .await?;
+            continue;
+        }
+        if candidate.status == JobStatus::Running {
+            tracing::warn!(job = candidate.id, owner = ?candidate.lease_owner, "lease expired: taking the job over");
+        }
+        let r = sqlx::query(
+            "UPDATE jobs SET status = 'running', lease_owner = $2, lease_until = $3, attempts = attempts + 1,
+                 started_at = COALESCE(started_at, $4) WHERE id = $1 RETURNING *",
+        )
+        .bind(candidate.id)
+        .bind(worker)
+        .bind(now + lease_ms)
+        .bind(now)
+        .fetch_one(&mut *conn)
+        .await?;
+        return row(&r).map(Some);
+    }
+}
+
+/// Extends the lease; false if the worker no longer owns it.
+pub async fn renew(conn: &mut SqliteConnection, id: i64, worker: &str, lease_ms: i64) -> Result<bool, StorageError> {
+    let done = sqlx::query(
+        "UPDATE jobs SET lease_until = $3 WHERE id = $1 AND lease_owner = $2 AND status = 'running'",
+    )
+    .bind(id)
+    .bind(worker)
+    .bind(now_ms() + lease_ms)
+    .execute(conn)
+    .await?;
+    Ok(done.rows_affected() == 1)
+}
+
+/// Records how far a job got; false if the worker no longer owns it.
+pub async fn set_progress(
+    conn: &mut SqliteConnection,
+    id: i64,
+    worker: &str,
+    progress: &serde_json::Value,
+) -> Result<bool, StorageError> {
+    let done = sqlx::query("UPDATE jobs SET progress = $3 WHERE id = $1 AND lease_owner = $2 AND status = 'running'")
+        .bind(id)
+        .bind(worker)
+        .bind(to_json(progress))
+        .execute(conn)
+        .await?;
+    Ok(done.rows_affected() == 1)
+}
+
+/// Marks a job succeeded; false if the worker no longer owns it (then roll back whatever
+/// else the transaction wrote).
+pub async fn succeed(
+    conn: &mut SqliteConnection,
+    id: i64,
+    worker: &str,
+    result: &serde_json::Value,
+) -> Result<bool, StorageError> {
+    let done = sqlx::query(
+        "UPDATE jobs SET status = 'succeeded', result = $3, error = NULL, lease_owner = NULL, lease_until = NULL,
+             finished_at = $4 WHERE id = $1 AND lease_owner = $2 AND status = 'running'",
+    )
+    .bind(id)
+    .bind(worker)
+    .bind(to_json(result))
+    .bind(now_ms())
+    .execute(conn)
+    .await?;
+    Ok(done.rows_affected() == 1)
+}
+
+/// Records a failed attempt: queued again after `backoff_ms` while attempts remain, failed
+/// otherwise. False if the worker no longer owns the lease.
+pub async fn fail(
+    conn: &mut SqliteConnection,
+    id: i64,
+    worker: &str,
+    error: &str,
+    backoff_ms: i64,
+) -> Result<bool, StorageError> {
+    let now = now_ms();
+    let done = sqlx::query(
+        "UPDATE jobs SET
+             status = CASE WHEN attempts < max_attempts THEN 'queued' ELSE 'failed' END,
+             run_after = $4 + $5,
+             finished_at = CASE WHEN attempts < max_attempts THEN NULL ELSE $4 END,
+             error = $3, lease_owner = NULL, lease_until = NULL
+         WHERE id = $1 AND lease_owner = $2 AND status = 'running'",
+    )
+    .bind(id)
+    .bind(worker)
+    .bind(error)
+    .bind(now)
+    .bind(backoff_ms)
+    .execute(conn)
+    .await?;
+    Ok(done.rows_affected() == 1)
+}
+
+/// Hands a job back to the queue unfinished (shutdown): the attempt does not count.
+pub async fn release(conn: &mut SqliteConnection, id: i64, worker: &str) -> Result<bool, StorageError> {
+    let done = sqlx::query(
+        "UPDATE jobs SET status = 'queued', attempts = attempts - 1, lease_owner = NULL, lease_until = NULL
+         WHERE id = $1 AND lease_owner = $2 AND status = 'running'",
+    )
+    .bind(id)
+    .bind(worker)
+    .execute(conn)
+    .await?;
+    Ok(done.rows_affected() == 1)
+}
+
+/// How many jobs there are in each status, of one learner or of all.
+pub async fn counts(conn: &mut SqliteConnection, learner_id: Option<i64>) -> Result<Vec<(JobStatus, i64)>, StorageError> {
+    let rows = sqlx::query(
+        "SELECT status, COUNT(*) AS n FROM jobs WHERE ($1 IS NULL OR learner_id = $1) GROUP BY status ORDER BY status",
+    )
+    .bind(learner_id)
+    .fetch_all(conn)
+    .await?;
+    rows.iter().map(|r| Ok((JobStatus::parse(r.try_get("status")?)?, r.try_get("n")?))).collect()
+}

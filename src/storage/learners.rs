@@ -1,0 +1,112 @@
+//! The `learners` table.
+
+use serde::Serialize;
+use sqlx::sqlite::SqliteRow;
+use sqlx::{Row, SqliteConnection};
+
+use super::{StorageError, from_json, now_ms, to_json};
+use crate::learning::{Counters, LearningConfig};
+use crate::world::AgentSpec;
+
+/// One stored learner.
+#[derive(Debug, Clone, Serialize)]
+pub struct LearnerRow {
+    /// Its id.
+    pub id: i64,
+    /// A name for people.
+    pub name: String,
+    /// Its actions and their costs.
+    pub agent: AgentSpec,
+    /// Its hyper-parameters.
+    pub config: LearningConfig,
+    /// The seed of its network's initial weights and of its searches.
+    pub seed: u64,
+    /// The current network version.
+    pub network_version: i64,
+    /// Table 4.1's counters.
+    pub counters: Counters,
+    /// Exploratory episodes handed out so far.
+    pub explorations: i64,
+    /// When it was created (ms since the epoch).
+    pub created_at: i64,
+}
+
+fn row(row: &SqliteRow) -> Result<LearnerRow, StorageError> {
+    Ok(LearnerRow {
+        id: row.try_get("id")?,
+        name: row.try_get("name")?,
+        agent: from_json("learner agent", row.try_get("agent")?)?,
+        config: from_json("learner config", row.try_get("config")?)?,
+        seed: row.try_get::<i64, _>("seed")? as u64,
+        network_version: row.try_get("network_version")?,
+        counters: from_json("learner counters", row.try_get("counters")?)?,
+        explorations: row.try_get("explorations")?,
+        created_at: row.try_get("created_at")?,
+    })
+}
+
+/// Inserts a learner at network version 0.
+pub async fn insert(
+    conn: &mut SqliteConnection,
+    name: &str,
+    agent: &AgentSpec,
+    config: &LearningConfig,
+    seed: u64,
+) -> Result<LearnerRow, StorageError> {
+    let r = sqlx::query(
+        "INSERT INTO learners (name, agent, config, seed, network_version, counters, explorations, created_at)
+         VALUES ($1, $2, $3, $4, 0, $5, 0, $6) RETURNING *",
+    )
+    .bind(name)
+    .bind(to_json(agent))
+    .bind(to_json(config))
+    .bind(seed as i64)
+    .bind(to_json(&Counters::default()))
+    .bind(now_ms())
+    .fetch_one(conn)
+    .await?;
+    row(&r)
+}
+
+/// One learner.
+pub async fn get(conn: &mut SqliteConnection, id: i64) -> Result<Option<LearnerRow>, StorageError> {
+    let r = sqlx::query("SELECT * FROM learners WHERE id = $1").bind(id).fetch_optional(conn).await?;
+    r.as_ref().map(row).transpose()
+}
+
+/// A page of learners, by id.
+pub async fn list(conn: &mut SqliteConnection, after: i64, limit: i64) -> Result<Vec<LearnerRow>, StorageError> {
+    let rows = sqlx::query("SELECT * FROM learners WHERE id > $1 ORDER BY id LIMIT $2")
+        .bind(after)
+        .bind(limit)
+        .fetch_all(conn)
+        .await?;
+    rows.iter().map(row).collect()
+}
+
+/// Counts one more exploratory episode; returns how many there were before.
+pub async fn count_exploration(conn: &mut SqliteConnection, id: i64) -> Result<i64, StorageError> {
+    let before: i64 = sqlx::query_scalar(
+        "UPDATE learners SET explorations = explorations + 1 WHERE id = $1 RETURNING explorations - 1",
+    )
+    .bind(id)
+    .fetch_one(conn)
+    .await?;
+    Ok(before)
+}
+
+/// Sets the current version and the counters.
+pub async fn set_state(
+    conn: &mut SqliteConnection,
+    id: i64,
+    network_version: i64,
+    counters: &Counters,
+) -> Result<(), StorageError> {
+    sqlx::query("UPDATE learners SET network_version = $2, counters = $3 WHERE id = $1")
+        .bind(id)
+        .bind(network_version)
+        .bind(to_json(counters))
+        .execute(conn)
+        .await?;
+    Ok(())
+}

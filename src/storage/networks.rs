@@ -1,0 +1,314 @@
+//! What a learner has learned: network versions, training targets, learned policies, failed
+//! attempts, and the progress events that record how it got there.
+
+use serde::Serialize;
+use sqlx::sqlite::SqliteRow;
+use sqlx::{Row, SqliteConnection};
+
+use super::{StorageError, from_json, now_ms, to_json};
+use crate::learning::derivation::PathPair;
+use crate::learning::{FailedAttempt, StoredTarget};
+use crate::network::DistanceNetwork;
+use crate::world::Action;
+
+/// A network version without its weights.
+#[derive(Debug, Clone, Serialize)]
+pub struct NetworkVersionRow {
+    /// The version number.
+    pub version: i64,
+    /// The version it was retrained from.
+    pub parent_version: Option<i64>,
+    /// The retraining job that wrote it.
+    pub job_id: Option<i64>,
+    /// Training statistics.
+    pub stats: serde_json::Value,
+    /// When it was written.
+    pub created_at: i64,
+}
+
+fn version_row(row: &SqliteRow) -> Result<NetworkVersionRow, StorageError> {
+    Ok(NetworkVersionRow {
+        version: row.try_get("version")?,
+        parent_version: row.try_get("parent_version")?,
+        job_id: row.try_get("job_id")?,
+        stats: from_json("network stats", row.try_get("stats")?)?,
+        created_at: row.try_get("created_at")?,
+    })
+}
+
+/// Stores a network version.
+pub async fn insert_version(
+    conn: &mut SqliteConnection,
+    learner_id: i64,
+    version: i64,
+    parent_version: Option<i64>,
+    job_id: Option<i64>,
+    network: &DistanceNetwork,
+    stats: &serde_json::Value,
+) -> Result<(), StorageError> {
+    sqlx::query(
+        "INSERT INTO network_versions (learner_id, version, parent_version, job_id, weights, stats, created_at)
+         VALUES ($1, $2, $3, $4, $5, $6, $7)",
+    )
+    .bind(learner_id)
+    .bind(version)
+    .bind(parent_version)
+    .bind(job_id)
+    .bind(to_json(network))
+    .bind(to_json(stats))
+    .bind(now_ms())
+    .execute(conn)
+    .await?;
+    Ok(())
+}
+
+/// A learner's versions, oldest first.
+pub async fn list_versions(
+    conn: &mut SqliteConnection,
+    learner_id: i64,
+) -> Result<Vec<NetworkVersionRow>, StorageError> {
+    let rows = sqlx::query(
+        "SELECT version, parent_version, job_id, stats, created_at FROM network_versions
+         WHERE learner_id = $1 ORDER BY version",
+    )
+    .bind(learner_id)
+    .fetch_all(conn)
+    .await?;
+    rows.iter().map(version_row).collect()
+}
+
+/// One version's metadata.
+pub async fn get_version(
+    conn: &mut SqliteConnection,
+    learner_id: i64,
+    version: i64,
+) -> Result<Option<NetworkVersionRow>, StorageError> {
+    let r = sqlx::query(
+        "SELECT version, parent_version, job_id, stats, created_at FROM network_versions
+         WHERE learner_id = $1 AND version = $2",
+    )
+    .bind(learner_id)
+    .bind(version)
+    .fetch_optional(conn)
+    .await?;
+    r.as_ref().map(version_row).transpose()
+}
+
+/// One version's weights, as stored JSON (what export hands out).
+pub async fn weights_json(
+    conn: &mut SqliteConnection,
+    learner_id: i64,
+    version: i64,
+) -> Result<Option<String>, StorageError> {
+    Ok(sqlx::query_scalar("SELECT weights FROM network_versions WHERE learner_id = $1 AND version = $2")
+        .bind(learner_id)
+        .bind(version)
+        .fetch_optional(conn)
+        .await?)
+}
+
+/// One version's network.
+pub async fn network(
+    conn: &mut SqliteConnection,
+    learner_id: i64,
+    version: i64,
+) -> Result<Option<DistanceNetwork>, StorageError> {
+    weights_json(conn, learner_id, version).await?.map(|w| from_json("network weights", &w)).transpose()
+}
+
+/// Every accepted target of a learner.
+pub async fn targets(conn: &mut SqliteConnection, learner_id: i64) -> Result<Vec<StoredTarget>, StorageError> {
+    let rows = sqlx::query("SELECT input_key, target FROM training_targets WHERE learner_id = $1 ORDER BY input_key")
+        .bind(learner_id)
+        .fetch_all(conn)
+        .await?;
+    rows.iter()
+        .map(|r| {
+            let key: String = r.try_get("input_key")?;
+            let active = key.split(',').filter(|s| !s.is_empty()).filter_map(|s| s.parse().ok()).collect();
+            Ok(StoredTarget { active, value: r.try_get("target")? })
+        })
+        .collect()
+}
+
+/// How many targets a learner has.
+pub async fn count_targets(conn: &mut SqliteConnection, learner_id: i64) -> Result<i64, StorageError> {
+    Ok(sqlx::query_scalar("SELECT COUNT(*) FROM training_targets WHERE learner_id = $1")
+        .bind(learner_id)
+        .fetch_one(conn)
+        .await?)
+}
+
+/// Adds or overwrites targets, accepted by `version`.
+pub async fn upsert_targets(
+    conn: &mut SqliteConnection,
+    learner_id: i64,
+    version: i64,
+    targets: &[StoredTarget],
+) -> Result<(), StorageError> {
+    for t in targets {
+        let key = t.active.iter().map(u32::to_string).collect::<Vec<_>>().join(",");
+        sqlx::query(
+            "INSERT INTO training_targets (learner_id, input_key, target, network_version) VALUES ($1, $2, $3, $4)
+             ON CONFLICT (learner_id, input_key) DO UPDATE SET target = excluded.target,
+                 network_version = excluded.network_version",
+        )
+        .bind(learner_id)
+        .bind(key)
+        .bind(t.value)
+        .bind(version)
+        .execute(&mut *conn)
+        .await?;
+    }
+    Ok(())
+}
+
+/// A learned policy as stored.
+#[derive(Debug, Clone)]
+pub struct LearnedRow {
+    /// The task.
+    pub task_id: i64,
+    /// What the policy earned.
+    pub reward: f64,
+    /// Its actions.
+    pub actions: Vec<Action>,
+    /// Its state pairs.
+    pub path: Vec<PathPair>,
+    /// The version at which it became the task's best.
+    pub network_version: i64,
+}
+
+/// Every learned policy of a learner.
+pub async fn learned(conn: &mut SqliteConnection, learner_id: i64) -> Result<Vec<LearnedRow>, StorageError> {
+    let rows = sqlx::query("SELECT * FROM learned_policies WHERE learner_id = $1 ORDER BY task_id")
+        .bind(learner_id)
+        .fetch_all(conn)
+        .await?;
+    rows.iter()
+        .map(|r| {
+            Ok(LearnedRow {
+                task_id: r.try_get("task_id")?,
+                reward: r.try_get("reward")?,
+                actions: from_json("learned actions", r.try_get("actions")?)?,
+                path: from_json("learned path", r.try_get("path")?)?,
+                network_version: r.try_get("network_version")?,
+            })
+        })
+        .collect()
+}
+
+/// Adds or replaces a task's learned policy.
+pub async fn upsert_learned(
+    conn: &mut SqliteConnection,
+    learner_id: i64,
+    policy: &LearnedRow,
+) -> Result<(), StorageError> {
+    sqlx::query(
+        "INSERT INTO learned_policies (learner_id, task_id, reward, actions, path, network_version)
+         VALUES ($1, $2, $3, $4, $5, $6)
+         ON CONFLICT (learner_id, task_id) DO UPDATE SET reward = excluded.reward, actions = excluded.actions,
+             path = excluded.path, network_version = excluded.network_version",
+    )
+    .bind(learner_id)
+    .bind(policy.task_id)
+    .bind(policy.reward)
+    .bind(to_json(&policy.actions))
+    .bind(to_json(&policy.path))
+    .bind(policy.network_version)
+    .execute(conn)
+    .await?;
+    Ok(())
+}
+
+/// Every failed attempt of a learner.
+pub async fn failed_attempts(
+    conn: &mut SqliteConnection,
+    learner_id: i64,
+) -> Result<Vec<FailedAttempt>, StorageError> {
+    let rows = sqlx::query("SELECT task_id, actions, network_version FROM failed_attempts WHERE learner_id = $1")
+        .bind(learner_id)
+        .fetch_all(conn)
+        .await?;
+    rows.iter()
+        .map(|r| {
+            Ok(FailedAttempt {
+                task_id: r.try_get::<i64, _>("task_id")?.to_string(),
+                actions: from_json("failed actions", r.try_get("actions")?)?,
+                version: r.try_get::<i64, _>("network_version")? as u64,
+            })
+        })
+        .collect()
+}
+
+/// Records a failed attempt (once).
+pub async fn insert_failed_attempt(
+    conn: &mut SqliteConnection,
+    learner_id: i64,
+    task_id: i64,
+    actions: &[Action],
+    version: i64,
+) -> Result<(), StorageError> {
+    sqlx::query(
+        "INSERT INTO failed_attempts (learner_id, task_id, actions, network_version) VALUES ($1, $2, $3, $4)
+         ON CONFLICT DO NOTHING",
+    )
+    .bind(learner_id)
+    .bind(task_id)
+    .bind(to_json(&actions))
+    .bind(version)
+    .execute(conn)
+    .await?;
+    Ok(())
+}
+
+/// One progress event.
+#[derive(Debug, Clone, Serialize)]
+pub struct ProgressEvent {
+    /// When (ms since the epoch).
+    pub at: i64,
+    /// What happened: `derivation`, `retraining`, `version`.
+    pub kind: String,
+    /// The details.
+    pub data: serde_json::Value,
+}
+
+/// Records a progress event.
+pub async fn insert_event(
+    conn: &mut SqliteConnection,
+    learner_id: i64,
+    kind: &str,
+    data: &serde_json::Value,
+) -> Result<(), StorageError> {
+    sqlx::query("INSERT INTO progress_events (learner_id, at, kind, data) VALUES ($1, $2, $3, $4)")
+        .bind(learner_id)
+        .bind(now_ms())
+        .bind(kind)
+        .bind(to_json(data))
+        .execute(conn)
+        .await?;
+    Ok(())
+}
+
+/// The latest `limit` progress events of a learner, oldest first.
+pub async fn events(
+    conn: &mut SqliteConnection,
+    learner_id: i64,
+    limit: i64,
+) -> Result<Vec<ProgressEvent>, StorageError> {
+    let rows = sqlx::query(
+        "SELECT * FROM (SELECT * FROM progress_events WHERE learner_id = $1 ORDER BY id DESC LIMIT $2) ORDER BY id",
+    )
+    .bind(learner_id)
+    .bind(limit)
+    .fetch_all(conn)
+    .await?;
+    rows.iter()
+        .map(|r| {
+            Ok(ProgressEvent {
+                at: r.try_get("at")?,
+                kind: r.try_get("kind")?,
+                data: from_json("progress event", r.try_get("data")?)?,
+            })
+        })
+        .collect()
+}
