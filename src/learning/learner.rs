@@ -420,9 +420,8 @@ impl Learner {
             self.counters.known_failures += 1;
             return Ok(DerivationOutcome::KnownFailure);
         }
-        self.rewards.insert((task.id.clone(), actions.clone()), reward);
+        self.adopt_candidate(task, reward, path);
         self.counters.improvements += 1;
-        self.learned.insert(task.id.clone(), LearnedPolicy { task: task.clone(), reward, actions, path });
         let mut run = ImprovementRun::default();
         match self.derivation_round(&mut run)? {
             Some(_) => {
@@ -431,6 +430,14 @@ impl Learner {
             }
             None => Ok(DerivationOutcome::Derived { run, targets: self.targets.dirty_targets() }),
         }
+    }
+
+    /// Makes a better policy the task's best without deriving anything: what the retraining
+    /// job does with the policy its derivation job handed on, before it adds the targets.
+    pub fn adopt_candidate(&mut self, task: &Task, reward: f64, path: Vec<PathPair>) {
+        let actions = super::derivation::path_actions(&path);
+        self.rewards.insert((task.id.clone(), actions.clone()), reward);
+        self.learned.insert(task.id.clone(), LearnedPolicy { task: task.clone(), reward, actions, path });
     }
 
     /// The retraining job: fits the network to every target, verifies, and derives again

@@ -1,1 +1,346 @@
-//! placeholder
+//! The learning service's operations, between the HTTP API and storage: learners, tasks,
+//! episodes and rewards, and the jobs a reward sets off.
+//!
+//! * [`Service`]: what the API calls; every operation is a few storage transactions around
+//!   numeric work from [`crate::learning`], which runs on blocking threads, never on the
+//!   async runtime's.
+//! * [`episodes`]: planning an episode and accepting its reward.
+//! * [`jobs`]: the derivation, retraining and practice jobs.
+//! * [`worker`]: the pool of workers that claim jobs and keep their leases.
+//! * [`views`]: the JSON shapes the API returns.
+
+pub mod episodes;
+pub mod jobs;
+pub mod views;
+pub mod worker;
+
+use std::collections::HashMap;
+use std::sync::{Arc, Mutex};
+
+use serde::Deserialize;
+
+use crate::learning::{LearningConfig, LearningError};
+use crate::network::DistanceNetwork;
+use crate::planner::ImitationError;
+use crate::storage::{Database, StorageError, learners, networks, tasks};
+use crate::task::catalog::Catalog;
+use crate::task::{Task, TaskSpec};
+use crate::world::AgentSpec;
+
+/// Why an operation failed, in terms the API maps to a status code.
+#[derive(Debug, thiserror::Error)]
+pub enum ServiceError {
+    /// No such resource.
+    #[error("{0}")]
+    NotFound(String),
+    /// The request is well-formed but its content is refused.
+    #[error("{0}")]
+    Invalid(String),
+    /// The request contradicts what is stored (a second, different reward).
+    #[error("{0}")]
+    Conflict(String),
+    /// The learner cannot imitate the task, or planning ran out of budget.
+    #[error("{0}")]
+    Planning(String),
+    /// Storage failed.
+    #[error(transparent)]
+    Storage(#[from] StorageError),
+    /// Learning failed in a way that is a defect, not the client's doing.
+    #[error("learning failed: {0}")]
+    Learning(LearningError),
+    /// A blocking task panicked or was cancelled.
+    #[error("background work failed: {0}")]
+    Background(String),
+}
+
+impl From<LearningError> for ServiceError {
+    fn from(error: LearningError) -> Self {
+        match error {
+            LearningError::Imitation(e) => ServiceError::from(e),
+            LearningError::Config(e) => ServiceError::Invalid(e.to_string()),
+            other => ServiceError::Learning(other),
+        }
+    }
+}
+
+impl From<sqlx::Error> for ServiceError {
+    fn from(error: sqlx::Error) -> Self {
+        ServiceError::Storage(StorageError::from(error))
+    }
+}
+
+impl From<ImitationError> for ServiceError {
+    fn from(error: ImitationError) -> Self {
+        ServiceError::Planning(error.to_string())
+    }
+}
+
+impl From<tokio::task::JoinError> for ServiceError {
+    fn from(error: tokio::task::JoinError) -> Self {
+        ServiceError::Background(error.to_string())
+    }
+}
+
+/// Limits on what a client may ask for, so that no request can take the server down.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Limits {
+    /// The most observed states of a demonstration.
+    pub max_demonstration: usize,
+    /// The most objects of a task.
+    pub max_objects: usize,
+    /// The largest node budget a learner may set for its searches.
+    pub max_node_budget: usize,
+    /// The most hidden units of a learner's network.
+    pub max_hidden_units: usize,
+    /// The most SCG epochs of one retraining (u).
+    pub max_updates: u64,
+    /// The most derivation rounds (d).
+    pub max_derivations: usize,
+    /// The most episodes of one practice job.
+    pub max_practice_episodes: u64,
+}
+
+impl Default for Limits {
+    fn default() -> Self {
+        Self {
+            max_demonstration: 64,
+            max_objects: 8,
+            max_node_budget: 200_000,
+            max_hidden_units: 1_000,
+            max_updates: 5_000,
+            max_derivations: 100,
+            max_practice_episodes: 10_000,
+        }
+    }
+}
+
+/// A request to create a learner.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CreateLearner {
+    /// A name for people.
+    #[serde(default)]
+    pub name: Option<String>,
+    /// Its actions and their costs; the report's imitator (MOVE 6, GRAB 5, DROP 5) if absent.
+    #[serde(default)]
+    pub agent: Option<AgentSpec>,
+    /// Its hyper-parameters and feature vocabulary; omitted fields take the defaults.
+    #[serde(default)]
+    pub config: Option<LearningConfig>,
+    /// The seed of the initial weights and of every exploratory search; 1 if absent.
+    #[serde(default)]
+    pub seed: Option<u64>,
+}
+
+/// A request to create a task: a catalog instance, or the client's own.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CreateTask {
+    /// The id of a built-in catalog instance.
+    #[serde(default)]
+    pub catalog_id: Option<String>,
+    /// A task of the client's: demonstration, environment, and the simulator's reward rule.
+    #[serde(default)]
+    pub task: Option<TaskSpec>,
+}
+
+/// The service: storage plus the caches that spare repeated work.
+#[derive(Clone)]
+pub struct Service {
+    inner: Arc<Inner>,
+}
+
+struct Inner {
+    db: Database,
+    catalog: &'static Catalog,
+    limits: Limits,
+    /// The latest network of each learner that was asked for: (version, network).
+    networks: Mutex<HashMap<i64, (i64, Arc<DistanceNetwork>)>>,
+    /// The best reward of (learner, task): the capability check is an exhaustive search.
+    best_rewards: Mutex<HashMap<(i64, i64), f64>>,
+    /// Wakes idle workers when a job is queued.
+    job_queued: tokio::sync::Notify,
+}
+
+impl Service {
+    /// A service over an open database.
+    pub fn new(db: Database, limits: Limits) -> Self {
+        Self {
+            inner: Arc::new(Inner {
+                db,
+                catalog: Catalog::builtin(),
+                limits,
+                networks: Mutex::new(HashMap::new()),
+                best_rewards: Mutex::new(HashMap::new()),
+                job_queued: tokio::sync::Notify::new(),
+            }),
+        }
+    }
+
+    /// The database.
+    pub fn db(&self) -> &Database {
+        &self.inner.db
+    }
+
+    /// The built-in catalog.
+    pub fn catalog(&self) -> &'static Catalog {
+        self.inner.catalog
+    }
+
+    /// The limits.
+    pub fn limits(&self) -> &Limits {
+        &self.inner.limits
+    }
+
+    /// Tells idle workers that a job is waiting.
+    pub(crate) fn notify_job(&self) {
+        self.inner.job_queued.notify_waiters();
+    }
+
+    /// Waits until a job is queued (or a spurious wake-up).
+    pub(crate) async fn job_queued(&self) {
+        self.inner.job_queued.notified().await;
+    }
+
+    /// Creates a learner with an untrained network (version 0).
+    pub async fn create_learner(&self, request: CreateLearner) -> Result<views::Learner, ServiceError> {
+        let config = request.config.unwrap_or_default();
+        self.check_config(&config)?;
+        let agent = request.agent.unwrap_or_else(AgentSpec::imitator);
+        let seed = request.seed.unwrap_or(1);
+        let name = request.name.unwrap_or_else(|| "learner".to_owned());
+        if name.len() > 200 {
+            return Err(ServiceError::Invalid("a learner's name has at most 200 bytes".to_owned()));
+        }
+        let encoder = config.encoder().map_err(|e| ServiceError::Invalid(e.to_string()))?;
+        let hidden = config.hidden_units;
+        let network = tokio::task::spawn_blocking(move || DistanceNetwork::mlp(encoder, hidden, seed))
+            .await?
+            .map_err(|e| ServiceError::Invalid(e.to_string()))?;
+        let mut tx = self.db().write().await?;
+        let row = learners::insert(&mut tx, &name, &agent, &config, seed).await?;
+        let stats = serde_json::json!({ "kind": "initial", "hidden_units": hidden, "seed": seed });
+        networks::insert_version(&mut tx, row.id, 0, None, None, &network, &stats).await?;
+        tx.commit().await?;
+        tracing::info!(learner = row.id, "learner created");
+        Ok(views::Learner::from(row))
+    }
+
+    fn check_config(&self, config: &LearningConfig) -> Result<(), ServiceError> {
+        config.validate().map_err(|e| ServiceError::Invalid(format!("invalid learning configuration: {e}")))?;
+        let limits = self.limits();
+        let check = |name: &str, value: u64, max: u64| {
+            if value > max {
+                Err(ServiceError::Invalid(format!("config.{name} is {value}; this server allows at most {max}")))
+            } else {
+                Ok(())
+            }
+        };
+        check("node_budget", config.node_budget as u64, limits.max_node_budget as u64)?;
+        check("hidden_units", config.hidden_units as u64, limits.max_hidden_units as u64)?;
+        check("max_updates", config.max_updates, limits.max_updates)?;
+        check("max_derivations", config.max_derivations as u64, limits.max_derivations as u64)?;
+        check("max_objects", config.max_objects as u64, limits.max_objects as u64)?;
+        Ok(())
+    }
+
+    /// One learner.
+    pub async fn learner(&self, id: i64) -> Result<learners::LearnerRow, ServiceError> {
+        let mut conn = self.db().pool().acquire().await?;
+        learners::get(&mut conn, id).await?.ok_or_else(|| ServiceError::NotFound(format!("no learner {id}")))
+    }
+
+    /// A page of learners.
+    pub async fn learners(&self, after: i64, limit: i64) -> Result<Vec<views::Learner>, ServiceError> {
+        let mut conn = self.db().pool().acquire().await?;
+        Ok(learners::list(&mut conn, after, limit).await?.into_iter().map(views::Learner::from).collect())
+    }
+
+    /// Creates a task from the catalog or from the client's spec.
+    pub async fn create_task(&self, request: CreateTask) -> Result<views::Task, ServiceError> {
+        let (task, catalog_id) = match (request.catalog_id, request.task) {
+            (Some(id), None) => {
+                let task = self
+                    .catalog()
+                    .get(&id)
+                    .ok_or_else(|| ServiceError::NotFound(format!("no catalog task {id:?}")))?
+                    .clone();
+                (task, Some(id))
+            }
+            (None, Some(spec)) => (self.build_task(spec)?, None),
+            _ => return Err(ServiceError::Invalid("give exactly one of `catalog_id` and `task`".to_owned())),
+        };
+        let mut tx = self.db().write().await?;
+        let row = tasks::insert(&mut tx, &task, catalog_id.as_deref()).await?;
+        tx.commit().await?;
+        Ok(views::Task::from(row))
+    }
+
+    fn build_task(&self, spec: TaskSpec) -> Result<Task, ServiceError> {
+        let limits = self.limits();
+        if spec.id.len() > 200 {
+            return Err(ServiceError::Invalid("a task's id has at most 200 bytes".to_owned()));
+        }
+        let task = spec.build().map_err(|e| ServiceError::Invalid(e.to_string()))?;
+        if task.demonstration.len() > limits.max_demonstration {
+            return Err(ServiceError::Invalid(format!(
+                "the demonstration has {} observed states; this server allows at most {}",
+                task.demonstration.len(),
+                limits.max_demonstration
+            )));
+        }
+        if task.n_objects() > limits.max_objects {
+            return Err(ServiceError::Invalid(format!(
+                "the task has {} objects; this server allows at most {}",
+                task.n_objects(),
+                limits.max_objects
+            )));
+        }
+        Ok(task)
+    }
+
+    /// One task.
+    pub async fn task(&self, id: i64) -> Result<tasks::TaskRow, ServiceError> {
+        let mut conn = self.db().pool().acquire().await?;
+        tasks::get(&mut conn, id).await?.ok_or_else(|| ServiceError::NotFound(format!("no task {id}")))
+    }
+
+    /// A page of tasks.
+    pub async fn tasks(&self, after: i64, limit: i64) -> Result<Vec<views::Task>, ServiceError> {
+        let mut conn = self.db().pool().acquire().await?;
+        Ok(tasks::list(&mut conn, after, limit).await?.into_iter().map(views::Task::from).collect())
+    }
+
+    /// The network of a learner's version, from the cache when it is the latest asked for.
+    pub(crate) async fn network(&self, learner_id: i64, version: i64) -> Result<Arc<DistanceNetwork>, ServiceError> {
+        if let Ok(cache) = self.inner.networks.lock() {
+            if let Some((v, network)) = cache.get(&learner_id) {
+                if *v == version {
+                    return Ok(Arc::clone(network));
+                }
+            }
+        }
+        let mut conn = self.db().pool().acquire().await?;
+        let network = networks::network(&mut conn, learner_id, version)
+            .await?
+            .ok_or_else(|| ServiceError::NotFound(format!("learner {learner_id} has no network version {version}")))?;
+        let network = Arc::new(network);
+        if let Ok(mut cache) = self.inner.networks.lock() {
+            let newer = cache.get(&learner_id).is_some_and(|(v, _)| *v > version);
+            if !newer {
+                cache.insert(learner_id, (version, Arc::clone(&network)));
+            }
+        }
+        Ok(network)
+    }
+
+    pub(crate) fn cached_best_reward(&self, learner_id: i64, task_id: i64) -> Option<f64> {
+        self.inner.best_rewards.lock().ok().and_then(|c| c.get(&(learner_id, task_id)).copied())
+    }
+
+    pub(crate) fn cache_best_reward(&self, learner_id: i64, task_id: i64, best: f64) {
+        if let Ok(mut cache) = self.inner.best_rewards.lock() {
+            cache.insert((learner_id, task_id), best);
+        }
+    }
+}

@@ -197,7 +197,7 @@ pub async fn learned(conn: &mut SqliteConnection, learner_id: i64) -> Result<Vec
         .collect()
 }
 
-/// Adds or replaces a task's learned policy.
+/// Adds a task's learned policy, or replaces it by one that earns at least as much.
 pub async fn upsert_learned(
     conn: &mut SqliteConnection,
     learner_id: i64,
@@ -207,7 +207,8 @@ pub async fn upsert_learned(
         "INSERT INTO learned_policies (learner_id, task_id, reward, actions, path, network_version)
          VALUES ($1, $2, $3, $4, $5, $6)
          ON CONFLICT (learner_id, task_id) DO UPDATE SET reward = excluded.reward, actions = excluded.actions,
-             path = excluded.path, network_version = excluded.network_version",
+             path = excluded.path, network_version = excluded.network_version
+         WHERE excluded.reward >= learned_policies.reward",
     )
     .bind(learner_id)
     .bind(policy.task_id)

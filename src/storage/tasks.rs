@@ -73,3 +73,12 @@ pub async fn list(conn: &mut SqliteConnection, after: i64, limit: i64) -> Result
         .await?;
     rows.iter().map(row).collect()
 }
+
+/// The first stored task made from a catalog instance.
+pub async fn find_catalog(conn: &mut SqliteConnection, catalog_id: &str) -> Result<Option<TaskRow>, StorageError> {
+    let r = sqlx::query("SELECT * FROM tasks WHERE catalog_id = $1 ORDER BY id LIMIT 1")
+        .bind(catalog_id)
+        .fetch_optional(conn)
+        .await?;
+    r.as_ref().map(row).transpose()
+}

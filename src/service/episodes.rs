@@ -1,0 +1,267 @@
+//! Episodes: planning a policy for a task (greedy or exploratory) and accepting the reward a
+//! trainer posts for it, which may set off a derivation job.
+
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+
+use super::{Service, ServiceError, views};
+use crate::learning::derivation::policy_path;
+use crate::learning::exploration::{SampledDistance, SigmaSchedule};
+use crate::planner::household::ObservedDistance;
+use crate::planner::{Imitation, Plan};
+use crate::storage::episodes::{self, EpisodeMode, NewEpisode};
+use crate::storage::jobs::{self, JobKind, JobRow};
+use crate::storage::learners::LearnerRow;
+use crate::storage::tasks::TaskRow;
+use crate::storage::{learners, networks, tasks};
+
+/// How to plan an episode.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RequestedMode {
+    /// The greedy policy of the current network.
+    Exploit,
+    /// A policy planned on distances sampled around the network's.
+    Explore,
+    /// Exploit while the greedy policy's reward is unknown, explore after: what a trainer
+    /// who just wants the learner to improve asks for.
+    #[default]
+    Auto,
+}
+
+/// A request to plan an episode.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CreateEpisode {
+    /// The task.
+    pub task_id: i64,
+    /// How to plan; `auto` if absent.
+    #[serde(default)]
+    pub mode: RequestedMode,
+}
+
+/// A reward for an episode.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PostReward {
+    /// The reward the environment gave the executed policy.
+    pub reward: f64,
+}
+
+/// What posting a reward did.
+#[derive(Debug, Clone, Serialize)]
+pub struct RewardOutcome {
+    /// The episode, with its reward.
+    pub episode: views::Episode,
+    /// Whether this post repeated one already accepted.
+    pub duplicate: bool,
+    /// The expected reward R̄ₖ it was compared with (the greedy policy's known reward).
+    pub expected_reward: Option<f64>,
+    /// The derivation job it queued, if the episode did better.
+    pub job: Option<JobRow>,
+}
+
+/// The seed of the `n`-th exploratory search of a learner.
+fn search_seed(learner_seed: u64, n: i64) -> u64 {
+    learner_seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) ^ (n as u64).wrapping_mul(0xbf58_476d_1ce4_e5b9).wrapping_add(1)
+}
+
+impl Service {
+    /// The best reward of a task for a learner, checking once that it can finish the task.
+    async fn checked_best(&self, learner: &LearnerRow, task: &TaskRow) -> Result<f64, ServiceError> {
+        if let Some(best) = self.cached_best_reward(learner.id, task.id) {
+            return Ok(best);
+        }
+        let (agent, t) = (learner.agent.clone(), task.learning_task());
+        let best = tokio::task::spawn_blocking(move || Imitation::new(&t, &agent).map(|i| i.best_reward())).await??;
+        self.cache_best_reward(learner.id, task.id, best);
+        Ok(best)
+    }
+
+    /// Plans an episode of `task` for the learner and stores it, awaiting its reward.
+    pub async fn create_episode(
+        &self,
+        learner_id: i64,
+        request: CreateEpisode,
+        practice_job: Option<i64>,
+    ) -> Result<(views::Episode, TaskRow), ServiceError> {
+        let learner = self.learner(learner_id).await?;
+        let task = match self.task(request.task_id).await {
+            Err(ServiceError::NotFound(m)) => return Err(ServiceError::Invalid(m)),
+            other => other?,
+        };
+        if task.task.n_objects() > learner.config.max_objects {
+            return Err(ServiceError::Invalid(format!(
+                "task {} has {} objects; learner {} distinguishes at most {} (config.max_objects)",
+                task.id,
+                task.task.n_objects(),
+                learner.id,
+                learner.config.max_objects
+            )));
+        }
+        let best = self.checked_best(&learner, &task).await?;
+        let version = learner.network_version;
+        let network = self.network(learner.id, version).await?;
+        let (agent, planner, t) = (learner.agent.clone(), learner.config.planner(), task.learning_task());
+        let greedy: Plan = {
+            let network = network.clone();
+            let (agent, t) = (agent.clone(), t.clone());
+            tokio::task::spawn_blocking(move || Imitation::checked(&t, &agent, best).plan(&*network, &planner))
+                .await??
+        };
+        let mode = match request.mode {
+            RequestedMode::Exploit => EpisodeMode::Exploit,
+            RequestedMode::Explore => EpisodeMode::Explore,
+            RequestedMode::Auto => {
+                let mut conn = self.db().pool().acquire().await?;
+                match episodes::known_reward(&mut conn, learner.id, task.id, &greedy.actions).await? {
+                    Some(_) => EpisodeMode::Explore,
+                    None => EpisodeMode::Exploit,
+                }
+            }
+        };
+        let (plan, sigma, seed) = match mode {
+            EpisodeMode::Exploit => (greedy.clone(), 0.0, 0),
+            EpisodeMode::Explore => {
+                let n = {
+                    let mut tx = self.db().write().await?;
+                    let n = learners::count_exploration(&mut tx, learner.id).await?;
+                    tx.commit().await?;
+                    n
+                };
+                let c = &learner.config;
+                let sigma = SigmaSchedule { initial: c.sigma0, gamma: c.gamma, every: c.sigma_every }.sigma(n as u64);
+                let seed = search_seed(learner.seed, n);
+                let spread = c.spread_sigma;
+                let plan = tokio::task::spawn_blocking(move || {
+                    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+                    let search_sigma = if spread { sigma * rng.random::<f64>() } else { sigma };
+                    let mut mean = ObservedDistance::new(&t, &*network);
+                    let mut sampled = SampledDistance::new(&mut mean, search_sigma, &mut rng);
+                    Imitation::checked(&t, &agent, best).plan_with(&mut sampled, &planner)
+                })
+                .await??;
+                (plan, sigma, seed)
+            }
+        };
+        let new = NewEpisode {
+            learner_id: learner.id,
+            task_id: task.id,
+            mode,
+            network_version: version,
+            sigma,
+            search_seed: seed,
+            path: policy_path(&plan.search),
+            actions: plan.actions,
+            greedy_actions: greedy.actions,
+            total_cost: plan.total_cost,
+            nodes_expanded: plan.search.expanded as u64,
+            job_id: practice_job,
+        };
+        let mut tx = self.db().write().await?;
+        let row = episodes::insert(&mut tx, &new).await?;
+        tx.commit().await?;
+        Ok((views::Episode::new(&row, &task.task), task))
+    }
+
+    /// One episode.
+    pub async fn episode(&self, id: i64) -> Result<views::Episode, ServiceError> {
+        let mut conn = self.db().pool().acquire().await?;
+        let row = episodes::get(&mut conn, id).await?.ok_or_else(|| ServiceError::NotFound(format!("no episode {id}")))?;
+        let task = tasks::get(&mut conn, row.planned.task_id)
+            .await?
+            .ok_or_else(|| ServiceError::NotFound(format!("episode {id}'s task is gone")))?;
+        Ok(views::Episode::new(&row, &task.task))
+    }
+
+    /// A page of a learner's episodes.
+    pub async fn episodes(&self, learner_id: i64, after: i64, limit: i64) -> Result<Vec<views::Episode>, ServiceError> {
+        self.learner(learner_id).await?;
+        let mut conn = self.db().pool().acquire().await?;
+        let rows = episodes::list(&mut conn, learner_id, after, limit).await?;
+        let mut out = Vec::with_capacity(rows.len());
+        let mut task_cache: std::collections::HashMap<i64, TaskRow> = std::collections::HashMap::new();
+        for row in rows {
+            let id = row.planned.task_id;
+            if !task_cache.contains_key(&id) {
+                if let Some(t) = tasks::get(&mut conn, id).await? {
+                    task_cache.insert(id, t);
+                }
+            }
+            if let Some(t) = task_cache.get(&id) {
+                out.push(views::Episode::new(&row, &t.task));
+            }
+        }
+        Ok(out)
+    }
+
+    /// Accepts the reward of an episode, once: the same reward again is answered as before,
+    /// a different one is a conflict. The reward is committed before this returns. An
+    /// exploratory episode that beat the expected reward (and the task's best) queues a
+    /// derivation job; a greedy one that beat the task's best becomes its best policy.
+    pub async fn post_reward(&self, episode_id: i64, request: PostReward) -> Result<RewardOutcome, ServiceError> {
+        let reward = request.reward;
+        if !reward.is_finite() || reward.abs() > 1e12 {
+            return Err(ServiceError::Invalid(format!("a reward must be a finite number of at most 1e12, not {reward}")));
+        }
+        let mut tx = self.db().write().await?;
+        let row = episodes::get(&mut tx, episode_id)
+            .await?
+            .ok_or_else(|| ServiceError::NotFound(format!("no episode {episode_id}")))?;
+        let task = tasks::get(&mut tx, row.planned.task_id)
+            .await?
+            .ok_or_else(|| ServiceError::NotFound(format!("episode {episode_id}'s task is gone")))?;
+        if let Some(accepted) = row.reward {
+            tx.rollback().await?;
+            // Equal up to the last bit a JSON round trip may change.
+            if (accepted - reward).abs() <= 1e-9 * accepted.abs().max(1.0) {
+                return Ok(RewardOutcome {
+                    episode: views::Episode::new(&row, &task.task),
+                    duplicate: true,
+                    expected_reward: None,
+                    job: None,
+                });
+            }
+            return Err(ServiceError::Conflict(format!(
+                "episode {episode_id} already has reward {accepted}; a reward is accepted once"
+            )));
+        }
+        episodes::set_reward(&mut tx, episode_id, reward).await?;
+        let p = &row.planned;
+        let expected = episodes::known_reward(&mut tx, p.learner_id, p.task_id, &p.greedy_actions).await?;
+        let best = networks::learned(&mut tx, p.learner_id)
+            .await?
+            .into_iter()
+            .find(|l| l.task_id == p.task_id)
+            .map(|l| l.reward);
+        let mut job = None;
+        let beats = |known: Option<f64>| known.is_none_or(|k| reward > k + 1e-9);
+        match p.mode {
+            EpisodeMode::Exploit if best.is_none_or(|b| reward > b + 1e-9) => {
+                let learned = networks::LearnedRow {
+                    task_id: p.task_id,
+                    reward,
+                    actions: p.actions.clone(),
+                    path: p.path.clone(),
+                    network_version: p.network_version,
+                };
+                networks::upsert_learned(&mut tx, p.learner_id, &learned).await?;
+            }
+            // Something must be known to beat: the greedy policy's reward or the task's best.
+            EpisodeMode::Explore if (expected.is_some() || best.is_some()) && beats(expected) && beats(best) => {
+                let payload = serde_json::json!({ "episode_id": episode_id });
+                job = Some(jobs::enqueue(&mut tx, p.learner_id, JobKind::Derivation, &payload, 3).await?);
+            }
+            _ => {}
+        }
+        tx.commit().await?;
+        if job.is_some() {
+            self.notify_job();
+        }
+        let mut row = row;
+        row.reward = Some(reward);
+        row.rewarded_at = Some(crate::storage::now_ms());
+        Ok(RewardOutcome { episode: views::Episode::new(&row, &task.task), duplicate: false, expected_reward: expected, job })
+    }
+}

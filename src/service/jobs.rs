@@ -1,0 +1,429 @@
+//! The jobs a worker runs: derivation (§4.5), retraining with verification (Fig. 4.2), and
+//! practice against the built-in simulator.
+//!
+//! Each handler reads what it needs, does the numeric work on a blocking thread, and then
+//! writes its results and the job's completion in one transaction that first checks the
+//! worker still owns the job's lease; if it does not, the transaction is rolled back and the
+//! job's new owner's work stands.
+
+use std::collections::HashMap;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use serde::{Deserialize, Serialize};
+use serde_json::{Value, json};
+
+use super::episodes::{CreateEpisode, PostReward, RequestedMode};
+use super::{Service, ServiceError};
+use crate::learning::derivation::PathPair;
+use crate::learning::{
+    DerivationOutcome, ImprovementRun, LearnedPolicy, Learner, LearnerMemory, RewardSource, StoredTarget,
+};
+use crate::storage::jobs::{self, JobKind, JobRow, JobStatus};
+use crate::storage::learners::LearnerRow;
+use crate::storage::tasks::TaskRow;
+use crate::storage::{WriteTx, episodes, learners, networks, tasks};
+
+/// Why a job did not finish.
+#[derive(Debug, thiserror::Error)]
+pub enum JobError {
+    /// It failed; it is retried with backoff while attempts remain.
+    #[error("{0}")]
+    Failed(String),
+    /// Its worker lost the lease: someone else owns the job now.
+    #[error("the worker lost the job's lease")]
+    LostLease,
+    /// The server is shutting down: the job goes back to the queue.
+    #[error("interrupted by shutdown")]
+    Interrupted,
+}
+
+impl From<ServiceError> for JobError {
+    fn from(error: ServiceError) -> Self {
+        JobError::Failed(error.to_string())
+    }
+}
+
+impl From<crate::storage::StorageError> for JobError {
+    fn from(error: crate::storage::StorageError) -> Self {
+        JobError::Failed(error.to_string())
+    }
+}
+
+impl From<sqlx::Error> for JobError {
+    fn from(error: sqlx::Error) -> Self {
+        JobError::Failed(error.to_string())
+    }
+}
+
+impl From<tokio::task::JoinError> for JobError {
+    fn from(error: tokio::task::JoinError) -> Self {
+        JobError::Failed(format!("background work failed: {error}"))
+    }
+}
+
+impl From<crate::learning::LearningError> for JobError {
+    fn from(error: crate::learning::LearningError) -> Self {
+        JobError::Failed(error.to_string())
+    }
+}
+
+/// A request to start a practice job.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StartPractice {
+    /// How many episodes to run.
+    pub episodes: u64,
+    /// The tasks to practise (stored task ids); with `catalog_ids`, both are used.
+    #[serde(default)]
+    pub task_ids: Vec<i64>,
+    /// Catalog instances to practise; a stored task is made for each one not yet stored.
+    #[serde(default)]
+    pub catalog_ids: Vec<String>,
+    /// The seed of the task choice; 1 if absent.
+    #[serde(default)]
+    pub seed: Option<u64>,
+}
+
+/// A practice job's input.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+struct PracticePayload {
+    task_ids: Vec<i64>,
+    episodes: u64,
+    seed: u64,
+}
+
+/// A retraining job's input: what its derivation job handed on.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+struct RetrainingPayload {
+    episode_id: i64,
+    derivation_job_id: i64,
+    base_version: i64,
+    run: ImprovementRun,
+    targets: Vec<StoredTarget>,
+}
+
+/// What a worker hands a job.
+pub(crate) struct JobContext {
+    pub service: Service,
+    pub job: JobRow,
+    pub worker: String,
+    pub stopping: Arc<AtomicBool>,
+}
+
+impl JobContext {
+    /// Marks the job succeeded inside `tx` and commits, or rolls back if the lease is lost.
+    async fn succeed(&self, mut tx: WriteTx, result: &Value) -> Result<(), JobError> {
+        if !jobs::succeed(&mut tx, self.job.id, &self.worker, result).await? {
+            tx.rollback().await?;
+            return Err(JobError::LostLease);
+        }
+        tx.commit().await?;
+        Ok(())
+    }
+}
+
+/// Runs one claimed job to its end.
+pub(crate) async fn run(ctx: &JobContext) -> Result<(), JobError> {
+    match ctx.job.kind {
+        JobKind::Derivation => derivation(ctx).await,
+        JobKind::Retraining => retraining(ctx).await,
+        JobKind::Practice => practice(ctx).await,
+    }
+}
+
+/// What a learning job needs: the learner, its memory, and the episode's task and policy.
+struct Loaded {
+    learner: LearnerRow,
+    memory: LearnerMemory,
+    task: TaskRow,
+    reward: f64,
+    path: Vec<PathPair>,
+}
+
+async fn load(service: &Service, learner_id: i64, episode_id: i64) -> Result<Loaded, JobError> {
+    let learner = service.learner(learner_id).await?;
+    let mut conn = service.db().pool().acquire().await?;
+    let episode = episodes::get(&mut conn, episode_id)
+        .await?
+        .ok_or_else(|| JobError::Failed(format!("episode {episode_id} is gone")))?;
+    let reward = episode.reward.ok_or_else(|| JobError::Failed(format!("episode {episode_id} has no reward")))?;
+    let task = tasks::get(&mut conn, episode.planned.task_id)
+        .await?
+        .ok_or_else(|| JobError::Failed(format!("task {} is gone", episode.planned.task_id)))?;
+    let version = learner.network_version;
+    let network = networks::network(&mut conn, learner.id, version)
+        .await?
+        .ok_or_else(|| JobError::Failed(format!("network version {version} is gone")))?;
+    let mut task_rows: HashMap<i64, TaskRow> = HashMap::new();
+    let mut learned = Vec::new();
+    for l in networks::learned(&mut conn, learner.id).await? {
+        if !task_rows.contains_key(&l.task_id) {
+            if let Some(t) = tasks::get(&mut conn, l.task_id).await? {
+                task_rows.insert(l.task_id, t);
+            }
+        }
+        if let Some(t) = task_rows.get(&l.task_id) {
+            learned.push(LearnedPolicy { task: t.learning_task(), reward: l.reward, actions: l.actions, path: l.path });
+        }
+    }
+    let memory = LearnerMemory {
+        version: version as u64,
+        network,
+        targets: networks::targets(&mut conn, learner.id).await?,
+        learned,
+        rewards: episodes::known_rewards(&mut conn, learner.id).await?,
+        failed_attempts: networks::failed_attempts(&mut conn, learner.id).await?,
+        counters: learner.counters,
+    };
+    Ok(Loaded { learner, memory, task, reward, path: episode.planned.path })
+}
+
+fn restore(loaded: &Loaded, memory: LearnerMemory) -> Result<Learner, JobError> {
+    let l = &loaded.learner;
+    Ok(Learner::restore(l.agent.clone(), l.config.clone(), l.seed, memory, RewardSource::Known)?)
+}
+
+/// Writes the learned policies a job's learner holds (only those that earn more win).
+async fn write_learned(tx: &mut WriteTx, learner: &Learner, learner_id: i64, version: i64) -> Result<(), JobError> {
+    for l in learner.learned() {
+        let task_id: i64 = l.task.id.parse().map_err(|_| JobError::Failed(format!("bad task id {}", l.task.id)))?;
+        let row = networks::LearnedRow {
+            task_id,
+            reward: l.reward,
+            actions: l.actions.clone(),
+            path: l.path.clone(),
+            network_version: version,
+        };
+        networks::upsert_learned(tx, learner_id, &row).await?;
+    }
+    Ok(())
+}
+
+async fn derivation(ctx: &JobContext) -> Result<(), JobError> {
+    let episode_id = ctx.job.payload["episode_id"]
+        .as_i64()
+        .ok_or_else(|| JobError::Failed("payload lacks episode_id".to_owned()))?;
+    let loaded = load(&ctx.service, ctx.job.learner_id, episode_id).await?;
+    let memory = loaded.memory.clone();
+    let mut learner = restore(&loaded, memory)?;
+    let (task, reward, path) = (loaded.task.learning_task(), loaded.reward, loaded.path.clone());
+    let (outcome, learner) = tokio::task::spawn_blocking(move || {
+        let outcome = learner.derive_improvement(&task, reward, path);
+        outcome.map(|o| (o, learner))
+    })
+    .await??;
+    let version = loaded.learner.network_version;
+    let mut tx = ctx.service.db().write().await?;
+    let result = match outcome {
+        DerivationOutcome::NotBetter => json!({ "outcome": "not_better" }),
+        DerivationOutcome::KnownFailure => json!({ "outcome": "known_failure" }),
+        DerivationOutcome::AlreadyYielded => {
+            write_learned(&mut tx, &learner, loaded.learner.id, version).await?;
+            json!({ "outcome": "already_yielded" })
+        }
+        DerivationOutcome::Derived { run, targets } => {
+            let payload = RetrainingPayload {
+                episode_id,
+                derivation_job_id: ctx.job.id,
+                base_version: version,
+                run,
+                targets,
+            };
+            let n = payload.targets.len();
+            let payload = serde_json::to_value(&payload).map_err(|e| JobError::Failed(e.to_string()))?;
+            let retraining = jobs::enqueue(&mut tx, loaded.learner.id, JobKind::Retraining, &payload, 3).await?;
+            json!({ "outcome": "derived", "targets": n, "retraining_job_id": retraining.id })
+        }
+    };
+    learners::set_state(&mut tx, loaded.learner.id, version, &learner.counters()).await?;
+    let event = json!({ "job_id": ctx.job.id, "episode_id": episode_id, "task_id": loaded.task.id,
+                        "reward": reward, "result": result });
+    networks::insert_event(&mut tx, loaded.learner.id, "derivation", &event).await?;
+    ctx.succeed(tx, &result).await?;
+    ctx.service.notify_job();
+    tracing::info!(job = ctx.job.id, learner = loaded.learner.id, %result, "derivation done");
+    Ok(())
+}
+
+async fn retraining(ctx: &JobContext) -> Result<(), JobError> {
+    let payload: RetrainingPayload = serde_json::from_value(ctx.job.payload.clone())
+        .map_err(|e| JobError::Failed(format!("malformed retraining payload: {e}")))?;
+    let loaded = load(&ctx.service, ctx.job.learner_id, payload.episode_id).await?;
+    let base_version = loaded.learner.network_version;
+    let mut learner = restore(&loaded, loaded.memory.clone())?;
+    let (task, reward, path) = (loaded.task.learning_task(), loaded.reward, loaded.path.clone());
+    let rebase = base_version != payload.base_version;
+    let work = tokio::task::spawn_blocking(move || {
+        let run = if rebase {
+            // Another improvement landed since the derivation: derive again on the new version.
+            match learner.derive_improvement(&task, reward, path)? {
+                DerivationOutcome::Derived { run, .. } => Some(run),
+                _ => None,
+            }
+        } else {
+            learner.adopt_candidate(&task, reward, path);
+            learner.add_targets(&payload.targets);
+            Some(payload.run.clone())
+        };
+        let outcome = match run {
+            Some(run) => Some(learner.retrain_improvement(run)?),
+            None => None,
+        };
+        Ok::<_, crate::learning::LearningError>((outcome, learner))
+    });
+    let (outcome, learner) = work.await??;
+    let id = loaded.learner.id;
+    let mut tx = ctx.service.db().write().await?;
+    let result = match outcome {
+        None => {
+            write_learned(&mut tx, &learner, id, base_version).await?;
+            json!({ "outcome": "nothing_to_learn", "rebased": rebase })
+        }
+        Some(o) if o.verified => {
+            let version = base_version + 1;
+            let new_targets = learner.new_targets();
+            let stats = json!({
+                "kind": "retraining", "episode_id": payload.episode_id, "task_id": loaded.task.id,
+                "reward": reward, "derivation_rounds": o.rounds, "epochs": o.updates,
+                "new_targets": new_targets.len(), "rebased": rebase,
+            });
+            networks::insert_version(&mut tx, id, version, Some(base_version), Some(ctx.job.id), learner.network(), &stats)
+                .await?;
+            networks::upsert_targets(&mut tx, id, version, &new_targets).await?;
+            write_learned(&mut tx, &learner, id, version).await?;
+            json!({ "outcome": "verified", "network_version": version, "derivation_rounds": o.rounds,
+                    "epochs": o.updates, "new_targets": new_targets.len(), "rebased": rebase })
+        }
+        Some(o) => {
+            let actions = crate::learning::derivation::path_actions(&loaded.path);
+            networks::insert_failed_attempt(&mut tx, id, loaded.task.id, &actions, base_version).await?;
+            json!({ "outcome": "not_verified", "derivation_rounds": o.rounds, "epochs": o.updates, "rebased": rebase })
+        }
+    };
+    let version = result["network_version"].as_i64().unwrap_or(base_version);
+    learners::set_state(&mut tx, id, version, &learner.counters()).await?;
+    let event = json!({ "job_id": ctx.job.id, "episode_id": payload.episode_id, "task_id": loaded.task.id,
+                        "result": result });
+    networks::insert_event(&mut tx, id, "retraining", &event).await?;
+    ctx.succeed(tx, &result).await?;
+    tracing::info!(job = ctx.job.id, learner = id, %result, "retraining done");
+    Ok(())
+}
+
+/// splitmix64: the task of practice episode `i`, independent of where a resumed job starts.
+fn mix(seed: u64, i: u64) -> u64 {
+    let mut z = seed.wrapping_add(i.wrapping_add(1).wrapping_mul(0x9e37_79b9_7f4a_7c15));
+    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    z ^ (z >> 31)
+}
+
+async fn practice(ctx: &JobContext) -> Result<(), JobError> {
+    let payload: PracticePayload = serde_json::from_value(ctx.job.payload.clone())
+        .map_err(|e| JobError::Failed(format!("malformed practice payload: {e}")))?;
+    if payload.task_ids.is_empty() {
+        return Err(JobError::Failed("a practice job needs at least one task".to_owned()));
+    }
+    let service = &ctx.service;
+    let learner = service.learner(ctx.job.learner_id).await?;
+    let start = ctx.job.progress.as_ref().and_then(|p| p["done"].as_u64()).unwrap_or(0);
+    let mut total_reward = ctx.job.progress.as_ref().and_then(|p| p["total_reward"].as_f64()).unwrap_or(0.0);
+    for i in start..payload.episodes {
+        if ctx.stopping.load(Ordering::Relaxed) {
+            return Err(JobError::Interrupted);
+        }
+        let task_id = payload.task_ids[(mix(payload.seed, i) % payload.task_ids.len() as u64) as usize];
+        let request = CreateEpisode { task_id, mode: RequestedMode::Auto };
+        let (episode, task) = service.create_episode(learner.id, request, Some(ctx.job.id)).await?;
+        let t = task.learning_task();
+        let actions = episode
+            .policy
+            .iter()
+            .map(|a| a.resolve(&t.environment))
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(JobError::Failed)?;
+        let agent = learner.agent.clone();
+        let execution = tokio::task::spawn_blocking(move || t.execute(&agent, &actions))
+            .await?
+            .map_err(|e| JobError::Failed(format!("the simulator refused episode {}: {e}", episode.id)))?;
+        let reward = execution.score.reward;
+        service.post_reward(episode.id, PostReward { reward }).await?;
+        total_reward += reward;
+        let progress = json!({ "done": i + 1, "total": payload.episodes, "total_reward": total_reward,
+                               "last_episode_id": episode.id });
+        let mut tx = service.db().write().await?;
+        if !jobs::set_progress(&mut tx, ctx.job.id, &ctx.worker, &progress).await? {
+            tx.rollback().await?;
+            return Err(JobError::LostLease);
+        }
+        tx.commit().await?;
+    }
+    let tx = service.db().write().await?;
+    let mean = if payload.episodes > 0 { total_reward / payload.episodes as f64 } else { 0.0 };
+    let result = json!({ "episodes": payload.episodes, "mean_reward": mean });
+    ctx.succeed(tx, &result).await
+}
+
+impl Service {
+    /// Queues a practice job: `episodes` episodes of the given tasks, run against the
+    /// built-in simulator by a worker.
+    pub async fn start_practice(&self, learner_id: i64, request: StartPractice) -> Result<JobRow, ServiceError> {
+        self.learner(learner_id).await?;
+        let max = self.limits().max_practice_episodes;
+        if request.episodes == 0 || request.episodes > max {
+            return Err(ServiceError::Invalid(format!("episodes must be between 1 and {max}")));
+        }
+        if request.task_ids.len() + request.catalog_ids.len() > 1000 {
+            return Err(ServiceError::Invalid("at most 1000 tasks in one practice job".to_owned()));
+        }
+        let mut task_ids = Vec::new();
+        for &id in &request.task_ids {
+            match self.task(id).await {
+                Err(ServiceError::NotFound(m)) => return Err(ServiceError::Invalid(m)),
+                other => task_ids.push(other?.id),
+            }
+        }
+        let catalog_ids: Vec<String> = if request.catalog_ids.is_empty() && request.task_ids.is_empty() {
+            // The report's first phase: the simple correspondence instances.
+            self.catalog().tasks().iter().filter(|t| t.id.starts_with("simple-")).map(|t| t.id.clone()).collect()
+        } else {
+            request.catalog_ids
+        };
+        let mut tx = self.db().write().await?;
+        for id in &catalog_ids {
+            let task =
+                self.catalog().get(id).ok_or_else(|| ServiceError::Invalid(format!("no catalog task {id:?}")))?;
+            let existing = tasks::find_catalog(&mut tx, id).await?;
+            let row = match existing {
+                Some(row) => row,
+                None => tasks::insert(&mut tx, task, Some(id)).await?,
+            };
+            task_ids.push(row.id);
+        }
+        let payload = PracticePayload { task_ids, episodes: request.episodes, seed: request.seed.unwrap_or(1) };
+        let payload = serde_json::to_value(&payload).map_err(|e| ServiceError::Background(e.to_string()))?;
+        let job = jobs::enqueue(&mut tx, learner_id, JobKind::Practice, &payload, 3).await?;
+        tx.commit().await?;
+        self.notify_job();
+        Ok(job)
+    }
+
+    /// One job.
+    pub async fn job(&self, id: i64) -> Result<JobRow, ServiceError> {
+        let mut conn = self.db().pool().acquire().await?;
+        jobs::get(&mut conn, id).await?.ok_or_else(|| ServiceError::NotFound(format!("no job {id}")))
+    }
+
+    /// A page of jobs.
+    pub async fn jobs(
+        &self,
+        learner_id: Option<i64>,
+        status: Option<JobStatus>,
+        after: i64,
+        limit: i64,
+    ) -> Result<Vec<JobRow>, ServiceError> {
+        let mut conn = self.db().pool().acquire().await?;
+        Ok(jobs::list(&mut conn, learner_id, status, after, limit).await?)
+    }
+}

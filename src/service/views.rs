@@ -1,0 +1,144 @@
+//! The JSON shapes of the API's resources.
+
+use serde::Serialize;
+
+use crate::learning::{Counters, LearningConfig};
+use crate::storage::episodes::{EpisodeMode, EpisodeRow};
+use crate::storage::learners::LearnerRow;
+use crate::storage::tasks::TaskRow;
+use crate::world::{AgentSpec, NamedAction};
+
+/// A learner.
+#[derive(Debug, Clone, Serialize)]
+pub struct Learner {
+    /// Its id.
+    pub id: i64,
+    /// Its name.
+    pub name: String,
+    /// Its actions and their costs.
+    pub agent: AgentSpec,
+    /// Its hyper-parameters and feature vocabulary.
+    pub config: LearningConfig,
+    /// Its seed.
+    pub seed: u64,
+    /// The current network version.
+    pub network_version: i64,
+    /// Table 4.1's counters (practical experiences are counted from the episodes).
+    pub counters: Counters,
+    /// Exploratory episodes handed out so far.
+    pub explorations: i64,
+    /// When it was created (ms since the epoch).
+    pub created_at: i64,
+}
+
+impl From<LearnerRow> for Learner {
+    fn from(r: LearnerRow) -> Self {
+        Self {
+            id: r.id,
+            name: r.name,
+            agent: r.agent,
+            config: r.config,
+            seed: r.seed,
+            network_version: r.network_version,
+            counters: r.counters,
+            explorations: r.explorations,
+            created_at: r.created_at,
+        }
+    }
+}
+
+/// A task.
+#[derive(Debug, Clone, Serialize)]
+pub struct Task {
+    /// Its id.
+    pub id: i64,
+    /// The task's own name.
+    pub name: String,
+    /// The catalog instance it came from.
+    pub catalog_id: Option<String>,
+    /// Observed states in the demonstration.
+    pub demonstration_length: usize,
+    /// Objects in the environment.
+    pub n_objects: usize,
+    /// The task: demonstration, environment and reward rule.
+    pub task: crate::task::Task,
+    /// When it was created (ms since the epoch).
+    pub created_at: i64,
+}
+
+impl From<TaskRow> for Task {
+    fn from(r: TaskRow) -> Self {
+        Self {
+            id: r.id,
+            name: r.name,
+            catalog_id: r.catalog_id,
+            demonstration_length: r.task.demonstration.len(),
+            n_objects: r.task.n_objects(),
+            task: r.task,
+            created_at: r.created_at,
+        }
+    }
+}
+
+/// An episode: a policy handed out, and its reward once posted.
+#[derive(Debug, Clone, Serialize)]
+pub struct Episode {
+    /// Its id.
+    pub id: i64,
+    /// The learner.
+    pub learner_id: i64,
+    /// The task.
+    pub task_id: i64,
+    /// `exploit` (greedy) or `explore` (sampled distances).
+    pub mode: EpisodeMode,
+    /// `awaiting_reward` or `rewarded`.
+    pub status: &'static str,
+    /// The network version planned with.
+    pub network_version: i64,
+    /// σ of exploration (0 for exploit).
+    pub sigma: f64,
+    /// The seed of the sampled distances.
+    pub search_seed: u64,
+    /// The policy to execute, in order.
+    pub policy: Vec<NamedAction>,
+    /// The greedy policy at the time (equal to `policy` for exploit).
+    pub greedy_policy: Vec<NamedAction>,
+    /// The policy's cost: action costs plus distances (Eq. 4.2).
+    pub total_cost: f64,
+    /// Nodes A* expanded.
+    pub nodes_expanded: u64,
+    /// The reward, once posted.
+    pub reward: Option<f64>,
+    /// When it was planned (ms since the epoch).
+    pub created_at: i64,
+    /// When its reward was posted.
+    pub rewarded_at: Option<i64>,
+    /// The practice job that ran it, if any.
+    pub practice_job_id: Option<i64>,
+}
+
+impl Episode {
+    /// The view of a stored episode; `task` names its actions.
+    pub fn new(row: &EpisodeRow, task: &crate::task::Task) -> Self {
+        let env = &task.environment;
+        let p = &row.planned;
+        Self {
+            id: row.id,
+            learner_id: p.learner_id,
+            task_id: p.task_id,
+            mode: p.mode,
+            status: if row.reward.is_some() { "rewarded" } else { "awaiting_reward" },
+            network_version: p.network_version,
+            sigma: p.sigma,
+            search_seed: p.search_seed,
+            policy: p.actions.iter().map(|a| a.named(env)).collect(),
+            greedy_policy: p.greedy_actions.iter().map(|a| a.named(env)).collect(),
+            total_cost: p.total_cost,
+            nodes_expanded: p.nodes_expanded,
+            reward: row.reward,
+            created_at: row.created_at,
+            rewarded_at: row.rewarded_at,
+            practice_job_id: p.job_id,
+        }
+    }
+}

@@ -1,0 +1,215 @@
+//! The worker pool: tokio tasks that claim jobs from the database, keep their leases alive
+//! while the work runs on blocking threads, and finish, retry or hand back each job.
+//!
+//! Shutdown ([`WorkerPool::shutdown`]) stops claiming, lets running jobs finish within a
+//! grace period (a practice job stops between episodes and goes back to the queue with its
+//! progress), and hands back whatever is still running after that, so the next start takes
+//! it up at once instead of waiting for the lease to expire.
+
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex};
+use std::time::Duration;
+
+use tokio::task::JoinSet;
+
+use super::Service;
+use super::jobs::{self, JobContext, JobError};
+use crate::storage::jobs as job_store;
+
+/// How the pool works.
+#[derive(Debug, Clone)]
+pub struct WorkerConfig {
+    /// How many jobs run at once.
+    pub workers: usize,
+    /// How long a claimed job stays a worker's without renewal.
+    pub lease: Duration,
+    /// How often an idle worker looks for work when nobody wakes it.
+    pub poll: Duration,
+    /// How long shutdown waits for running jobs.
+    pub grace: Duration,
+}
+
+impl Default for WorkerConfig {
+    fn default() -> Self {
+        Self {
+            workers: std::thread::available_parallelism().map(|n| n.get()).unwrap_or(2),
+            lease: Duration::from_secs(30),
+            poll: Duration::from_millis(500),
+            grace: Duration::from_secs(20),
+        }
+    }
+}
+
+/// Running workers.
+pub struct WorkerPool {
+    stopping: Arc<AtomicBool>,
+    wake: Arc<tokio::sync::Notify>,
+    tasks: JoinSet<()>,
+    /// (worker name, job it runs) of every busy worker.
+    running: Arc<Mutex<Vec<(String, i64)>>>,
+    service: Service,
+    grace: Duration,
+}
+
+impl WorkerPool {
+    /// Starts `config.workers` workers.
+    pub fn start(service: Service, config: WorkerConfig) -> Self {
+        let stopping = Arc::new(AtomicBool::new(false));
+        let wake = Arc::new(tokio::sync::Notify::new());
+        let running = Arc::new(Mutex::new(Vec::new()));
+        let mut tasks = JoinSet::new();
+        // Names unique to this process start: a restarted server must not take its
+        // predecessor's leases for its own.
+        let prefix = format!("{}-{}", std::process::id(), crate::storage::now_ms());
+        for n in 0..config.workers.max(1) {
+            let worker = Worker {
+                name: format!("worker-{prefix}-{n}"),
+                service: service.clone(),
+                config: config.clone(),
+                stopping: Arc::clone(&stopping),
+                wake: Arc::clone(&wake),
+                running: Arc::clone(&running),
+            };
+            tasks.spawn(worker.run());
+        }
+        tracing::info!(workers = config.workers.max(1), lease_ms = config.lease.as_millis() as u64, "worker pool started");
+        Self { stopping, wake, tasks, running, service, grace: config.grace }
+    }
+
+    /// How many workers are running a job now.
+    pub fn busy(&self) -> usize {
+        self.running.lock().map(|r| r.len()).unwrap_or(0)
+    }
+
+    /// A handle that reports how many workers are busy.
+    pub fn busy_gauge(&self) -> Arc<Mutex<Vec<(String, i64)>>> {
+        Arc::clone(&self.running)
+    }
+
+    /// Stops claiming, waits for running jobs up to the grace period, hands back the rest.
+    pub async fn shutdown(mut self) {
+        self.stopping.store(true, Ordering::SeqCst);
+        self.wake.notify_waiters();
+        let all_done = async { while self.tasks.join_next().await.is_some() {} };
+        if tokio::time::timeout(self.grace, all_done).await.is_err() {
+            let running: Vec<(String, i64)> = self.running.lock().map(|r| r.clone()).unwrap_or_default();
+            for (worker, job) in running {
+                match self.service.db().write().await {
+                    Ok(mut tx) => {
+                        let released = job_store::release(&mut tx, job, &worker).await.unwrap_or(false);
+                        if tx.commit().await.is_ok() && released {
+                            tracing::warn!(job, "handed back unfinished at shutdown");
+                        }
+                    }
+                    Err(error) => tracing::error!(job, %error, "cannot hand the job back"),
+                }
+            }
+            self.tasks.abort_all();
+        }
+        tracing::info!("worker pool stopped");
+    }
+}
+
+struct Worker {
+    name: String,
+    service: Service,
+    config: WorkerConfig,
+    stopping: Arc<AtomicBool>,
+    wake: Arc<tokio::sync::Notify>,
+    running: Arc<Mutex<Vec<(String, i64)>>>,
+}
+
+impl Worker {
+    async fn run(self) {
+        let lease_ms = self.config.lease.as_millis() as i64;
+        while !self.stopping.load(Ordering::SeqCst) {
+            match self.claim(lease_ms).await {
+                Ok(Some(job)) => self.work(job, lease_ms).await,
+                Ok(None) => {
+                    tokio::select! {
+                        () = self.service.job_queued() => {}
+                        () = self.wake.notified() => {}
+                        () = tokio::time::sleep(self.config.poll) => {}
+                    }
+                }
+                Err(error) => {
+                    tracing::error!(worker = %self.name, %error, "cannot claim a job");
+                    tokio::time::sleep(self.config.poll).await;
+                }
+            }
+        }
+    }
+
+    async fn claim(&self, lease_ms: i64) -> Result<Option<job_store::JobRow>, crate::storage::StorageError> {
+        let mut tx = self.service.db().write().await?;
+        let job = job_store::claim(&mut tx, &self.name, lease_ms).await?;
+        tx.commit().await?;
+        Ok(job)
+    }
+
+    async fn work(&self, job: job_store::JobRow, lease_ms: i64) {
+        let (id, kind, attempts) = (job.id, job.kind, job.attempts);
+        tracing::info!(worker = %self.name, job = id, kind = kind.as_str(), attempt = attempts, "job started");
+        if let Ok(mut r) = self.running.lock() {
+            r.push((self.name.clone(), id));
+        }
+        let ctx = JobContext {
+            service: self.service.clone(),
+            job,
+            worker: self.name.clone(),
+            stopping: Arc::clone(&self.stopping),
+        };
+        let mut handler = tokio::spawn(async move { jobs::run(&ctx).await });
+        let mut renew = tokio::time::interval(self.config.lease / 3);
+        renew.tick().await;
+        let outcome = loop {
+            tokio::select! {
+                done = &mut handler => break done,
+                _ = renew.tick() => {
+                    if !self.renew(id, lease_ms).await {
+                        tracing::warn!(worker = %self.name, job = id, "lease lost: the job's result will be discarded");
+                    }
+                }
+            }
+        };
+        let outcome = outcome.unwrap_or_else(|e| Err(JobError::Failed(format!("the job panicked: {e}"))));
+        match outcome {
+            Ok(()) => tracing::info!(worker = %self.name, job = id, "job succeeded"),
+            Err(JobError::LostLease) => tracing::warn!(worker = %self.name, job = id, "job taken over by another worker"),
+            Err(JobError::Interrupted) => self.finish(id, None).await,
+            Err(JobError::Failed(error)) => {
+                tracing::warn!(worker = %self.name, job = id, %error, "job failed");
+                self.finish(id, Some((error, attempts))).await;
+            }
+        }
+        if let Ok(mut r) = self.running.lock() {
+            r.retain(|(_, j)| *j != id);
+        }
+    }
+
+    async fn renew(&self, id: i64, lease_ms: i64) -> bool {
+        let Ok(mut tx) = self.service.db().write().await else { return true };
+        let renewed = job_store::renew(&mut tx, id, &self.name, lease_ms).await.unwrap_or(true);
+        let _ = tx.commit().await;
+        renewed
+    }
+
+    /// Hands a job back (no error) or records a failure with exponential backoff.
+    async fn finish(&self, id: i64, failure: Option<(String, i64)>) {
+        let result = async {
+            let mut tx = self.service.db().write().await?;
+            match &failure {
+                None => job_store::release(&mut tx, id, &self.name).await?,
+                Some((error, attempts)) => {
+                    let backoff = 1000i64 << (*attempts).clamp(0, 10);
+                    job_store::fail(&mut tx, id, &self.name, error, backoff).await?
+                }
+            };
+            tx.commit().await?;
+            Ok::<_, crate::storage::StorageError>(())
+        };
+        if let Err(error) = result.await {
+            tracing::error!(job = id, %error, "cannot record the job's end");
+        }
+    }
+}
