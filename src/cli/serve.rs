@@ -1,25 +1,76 @@
 //! `imitate serve`: the HTTP service, until Ctrl-C or SIGTERM.
 
 use std::net::SocketAddr;
+use std::path::PathBuf;
+use std::time::Duration;
 
 use clap::Args;
 
 use imitate::server::{Application, ServerConfig};
+use imitate::service::worker::WorkerConfig;
 
 use super::CliError;
 
 #[derive(Debug, Args)]
 pub struct ServeArgs {
-    /// Address to listen on (also `IMITATE_BIND`).
+    /// Address to listen on; beyond loopback only with a token.
     #[arg(long, env = "IMITATE_BIND", default_value = "127.0.0.1:8080")]
     bind: SocketAddr,
+    /// The database: a file path or a `sqlite:` URL; created if missing.
+    #[arg(long, env = "IMITATE_DB", default_value = "imitate.db")]
+    db: String,
+    /// Workers running derivation, retraining and practice jobs [default: the number of cores].
+    #[arg(long, env = "IMITATE_WORKERS")]
+    workers: Option<usize>,
+    /// A file whose content (trimmed) is the bearer token every write must carry.
+    #[arg(long, env = "IMITATE_TOKEN_FILE")]
+    token_file: Option<PathBuf>,
+    /// Seconds a job stays a worker's without renewal; a dead worker's job is taken up again
+    /// after this long.
+    #[arg(long, env = "IMITATE_LEASE_SECS", default_value_t = 30.0)]
+    lease_secs: f64,
+    /// Seconds shutdown waits for running jobs before handing them back.
+    #[arg(long, env = "IMITATE_GRACE_SECS", default_value_t = 20.0)]
+    grace_secs: f64,
+}
+
+fn seconds(name: &str, value: f64) -> Result<Duration, CliError> {
+    if value.is_finite() && value > 0.0 && value < 1e6 {
+        Ok(Duration::from_secs_f64(value))
+    } else {
+        Err(format!("--{name} must be a positive number of seconds, not {value}").into())
+    }
 }
 
 pub fn run(args: ServeArgs) -> Result<(), CliError> {
+    let token = match &args.token_file {
+        Some(path) => {
+            let text = std::fs::read_to_string(path)
+                .map_err(|e| format!("cannot read the token file {}: {e}", path.display()))?;
+            Some(text.trim().to_owned())
+        }
+        None => None,
+    };
+    let mut workers = WorkerConfig::default();
+    if let Some(n) = args.workers {
+        if n == 0 {
+            return Err("--workers must be at least 1".into());
+        }
+        workers.workers = n;
+    }
+    workers.lease = seconds("lease-secs", args.lease_secs)?;
+    workers.grace = seconds("grace-secs", args.grace_secs)?;
+    let config = ServerConfig { bind: args.bind, db: args.db, token, workers, ..ServerConfig::default() };
     let runtime = tokio::runtime::Builder::new_multi_thread().enable_all().build()?;
     runtime.block_on(async {
-        let app = Application::build(ServerConfig { bind: args.bind }).await?;
-        tracing::info!(addr = %app.local_addr()?, "listening");
+        let app = Application::build(config.clone()).await?;
+        tracing::info!(
+            addr = %app.local_addr()?,
+            db = %config.db,
+            workers = config.workers.workers,
+            auth = config.token.is_some(),
+            "listening"
+        );
         app.run_until(shutdown_signal()).await?;
         tracing::info!("stopped");
         Ok(())

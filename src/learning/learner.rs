@@ -674,7 +674,8 @@ impl Learner {
         } else {
             run.rounds_without_progress += 1;
         }
-        if run.rounds >= self.config.max_derivations as u64 || run.rounds_without_progress >= self.config.patience as u64
+        if run.rounds >= self.config.max_derivations as u64
+            || run.rounds_without_progress >= self.config.patience as u64
         {
             return Ok(Some(false));
         }
@@ -740,7 +741,13 @@ impl Learner {
         self.counters.max_derivations = self.counters.max_derivations.max(run.rounds);
         self.counters.max_updates = self.counters.max_updates.max(run.updates);
         self.counters.total_updates += run.updates;
-        tracing::debug!(verified, rounds = run.rounds, updates = run.updates, targets = self.targets.len(), "improvement");
+        tracing::debug!(
+            verified,
+            rounds = run.rounds,
+            updates = run.updates,
+            targets = self.targets.len(),
+            "improvement"
+        );
         if verified {
             self.counters.verified += 1;
         } else {

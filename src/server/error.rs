@@ -6,15 +6,39 @@ use axum::http::StatusCode;
 use axum::response::{IntoResponse, Response};
 use serde_json::json;
 
+use crate::service::ServiceError;
+
 /// An error a handler returns.
 #[derive(Debug, thiserror::Error)]
 pub enum ApiError {
+    /// The request is malformed (JSON syntax, a path or query parameter of the wrong type).
+    #[error("{message}")]
+    BadRequest {
+        /// A stable code: `bad_request`, `bad_json`, `bad_path`, `bad_query`, …
+        code: &'static str,
+        /// What is wrong.
+        message: String,
+        /// The status (400, 413, 415, 422).
+        status: StatusCode,
+    },
+    /// A write without the right bearer token.
+    #[error("this request needs the header `Authorization: Bearer <token>` with the server's write token")]
+    Unauthorized,
     /// No such resource.
     #[error("{0}")]
     NotFound(String),
     /// No such route.
     #[error("no route for {0}")]
     NoRoute(String),
+    /// The method is not allowed on this route.
+    #[error("method not allowed")]
+    MethodNotAllowed,
+    /// The content contradicts what is stored.
+    #[error("{0}")]
+    Conflict(String),
+    /// Well-formed but refused content.
+    #[error("{0}")]
+    Unprocessable(String),
     /// Anything unexpected: the details go to the log, not to the client.
     #[error("internal error")]
     Internal(String),
@@ -23,16 +47,44 @@ pub enum ApiError {
 impl ApiError {
     fn status_code(&self) -> StatusCode {
         match self {
+            ApiError::BadRequest { status, .. } => *status,
+            ApiError::Unauthorized => StatusCode::UNAUTHORIZED,
             ApiError::NotFound(_) | ApiError::NoRoute(_) => StatusCode::NOT_FOUND,
+            ApiError::MethodNotAllowed => StatusCode::METHOD_NOT_ALLOWED,
+            ApiError::Conflict(_) => StatusCode::CONFLICT,
+            ApiError::Unprocessable(_) => StatusCode::UNPROCESSABLE_ENTITY,
             ApiError::Internal(_) => StatusCode::INTERNAL_SERVER_ERROR,
         }
     }
 
     fn code(&self) -> &'static str {
         match self {
+            ApiError::BadRequest { code, .. } => code,
+            ApiError::Unauthorized => "unauthorized",
             ApiError::NotFound(_) => "not_found",
             ApiError::NoRoute(_) => "no_route",
+            ApiError::MethodNotAllowed => "method_not_allowed",
+            ApiError::Conflict(_) => "conflict",
+            ApiError::Unprocessable(_) => "invalid",
             ApiError::Internal(_) => "internal",
+        }
+    }
+
+    /// A 400 with a code.
+    pub fn bad_request(code: &'static str, message: impl Into<String>) -> Self {
+        ApiError::BadRequest { code, message: message.into(), status: StatusCode::BAD_REQUEST }
+    }
+}
+
+impl From<ServiceError> for ApiError {
+    fn from(error: ServiceError) -> Self {
+        match error {
+            ServiceError::NotFound(m) => ApiError::NotFound(m),
+            ServiceError::Invalid(m) | ServiceError::Planning(m) => ApiError::Unprocessable(m),
+            ServiceError::Conflict(m) => ApiError::Conflict(m),
+            other @ (ServiceError::Storage(_) | ServiceError::Learning(_) | ServiceError::Background(_)) => {
+                ApiError::Internal(other.to_string())
+            }
         }
     }
 }

@@ -1,22 +1,31 @@
-//! The HTTP service: start-up, shared state and routes.
+//! The HTTP service: start-up, shared state, authentication and routes.
 //!
-//! For now the service answers health checks and serves the task catalog read-only; the
-//! learning resources (learners, episodes, rewards, jobs) come with the persistence layer.
-//! [`Application::build`] binds its own listener (port 0 allowed) so tests can start the
-//! real server on a random loopback port; [`app`] builds the router for in-process tests.
+//! [`Application::build`] opens the database (applying migrations), starts the worker pool
+//! and binds its own listener (port 0 allowed, so tests start the real server on a random
+//! loopback port); [`Application::run_until`] serves until its shutdown future completes,
+//! then finishes requests in flight and stops the pool gracefully.
 
 mod error;
+mod extract;
 mod routes;
 
 pub use error::ApiError;
+pub use routes::{ROUTES, Route};
 
 use std::net::SocketAddr;
-use std::sync::Arc;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
 
 use axum::Router;
+use axum::extract::{DefaultBodyLimit, Request, State};
+use axum::middleware::{self, Next};
+use axum::response::Response;
 use tokio::net::TcpListener;
 
-use crate::task::catalog::Catalog;
+use crate::service::worker::{WorkerConfig, WorkerPool};
+use crate::service::{Limits, Service};
+use crate::storage::{Database, StorageError};
 
 /// What every request handler shares.
 #[derive(Clone)]
@@ -25,23 +34,47 @@ pub struct AppState {
 }
 
 struct Inner {
-    catalog: &'static Catalog,
+    service: Service,
+    token: Option<String>,
+    started: Instant,
+    /// Requests answered by status class: 1xx..5xx.
+    requests: [AtomicU64; 5],
+    busy: Arc<Mutex<Vec<(String, i64)>>>,
 }
 
 impl AppState {
-    /// State over the built-in catalog.
-    pub fn new() -> Self {
-        Self { inner: Arc::new(Inner { catalog: Catalog::builtin() }) }
+    /// State over a service; `token`, if any, guards every write.
+    pub fn new(service: Service, token: Option<String>) -> Self {
+        Self::with_busy(service, token, Arc::new(Mutex::new(Vec::new())))
     }
 
-    fn catalog(&self) -> &'static Catalog {
-        self.inner.catalog
+    fn with_busy(service: Service, token: Option<String>, busy: Arc<Mutex<Vec<(String, i64)>>>) -> Self {
+        Self { inner: Arc::new(Inner { service, token, started: Instant::now(), requests: Default::default(), busy }) }
     }
-}
 
-impl Default for AppState {
-    fn default() -> Self {
-        Self::new()
+    fn service(&self) -> &Service {
+        &self.inner.service
+    }
+
+    fn token(&self) -> Option<&str> {
+        self.inner.token.as_deref()
+    }
+
+    fn started(&self) -> Instant {
+        self.inner.started
+    }
+
+    fn busy_workers(&self) -> usize {
+        self.inner.busy.lock().map(|b| b.len()).unwrap_or(0)
+    }
+
+    fn request_counts(&self) -> Vec<(String, u64)> {
+        self.inner
+            .requests
+            .iter()
+            .enumerate()
+            .map(|(i, n)| (format!("{}xx", i + 1), n.load(Ordering::Relaxed)))
+            .collect()
     }
 }
 
@@ -50,20 +83,48 @@ impl Default for AppState {
 pub struct ServerConfig {
     /// Where to listen.
     pub bind: SocketAddr,
+    /// The database: a `sqlite:` URL or a file path.
+    pub db: String,
+    /// The bearer token that guards writes; required to listen beyond loopback.
+    pub token: Option<String>,
+    /// The worker pool.
+    pub workers: WorkerConfig,
+    /// The largest request body accepted, in bytes.
+    pub body_limit: usize,
+    /// Limits on what clients may ask for.
+    pub limits: Limits,
 }
 
 impl Default for ServerConfig {
     fn default() -> Self {
-        Self { bind: SocketAddr::from(([127, 0, 0, 1], 8080)) }
+        Self {
+            bind: SocketAddr::from(([127, 0, 0, 1], 8080)),
+            db: "imitate.db".to_owned(),
+            token: None,
+            workers: WorkerConfig::default(),
+            body_limit: 1 << 20,
+            limits: Limits::default(),
+        }
     }
 }
 
 /// Why the service could not start.
 #[derive(Debug, thiserror::Error)]
 pub enum StartError {
-    /// A non-loopback address was asked for; there is no authentication yet.
-    #[error("refusing to listen on {0}: only loopback addresses are allowed until write tokens exist")]
+    /// A non-loopback address was asked for without a token.
+    #[error("refusing to listen on {0} without a write token: give --token-file (or IMITATE_TOKEN_FILE)")]
     NotLoopback(SocketAddr),
+    /// The token is empty.
+    #[error("the write token is empty")]
+    EmptyToken,
+    /// The database could not be opened.
+    #[error("cannot open the database {db}: {source}")]
+    Database {
+        /// The URL or path.
+        db: String,
+        /// Why.
+        source: StorageError,
+    },
     /// The listener could not be bound.
     #[error("cannot listen on {addr}: {source}")]
     Bind {
@@ -74,26 +135,48 @@ pub enum StartError {
     },
 }
 
-/// The router with every route.
-pub fn app(state: AppState) -> Router {
-    routes::router().with_state(state)
+/// The router with every route and layer.
+pub fn app(state: AppState, body_limit: usize) -> Router {
+    routes::router()
+        .layer(DefaultBodyLimit::max(body_limit))
+        .layer(middleware::from_fn_with_state(state.clone(), count_requests))
+        .with_state(state)
 }
 
-/// A bound, not yet running, service.
+async fn count_requests(State(state): State<AppState>, request: Request, next: Next) -> Response {
+    let response = next.run(request).await;
+    let class = (response.status().as_u16() / 100).clamp(1, 5) as usize - 1;
+    state.inner.requests[class].fetch_add(1, Ordering::Relaxed);
+    response
+}
+
+/// A bound, not yet serving, service with its worker pool running.
 pub struct Application {
     listener: TcpListener,
     state: AppState,
+    pool: WorkerPool,
+    db: Database,
+    body_limit: usize,
 }
 
 impl Application {
-    /// Binds the listener.
+    /// Opens the database, starts the workers and binds the listener.
     pub async fn build(config: ServerConfig) -> Result<Self, StartError> {
-        if !config.bind.ip().is_loopback() {
+        if config.token.as_deref().is_some_and(|t| t.trim().is_empty()) {
+            return Err(StartError::EmptyToken);
+        }
+        if !config.bind.ip().is_loopback() && config.token.is_none() {
             return Err(StartError::NotLoopback(config.bind));
         }
+        let db = Database::open(&config.db)
+            .await
+            .map_err(|source| StartError::Database { db: config.db.clone(), source })?;
         let listener =
             TcpListener::bind(config.bind).await.map_err(|source| StartError::Bind { addr: config.bind, source })?;
-        Ok(Self { listener, state: AppState::new() })
+        let service = Service::new(db.clone(), config.limits);
+        let pool = WorkerPool::start(service.clone(), config.workers.clone());
+        let state = AppState::with_busy(service, config.token.clone(), pool.busy_gauge());
+        Ok(Self { listener, state, pool, db, body_limit: config.body_limit })
     }
 
     /// The address actually bound (the port is chosen by the OS when 0 was asked for).
@@ -101,8 +184,16 @@ impl Application {
         self.listener.local_addr()
     }
 
-    /// Serves until `shutdown` completes, then finishes the requests in flight.
+    /// Serves until `shutdown` completes, finishes the requests in flight, stops the worker
+    /// pool (running jobs finish or are handed back) and closes the database.
     pub async fn run_until(self, shutdown: impl Future<Output = ()> + Send + 'static) -> std::io::Result<()> {
-        axum::serve(self.listener, app(self.state)).with_graceful_shutdown(shutdown).await
+        let router = app(self.state, self.body_limit);
+        let served = axum::serve(self.listener, router).with_graceful_shutdown(shutdown).await;
+        tracing::info!("no longer accepting requests; stopping workers");
+        self.pool.shutdown().await;
+        // Give the pool's last transactions a moment to release their connections.
+        tokio::time::sleep(Duration::from_millis(10)).await;
+        self.db.close().await;
+        served
     }
 }

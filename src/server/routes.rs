@@ -1,37 +1,368 @@
-//! The routes and their handlers.
+//! The routes and their handlers. [`ROUTES`] lists every route, with whether it writes
+//! (and so needs the token): the router is built from it, and a test checks that the
+//! OpenAPI document in `openapi/` describes exactly these.
 
-use axum::extract::{Path, State};
-use axum::http::Uri;
-use axum::routing::get;
+use std::time::Instant;
+
+use axum::body::Body;
+use axum::extract::{FromRequestParts, State};
+use axum::http::request::Parts;
+use axum::http::{HeaderValue, StatusCode, Uri, header};
+use axum::response::{IntoResponse, Response};
+use axum::routing::{MethodRouter, get, post};
 use axum::{Json, Router};
+use serde::Deserialize;
 use serde_json::{Value, json};
 
+use super::extract::{ApiJson, ApiPath, ApiQuery};
 use super::{ApiError, AppState};
+use crate::service::episodes::{CreateEpisode, PostReward, RewardOutcome};
+use crate::service::jobs::StartPractice;
+use crate::service::progress::{JobCounts, Progress};
+use crate::service::{CreateLearner, CreateTask, views};
+use crate::storage::jobs::{JobRow, JobStatus};
+use crate::storage::networks::NetworkVersionRow;
+use crate::storage::{StorageError, episodes, jobs, networks};
 use crate::task::{Task, TaskSummary};
 
-pub(super) fn router() -> Router<AppState> {
-    Router::new()
-        .route("/healthz", get(healthz))
-        .route("/v1/catalog", get(list_catalog))
-        .route("/v1/catalog/{id}", get(get_catalog_task))
-        .fallback(no_route)
+/// One route: method, path (axum syntax), and whether it needs the write token.
+pub struct Route {
+    /// `GET` or `POST`.
+    pub method: &'static str,
+    /// The path, with `{param}` placeholders.
+    pub path: &'static str,
+    /// Whether a configured token is required.
+    pub write: bool,
 }
 
-async fn healthz() -> Json<Value> {
-    Json(json!({ "status": "ok" }))
+macro_rules! routes {
+    ($($method:ident $path:literal $write:literal => $handler:ident;)*) => {
+        /// Every route of the API.
+        pub const ROUTES: &[Route] = &[
+            $(Route { method: stringify!($method), path: $path, write: $write },)*
+        ];
+
+        fn method_routers() -> Vec<(&'static str, MethodRouter<AppState>)> {
+            vec![$(($path, routes!(@method $method $handler)),)*]
+        }
+    };
+    (@method GET $handler:ident) => { get($handler) };
+    (@method POST $handler:ident) => { post($handler) };
+}
+
+routes! {
+    GET "/healthz" false => healthz;
+    GET "/metrics" false => metrics;
+    GET "/v1/catalog" false => list_catalog;
+    GET "/v1/catalog/{id}" false => get_catalog_task;
+    POST "/v1/learners" true => create_learner;
+    GET "/v1/learners" false => list_learners;
+    GET "/v1/learners/{id}" false => get_learner;
+    GET "/v1/learners/{id}/progress" false => get_progress;
+    POST "/v1/learners/{id}/episodes" true => create_episode;
+    GET "/v1/learners/{id}/episodes" false => list_episodes;
+    POST "/v1/learners/{id}/practice" true => start_practice;
+    GET "/v1/learners/{id}/networks" false => list_networks;
+    GET "/v1/learners/{id}/networks/{version}" false => get_network;
+    GET "/v1/learners/{id}/networks/{version}/export" false => export_network;
+    POST "/v1/tasks" true => create_task;
+    GET "/v1/tasks" false => list_tasks;
+    GET "/v1/tasks/{id}" false => get_task;
+    GET "/v1/episodes/{id}" false => get_episode;
+    POST "/v1/episodes/{id}/reward" true => post_reward;
+    GET "/v1/jobs" false => list_jobs;
+    GET "/v1/jobs/{id}" false => get_job;
+}
+
+pub(super) fn router() -> Router<AppState> {
+    let mut router = Router::new();
+    for (path, method_router) in method_routers() {
+        router = router.route(path, method_router);
+    }
+    router.fallback(no_route).method_not_allowed_fallback(method_not_allowed)
+}
+
+/// Proof that a write request carries the token (when one is configured).
+pub struct WriteAccess;
+
+impl FromRequestParts<AppState> for WriteAccess {
+    type Rejection = ApiError;
+
+    async fn from_request_parts(parts: &mut Parts, state: &AppState) -> Result<Self, Self::Rejection> {
+        let Some(token) = state.token() else { return Ok(WriteAccess) };
+        let given = parts
+            .headers
+            .get(header::AUTHORIZATION)
+            .and_then(|v| v.to_str().ok())
+            .and_then(|v| v.strip_prefix("Bearer "))
+            .unwrap_or("");
+        // Constant-time comparison: the time taken says nothing about how much matched.
+        let (a, b) = (given.as_bytes(), token.as_bytes());
+        let mut diff = a.len() ^ b.len();
+        for i in 0..a.len().max(b.len()) {
+            diff |= usize::from(a.get(i).copied().unwrap_or(0) ^ b.get(i).copied().unwrap_or(0));
+        }
+        if diff == 0 { Ok(WriteAccess) } else { Err(ApiError::Unauthorized) }
+    }
+}
+
+/// Pagination: items with ids after `after`, at most `limit` (1–1000, default 100).
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Page {
+    #[serde(default)]
+    after: i64,
+    #[serde(default = "default_limit")]
+    limit: i64,
+}
+
+fn default_limit() -> i64 {
+    100
+}
+
+impl Page {
+    fn checked(&self) -> Result<(i64, i64), ApiError> {
+        if !(1..=1000).contains(&self.limit) {
+            return Err(ApiError::bad_request("bad_query", "limit must be between 1 and 1000"));
+        }
+        Ok((self.after, self.limit))
+    }
+}
+
+async fn healthz(State(state): State<AppState>) -> Json<Value> {
+    Json(json!({ "status": "ok", "uptime_seconds": state.started().elapsed().as_secs() }))
+}
+
+async fn metrics(State(state): State<AppState>) -> Result<Response, ApiError> {
+    let started = Instant::now();
+    let mut conn = state.service().db().pool().acquire().await.map_err(StorageError::from).map_err(internal)?;
+    let learner_count: i64 = sqlx::query_scalar("SELECT COUNT(*) FROM learners")
+        .fetch_one(&mut *conn)
+        .await
+        .map_err(|e| internal(StorageError::from(e)))?;
+    let (n_episodes, rewarded) = episodes::totals(&mut conn).await.map_err(internal)?;
+    let job_counts = JobCounts::from_counts(&jobs::counts(&mut conn, None).await.map_err(internal)?);
+    drop(conn);
+    let mut out = String::new();
+    let mut metric = |name: &str, kind: &str, help: &str, lines: &[(String, f64)]| {
+        out.push_str(&format!("# HELP {name} {help}\n# TYPE {name} {kind}\n"));
+        for (labels, value) in lines {
+            out.push_str(&format!("{name}{labels} {value}\n"));
+        }
+    };
+    metric("imitate_learners", "gauge", "Learners stored.", &[(String::new(), learner_count as f64)]);
+    metric("imitate_episodes", "gauge", "Episodes handed out.", &[(String::new(), n_episodes as f64)]);
+    metric("imitate_rewards", "gauge", "Episodes whose reward was accepted.", &[(String::new(), rewarded as f64)]);
+    let jobs_lines: Vec<(String, f64)> = [
+        ("queued", job_counts.queued),
+        ("running", job_counts.running),
+        ("succeeded", job_counts.succeeded),
+        ("failed", job_counts.failed),
+    ]
+    .iter()
+    .map(|(s, n)| (format!("{{status=\"{s}\"}}"), *n as f64))
+    .collect();
+    metric("imitate_jobs", "gauge", "Jobs by status.", &jobs_lines);
+    metric(
+        "imitate_workers_busy",
+        "gauge",
+        "Workers running a job now.",
+        &[(String::new(), state.busy_workers() as f64)],
+    );
+    let requests: Vec<(String, f64)> =
+        state.request_counts().into_iter().map(|(class, n)| (format!("{{status=\"{class}\"}}"), n as f64)).collect();
+    metric("imitate_http_requests_total", "counter", "HTTP requests answered, by status class.", &requests);
+    metric(
+        "imitate_metrics_scrape_seconds",
+        "gauge",
+        "Time taken to gather these metrics.",
+        &[(String::new(), started.elapsed().as_secs_f64())],
+    );
+    let mut response = out.into_response();
+    response
+        .headers_mut()
+        .insert(header::CONTENT_TYPE, HeaderValue::from_static("text/plain; version=0.0.4; charset=utf-8"));
+    Ok(response)
+}
+
+fn internal(error: StorageError) -> ApiError {
+    ApiError::Internal(error.to_string())
 }
 
 async fn list_catalog(State(state): State<AppState>) -> Json<Vec<TaskSummary<'static>>> {
-    Json(state.catalog().tasks().iter().map(TaskSummary::from).collect())
+    Json(state.service().catalog().tasks().iter().map(TaskSummary::from).collect())
 }
 
 async fn get_catalog_task(
     State(state): State<AppState>,
-    Path(id): Path<String>,
+    ApiPath(id): ApiPath<String>,
 ) -> Result<Json<&'static Task>, ApiError> {
-    state.catalog().get(&id).map(Json).ok_or_else(|| ApiError::NotFound(format!("no catalog task {id:?}")))
+    state.service().catalog().get(&id).map(Json).ok_or_else(|| ApiError::NotFound(format!("no catalog task {id:?}")))
+}
+
+async fn create_learner(
+    State(state): State<AppState>,
+    _: WriteAccess,
+    ApiJson(request): ApiJson<CreateLearner>,
+) -> Result<(StatusCode, Json<views::Learner>), ApiError> {
+    Ok((StatusCode::CREATED, Json(state.service().create_learner(request).await?)))
+}
+
+async fn list_learners(
+    State(state): State<AppState>,
+    ApiQuery(page): ApiQuery<Page>,
+) -> Result<Json<Vec<views::Learner>>, ApiError> {
+    let (after, limit) = page.checked()?;
+    Ok(Json(state.service().learners(after, limit).await?))
+}
+
+async fn get_learner(
+    State(state): State<AppState>,
+    ApiPath(id): ApiPath<i64>,
+) -> Result<Json<views::Learner>, ApiError> {
+    Ok(Json(views::Learner::from(state.service().learner(id).await?)))
+}
+
+async fn get_progress(State(state): State<AppState>, ApiPath(id): ApiPath<i64>) -> Result<Json<Progress>, ApiError> {
+    Ok(Json(state.service().progress(id).await?))
+}
+
+async fn create_episode(
+    State(state): State<AppState>,
+    ApiPath(id): ApiPath<i64>,
+    _: WriteAccess,
+    ApiJson(request): ApiJson<CreateEpisode>,
+) -> Result<(StatusCode, Json<views::Episode>), ApiError> {
+    let (episode, _) = state.service().create_episode(id, request, None).await?;
+    Ok((StatusCode::CREATED, Json(episode)))
+}
+
+async fn list_episodes(
+    State(state): State<AppState>,
+    ApiPath(id): ApiPath<i64>,
+    ApiQuery(page): ApiQuery<Page>,
+) -> Result<Json<Vec<views::Episode>>, ApiError> {
+    let (after, limit) = page.checked()?;
+    Ok(Json(state.service().episodes(id, after, limit).await?))
+}
+
+async fn start_practice(
+    State(state): State<AppState>,
+    ApiPath(id): ApiPath<i64>,
+    _: WriteAccess,
+    ApiJson(request): ApiJson<StartPractice>,
+) -> Result<(StatusCode, Json<JobRow>), ApiError> {
+    Ok((StatusCode::ACCEPTED, Json(state.service().start_practice(id, request).await?)))
+}
+
+async fn list_networks(
+    State(state): State<AppState>,
+    ApiPath(id): ApiPath<i64>,
+) -> Result<Json<Vec<NetworkVersionRow>>, ApiError> {
+    state.service().learner(id).await?;
+    let mut conn = state.service().db().pool().acquire().await.map_err(|e| internal(e.into()))?;
+    Ok(Json(networks::list_versions(&mut conn, id).await.map_err(internal)?))
+}
+
+async fn get_network(
+    State(state): State<AppState>,
+    ApiPath((id, version)): ApiPath<(i64, i64)>,
+) -> Result<Json<NetworkVersionRow>, ApiError> {
+    state.service().learner(id).await?;
+    let mut conn = state.service().db().pool().acquire().await.map_err(|e| internal(e.into()))?;
+    networks::get_version(&mut conn, id, version)
+        .await
+        .map_err(internal)?
+        .map(Json)
+        .ok_or_else(|| ApiError::NotFound(format!("learner {id} has no network version {version}")))
+}
+
+async fn export_network(
+    State(state): State<AppState>,
+    ApiPath((id, version)): ApiPath<(i64, i64)>,
+) -> Result<Response, ApiError> {
+    state.service().learner(id).await?;
+    let mut conn = state.service().db().pool().acquire().await.map_err(|e| internal(e.into()))?;
+    let weights = networks::weights_json(&mut conn, id, version)
+        .await
+        .map_err(internal)?
+        .ok_or_else(|| ApiError::NotFound(format!("learner {id} has no network version {version}")))?;
+    let disposition = format!("attachment; filename=\"learner-{id}-network-{version}.json\"");
+    let mut response = Response::new(Body::from(weights));
+    let headers = response.headers_mut();
+    headers.insert(header::CONTENT_TYPE, HeaderValue::from_static("application/json"));
+    if let Ok(value) = HeaderValue::from_str(&disposition) {
+        headers.insert(header::CONTENT_DISPOSITION, value);
+    }
+    Ok(response)
+}
+
+async fn create_task(
+    State(state): State<AppState>,
+    _: WriteAccess,
+    ApiJson(request): ApiJson<CreateTask>,
+) -> Result<(StatusCode, Json<views::Task>), ApiError> {
+    Ok((StatusCode::CREATED, Json(state.service().create_task(request).await?)))
+}
+
+async fn list_tasks(
+    State(state): State<AppState>,
+    ApiQuery(page): ApiQuery<Page>,
+) -> Result<Json<Vec<views::Task>>, ApiError> {
+    let (after, limit) = page.checked()?;
+    Ok(Json(state.service().tasks(after, limit).await?))
+}
+
+async fn get_task(State(state): State<AppState>, ApiPath(id): ApiPath<i64>) -> Result<Json<views::Task>, ApiError> {
+    Ok(Json(views::Task::from(state.service().task(id).await?)))
+}
+
+async fn get_episode(
+    State(state): State<AppState>,
+    ApiPath(id): ApiPath<i64>,
+) -> Result<Json<views::Episode>, ApiError> {
+    Ok(Json(state.service().episode(id).await?))
+}
+
+async fn post_reward(
+    State(state): State<AppState>,
+    ApiPath(id): ApiPath<i64>,
+    _: WriteAccess,
+    ApiJson(request): ApiJson<PostReward>,
+) -> Result<Json<RewardOutcome>, ApiError> {
+    Ok(Json(state.service().post_reward(id, request).await?))
+}
+
+/// Job filters and pagination.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct JobQuery {
+    #[serde(default)]
+    learner_id: Option<i64>,
+    #[serde(default)]
+    status: Option<JobStatus>,
+    #[serde(default)]
+    after: i64,
+    #[serde(default = "default_limit")]
+    limit: i64,
+}
+
+async fn list_jobs(
+    State(state): State<AppState>,
+    ApiQuery(q): ApiQuery<JobQuery>,
+) -> Result<Json<Vec<JobRow>>, ApiError> {
+    let (after, limit) = Page { after: q.after, limit: q.limit }.checked()?;
+    Ok(Json(state.service().jobs(q.learner_id, q.status, after, limit).await?))
+}
+
+async fn get_job(State(state): State<AppState>, ApiPath(id): ApiPath<i64>) -> Result<Json<JobRow>, ApiError> {
+    Ok(Json(state.service().job(id).await?))
 }
 
 async fn no_route(uri: Uri) -> ApiError {
     ApiError::NoRoute(uri.path().to_owned())
+}
+
+async fn method_not_allowed() -> ApiError {
+    ApiError::MethodNotAllowed
 }

@@ -63,8 +63,10 @@ pub struct RewardOutcome {
 }
 
 /// The seed of the `n`-th exploratory search of a learner.
+/// Kept below 2^53 so that JSON readers with IEEE doubles (browsers) read it exactly.
 fn search_seed(learner_seed: u64, n: i64) -> u64 {
-    learner_seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) ^ (n as u64).wrapping_mul(0xbf58_476d_1ce4_e5b9).wrapping_add(1)
+    let z = learner_seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) ^ (n as u64).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    z.wrapping_add(1) & ((1 << 53) - 1)
 }
 
 impl Service {
@@ -168,7 +170,8 @@ impl Service {
     /// One episode.
     pub async fn episode(&self, id: i64) -> Result<views::Episode, ServiceError> {
         let mut conn = self.db().pool().acquire().await?;
-        let row = episodes::get(&mut conn, id).await?.ok_or_else(|| ServiceError::NotFound(format!("no episode {id}")))?;
+        let row =
+            episodes::get(&mut conn, id).await?.ok_or_else(|| ServiceError::NotFound(format!("no episode {id}")))?;
         let task = tasks::get(&mut conn, row.planned.task_id)
             .await?
             .ok_or_else(|| ServiceError::NotFound(format!("episode {id}'s task is gone")))?;
@@ -184,9 +187,9 @@ impl Service {
         let mut task_cache: std::collections::HashMap<i64, TaskRow> = std::collections::HashMap::new();
         for row in rows {
             let id = row.planned.task_id;
-            if !task_cache.contains_key(&id) {
+            if let std::collections::hash_map::Entry::Vacant(e) = task_cache.entry(id) {
                 if let Some(t) = tasks::get(&mut conn, id).await? {
-                    task_cache.insert(id, t);
+                    e.insert(t);
                 }
             }
             if let Some(t) = task_cache.get(&id) {
@@ -203,7 +206,9 @@ impl Service {
     pub async fn post_reward(&self, episode_id: i64, request: PostReward) -> Result<RewardOutcome, ServiceError> {
         let reward = request.reward;
         if !reward.is_finite() || reward.abs() > 1e12 {
-            return Err(ServiceError::Invalid(format!("a reward must be a finite number of at most 1e12, not {reward}")));
+            return Err(ServiceError::Invalid(format!(
+                "a reward must be a finite number of at most 1e12, not {reward}"
+            )));
         }
         let mut tx = self.db().write().await?;
         let row = episodes::get(&mut tx, episode_id)
@@ -262,6 +267,11 @@ impl Service {
         let mut row = row;
         row.reward = Some(reward);
         row.rewarded_at = Some(crate::storage::now_ms());
-        Ok(RewardOutcome { episode: views::Episode::new(&row, &task.task), duplicate: false, expected_reward: expected, job })
+        Ok(RewardOutcome {
+            episode: views::Episode::new(&row, &task.task),
+            duplicate: false,
+            expected_reward: expected,
+            job,
+        })
     }
 }

@@ -158,9 +158,9 @@ async fn load(service: &Service, learner_id: i64, episode_id: i64) -> Result<Loa
     let mut task_rows: HashMap<i64, TaskRow> = HashMap::new();
     let mut learned = Vec::new();
     for l in networks::learned(&mut conn, learner.id).await? {
-        if !task_rows.contains_key(&l.task_id) {
+        if let std::collections::hash_map::Entry::Vacant(e) = task_rows.entry(l.task_id) {
             if let Some(t) = tasks::get(&mut conn, l.task_id).await? {
-                task_rows.insert(l.task_id, t);
+                e.insert(t);
             }
         }
         if let Some(t) = task_rows.get(&l.task_id) {
@@ -223,13 +223,8 @@ async fn derivation(ctx: &JobContext) -> Result<(), JobError> {
             json!({ "outcome": "already_yielded" })
         }
         DerivationOutcome::Derived { run, targets } => {
-            let payload = RetrainingPayload {
-                episode_id,
-                derivation_job_id: ctx.job.id,
-                base_version: version,
-                run,
-                targets,
-            };
+            let payload =
+                RetrainingPayload { episode_id, derivation_job_id: ctx.job.id, base_version: version, run, targets };
             let n = payload.targets.len();
             let payload = serde_json::to_value(&payload).map_err(|e| JobError::Failed(e.to_string()))?;
             let retraining = jobs::enqueue(&mut tx, loaded.learner.id, JobKind::Retraining, &payload, 3).await?;
@@ -288,8 +283,16 @@ async fn retraining(ctx: &JobContext) -> Result<(), JobError> {
                 "reward": reward, "derivation_rounds": o.rounds, "epochs": o.updates,
                 "new_targets": new_targets.len(), "rebased": rebase,
             });
-            networks::insert_version(&mut tx, id, version, Some(base_version), Some(ctx.job.id), learner.network(), &stats)
-                .await?;
+            networks::insert_version(
+                &mut tx,
+                id,
+                version,
+                Some(base_version),
+                Some(ctx.job.id),
+                learner.network(),
+                &stats,
+            )
+            .await?;
             networks::upsert_targets(&mut tx, id, version, &new_targets).await?;
             write_learned(&mut tx, &learner, id, version).await?;
             json!({ "outcome": "verified", "network_version": version, "derivation_rounds": o.rounds,

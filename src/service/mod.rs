@@ -11,6 +11,7 @@
 
 pub mod episodes;
 pub mod jobs;
+pub mod progress;
 pub mod views;
 pub mod worker;
 

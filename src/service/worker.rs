@@ -72,7 +72,11 @@ impl WorkerPool {
             };
             tasks.spawn(worker.run());
         }
-        tracing::info!(workers = config.workers.max(1), lease_ms = config.lease.as_millis() as u64, "worker pool started");
+        tracing::info!(
+            workers = config.workers.max(1),
+            lease_ms = config.lease.as_millis() as u64,
+            "worker pool started"
+        );
         Self { stopping, wake, tasks, running, service, grace: config.grace }
     }
 
@@ -175,7 +179,9 @@ impl Worker {
         let outcome = outcome.unwrap_or_else(|e| Err(JobError::Failed(format!("the job panicked: {e}"))));
         match outcome {
             Ok(()) => tracing::info!(worker = %self.name, job = id, "job succeeded"),
-            Err(JobError::LostLease) => tracing::warn!(worker = %self.name, job = id, "job taken over by another worker"),
+            Err(JobError::LostLease) => {
+                tracing::warn!(worker = %self.name, job = id, "job taken over by another worker")
+            }
             Err(JobError::Interrupted) => self.finish(id, None).await,
             Err(JobError::Failed(error)) => {
                 tracing::warn!(worker = %self.name, job = id, %error, "job failed");

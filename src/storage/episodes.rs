@@ -205,15 +205,33 @@ pub async fn counts(conn: &mut SqliteConnection, learner_id: i64) -> Result<(i64
     Ok((r.try_get("n")?, r.try_get("rewarded")?))
 }
 
-/// The rewarded episodes of a learner, oldest first, at most `limit` of the latest:
-/// (id, task id, mode, network version, reward, rewarded at).
+/// One rewarded episode in a learner's reward history.
+#[derive(Debug, Clone, Serialize)]
+pub struct RewardPoint {
+    /// The episode.
+    pub episode_id: i64,
+    /// Its task.
+    pub task_id: i64,
+    /// How it was planned.
+    pub mode: EpisodeMode,
+    /// The network version planned with.
+    pub network_version: i64,
+    /// σ of exploration (0 for exploit).
+    pub sigma: f64,
+    /// Its reward.
+    pub reward: f64,
+    /// When the reward was posted (ms since the epoch).
+    pub at: i64,
+}
+
+/// The latest `limit` rewarded episodes of a learner, oldest first.
 pub async fn reward_history(
     conn: &mut SqliteConnection,
     learner_id: i64,
     limit: i64,
-) -> Result<Vec<(i64, i64, EpisodeMode, i64, f64, i64)>, StorageError> {
+) -> Result<Vec<RewardPoint>, StorageError> {
     let rows = sqlx::query(
-        "SELECT id, task_id, mode, network_version, reward, rewarded_at FROM (
+        "SELECT id, task_id, mode, network_version, sigma, reward, rewarded_at FROM (
              SELECT * FROM episodes WHERE learner_id = $1 AND reward IS NOT NULL ORDER BY id DESC LIMIT $2
          ) ORDER BY id",
     )
@@ -223,14 +241,61 @@ pub async fn reward_history(
     .await?;
     rows.iter()
         .map(|r| {
-            Ok((
-                r.try_get("id")?,
-                r.try_get("task_id")?,
-                EpisodeMode::parse(r.try_get("mode")?),
-                r.try_get("network_version")?,
-                r.try_get("reward")?,
-                r.try_get("rewarded_at")?,
-            ))
+            Ok(RewardPoint {
+                episode_id: r.try_get("id")?,
+                task_id: r.try_get("task_id")?,
+                mode: EpisodeMode::parse(r.try_get("mode")?),
+                network_version: r.try_get("network_version")?,
+                sigma: r.try_get("sigma")?,
+                reward: r.try_get("reward")?,
+                at: r.try_get("rewarded_at")?,
+            })
         })
         .collect()
+}
+
+/// Per task: its latest greedy (exploit) reward and the network version that earned it, and
+/// how many of the learner's episodes it had.
+#[derive(Debug, Clone, Serialize)]
+pub struct TaskProgress {
+    /// The task.
+    pub task_id: i64,
+    /// Episodes of it handed out.
+    pub episodes: i64,
+    /// R̄ₖ: the latest reward of a greedy policy of it, if any.
+    pub expected_reward: Option<f64>,
+    /// The network version of that greedy policy.
+    pub expected_reward_version: Option<i64>,
+}
+
+/// [`TaskProgress`] of every task a learner has had episodes of.
+pub async fn task_progress(conn: &mut SqliteConnection, learner_id: i64) -> Result<Vec<TaskProgress>, StorageError> {
+    let rows = sqlx::query(
+        "SELECT t.task_id, t.n,
+                (SELECT e.reward FROM episodes e WHERE e.learner_id = $1 AND e.task_id = t.task_id
+                    AND e.mode = 'exploit' AND e.reward IS NOT NULL ORDER BY e.id DESC LIMIT 1) AS expected,
+                (SELECT e.network_version FROM episodes e WHERE e.learner_id = $1 AND e.task_id = t.task_id
+                    AND e.mode = 'exploit' AND e.reward IS NOT NULL ORDER BY e.id DESC LIMIT 1) AS version
+         FROM (SELECT task_id, COUNT(*) AS n FROM episodes WHERE learner_id = $1 GROUP BY task_id) t
+         ORDER BY t.task_id",
+    )
+    .bind(learner_id)
+    .fetch_all(conn)
+    .await?;
+    rows.iter()
+        .map(|r| {
+            Ok(TaskProgress {
+                task_id: r.try_get("task_id")?,
+                episodes: r.try_get("n")?,
+                expected_reward: r.try_get("expected")?,
+                expected_reward_version: r.try_get("version")?,
+            })
+        })
+        .collect()
+}
+
+/// How many episodes and rewards the whole service holds: (episodes, rewarded).
+pub async fn totals(conn: &mut SqliteConnection) -> Result<(i64, i64), StorageError> {
+    let r = sqlx::query("SELECT COUNT(*) AS n, COUNT(reward) AS rewarded FROM episodes").fetch_one(conn).await?;
+    Ok((r.try_get("n")?, r.try_get("rewarded")?))
 }

@@ -239,14 +239,13 @@ pub async fn claim(conn: &mut SqliteConnection, worker: &str, lease_ms: i64) -> 
 
 /// Extends the lease; false if the worker no longer owns it.
 pub async fn renew(conn: &mut SqliteConnection, id: i64, worker: &str, lease_ms: i64) -> Result<bool, StorageError> {
-    let done = sqlx::query(
-        "UPDATE jobs SET lease_until = $3 WHERE id = $1 AND lease_owner = $2 AND status = 'running'",
-    )
-    .bind(id)
-    .bind(worker)
-    .bind(now_ms() + lease_ms)
-    .execute(conn)
-    .await?;
+    let done =
+        sqlx::query("UPDATE jobs SET lease_until = $3 WHERE id = $1 AND lease_owner = $2 AND status = 'running'")
+            .bind(id)
+            .bind(worker)
+            .bind(now_ms() + lease_ms)
+            .execute(conn)
+            .await?;
     Ok(done.rows_affected() == 1)
 }
 
@@ -329,7 +328,10 @@ pub async fn release(conn: &mut SqliteConnection, id: i64, worker: &str) -> Resu
 }
 
 /// How many jobs there are in each status, of one learner or of all.
-pub async fn counts(conn: &mut SqliteConnection, learner_id: Option<i64>) -> Result<Vec<(JobStatus, i64)>, StorageError> {
+pub async fn counts(
+    conn: &mut SqliteConnection,
+    learner_id: Option<i64>,
+) -> Result<Vec<(JobStatus, i64)>, StorageError> {
     let rows = sqlx::query(
         "SELECT status, COUNT(*) AS n FROM jobs WHERE ($1 IS NULL OR learner_id = $1) GROUP BY status ORDER BY status",
     )

@@ -222,10 +222,7 @@ pub async fn upsert_learned(
 }
 
 /// Every failed attempt of a learner.
-pub async fn failed_attempts(
-    conn: &mut SqliteConnection,
-    learner_id: i64,
-) -> Result<Vec<FailedAttempt>, StorageError> {
+pub async fn failed_attempts(conn: &mut SqliteConnection, learner_id: i64) -> Result<Vec<FailedAttempt>, StorageError> {
     let rows = sqlx::query("SELECT task_id, actions, network_version FROM failed_attempts WHERE learner_id = $1")
         .bind(learner_id)
         .fetch_all(conn)
