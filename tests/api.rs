@@ -1,47 +1,189 @@
-//! The HTTP service over real HTTP on a random loopback port.
+//! The HTTP API over real HTTP on a random loopback port, against a fresh SQLite file:
+//! resources, errors, authentication and the once-only reward.
 
+mod common;
+
+use common::service::{Client, TOKEN, create_catalog_task, create_learner, simulate, spawn};
 use imitate::server::{Application, ServerConfig};
-use serde_json::Value;
-
-/// Starts the real server on 127.0.0.1:0 and returns its base URL; it stops with the test.
-async fn spawn_app() -> String {
-    let app = Application::build(ServerConfig { bind: "127.0.0.1:0".parse().expect("address") }).await.expect("binds");
-    let addr = app.local_addr().expect("bound");
-    tokio::spawn(app.run_until(std::future::pending()));
-    format!("http://{addr}")
-}
+use serde_json::{Value, json};
 
 #[tokio::test]
-async fn healthz_answers_ok() {
-    let base = spawn_app().await;
-    let response = reqwest::get(format!("{base}/healthz")).await.expect("request");
-    assert_eq!(response.status(), 200);
-    let body: Value = response.json().await.expect("json");
-    assert_eq!(body["status"], "ok");
-}
-
-#[tokio::test]
-async fn the_catalog_is_served_and_unknown_ids_are_json_404s() {
-    let base = spawn_app().await;
-    let list: Value = reqwest::get(format!("{base}/v1/catalog")).await.expect("request").json().await.expect("json");
+async fn healthz_and_the_catalog_answer() {
+    let server = spawn(1).await;
+    let c = &server.client;
+    assert_eq!(c.get_ok("/healthz").await["status"], "ok");
+    let list = c.get_ok("/v1/catalog").await;
     assert_eq!(list.as_array().map(Vec::len), Some(52));
-    let toy: Value =
-        reqwest::get(format!("{base}/v1/catalog/toy-blue")).await.expect("request").json().await.expect("json");
+    let toy = c.get_ok("/v1/catalog/toy-blue").await;
     assert_eq!(toy["kind"], "toy-collection");
-    assert_eq!(toy["demonstration"].as_array().map(Vec::len), Some(3));
-
-    let missing = reqwest::get(format!("{base}/v1/catalog/nope")).await.expect("request");
-    assert_eq!(missing.status(), 404);
-    let body: Value = missing.json().await.expect("json");
-    assert_eq!(body["error"]["code"], "not_found");
-    let no_route = reqwest::get(format!("{base}/v2/whatever")).await.expect("request");
-    assert_eq!(no_route.status(), 404);
-    let body: Value = no_route.json().await.expect("json");
-    assert_eq!(body["error"]["code"], "no_route");
+    let (status, body) = c.get("/v1/catalog/nope").await;
+    assert_eq!((status, body["error"]["code"].as_str()), (404, Some("not_found")));
+    let (status, body) = c.get("/v2/whatever").await;
+    assert_eq!((status, body["error"]["code"].as_str()), (404, Some("no_route")));
 }
 
 #[tokio::test]
-async fn a_non_loopback_address_is_refused() {
-    let result = Application::build(ServerConfig { bind: "0.0.0.0:0".parse().expect("address") }).await;
-    assert!(result.is_err());
+async fn learners_and_tasks_are_created_listed_and_fetched() {
+    let server = spawn(1).await;
+    let c = &server.client;
+    let learner = c.post_ok("/v1/learners", &json!({ "name": "robot", "config": { "hidden_units": 12 } }), 201).await;
+    assert_eq!(learner["network_version"], 0);
+    assert_eq!(learner["config"]["hidden_units"], 12);
+    assert_eq!(learner["agent"]["actions"]["move"], 6.0, "the report's imitator by default");
+    let id = learner["id"].as_i64().expect("id");
+    assert_eq!(c.get_ok(&format!("/v1/learners/{id}")).await["name"], "robot");
+    assert_eq!(c.get_ok("/v1/learners").await.as_array().map(Vec::len), Some(1));
+    let versions = c.get_ok(&format!("/v1/learners/{id}/networks")).await;
+    assert_eq!(versions[0]["version"], 0);
+
+    let task = create_catalog_task(c, "eval-trash-cotton").await;
+    let fetched = c.get_ok(&format!("/v1/tasks/{task}")).await;
+    assert_eq!(fetched["catalog_id"], "eval-trash-cotton");
+    assert_eq!(fetched["name"], "eval-trash-cotton");
+
+    // A client's own task, in the task-file format of `imitate plan --task-file`.
+    let mut spec: Value = serde_json::from_str(CUP_TASK).expect("json");
+    let own = c.post_ok("/v1/tasks", &json!({ "task": spec }), 201).await;
+    assert_eq!((own["name"].as_str(), own["demonstration_length"].as_i64()), (Some("cup"), Some(2)));
+    let episode = c
+        .post_ok(&format!("/v1/learners/{id}/episodes"), &json!({ "task_id": own["id"], "mode": "exploit" }), 201)
+        .await;
+    assert!(episode["policy"].is_array(), "{episode}");
+    // A demonstration naming an object the environment lacks is refused, with its name.
+    spec["demonstration"]["observed"]["states"][1]["Lamp"] = json!("AWAY");
+    let (status, body) = c.post("/v1/tasks", &json!({ "task": spec })).await;
+    assert_eq!(status, 422, "{body}");
+    assert!(body["error"]["message"].as_str().is_some_and(|m| m.contains("Lamp")), "{body}");
+    assert_eq!(c.get_ok("/v1/tasks").await.as_array().map(Vec::len), Some(2));
+}
+
+const CUP_TASK: &str = r#"{"id": "cup",
+    "demonstration": {"observed": {"objects": [{"name": "Cup", "features": {"color": "RED"}}],
+                                   "states": [{"Cup": "AWAY"}, {"Cup": "NEXT"}]}},
+    "environment": {"objects": [{"name": "Cup", "features": {"color": "RED"}, "mobility": "carriable"}]},
+    "reward": {"score": {"rule": "state-match", "per_state": 20}}}"#;
+
+#[tokio::test]
+async fn bad_input_gets_a_json_4xx() {
+    let server = spawn(1).await;
+    let c = &server.client;
+    let raw = c.http();
+    let malformed = raw
+        .post(format!("{}/v1/learners", c.base))
+        .bearer_auth(TOKEN)
+        .header("content-type", "application/json")
+        .body("{ not json")
+        .send()
+        .await
+        .expect("answered");
+    assert_eq!(malformed.status(), 400);
+    let body: Value = malformed.json().await.expect("json");
+    assert_eq!(body["error"]["code"], "bad_json");
+
+    let cases = [
+        ("/v1/learners", json!({ "agent": { "actions": { "move": -1 } } }), 422),
+        ("/v1/learners", json!({ "config": { "sigma0": 0 } }), 422),
+        ("/v1/learners", json!({ "config": { "gamma": 1.5 } }), 422),
+        ("/v1/learners", json!({ "config": { "node_budget": 10_000_000 } }), 422),
+        ("/v1/learners", json!({ "colour": "red" }), 422),
+        ("/v1/tasks", json!({ "catalog_id": "nope" }), 404),
+        ("/v1/tasks", json!({}), 422),
+        ("/v1/learners/999/episodes", json!({ "task_id": 1 }), 404),
+        ("/v1/episodes/999/reward", json!({ "reward": 1.0 }), 404),
+        ("/v1/episodes/1/reward", json!({ "reward": "NaN" }), 422),
+        ("/v1/learners/1/practice", json!({ "episodes": 0 }), 404),
+    ];
+    for (path, body, expected) in cases {
+        let (status, answer) = c.post(path, &body).await;
+        assert_eq!(status, expected, "POST {path} {body}: {answer}");
+        assert!(answer["error"]["code"].is_string() && answer["error"]["message"].is_string(), "{answer}");
+    }
+    let (status, body) = c.get("/v1/learners/abc").await;
+    assert_eq!((status, body["error"]["code"].as_str()), (400, Some("bad_path")));
+    let (status, _) = c.get("/v1/jobs?limit=0").await;
+    assert_eq!(status, 400);
+
+    // A task with more objects than the learner's network has slots for.
+    let learner = create_learner(c, json!({ "max_objects": 1 })).await;
+    let task = create_catalog_task(c, "simple-00").await;
+    let (status, body) = c.post(&format!("/v1/learners/{learner}/episodes"), &json!({ "task_id": task })).await;
+    assert_eq!(status, 422, "{body}");
+    assert!(body["error"]["message"].as_str().is_some_and(|m| m.contains("max_objects")), "{body}");
+
+    // A body beyond the limit.
+    let huge = format!("{{\"name\": \"{}\"}}", "x".repeat(2 << 20));
+    let response = raw
+        .post(format!("{}/v1/learners", c.base))
+        .bearer_auth(TOKEN)
+        .header("content-type", "application/json")
+        .body(huge)
+        .send()
+        .await
+        .expect("answered");
+    assert_eq!(response.status(), 413);
+}
+
+#[tokio::test]
+async fn writes_need_the_token_and_reads_do_not() {
+    let server = spawn(1).await;
+    let anonymous = Client::new(server.client.base.clone(), None);
+    let wrong = Client::new(server.client.base.clone(), Some("wrong"));
+    for client in [&anonymous, &wrong] {
+        let (status, body) = client.post("/v1/learners", &json!({})).await;
+        assert_eq!((status, body["error"]["code"].as_str()), (401, Some("unauthorized")));
+    }
+    let learner = create_learner(&server.client, json!({})).await;
+    assert_eq!(anonymous.get_ok(&format!("/v1/learners/{learner}/progress")).await["network_version"], 0);
+}
+
+#[tokio::test]
+async fn a_reward_is_accepted_once() {
+    let server = spawn(1).await;
+    let c = &server.client;
+    let learner = create_learner(c, json!({})).await;
+    let task = create_catalog_task(c, "simple-00").await;
+    let episode = c.post_ok(&format!("/v1/learners/{learner}/episodes"), &json!({ "task_id": task }), 201).await;
+    assert_eq!(episode["mode"], "exploit", "auto exploits while the greedy policy's reward is unknown");
+    assert_eq!(episode["status"], "awaiting_reward");
+    let id = episode["id"].as_i64().expect("id");
+    let reward = simulate("simple-00", &episode);
+    let first = c.post_ok(&format!("/v1/episodes/{id}/reward"), &json!({ "reward": reward }), 200).await;
+    assert_eq!(first["duplicate"], false);
+    assert_eq!(first["episode"]["reward"], reward);
+    let again = c.post_ok(&format!("/v1/episodes/{id}/reward"), &json!({ "reward": reward }), 200).await;
+    assert_eq!(again["duplicate"], true);
+    let (status, body) = c.post(&format!("/v1/episodes/{id}/reward"), &json!({ "reward": reward + 1.0 })).await;
+    assert_eq!((status, body["error"]["code"].as_str()), (409, Some("conflict")));
+    assert_eq!(c.get_ok(&format!("/v1/episodes/{id}")).await["reward"], reward);
+
+    // Once the greedy policy's reward is known, auto explores.
+    let next = c.post_ok(&format!("/v1/learners/{learner}/episodes"), &json!({ "task_id": task }), 201).await;
+    assert_eq!(next["mode"], "explore");
+    assert!(next["sigma"].as_f64().is_some_and(|s| s > 0.0));
+    let progress = c.get_ok(&format!("/v1/learners/{learner}/progress")).await;
+    assert_eq!(progress["practical_experiences"], 1);
+    assert_eq!(progress["episodes"], 2);
+}
+
+#[tokio::test]
+async fn metrics_are_prometheus_text() {
+    let server = spawn(1).await;
+    let response = server.client.http().get(format!("{}/metrics", server.client.base)).send().await.expect("answered");
+    assert_eq!(response.status(), 200);
+    let text = response.text().await.expect("text");
+    assert!(text.contains("# TYPE imitate_jobs gauge"), "{text}");
+    assert!(text.contains("imitate_jobs{status=\"queued\"} 0"), "{text}");
+    assert!(text.contains("imitate_http_requests_total{status=\"2xx\"}"), "{text}");
+}
+
+#[tokio::test]
+async fn a_non_loopback_address_needs_a_token() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let config = ServerConfig {
+        bind: "0.0.0.0:0".parse().expect("address"),
+        db: dir.path().join("x.db").display().to_string(),
+        ..ServerConfig::default()
+    };
+    let error = Application::build(config).await.err().expect("refused");
+    assert!(error.to_string().contains("without a write token"), "{error}");
 }

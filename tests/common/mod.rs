@@ -27,3 +27,5 @@ pub fn fails_with(args: &[&str], message: &str) {
     assert!(stderr.contains(message), "{args:?}: expected {message:?} in {stderr:?}");
     assert!(!stderr.contains("panicked"), "{stderr}");
 }
+
+pub mod service;
