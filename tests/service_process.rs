@@ -1,0 +1,133 @@
+//! The `imitate serve` binary over a SQLite file that outlives it: a clean stop and restart
+//! keeps everything and runs what was queued; a kill -9 during a retraining job loses no
+//! accepted reward, and the job runs again to completion after the restart.
+
+mod common;
+
+use std::collections::BTreeMap;
+use std::time::{Duration, Instant};
+
+use common::service::{Client, ServerProcess, create_catalog_task, create_learner, simulate, wait_for};
+use serde_json::{Value, json};
+
+/// Everything the API lists about a learner, for before/after comparisons.
+async fn snapshot(c: &Client, learner: i64) -> Value {
+    let mut episodes = Vec::new();
+    let mut after = 0;
+    loop {
+        let page = c.get_ok(&format!("/v1/learners/{learner}/episodes?after={after}&limit=1000")).await;
+        let page = page.as_array().expect("a list").clone();
+        let Some(last) = page.last() else { break };
+        after = last["id"].as_i64().expect("id");
+        episodes.extend(page);
+    }
+    json!({
+        "learner": c.get_ok(&format!("/v1/learners/{learner}")).await,
+        "tasks": c.get_ok("/v1/tasks").await,
+        "episodes": episodes,
+        "networks": c.get_ok(&format!("/v1/learners/{learner}/networks")).await,
+    })
+}
+
+/// The accepted rewards, by episode id.
+fn rewards(snapshot: &Value) -> BTreeMap<i64, f64> {
+    snapshot["episodes"]
+        .as_array()
+        .expect("episodes")
+        .iter()
+        .filter_map(|e| Some((e["id"].as_i64()?, e["reward"].as_f64()?)))
+        .collect()
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_clean_restart_keeps_everything_and_runs_queued_jobs() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let db = dir.path().join("imitate.db");
+    let server = ServerProcess::start(dir.path(), &db, &["--workers", "1", "--grace-secs", "1"]);
+    let c = server.client();
+    let learner = create_learner(&c, json!({})).await;
+    let task = create_catalog_task(&c, "trash-metal").await;
+    for _ in 0..10 {
+        let e = c.post_ok(&format!("/v1/learners/{learner}/episodes"), &json!({ "task_id": task }), 201).await;
+        let reward = simulate("trash-metal", &e);
+        c.post_ok(&format!("/v1/episodes/{}/reward", e["id"]), &json!({ "reward": reward }), 200).await;
+    }
+    // A long practice job: SIGTERM interrupts it between two episodes and hands it back.
+    let job = c.post_ok(&format!("/v1/learners/{learner}/practice"), &json!({ "episodes": 400 }), 202).await;
+    let job_path = format!("/v1/jobs/{}", job["id"]);
+    wait_for(&c, &job_path, Duration::from_secs(60), |j| j["progress"]["done"].as_u64().is_some_and(|d| d >= 5)).await;
+    let status = server.terminate(Duration::from_secs(30));
+    assert!(status.success(), "SIGTERM is a clean exit: {status:?}");
+
+    // While nothing runs, read the file the way the restarted server will.
+    let restarted = ServerProcess::start(dir.path(), &db, &["--workers", "1"]);
+    let c = restarted.client();
+    let before_job = c.get_ok(&job_path).await;
+    assert_ne!(before_job["status"], "failed", "{before_job}");
+    let done_at_stop = before_job["progress"]["done"].as_u64().unwrap_or(0);
+    assert!(done_at_stop >= 5 && done_at_stop < 400, "{before_job}");
+    let finished = wait_for(&c, &job_path, Duration::from_secs(240), |j| j["status"] == "succeeded").await;
+    assert_eq!(finished["result"]["episodes"], 400);
+    let practised = snapshot(&c, learner).await;
+    let practice_episodes = practised["episodes"]
+        .as_array()
+        .expect("episodes")
+        .iter()
+        .filter(|e| e["practice_job_id"] == job["id"])
+        .count();
+    assert!(practice_episodes >= 400, "every practice episode ran ({practice_episodes})");
+
+    // A second clean restart once the derivations it set off are done: everything listed
+    // is the same.
+    wait_for(&c, &format!("/v1/learners/{learner}/progress"), Duration::from_secs(240), |p| {
+        p["jobs"]["queued"] == 0 && p["jobs"]["running"] == 0
+    })
+    .await;
+    let before = snapshot(&c, learner).await;
+    restarted.terminate(Duration::from_secs(30));
+    let again = ServerProcess::start(dir.path(), &db, &["--workers", "1"]);
+    let after = snapshot(&again.client(), learner).await;
+    for key in ["learner", "tasks", "episodes", "networks"] {
+        // Not assert_eq!: a failure would print thousands of lines.
+        assert!(before[key] == after[key], "{key} changed across a restart");
+    }
+    assert!(before["networks"].as_array().is_some_and(|n| n.len() > 1), "practice trained new versions");
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_kill_during_retraining_loses_no_reward_and_the_job_runs_again() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let db = dir.path().join("imitate.db");
+    let lease = ["--workers", "1", "--lease-secs", "2"];
+    let server = ServerProcess::start(dir.path(), &db, &lease);
+    let c = server.client();
+    // A deliberately heavy network and an unreachable training goal: one retraining runs
+    // for seconds, long enough to kill the server in the middle of it.
+    let heavy = json!({ "hidden_units": 1000, "max_updates": 5000, "check_every": 5000, "training_goal": 0.0 });
+    let learner = create_learner(&c, heavy).await;
+    let task = create_catalog_task(&c, "trash-metal").await;
+    let mut accepted = BTreeMap::new();
+    let deadline = Instant::now() + Duration::from_secs(120);
+    let retraining = loop {
+        assert!(Instant::now() < deadline, "no retraining job started");
+        let e = c.post_ok(&format!("/v1/learners/{learner}/episodes"), &json!({ "task_id": task }), 201).await;
+        let reward = simulate("trash-metal", &e);
+        c.post_ok(&format!("/v1/episodes/{}/reward", e["id"]), &json!({ "reward": reward }), 200).await;
+        accepted.insert(e["id"].as_i64().expect("id"), reward);
+        let running = c.get_ok(&format!("/v1/jobs?learner_id={learner}&status=running")).await;
+        if let Some(job) = running.as_array().and_then(|r| r.iter().find(|j| j["kind"] == "retraining")) {
+            break job.clone();
+        }
+    };
+    server.kill_9();
+
+    let restarted = ServerProcess::start(dir.path(), &db, &lease);
+    let c = restarted.client();
+    let job_path = format!("/v1/jobs/{}", retraining["id"]);
+    let finished = wait_for(&c, &job_path, Duration::from_secs(300), |j| j["status"] == "succeeded").await;
+    assert!(finished["attempts"].as_i64().is_some_and(|a| a >= 2), "the job ran again after the crash: {finished}");
+    let stored = rewards(&snapshot(&c, learner).await);
+    for (episode, reward) in &accepted {
+        assert_eq!(stored.get(episode), Some(reward), "the accepted reward of episode {episode} is kept");
+    }
+}
