@@ -65,7 +65,7 @@ async fn a_clean_restart_keeps_everything_and_runs_queued_jobs() {
     let before_job = c.get_ok(&job_path).await;
     assert_ne!(before_job["status"], "failed", "{before_job}");
     let done_at_stop = before_job["progress"]["done"].as_u64().unwrap_or(0);
-    assert!(done_at_stop >= 5 && done_at_stop < 400, "{before_job}");
+    assert!((5..400).contains(&done_at_stop), "{before_job}");
     let finished = wait_for(&c, &job_path, Duration::from_secs(240), |j| j["status"] == "succeeded").await;
     assert_eq!(finished["result"]["episodes"], 400);
     let practised = snapshot(&c, learner).await;

@@ -28,4 +28,5 @@ pub fn fails_with(args: &[&str], message: &str) {
     assert!(!stderr.contains("panicked"), "{stderr}");
 }
 
+pub mod load;
 pub mod service;

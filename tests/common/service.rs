@@ -119,21 +119,30 @@ impl ServerProcess {
             .stderr(Stdio::piped())
             .spawn()
             .expect("the binary starts");
-        let stderr = child.stderr.take().expect("stderr");
         let (tx, rx) = mpsc::channel();
-        std::thread::spawn(move || {
-            for line in BufReader::new(stderr).lines().map_while(Result::ok) {
-                if tx.send(line).is_err() {
-                    break;
+        if let Some(stderr) = child.stderr.take() {
+            std::thread::spawn(move || {
+                for line in BufReader::new(stderr).lines().map_while(Result::ok) {
+                    if tx.send(line).is_err() {
+                        break;
+                    }
                 }
-            }
-        });
+            });
+        }
         let deadline = Instant::now() + Duration::from_secs(30);
         loop {
-            let line = rx.recv_timeout(deadline.saturating_duration_since(Instant::now())).expect("the server logs");
-            if let Some(rest) = line.split("addr=").nth(1).filter(|_| line.contains("listening")) {
-                let addr = rest.split_whitespace().next().expect("an address");
-                return Self { child, base: format!("http://{addr}"), log: rx };
+            match rx.recv_timeout(deadline.saturating_duration_since(Instant::now())) {
+                Ok(line) => {
+                    if let Some(rest) = line.split("addr=").nth(1).filter(|_| line.contains("listening")) {
+                        let addr = rest.split_whitespace().next().unwrap_or_default().to_owned();
+                        return Self { child, base: format!("http://{addr}"), log: rx };
+                    }
+                }
+                Err(error) => {
+                    let _ = child.kill();
+                    let _ = child.wait();
+                    panic!("the server did not log the address it listens on: {error}");
+                }
             }
         }
     }
