@@ -14,11 +14,12 @@ WORKDIR /src
 COPY Cargo.toml Cargo.lock ./
 RUN mkdir -p src benches && echo 'fn main() {}' > src/main.rs && touch src/lib.rs \
     && for b in planner network service_load; do echo 'fn main() {}' > benches/$b.rs; done \
-    && cargo fetch --locked
+    && cargo build --release --locked --bin imitate
 COPY src src
 COPY migrations migrations
 COPY benches benches
-RUN cargo build --release --locked --bin imitate
+# The real sources are older than the placeholder build: touch them so cargo rebuilds.
+RUN touch src/main.rs src/lib.rs && cargo build --release --locked --bin imitate
 
 FROM debian:bookworm-slim
 RUN useradd --system --uid 10001 --home-dir /data --shell /usr/sbin/nologin imitate \
