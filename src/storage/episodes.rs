@@ -254,15 +254,15 @@ pub async fn reward_history(
         .collect()
 }
 
-/// Per task: its latest greedy (exploit) reward and the network version that earned it, and
-/// how many of the learner's episodes it had.
+/// Per task: R̄ₖ, the known reward of its current greedy policy (the greedy policy recorded
+/// with its latest episode), and how many of the learner's episodes it had.
 #[derive(Debug, Clone, Serialize)]
 pub struct TaskProgress {
     /// The task.
     pub task_id: i64,
     /// Episodes of it handed out.
     pub episodes: i64,
-    /// R̄ₖ: the latest reward of a greedy policy of it, if any.
+    /// R̄ₖ, if that greedy policy has been rewarded (in any episode).
     pub expected_reward: Option<f64>,
     /// The network version of that greedy policy.
     pub expected_reward_version: Option<i64>,
@@ -271,12 +271,12 @@ pub struct TaskProgress {
 /// [`TaskProgress`] of every task a learner has had episodes of.
 pub async fn task_progress(conn: &mut SqliteConnection, learner_id: i64) -> Result<Vec<TaskProgress>, StorageError> {
     let rows = sqlx::query(
-        "SELECT t.task_id, t.n,
-                (SELECT e.reward FROM episodes e WHERE e.learner_id = $1 AND e.task_id = t.task_id
-                    AND e.mode = 'exploit' AND e.reward IS NOT NULL ORDER BY e.id DESC LIMIT 1) AS expected,
-                (SELECT e.network_version FROM episodes e WHERE e.learner_id = $1 AND e.task_id = t.task_id
-                    AND e.mode = 'exploit' AND e.reward IS NOT NULL ORDER BY e.id DESC LIMIT 1) AS version
-         FROM (SELECT task_id, COUNT(*) AS n FROM episodes WHERE learner_id = $1 GROUP BY task_id) t
+        "SELECT t.task_id, t.n, last.network_version AS version,
+                (SELECT MAX(e.reward) FROM episodes e WHERE e.learner_id = $1 AND e.task_id = t.task_id
+                    AND e.actions = last.greedy_actions AND e.reward IS NOT NULL) AS expected
+         FROM (SELECT task_id, COUNT(*) AS n, MAX(id) AS last_id FROM episodes WHERE learner_id = $1
+               GROUP BY task_id) t
+         JOIN episodes last ON last.id = t.last_id
          ORDER BY t.task_id",
     )
     .bind(learner_id)
