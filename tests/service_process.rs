@@ -94,21 +94,16 @@ async fn a_clean_restart_keeps_everything_and_runs_queued_jobs() {
     assert!(before["networks"].as_array().is_some_and(|n| n.len() > 1), "practice trained new versions");
 }
 
-#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
-async fn a_kill_during_retraining_loses_no_reward_and_the_job_runs_again() {
-    let dir = tempfile::tempdir().expect("temp dir");
-    let db = dir.path().join("imitate.db");
-    let lease = ["--workers", "1", "--lease-secs", "2"];
-    let server = ServerProcess::start(dir.path(), &db, &lease);
-    let c = server.client();
-    // A deliberately heavy network and an unreachable training goal: one retraining runs
-    // for seconds, long enough to kill the server in the middle of it.
+/// Makes a learner with a deliberately heavy network and an unreachable training goal (one
+/// retraining runs for seconds) and posts simulator rewards until its retraining job runs.
+/// Returns the job and the rewards accepted on the way.
+async fn drive_until_retraining_runs(c: &Client) -> (i64, Value, BTreeMap<i64, f64>) {
     let heavy = json!({ "hidden_units": 1000, "max_updates": 5000, "check_every": 5000, "training_goal": 0.0 });
-    let learner = create_learner(&c, heavy).await;
-    let task = create_catalog_task(&c, "trash-metal").await;
+    let learner = create_learner(c, heavy).await;
+    let task = create_catalog_task(c, "trash-metal").await;
     let mut accepted = BTreeMap::new();
     let deadline = Instant::now() + Duration::from_secs(120);
-    let retraining = loop {
+    loop {
         assert!(Instant::now() < deadline, "no retraining job started");
         let e = c.post_ok(&format!("/v1/learners/{learner}/episodes"), &json!({ "task_id": task }), 201).await;
         let reward = simulate("trash-metal", &e);
@@ -116,9 +111,18 @@ async fn a_kill_during_retraining_loses_no_reward_and_the_job_runs_again() {
         accepted.insert(e["id"].as_i64().expect("id"), reward);
         let running = c.get_ok(&format!("/v1/jobs?learner_id={learner}&status=running")).await;
         if let Some(job) = running.as_array().and_then(|r| r.iter().find(|j| j["kind"] == "retraining")) {
-            break job.clone();
+            return (learner, job.clone(), accepted);
         }
-    };
+    }
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_kill_during_retraining_loses_no_reward_and_the_job_runs_again() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let db = dir.path().join("imitate.db");
+    let lease = ["--workers", "1", "--lease-secs", "2"];
+    let server = ServerProcess::start(dir.path(), &db, &lease);
+    let (learner, retraining, accepted) = drive_until_retraining_runs(&server.client()).await;
     server.kill_9();
 
     let restarted = ServerProcess::start(dir.path(), &db, &lease);
@@ -130,4 +134,22 @@ async fn a_kill_during_retraining_loses_no_reward_and_the_job_runs_again() {
     for (episode, reward) in &accepted {
         assert_eq!(stored.get(episode), Some(reward), "the accepted reward of episode {episode} is kept");
     }
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn sigterm_during_retraining_hands_the_job_back_and_exits() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let db = dir.path().join("imitate.db");
+    let server = ServerProcess::start(dir.path(), &db, &["--workers", "1", "--grace-secs", "1"]);
+    let (_, retraining, _) = drive_until_retraining_runs(&server.client()).await;
+    let status = server.terminate(Duration::from_secs(15));
+    assert!(status.success(), "a clean exit: {status:?}");
+
+    let restarted = ServerProcess::start(dir.path(), &db, &["--workers", "1"]);
+    let c = restarted.client();
+    let job_path = format!("/v1/jobs/{}", retraining["id"]);
+    let job = c.get_ok(&job_path).await;
+    assert!(job["status"] == "queued" || job["status"] == "running", "handed back, not lost: {job}");
+    let finished = wait_for(&c, &job_path, Duration::from_secs(300), |j| j["status"] == "succeeded").await;
+    assert_eq!(finished["attempts"], 1, "a handed-back attempt does not count: {finished}");
 }

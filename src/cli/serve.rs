@@ -62,7 +62,7 @@ pub fn run(args: ServeArgs) -> Result<(), CliError> {
     workers.grace = seconds("grace-secs", args.grace_secs)?;
     let config = ServerConfig { bind: args.bind, db: args.db, token, workers, ..ServerConfig::default() };
     let runtime = tokio::runtime::Builder::new_multi_thread().enable_all().build()?;
-    runtime.block_on(async {
+    let served = runtime.block_on(async {
         let app = Application::build(config.clone()).await?;
         tracing::info!(
             addr = %app.local_addr()?,
@@ -72,9 +72,13 @@ pub fn run(args: ServeArgs) -> Result<(), CliError> {
             "listening"
         );
         app.run_until(shutdown_signal()).await?;
-        tracing::info!("stopped");
-        Ok(())
-    })
+        Ok::<_, CliError>(())
+    });
+    // A retraining handed back at shutdown may still be computing on a blocking thread; its
+    // result would be discarded anyway (the job is no longer its worker's), so do not wait.
+    runtime.shutdown_timeout(Duration::from_secs(1));
+    tracing::info!("stopped");
+    served
 }
 
 async fn shutdown_signal() {

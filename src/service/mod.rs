@@ -99,6 +99,8 @@ pub struct Limits {
     pub max_derivations: usize,
     /// The most episodes of one practice job.
     pub max_practice_episodes: u64,
+    /// The widest network input (object slots × feature vocabulary) a learner may have.
+    pub max_input_width: usize,
 }
 
 impl Default for Limits {
@@ -111,6 +113,7 @@ impl Default for Limits {
             max_updates: 5_000,
             max_derivations: 100,
             max_practice_episodes: 10_000,
+            max_input_width: 4_096,
         }
     }
 }
@@ -242,6 +245,10 @@ impl Service {
         check("max_updates", config.max_updates, limits.max_updates)?;
         check("max_derivations", config.max_derivations as u64, limits.max_derivations as u64)?;
         check("max_objects", config.max_objects as u64, limits.max_objects as u64)?;
+        // The vocabulary sets the network's input width: bound it, or one request could ask
+        // for a network that does not fit in memory.
+        let width = config.encoder().map_err(|e| ServiceError::Invalid(e.to_string()))?.width();
+        check("vocabulary (network input width)", width as u64, limits.max_input_width as u64)?;
         Ok(())
     }
 
