@@ -94,6 +94,7 @@ CREATE TABLE jobs (
     id INTEGER PRIMARY KEY,
     learner_id BIGINT NOT NULL REFERENCES learners (id),
     kind TEXT NOT NULL,                 -- derivation | retraining | practice
+    subject TEXT,                       -- what it is about, e.g. "task:12": queued derivations coalesce by it
     status TEXT NOT NULL,               -- queued | running | succeeded | failed
     payload TEXT NOT NULL,
     result TEXT,
@@ -110,6 +111,7 @@ CREATE TABLE jobs (
 );
 CREATE INDEX jobs_by_status ON jobs (status, run_after);
 CREATE INDEX jobs_by_learner ON jobs (learner_id, id);
+CREATE INDEX jobs_by_subject ON jobs (learner_id, kind, status, subject);
 
 -- Learning events over time, for dashboards: versions, derivations and their outcomes.
 CREATE TABLE progress_events (

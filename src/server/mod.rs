@@ -5,6 +5,7 @@
 //! loopback port); [`Application::run_until`] serves until its shutdown future completes,
 //! then finishes requests in flight and stops the pool gracefully.
 
+mod dashboard;
 mod error;
 mod extract;
 mod routes;

@@ -14,6 +14,7 @@ use axum::{Json, Router};
 use serde::Deserialize;
 use serde_json::{Value, json};
 
+use super::dashboard::{dashboard_asset, dashboard_page};
 use super::extract::{ApiJson, ApiPath, ApiQuery};
 use super::{ApiError, AppState};
 use crate::service::episodes::{CreateEpisode, PostReward, RewardOutcome};
@@ -51,6 +52,8 @@ macro_rules! routes {
 }
 
 routes! {
+    GET "/" false => dashboard_page;
+    GET "/dashboard/{asset}" false => dashboard_asset;
     GET "/healthz" false => healthz;
     GET "/metrics" false => metrics;
     GET "/v1/catalog" false => list_catalog;

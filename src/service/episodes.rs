@@ -255,8 +255,19 @@ impl Service {
             }
             // Something must be known to beat: the greedy policy's reward or the task's best.
             EpisodeMode::Explore if (expected.is_some() || best.is_some()) && beats(expected) && beats(best) => {
-                let payload = serde_json::json!({ "episode_id": episode_id });
-                job = Some(jobs::enqueue(&mut tx, p.learner_id, JobKind::Derivation, &payload, 3).await?);
+                // Derivations of one task that wait in the queue coalesce: only the best
+                // episode is worth deriving from, and the queue stays as long as the tasks.
+                let payload = serde_json::json!({ "episode_id": episode_id, "reward": reward });
+                let subject = format!("task:{}", p.task_id);
+                job = match jobs::find_queued(&mut tx, p.learner_id, JobKind::Derivation, &subject).await? {
+                    Some(queued) if queued.payload["reward"].as_f64().is_some_and(|r| r >= reward) => Some(queued),
+                    Some(queued) => jobs::replace_queued_payload(&mut tx, queued.id, &payload).await?,
+                    None => None,
+                };
+                if job.is_none() {
+                    let queued = jobs::enqueue(&mut tx, p.learner_id, JobKind::Derivation, Some(&subject), &payload, 3);
+                    job = Some(queued.await?);
+                }
             }
             _ => {}
         }

@@ -227,7 +227,9 @@ async fn derivation(ctx: &JobContext) -> Result<(), JobError> {
                 RetrainingPayload { episode_id, derivation_job_id: ctx.job.id, base_version: version, run, targets };
             let n = payload.targets.len();
             let payload = serde_json::to_value(&payload).map_err(|e| JobError::Failed(e.to_string()))?;
-            let retraining = jobs::enqueue(&mut tx, loaded.learner.id, JobKind::Retraining, &payload, 3).await?;
+            let retraining =
+                jobs::enqueue(&mut tx, loaded.learner.id, JobKind::Retraining, ctx.job.subject.as_deref(), &payload, 3)
+                    .await?;
             json!({ "outcome": "derived", "targets": n, "retraining_job_id": retraining.id })
         }
     };
@@ -406,7 +408,7 @@ impl Service {
         }
         let payload = PracticePayload { task_ids, episodes: request.episodes, seed: request.seed.unwrap_or(1) };
         let payload = serde_json::to_value(&payload).map_err(|e| ServiceError::Background(e.to_string()))?;
-        let job = jobs::enqueue(&mut tx, learner_id, JobKind::Practice, &payload, 3).await?;
+        let job = jobs::enqueue(&mut tx, learner_id, JobKind::Practice, None, &payload, 3).await?;
         tx.commit().await?;
         self.notify_job();
         Ok(job)

@@ -84,6 +84,8 @@ pub struct JobRow {
     pub learner_id: i64,
     /// What it does.
     pub kind: JobKind,
+    /// What it is about (`task:ID` for derivations).
+    pub subject: Option<String>,
     /// Where it is.
     pub status: JobStatus,
     /// Its input.
@@ -119,6 +121,7 @@ fn row(r: &SqliteRow) -> Result<JobRow, StorageError> {
         id: r.try_get("id")?,
         learner_id: r.try_get("learner_id")?,
         kind: JobKind::parse(r.try_get("kind")?)?,
+        subject: r.try_get("subject")?,
         status: JobStatus::parse(r.try_get("status")?)?,
         payload: from_json("job payload", r.try_get("payload")?)?,
         result: result.map(|t| from_json("job result", &t)).transpose()?,
@@ -135,27 +138,62 @@ fn row(r: &SqliteRow) -> Result<JobRow, StorageError> {
     })
 }
 
-/// Queues a job.
+/// Queues a job; `subject` names what it is about (e.g. `task:12`).
 pub async fn enqueue(
     conn: &mut SqliteConnection,
     learner_id: i64,
     kind: JobKind,
+    subject: Option<&str>,
     payload: &serde_json::Value,
     max_attempts: i64,
 ) -> Result<JobRow, StorageError> {
     let now = now_ms();
     let r = sqlx::query(
-        "INSERT INTO jobs (learner_id, kind, status, payload, attempts, max_attempts, run_after, created_at)
-         VALUES ($1, $2, 'queued', $3, 0, $4, $5, $5) RETURNING *",
+        "INSERT INTO jobs (learner_id, kind, subject, status, payload, attempts, max_attempts, run_after, created_at)
+         VALUES ($1, $2, $3, 'queued', $4, 0, $5, $6, $6) RETURNING *",
     )
     .bind(learner_id)
     .bind(kind.as_str())
+    .bind(subject)
     .bind(to_json(payload))
     .bind(max_attempts)
     .bind(now)
     .fetch_one(conn)
     .await?;
     row(&r)
+}
+
+/// The queued job of this kind and subject, if any (the oldest).
+pub async fn find_queued(
+    conn: &mut SqliteConnection,
+    learner_id: i64,
+    kind: JobKind,
+    subject: &str,
+) -> Result<Option<JobRow>, StorageError> {
+    let r = sqlx::query(
+        "SELECT * FROM jobs WHERE learner_id = $1 AND kind = $2 AND status = 'queued' AND subject = $3
+         ORDER BY id LIMIT 1",
+    )
+    .bind(learner_id)
+    .bind(kind.as_str())
+    .bind(subject)
+    .fetch_optional(conn)
+    .await?;
+    r.as_ref().map(row).transpose()
+}
+
+/// Replaces a queued job's payload (a better episode for the same derivation).
+pub async fn replace_queued_payload(
+    conn: &mut SqliteConnection,
+    id: i64,
+    payload: &serde_json::Value,
+) -> Result<Option<JobRow>, StorageError> {
+    let r = sqlx::query("UPDATE jobs SET payload = $2 WHERE id = $1 AND status = 'queued' RETURNING *")
+        .bind(id)
+        .bind(to_json(payload))
+        .fetch_optional(conn)
+        .await?;
+    r.as_ref().map(row).transpose()
 }
 
 /// One job.

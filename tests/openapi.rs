@@ -1,0 +1,199 @@
+//! Keeps `openapi/openapi.json` in step with the router: the document must describe exactly
+//! the routes of [`imitate::server::ROUTES`] (no more, no fewer), require the bearer token on
+//! exactly the write routes, and give every operation a 4xx response with the API's one error
+//! body. The shapes of the responses themselves are checked against the running server by
+//! `scripts/schemathesis`.
+
+use std::collections::BTreeSet;
+
+use imitate::server::ROUTES;
+use serde_json::Value;
+
+const METHODS: [&str; 8] = ["get", "put", "post", "delete", "options", "head", "patch", "trace"];
+const ERROR_SCHEMA: &str = "#/components/schemas/Error";
+
+fn document() -> Value {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/openapi/openapi.json");
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("cannot read {path}: {e}"));
+    serde_json::from_str(&text).unwrap_or_else(|e| panic!("{path} is not valid JSON: {e}"))
+}
+
+/// Every operation of the document: (METHOD, path, operation object).
+fn operations(doc: &Value) -> Vec<(String, String, &Value)> {
+    let paths = doc["paths"].as_object().expect("the document has a `paths` object");
+    let mut out = Vec::new();
+    for (path, item) in paths {
+        let item = item.as_object().unwrap_or_else(|| panic!("paths[{path}] is not an object"));
+        for method in METHODS {
+            if let Some(operation) = item.get(method) {
+                out.push((method.to_uppercase(), path.clone(), operation));
+            }
+        }
+    }
+    out
+}
+
+/// Follows a local `$ref` (`#/a/b`) once, if the value is one.
+fn resolve<'a>(doc: &'a Value, value: &'a Value) -> &'a Value {
+    match value.get("$ref").and_then(Value::as_str) {
+        Some(reference) => {
+            let pointer = reference.strip_prefix('#').unwrap_or_else(|| panic!("non-local $ref {reference}"));
+            doc.pointer(pointer).unwrap_or_else(|| panic!("$ref {reference} points at nothing"))
+        }
+        None => value,
+    }
+}
+
+fn route_label(method: &str, path: &str) -> String {
+    format!("{method} {path}")
+}
+
+#[test]
+fn the_document_is_openapi_3_1_0() {
+    let doc = document();
+    assert_eq!(doc["openapi"], "3.1.0", "openapi/openapi.json must declare `\"openapi\": \"3.1.0\"`");
+    let description = doc["info"]["description"].as_str().unwrap_or("");
+    assert!(!description.is_empty(), "info.description should explain authentication and the error format");
+}
+
+#[test]
+fn the_document_describes_exactly_the_routes() {
+    let doc = document();
+    let documented: BTreeSet<String> = operations(&doc).iter().map(|(m, p, _)| route_label(m, p)).collect();
+    let routed: BTreeSet<String> = ROUTES.iter().map(|r| route_label(r.method, r.path)).collect();
+    assert_eq!(routed.len(), ROUTES.len(), "ROUTES lists a route twice");
+    let missing: Vec<&String> = routed.difference(&documented).collect();
+    let extra: Vec<&String> = documented.difference(&routed).collect();
+    assert!(
+        missing.is_empty() && extra.is_empty(),
+        "openapi/openapi.json and imitate::server::ROUTES disagree.\n  \
+         routes missing from the document: {missing:?}\n  \
+         operations in the document that are not routes: {extra:?}"
+    );
+}
+
+#[test]
+fn exactly_the_write_routes_need_the_bearer_token() {
+    let doc = document();
+    let scheme = &doc["components"]["securitySchemes"]["bearerAuth"];
+    assert_eq!(
+        (scheme["type"].as_str(), scheme["scheme"].as_str()),
+        (Some("http"), Some("bearer")),
+        "components.securitySchemes.bearerAuth must be an http bearer scheme"
+    );
+    let mut wrong = Vec::new();
+    for route in ROUTES {
+        let label = route_label(route.method, route.path);
+        let Some(operation) = doc["paths"][route.path].get(route.method.to_lowercase()) else {
+            continue; // reported by the_document_describes_exactly_the_routes
+        };
+        let Some(security) = operation.get("security").and_then(Value::as_array) else {
+            wrong.push(format!("{label}: no `security` array (give `[]` for a read route)"));
+            continue;
+        };
+        let shown = Value::Array(security.clone());
+        if route.write {
+            // Each alternative must name bearerAuth; an empty alternative `{}` would make it optional.
+            let requires_token =
+                !security.is_empty() && security.iter().all(|requirement| requirement.get("bearerAuth").is_some());
+            if !requires_token {
+                wrong.push(format!("{label}: a write route, so `security` must require bearerAuth, not {shown}"));
+            }
+            if operation["responses"].get("401").is_none() {
+                wrong.push(format!("{label}: a write route, so it must list its 401 response"));
+            }
+        } else if !security.is_empty() {
+            wrong.push(format!("{label}: a read route, so `security` must be `[]`, not {shown}"));
+        }
+    }
+    assert!(wrong.is_empty(), "security requirements disagree with ROUTES:\n  {}", wrong.join("\n  "));
+}
+
+#[test]
+fn every_operation_lists_a_4xx_with_the_error_body() {
+    let doc = document();
+    let mut wrong = Vec::new();
+    for (method, path, operation) in operations(&doc) {
+        let label = route_label(&method, &path);
+        let Some(responses) = operation["responses"].as_object() else {
+            wrong.push(format!("{label}: no `responses` object"));
+            continue;
+        };
+        let mut client_errors = 0;
+        for (status, response) in responses.iter().filter(|(status, _)| status.starts_with('4')) {
+            client_errors += 1;
+            let response = resolve(&doc, response);
+            let schema = &response["content"]["application/json"]["schema"];
+            if schema["$ref"].as_str() != Some(ERROR_SCHEMA) {
+                wrong.push(format!("{label}: response {status} must be application/json with schema {ERROR_SCHEMA}"));
+            }
+        }
+        if client_errors == 0 {
+            wrong.push(format!("{label}: lists no 4xx response"));
+        }
+    }
+    assert!(wrong.is_empty(), "error responses:\n  {}", wrong.join("\n  "));
+}
+
+#[test]
+fn path_parameters_are_declared_and_every_ref_resolves() {
+    let doc = document();
+    let mut wrong = Vec::new();
+    for (method, path, operation) in operations(&doc) {
+        let label = route_label(&method, &path);
+        let in_template: BTreeSet<&str> =
+            path.split('/').filter_map(|s| s.strip_prefix('{').and_then(|s| s.strip_suffix('}'))).collect();
+        let declared: BTreeSet<&str> = operation["parameters"]
+            .as_array()
+            .map(|ps| {
+                ps.iter()
+                    .map(|p| resolve(&doc, p))
+                    .filter(|p| p["in"] == "path")
+                    .filter_map(|p| p["name"].as_str())
+                    .collect()
+            })
+            .unwrap_or_default();
+        if in_template != declared {
+            wrong.push(format!("{label}: path parameters {in_template:?} but declares {declared:?}"));
+        }
+    }
+    let mut stack = vec![&doc];
+    while let Some(value) = stack.pop() {
+        match value {
+            Value::Object(map) => {
+                if let Some(reference) = map.get("$ref").and_then(Value::as_str) {
+                    let found = reference.strip_prefix('#').and_then(|p| doc.pointer(p)).is_some();
+                    if !found {
+                        wrong.push(format!("$ref {reference} does not resolve"));
+                    }
+                }
+                stack.extend(map.values());
+            }
+            Value::Array(items) => stack.extend(items),
+            _ => {}
+        }
+    }
+    assert!(wrong.is_empty(), "parameters and references:\n  {}", wrong.join("\n  "));
+}
+
+#[test]
+fn write_routes_take_a_closed_json_body() {
+    // The request structs are `deny_unknown_fields`: the document must refuse unknown fields too.
+    let doc = document();
+    let mut wrong = Vec::new();
+    for route in ROUTES.iter().filter(|r| r.write) {
+        let label = route_label(route.method, route.path);
+        let Some(operation) = doc["paths"][route.path].get(route.method.to_lowercase()) else {
+            continue; // reported by the_document_describes_exactly_the_routes
+        };
+        let body = resolve(&doc, &operation["requestBody"]);
+        let schema = resolve(&doc, &body["content"]["application/json"]["schema"]);
+        if body["required"] != true {
+            wrong.push(format!("{label}: the request body must be `required: true`"));
+        }
+        if schema["type"] != "object" || schema["additionalProperties"] != false {
+            wrong.push(format!("{label}: the JSON body schema must be an object with `additionalProperties: false`"));
+        }
+    }
+    assert!(wrong.is_empty(), "request bodies:\n  {}", wrong.join("\n  "));
+}
