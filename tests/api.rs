@@ -92,6 +92,12 @@ async fn bad_input_gets_a_json_4xx() {
         ("/v1/episodes/999/reward", json!({ "reward": 1.0 }), 404),
         ("/v1/episodes/1/reward", json!({ "reward": "NaN" }), 422),
         ("/v1/learners/1/practice", json!({ "episodes": 0 }), 404),
+        // Arrays are not read as structs by position, at any depth.
+        ("/v1/learners", json!([null, null]), 422),
+        ("/v1/learners", json!({ "config": [0.5, 0.5] }), 422),
+        ("/v1/tasks", json!(["simple-00"]), 422),
+        // Valid JSON of the wrong shape is a 422, not a syntax error.
+        ("/v1/learners", json!({ "agent": { "actions": { "fly": 1 } } }), 422),
     ];
     for (path, body, expected) in cases {
         let (status, answer) = c.post(path, &body).await;
@@ -132,6 +138,9 @@ async fn writes_need_the_token_and_reads_do_not() {
         let (status, body) = client.post("/v1/learners", &json!({})).await;
         assert_eq!((status, body["error"]["code"].as_str()), (401, Some("unauthorized")));
     }
+    // The token is checked before anything else about the request.
+    let (status, _) = anonymous.post("/v1/learners/abc/episodes", &json!({})).await;
+    assert_eq!(status, 401);
     let learner = create_learner(&server.client, json!({})).await;
     assert_eq!(anonymous.get_ok(&format!("/v1/learners/{learner}/progress")).await["network_version"], 0);
 }

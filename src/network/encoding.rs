@@ -118,6 +118,7 @@ pub enum EncodingError {
 
 /// One attribute of a feature vocabulary and its declared values, in order.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct FeatureAttribute {
     /// The attribute name, e.g. `color`.
     pub name: String,

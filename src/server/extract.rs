@@ -1,38 +1,55 @@
 //! Extractors whose rejections are [`ApiError`]s, so malformed JSON, paths and queries get
 //! the same JSON error body as everything else.
 
-use axum::extract::rejection::{JsonRejection, PathRejection, QueryRejection};
+use axum::body::Bytes;
+use axum::extract::rejection::{PathRejection, QueryRejection};
 use axum::extract::{FromRequest, FromRequestParts, Request};
-use axum::http::StatusCode;
 use axum::http::request::Parts;
+use axum::http::{StatusCode, header};
 use serde::de::DeserializeOwned;
 
-use super::ApiError;
+use super::{ApiError, strict};
 
-/// A JSON body.
+/// A JSON body: `Content-Type: application/json`, valid JSON (else 400 `bad_json`), and the
+/// expected shape (else 422 `invalid_json`), with arrays refused where objects are expected.
 pub struct ApiJson<T>(pub T);
 
 impl<S: Send + Sync, T: DeserializeOwned> FromRequest<S> for ApiJson<T> {
     type Rejection = ApiError;
 
     async fn from_request(req: Request, state: &S) -> Result<Self, Self::Rejection> {
-        match axum::Json::<T>::from_request(req, state).await {
-            Ok(axum::Json(value)) => Ok(ApiJson(value)),
-            Err(rejection) => Err(json_rejection(rejection)),
+        let is_json = req
+            .headers()
+            .get(header::CONTENT_TYPE)
+            .and_then(|v| v.to_str().ok())
+            .and_then(|v| v.split(';').next())
+            .is_some_and(|mime| {
+                let mime = mime.trim();
+                mime == "application/json" || (mime.starts_with("application/") && mime.ends_with("+json"))
+            });
+        if !is_json {
+            return Err(ApiError::BadRequest {
+                code: "unsupported_media_type",
+                message: "Expected request with `Content-Type: application/json`".to_owned(),
+                status: StatusCode::UNSUPPORTED_MEDIA_TYPE,
+            });
         }
+        let bytes = Bytes::from_request(req, state).await.map_err(|rejection| {
+            let status = rejection.status();
+            let code = if status == StatusCode::PAYLOAD_TOO_LARGE { "too_large" } else { "bad_request" };
+            ApiError::BadRequest { code, message: rejection.body_text(), status }
+        })?;
+        let value: serde_json::Value = serde_json::from_slice(&bytes).map_err(|e| ApiError::BadRequest {
+            code: "bad_json",
+            message: format!("the body is not valid JSON: {e}"),
+            status: StatusCode::BAD_REQUEST,
+        })?;
+        strict::from_value(value).map(ApiJson).map_err(|e| ApiError::BadRequest {
+            code: "invalid_json",
+            message: format!("the body does not have the expected shape: {e}"),
+            status: StatusCode::UNPROCESSABLE_ENTITY,
+        })
     }
-}
-
-fn json_rejection(rejection: JsonRejection) -> ApiError {
-    let status = rejection.status();
-    let code = match &rejection {
-        JsonRejection::JsonDataError(_) => "invalid_json",
-        JsonRejection::JsonSyntaxError(_) => "bad_json",
-        JsonRejection::MissingJsonContentType(_) => "unsupported_media_type",
-        _ if status == StatusCode::PAYLOAD_TOO_LARGE => "too_large",
-        _ => "bad_request",
-    };
-    ApiError::BadRequest { code, message: rejection.body_text(), status }
 }
 
 /// Path parameters.

@@ -9,6 +9,7 @@ mod dashboard;
 mod error;
 mod extract;
 mod routes;
+mod strict;
 
 pub use error::ApiError;
 pub use routes::{ROUTES, Route};

@@ -232,8 +232,8 @@ async fn get_progress(State(state): State<AppState>, ApiPath(id): ApiPath<i64>) 
 
 async fn create_episode(
     State(state): State<AppState>,
-    ApiPath(id): ApiPath<i64>,
     _: WriteAccess,
+    ApiPath(id): ApiPath<i64>,
     ApiJson(request): ApiJson<CreateEpisode>,
 ) -> Result<(StatusCode, Json<views::Episode>), ApiError> {
     let (episode, _) = state.service().create_episode(id, request, None).await?;
@@ -251,8 +251,8 @@ async fn list_episodes(
 
 async fn start_practice(
     State(state): State<AppState>,
-    ApiPath(id): ApiPath<i64>,
     _: WriteAccess,
+    ApiPath(id): ApiPath<i64>,
     ApiJson(request): ApiJson<StartPractice>,
 ) -> Result<(StatusCode, Json<JobRow>), ApiError> {
     Ok((StatusCode::ACCEPTED, Json(state.service().start_practice(id, request).await?)))
@@ -329,8 +329,8 @@ async fn get_episode(
 
 async fn post_reward(
     State(state): State<AppState>,
-    ApiPath(id): ApiPath<i64>,
     _: WriteAccess,
+    ApiPath(id): ApiPath<i64>,
     ApiJson(request): ApiJson<PostReward>,
 ) -> Result<Json<RewardOutcome>, ApiError> {
     Ok(Json(state.service().post_reward(id, request).await?))

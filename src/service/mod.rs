@@ -101,6 +101,8 @@ pub struct Limits {
     pub max_practice_episodes: u64,
     /// The widest network input (object slots × feature vocabulary) a learner may have.
     pub max_input_width: usize,
+    /// The most weights a learner's network may have: each version is stored whole.
+    pub max_network_weights: u64,
 }
 
 impl Default for Limits {
@@ -114,6 +116,7 @@ impl Default for Limits {
             max_derivations: 100,
             max_practice_episodes: 10_000,
             max_input_width: 4_096,
+            max_network_weights: 1_000_000,
         }
     }
 }
@@ -213,8 +216,8 @@ impl Service {
         let agent = request.agent.unwrap_or_else(AgentSpec::imitator);
         let seed = request.seed.unwrap_or(1);
         let name = request.name.unwrap_or_else(|| "learner".to_owned());
-        if name.len() > 200 {
-            return Err(ServiceError::Invalid("a learner's name has at most 200 bytes".to_owned()));
+        if name.chars().count() > 200 {
+            return Err(ServiceError::Invalid("a learner's name has at most 200 characters".to_owned()));
         }
         let encoder = config.encoder().map_err(|e| ServiceError::Invalid(e.to_string()))?;
         let hidden = config.hidden_units;
@@ -249,6 +252,8 @@ impl Service {
         // for a network that does not fit in memory.
         let width = config.encoder().map_err(|e| ServiceError::Invalid(e.to_string()))?.width();
         check("vocabulary (network input width)", width as u64, limits.max_input_width as u64)?;
+        let weights = (width as u64 + 2) * config.hidden_units as u64;
+        check("network weights (input width × hidden_units)", weights, limits.max_network_weights)?;
         Ok(())
     }
 
@@ -286,8 +291,8 @@ impl Service {
 
     fn build_task(&self, spec: TaskSpec) -> Result<Task, ServiceError> {
         let limits = self.limits();
-        if spec.id.len() > 200 {
-            return Err(ServiceError::Invalid("a task's id has at most 200 bytes".to_owned()));
+        if spec.id.chars().count() > 200 {
+            return Err(ServiceError::Invalid("a task's id has at most 200 characters".to_owned()));
         }
         let task = spec.build().map_err(|e| ServiceError::Invalid(e.to_string()))?;
         if task.demonstration.len() > limits.max_demonstration {
