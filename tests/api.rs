@@ -55,6 +55,12 @@ async fn learners_and_tasks_are_created_listed_and_fetched() {
     assert_eq!(status, 422, "{body}");
     assert!(body["error"]["message"].as_str().is_some_and(|m| m.contains("Lamp")), "{body}");
     assert_eq!(c.get_ok("/v1/tasks").await.as_array().map(Vec::len), Some(2));
+    // A demonstration longer than the server allows (64 observed states).
+    let states: Vec<Value> = (0..65).map(|i| json!({ "Cup": if i % 2 == 0 { "AWAY" } else { "NEXT" } })).collect();
+    spec["demonstration"]["observed"]["states"] = json!(states);
+    let (status, body) = c.post("/v1/tasks", &json!({ "task": spec })).await;
+    assert_eq!(status, 422, "{body}");
+    assert!(body["error"]["message"].as_str().is_some_and(|m| m.contains("at most 64")), "{body}");
 }
 
 const CUP_TASK: &str = r#"{"id": "cup",

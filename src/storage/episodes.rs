@@ -233,7 +233,7 @@ pub async fn reward_history(
     let rows = sqlx::query(
         "SELECT id, task_id, mode, network_version, sigma, reward, rewarded_at FROM (
              SELECT * FROM episodes WHERE learner_id = $1 AND reward IS NOT NULL ORDER BY id DESC LIMIT $2
-         ) ORDER BY id",
+         ) latest ORDER BY id",
     )
     .bind(learner_id)
     .bind(limit)

@@ -294,7 +294,7 @@ pub async fn events(
     limit: i64,
 ) -> Result<Vec<ProgressEvent>, StorageError> {
     let rows = sqlx::query(
-        "SELECT * FROM (SELECT * FROM progress_events WHERE learner_id = $1 ORDER BY id DESC LIMIT $2) ORDER BY id",
+        "SELECT * FROM (SELECT * FROM progress_events WHERE learner_id = $1 ORDER BY id DESC LIMIT $2) latest ORDER BY id",
     )
     .bind(learner_id)
     .bind(limit)

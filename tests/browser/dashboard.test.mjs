@@ -99,6 +99,7 @@ try {
   if (await page.isVisible("[data-testid=empty-learner]")) fail("the empty-learner explanation is still shown");
   await page.screenshot({ path: join(out, "dashboard.png"), fullPage: true });
   await page.setViewportSize({ width: 390, height: 844 });
+  await page.waitForTimeout(2500); // the next poll redraws the charts at the new width
   await page.screenshot({ path: join(out, "dashboard-phone.png"), fullPage: true });
   console.log(`learner #${learner.id}: ${first} → ${later} points on the learning curve, network version ${version}`);
 

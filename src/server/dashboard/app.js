@@ -43,7 +43,8 @@ function ticks(min, max, count) {
 // A chart with axes: `series` is [{points: [[x, y]], kind: "dots"|"line", cls}].
 function chart(container, { series, xLabel, yLabel, height = 220, empty }) {
   container.textContent = "";
-  const W = 640, H = height, L = 52, R = 12, T = 10, B = 38;
+  // Drawn at the container's own width, so the labels keep their size on a phone.
+  const W = Math.max(300, Math.round(container.clientWidth || 640)), H = height, L = 52, R = 12, T = 10, B = 38;
   const svg = el("svg", { viewBox: `0 0 ${W} ${H}`, role: "img", "aria-label": `${yLabel} by ${xLabel}` });
   const all = series.flatMap((s) => s.points);
   if (all.length === 0) {
@@ -84,7 +85,7 @@ function chart(container, { series, xLabel, yLabel, height = 220, empty }) {
 
 function barChart(container, tasks) {
   container.textContent = "";
-  const W = 640, rowH = 22, L = 150, R = 50, T = 6, B = 30;
+  const W = Math.max(300, Math.round(container.clientWidth || 640)), rowH = 22, L = 150, R = 50, T = 6, B = 30;
   const H = T + B + Math.max(1, tasks.length) * rowH;
   const svg = el("svg", { viewBox: `0 0 ${W} ${H}`, role: "img", "aria-label": "expected reward per task" });
   if (tasks.length === 0) {
