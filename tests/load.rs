@@ -6,7 +6,7 @@
 mod common;
 
 use common::load::{self, quantile};
-use common::service::{ServerProcess, create_catalog_task, create_learner};
+use common::service::{ServerProcess, all_episodes, create_catalog_task, create_learner};
 use serde_json::json;
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
@@ -24,19 +24,11 @@ async fn fifty_concurrent_trainers_lose_no_reward() {
     assert_eq!(report.server_errors, 0, "no 5xx: {:?}", report.other_errors);
     assert!(report.other_errors.is_empty(), "every request succeeded: {:?}", report.other_errors);
 
-    let mut stored = std::collections::BTreeMap::new();
-    let mut after = 0;
-    loop {
-        let page = c.get_ok(&format!("/v1/learners/{learner}/episodes?after={after}&limit=1000")).await;
-        let page = page.as_array().expect("a list").clone();
-        let Some(last) = page.last() else { break };
-        after = last["id"].as_i64().expect("id");
-        for e in page {
-            if let Some(r) = e["reward"].as_f64() {
-                stored.insert(e["id"].as_i64().expect("id"), r);
-            }
-        }
-    }
+    let stored: std::collections::BTreeMap<i64, f64> = all_episodes(&c, learner)
+        .await
+        .iter()
+        .filter_map(|e| Some((e["id"].as_i64()?, e["reward"].as_f64()?)))
+        .collect();
     assert_eq!(stored, report.accepted, "every accepted reward is stored, once, as posted");
     let progress = c.get_ok(&format!("/v1/learners/{learner}/progress")).await;
     assert_eq!(progress["practical_experiences"].as_u64(), Some(report.accepted.len() as u64));

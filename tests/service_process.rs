@@ -7,20 +7,12 @@ mod common;
 use std::collections::BTreeMap;
 use std::time::{Duration, Instant};
 
-use common::service::{Client, ServerProcess, create_catalog_task, create_learner, simulate, wait_for};
+use common::service::{Client, ServerProcess, all_episodes, create_catalog_task, create_learner, simulate, wait_for};
 use serde_json::{Value, json};
 
 /// Everything the API lists about a learner, for before/after comparisons.
 async fn snapshot(c: &Client, learner: i64) -> Value {
-    let mut episodes = Vec::new();
-    let mut after = 0;
-    loop {
-        let page = c.get_ok(&format!("/v1/learners/{learner}/episodes?after={after}&limit=1000")).await;
-        let page = page.as_array().expect("a list").clone();
-        let Some(last) = page.last() else { break };
-        after = last["id"].as_i64().expect("id");
-        episodes.extend(page);
-    }
+    let episodes = all_episodes(c, learner).await;
     json!({
         "learner": c.get_ok(&format!("/v1/learners/{learner}")).await,
         "tasks": c.get_ok("/v1/tasks").await,

@@ -230,7 +230,7 @@ impl Service {
         networks::insert_version(&mut tx, row.id, 0, None, None, &network, &stats).await?;
         tx.commit().await?;
         tracing::info!(learner = row.id, "learner created");
-        Ok(views::Learner::from(row))
+        Ok(row)
     }
 
     fn check_config(&self, config: &LearningConfig) -> Result<(), ServiceError> {
@@ -266,7 +266,7 @@ impl Service {
     /// A page of learners.
     pub async fn learners(&self, after: i64, limit: i64) -> Result<Vec<views::Learner>, ServiceError> {
         let mut conn = self.db().pool().acquire().await?;
-        Ok(learners::list(&mut conn, after, limit).await?.into_iter().map(views::Learner::from).collect())
+        Ok(learners::list(&mut conn, after, limit).await?)
     }
 
     /// Creates a task from the catalog or from the client's spec.

@@ -2,50 +2,13 @@
 
 use serde::Serialize;
 
-use crate::learning::{Counters, LearningConfig};
 use crate::storage::episodes::{EpisodeMode, EpisodeRow};
-use crate::storage::learners::LearnerRow;
 use crate::storage::tasks::TaskRow;
-use crate::world::{AgentSpec, NamedAction};
+use crate::world::NamedAction;
 
-/// A learner.
-#[derive(Debug, Clone, Serialize)]
-pub struct Learner {
-    /// Its id.
-    pub id: i64,
-    /// Its name.
-    pub name: String,
-    /// Its actions and their costs.
-    pub agent: AgentSpec,
-    /// Its hyper-parameters and feature vocabulary.
-    pub config: LearningConfig,
-    /// Its seed.
-    pub seed: u64,
-    /// The current network version.
-    pub network_version: i64,
-    /// Table 4.1's counters (practical experiences are counted from the episodes).
-    pub counters: Counters,
-    /// Exploratory episodes handed out so far.
-    pub explorations: i64,
-    /// When it was created (ms since the epoch).
-    pub created_at: i64,
-}
-
-impl From<LearnerRow> for Learner {
-    fn from(r: LearnerRow) -> Self {
-        Self {
-            id: r.id,
-            name: r.name,
-            agent: r.agent,
-            config: r.config,
-            seed: r.seed,
-            network_version: r.network_version,
-            counters: r.counters,
-            explorations: r.explorations,
-            created_at: r.created_at,
-        }
-    }
-}
+/// A learner: its stored row is its view (id, name, agent, config, seed, network version,
+/// counters, explorations, creation time).
+pub use crate::storage::learners::LearnerRow as Learner;
 
 /// A task.
 #[derive(Debug, Clone, Serialize)]

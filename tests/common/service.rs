@@ -216,3 +216,17 @@ pub async fn wait_for(client: &Client, path: &str, limit: Duration, done: impl F
         tokio::time::sleep(Duration::from_millis(100)).await;
     }
 }
+
+/// Every episode of a learner, paging through the list.
+pub async fn all_episodes(client: &Client, learner: i64) -> Vec<Value> {
+    let mut episodes = Vec::new();
+    let mut after = 0;
+    loop {
+        let page = client.get_ok(&format!("/v1/learners/{learner}/episodes?after={after}&limit=1000")).await;
+        let page = page.as_array().expect("a list").clone();
+        let Some(last) = page.last() else { break };
+        after = last["id"].as_i64().expect("id");
+        episodes.extend(page);
+    }
+    episodes
+}
