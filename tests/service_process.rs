@@ -83,7 +83,12 @@ async fn a_clean_restart_keeps_everything_and_runs_queued_jobs() {
         // Not assert_eq!: a failure would print thousands of lines.
         assert!(before[key] == after[key], "{key} changed across a restart");
     }
-    assert!(before["networks"].as_array().is_some_and(|n| n.len() > 1), "practice trained new versions");
+    let versions = before["networks"].as_array().expect("versions");
+    assert!(versions.len() > 1, "practice trained new versions");
+    for (i, v) in versions.iter().enumerate().skip(1) {
+        // One derivation or retraining at a time per learner: each version retrains the last.
+        assert_eq!((v["version"].as_u64(), v["parent_version"].as_u64()), (Some(i as u64), Some(i as u64 - 1)));
+    }
 }
 
 /// Makes a learner with a deliberately heavy network and an unreachable training goal (one
