@@ -378,3 +378,83 @@ pub async fn counts(
     .await?;
     rows.iter().map(|r| Ok((JobStatus::parse(r.try_get("status")?)?, r.try_get("n")?))).collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use serde_json::json;
+
+    use super::*;
+    use crate::learning::LearningConfig;
+    use crate::storage::{Database, learners};
+    use crate::world::AgentSpec;
+
+    async fn db_with_learner() -> (tempfile::TempDir, Database, i64) {
+        let dir = tempfile::tempdir().expect("temp dir");
+        let db = Database::open(&dir.path().join("t.db").display().to_string()).await.expect("opens");
+        let mut tx = db.write().await.expect("tx");
+        let learner = learners::insert(&mut tx, "l", &AgentSpec::imitator(), &LearningConfig::default(), 1)
+            .await
+            .expect("learner");
+        tx.commit().await.expect("commit");
+        (dir, db, learner.id)
+    }
+
+    #[tokio::test]
+    async fn a_stale_worker_cannot_overwrite_a_job_taken_over() {
+        let (_dir, db, learner) = db_with_learner().await;
+        let mut conn = db.write().await.expect("tx");
+        let job = enqueue(&mut conn, learner, JobKind::Derivation, None, &json!({}), 3).await.expect("queued");
+        // Worker A's lease ends at once: A is as good as dead.
+        let a = claim(&mut conn, "A", -1).await.expect("claim").expect("a job");
+        assert_eq!((a.id, a.attempts), (job.id, 1));
+        let b = claim(&mut conn, "B", 60_000).await.expect("claim").expect("taken over");
+        assert_eq!((b.id, b.attempts, b.lease_owner.as_deref()), (job.id, 2, Some("B")));
+        assert!(!renew(&mut conn, job.id, "A", 60_000).await.expect("renew"), "A lost its lease");
+        assert!(!succeed(&mut conn, job.id, "A", &json!({ "by": "A" })).await.expect("write"), "A is refused");
+        assert!(!fail(&mut conn, job.id, "A", "late", 0).await.expect("write"), "A is refused");
+        assert!(succeed(&mut conn, job.id, "B", &json!({ "by": "B" })).await.expect("write"));
+        let done = get(&mut conn, job.id).await.expect("read").expect("there");
+        assert_eq!((done.status, done.result), (JobStatus::Succeeded, Some(json!({ "by": "B" }))));
+        conn.commit().await.expect("commit");
+    }
+
+    #[tokio::test]
+    async fn one_learning_job_per_learner_runs_at_a_time_and_retraining_goes_first() {
+        let (_dir, db, learner) = db_with_learner().await;
+        let mut conn = db.write().await.expect("tx");
+        let d1 = enqueue(&mut conn, learner, JobKind::Derivation, None, &json!({}), 3).await.expect("queued");
+        let practice = enqueue(&mut conn, learner, JobKind::Practice, None, &json!({}), 3).await.expect("queued");
+        let r = enqueue(&mut conn, learner, JobKind::Retraining, None, &json!({}), 3).await.expect("queued");
+        let first = claim(&mut conn, "A", 60_000).await.expect("claim").expect("a job");
+        assert_eq!(first.id, r.id, "retraining before derivation");
+        let second = claim(&mut conn, "B", 60_000).await.expect("claim").expect("a job");
+        assert_eq!(second.id, practice.id, "the derivation waits; practice runs beside the retraining");
+        assert!(claim(&mut conn, "C", 60_000).await.expect("claim").is_none(), "nothing else may run");
+        assert!(succeed(&mut conn, r.id, "A", &json!({})).await.expect("write"));
+        let third = claim(&mut conn, "C", 60_000).await.expect("claim").expect("a job");
+        assert_eq!(third.id, d1.id);
+        conn.commit().await.expect("commit");
+    }
+
+    #[tokio::test]
+    async fn failures_back_off_and_end_failed_with_the_error() {
+        let (_dir, db, learner) = db_with_learner().await;
+        let mut conn = db.write().await.expect("tx");
+        let job = enqueue(&mut conn, learner, JobKind::Derivation, None, &json!({}), 2).await.expect("queued");
+        claim(&mut conn, "A", 60_000).await.expect("claim").expect("a job");
+        assert!(fail(&mut conn, job.id, "A", "boom", 60_000).await.expect("write"));
+        let retry = get(&mut conn, job.id).await.expect("read").expect("there");
+        assert_eq!(retry.status, JobStatus::Queued);
+        assert!(retry.run_after > now_ms() + 50_000, "backoff");
+        assert!(claim(&mut conn, "A", 60_000).await.expect("claim").is_none(), "not before its retry time");
+        sqlx::query("UPDATE jobs SET run_after = 0").execute(&mut *conn).await.expect("time passes");
+        claim(&mut conn, "A", 60_000).await.expect("claim").expect("retried");
+        assert!(fail(&mut conn, job.id, "A", "boom again", 0).await.expect("write"));
+        let failed = get(&mut conn, job.id).await.expect("read").expect("there");
+        assert_eq!(
+            (failed.status, failed.error.as_deref(), failed.attempts),
+            (JobStatus::Failed, Some("boom again"), 2)
+        );
+        conn.commit().await.expect("commit");
+    }
+}
