@@ -150,3 +150,27 @@ async fn sigterm_during_retraining_hands_the_job_back_and_exits() {
     let finished = wait_for(&c, &job_path, Duration::from_secs(300), |j| j["status"] == "succeeded").await;
     assert_eq!(finished["attempts"], 1, "a handed-back attempt does not count: {finished}");
 }
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_slow_client_cannot_hold_shutdown_up() {
+    use std::io::Write;
+    let dir = tempfile::tempdir().expect("temp dir");
+    let server = ServerProcess::start(dir.path(), &dir.path().join("imitate.db"), &["--workers", "1"]);
+    let addr = server.base.trim_start_matches("http://").to_owned();
+    // Headers, then 1 of the 100 promised body bytes, and silence.
+    let mut slow = std::net::TcpStream::connect(&addr).expect("connects");
+    let head = format!(
+        "POST /v1/learners HTTP/1.1\r\nHost: {addr}\r\nAuthorization: Bearer {}\r\n\
+         Content-Type: application/json\r\nContent-Length: 100\r\n\r\n{{",
+        common::service::TOKEN
+    );
+    slow.write_all(head.as_bytes()).expect("writes");
+    slow.flush().expect("flush");
+    tokio::time::sleep(Duration::from_millis(300)).await;
+    let started = Instant::now();
+    let status = server.terminate(Duration::from_secs(30));
+    assert!(status.success(), "{status:?}");
+    // The drain limit (10 s) ends the wait, not the client.
+    eprintln!("exited {:.1?} after SIGTERM with a stalled request open", started.elapsed());
+    drop(slow);
+}

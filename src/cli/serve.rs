@@ -35,10 +35,11 @@ pub struct ServeArgs {
 }
 
 fn seconds(name: &str, value: f64) -> Result<Duration, CliError> {
-    if value.is_finite() && value > 0.0 && value < 1e6 {
+    // Below a second, lease renewal (a third of the lease) would hammer the database.
+    if value.is_finite() && (1.0..1e6).contains(&value) {
         Ok(Duration::from_secs_f64(value))
     } else {
-        Err(format!("--{name} must be a positive number of seconds, not {value}").into())
+        Err(format!("--{name} must be a number of seconds from 1 to 1e6, not {value}").into())
     }
 }
 

@@ -170,6 +170,8 @@ pub enum DerivationOutcome {
     KnownFailure,
     /// The network already yields it (and every learned policy): it is now the task's best.
     AlreadyYielded,
+    /// Verification gave up before any retraining (only with d = 0 or no patience).
+    GaveUp,
     /// Targets were derived; retraining comes next.
     Derived {
         /// The improvement's state.
@@ -412,24 +414,58 @@ impl Learner {
         reward: f64,
         path: Vec<PathPair>,
     ) -> Result<DerivationOutcome, LearningError> {
+        self.derive_counting(task, reward, path, true)
+    }
+
+    /// [`Learner::derive_improvement`] again for an improvement already counted: what a
+    /// retraining job does when the network moved on since its derivation job ran.
+    pub fn rederive_improvement(
+        &mut self,
+        task: &Task,
+        reward: f64,
+        path: Vec<PathPair>,
+    ) -> Result<DerivationOutcome, LearningError> {
+        self.derive_counting(task, reward, path, false)
+    }
+
+    fn derive_counting(
+        &mut self,
+        task: &Task,
+        reward: f64,
+        path: Vec<PathPair>,
+        count: bool,
+    ) -> Result<DerivationOutcome, LearningError> {
         let actions = super::derivation::path_actions(&path);
         if self.learned.get(&task.id).is_some_and(|best| reward <= best.reward + 1e-9) {
             return Ok(DerivationOutcome::NotBetter);
         }
         if self.failed_attempts.contains(&(task.id.clone(), actions.clone(), self.version)) {
-            self.counters.known_failures += 1;
+            if count {
+                self.counters.known_failures += 1;
+            }
             return Ok(DerivationOutcome::KnownFailure);
         }
         self.adopt_candidate(task, reward, path);
-        self.counters.improvements += 1;
+        if count {
+            self.counters.improvements += 1;
+        }
         let mut run = ImprovementRun::default();
         match self.derivation_round(&mut run)? {
-            Some(_) => {
+            Some(true) => {
                 self.counters.verified += 1;
                 Ok(DerivationOutcome::AlreadyYielded)
             }
+            Some(false) => {
+                self.finish_improvement(&run, false);
+                Ok(DerivationOutcome::GaveUp)
+            }
             None => Ok(DerivationOutcome::Derived { run, targets: self.targets.dirty_targets() }),
         }
+    }
+
+    /// The reward of the task's best learned policy, if it has one.
+    pub fn learned_reward(&self, task_id: &str) -> Option<f64> {
+        self.learned.get(task_id).map(|l| l.reward)
     }
 
     /// Makes a better policy the task's best without deriving anything: what the retraining

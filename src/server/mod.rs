@@ -22,7 +22,7 @@ use std::time::{Duration, Instant};
 use axum::Router;
 use axum::extract::{DefaultBodyLimit, Request, State};
 use axum::middleware::{self, Next};
-use axum::response::Response;
+use axum::response::{IntoResponse, Response};
 use tokio::net::TcpListener;
 
 use crate::service::worker::{WorkerConfig, WorkerPool};
@@ -141,6 +141,7 @@ pub enum StartError {
 pub fn app(state: AppState, body_limit: usize) -> Router {
     routes::router()
         .layer(DefaultBodyLimit::max(body_limit))
+        .layer(middleware::from_fn(time_limit))
         .layer(middleware::from_fn_with_state(state.clone(), count_requests))
         .with_state(state)
 }
@@ -186,16 +187,66 @@ impl Application {
         self.listener.local_addr()
     }
 
-    /// Serves until `shutdown` completes, finishes the requests in flight, stops the worker
-    /// pool (running jobs finish or are handed back) and closes the database.
+    /// Serves until `shutdown` completes. Then, at once, the worker pool stops (running jobs
+    /// finish within the grace period or are handed back) while the requests in flight
+    /// finish; connections still open after [`DRAIN_LIMIT`] are dropped. Then the database is
+    /// closed.
     pub async fn run_until(self, shutdown: impl Future<Output = ()> + Send + 'static) -> std::io::Result<()> {
         let router = app(self.state, self.body_limit);
-        let served = axum::serve(self.listener, router).with_graceful_shutdown(shutdown).await;
-        tracing::info!("no longer accepting requests; stopping workers");
-        self.pool.shutdown().await;
+        let (signal, stopped) = tokio::sync::watch::channel(false);
+        let pool = self.pool;
+        let mut pool_signal = stopped.clone();
+        let pool_task = tokio::spawn(async move {
+            // Also when the sender is gone: the server stopped without a signal.
+            let _ = pool_signal.wait_for(|s| *s).await;
+            pool.shutdown().await;
+        });
+        let graceful = async move {
+            shutdown.await;
+            tracing::info!("shutting down: no new connections, stopping workers");
+            let _ = signal.send(true);
+        };
+        let serve = axum::serve(self.listener, router).with_graceful_shutdown(graceful).into_future();
+        let mut drain_signal = stopped;
+        let drain_limit = async move {
+            if drain_signal.wait_for(|s| *s).await.is_ok() {
+                tokio::time::sleep(DRAIN_LIMIT).await;
+            } else {
+                std::future::pending::<()>().await;
+            }
+        };
+        let served = tokio::select! {
+            served = serve => served,
+            () = drain_limit => {
+                tracing::warn!(limit_s = DRAIN_LIMIT.as_secs(), "connections still open after the drain limit: dropping them");
+                Ok(())
+            }
+        };
+        if let Err(error) = pool_task.await {
+            tracing::error!(%error, "the worker pool did not stop cleanly");
+        }
         // Give the pool's last transactions a moment to release their connections.
         tokio::time::sleep(Duration::from_millis(10)).await;
         self.db.close().await;
         served
+    }
+}
+
+/// How long shutdown waits for open connections (a slow client cannot hold the server up).
+pub const DRAIN_LIMIT: Duration = Duration::from_secs(10);
+
+/// The longest a request may take, reading its body included: a client that sends its body
+/// a byte at a time gets a 408 instead of holding a connection and a task for ever.
+pub const REQUEST_TIMEOUT: Duration = Duration::from_secs(60);
+
+async fn time_limit(request: Request, next: Next) -> Response {
+    match tokio::time::timeout(REQUEST_TIMEOUT, next.run(request)).await {
+        Ok(response) => response,
+        Err(_) => ApiError::BadRequest {
+            code: "timeout",
+            message: format!("the request took longer than {} s", REQUEST_TIMEOUT.as_secs()),
+            status: axum::http::StatusCode::REQUEST_TIMEOUT,
+        }
+        .into_response(),
     }
 }

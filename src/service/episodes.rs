@@ -232,7 +232,12 @@ impl Service {
                 "episode {episode_id} already has reward {accepted}; a reward is accepted once"
             )));
         }
-        episodes::set_reward(&mut tx, episode_id, reward).await?;
+        if !episodes::set_reward(&mut tx, episode_id, reward).await? {
+            // Cannot happen under BEGIN IMMEDIATE; on a database without it, the other post won.
+            return Err(ServiceError::Conflict(format!(
+                "episode {episode_id}'s reward was posted concurrently; read it"
+            )));
+        }
         let p = &row.planned;
         let expected = episodes::known_reward(&mut tx, p.learner_id, p.task_id, &p.greedy_actions).await?;
         let best = networks::learned(&mut tx, p.learner_id)
@@ -240,10 +245,14 @@ impl Service {
             .into_iter()
             .find(|l| l.task_id == p.task_id)
             .map(|l| l.reward);
+        let current_version = learners::get(&mut tx, p.learner_id).await?.map(|l| l.network_version);
         let mut job = None;
         let beats = |known: Option<f64>| known.is_none_or(|k| reward > k + 1e-9);
         match p.mode {
-            EpisodeMode::Exploit if best.is_none_or(|b| reward > b + 1e-9) => {
+            // Only a greedy policy of the current version: the network is known to yield it.
+            EpisodeMode::Exploit
+                if best.is_none_or(|b| reward > b + 1e-9) && current_version == Some(p.network_version) =>
+            {
                 let learned = networks::LearnedRow {
                     task_id: p.task_id,
                     reward,

@@ -108,6 +108,7 @@ pub(crate) struct JobContext {
     pub service: Service,
     pub job: JobRow,
     pub worker: String,
+    pub lease_ms: i64,
     pub stopping: Arc<AtomicBool>,
 }
 
@@ -179,9 +180,17 @@ async fn load(service: &Service, learner_id: i64, episode_id: i64) -> Result<Loa
     Ok(Loaded { learner, memory, task, reward, path: episode.planned.path })
 }
 
-fn restore(loaded: &Loaded, memory: LearnerMemory) -> Result<Learner, JobError> {
+/// What rebuilding the learner needs besides its memory: agent, configuration, seed.
+type LearnerParts = (crate::world::AgentSpec, crate::learning::LearningConfig, u64);
+
+fn learner_parts(loaded: &Loaded) -> LearnerParts {
     let l = &loaded.learner;
-    Ok(Learner::restore(l.agent.clone(), l.config.clone(), l.seed, memory, RewardSource::Known)?)
+    (l.agent.clone(), l.config.clone(), l.seed)
+}
+
+/// Rebuilds the learner; CPU work (it builds a network), so call it on a blocking thread.
+fn restore((agent, config, seed): LearnerParts, memory: LearnerMemory) -> Result<Learner, JobError> {
+    Ok(Learner::restore(agent, config, seed, memory, RewardSource::Known)?)
 }
 
 /// Writes the learned policies a job's learner holds (only those that earn more win).
@@ -205,12 +214,12 @@ async fn derivation(ctx: &JobContext) -> Result<(), JobError> {
         .as_i64()
         .ok_or_else(|| JobError::Failed("payload lacks episode_id".to_owned()))?;
     let loaded = load(&ctx.service, ctx.job.learner_id, episode_id).await?;
-    let memory = loaded.memory.clone();
-    let mut learner = restore(&loaded, memory)?;
+    let (memory, parts) = (loaded.memory.clone(), learner_parts(&loaded));
     let (task, reward, path) = (loaded.task.learning_task(), loaded.reward, loaded.path.clone());
     let (outcome, learner) = tokio::task::spawn_blocking(move || {
-        let outcome = learner.derive_improvement(&task, reward, path);
-        outcome.map(|o| (o, learner))
+        let mut learner = restore(parts, memory)?;
+        let outcome = learner.derive_improvement(&task, reward, path)?;
+        Ok::<_, JobError>((outcome, learner))
     })
     .await??;
     let version = loaded.learner.network_version;
@@ -218,6 +227,7 @@ async fn derivation(ctx: &JobContext) -> Result<(), JobError> {
     let result = match outcome {
         DerivationOutcome::NotBetter => json!({ "outcome": "not_better" }),
         DerivationOutcome::KnownFailure => json!({ "outcome": "known_failure" }),
+        DerivationOutcome::GaveUp => json!({ "outcome": "gave_up" }),
         DerivationOutcome::AlreadyYielded => {
             write_learned(&mut tx, &learner, loaded.learner.id, version).await?;
             json!({ "outcome": "already_yielded" })
@@ -233,7 +243,7 @@ async fn derivation(ctx: &JobContext) -> Result<(), JobError> {
             json!({ "outcome": "derived", "targets": n, "retraining_job_id": retraining.id })
         }
     };
-    learners::set_state(&mut tx, loaded.learner.id, version, &learner.counters()).await?;
+    learners::set_counters(&mut tx, loaded.learner.id, &learner.counters()).await?;
     let event = json!({ "job_id": ctx.job.id, "episode_id": episode_id, "task_id": loaded.task.id,
                         "reward": reward, "result": result });
     networks::insert_event(&mut tx, loaded.learner.id, "derivation", &event).await?;
@@ -248,13 +258,18 @@ async fn retraining(ctx: &JobContext) -> Result<(), JobError> {
         .map_err(|e| JobError::Failed(format!("malformed retraining payload: {e}")))?;
     let loaded = load(&ctx.service, ctx.job.learner_id, payload.episode_id).await?;
     let base_version = loaded.learner.network_version;
-    let mut learner = restore(&loaded, loaded.memory.clone())?;
+    let (memory, parts) = (loaded.memory.clone(), learner_parts(&loaded));
     let (task, reward, path) = (loaded.task.learning_task(), loaded.reward, loaded.path.clone());
     let rebase = base_version != payload.base_version;
     let work = tokio::task::spawn_blocking(move || {
-        let run = if rebase {
+        let mut learner = restore(parts, memory)?;
+        // An exploit reward may have raised the task's best since the derivation.
+        let superseded = learner.learned_reward(&task.id).is_some_and(|best| best + 1e-9 >= reward);
+        let run = if superseded {
+            None
+        } else if rebase {
             // Another improvement landed since the derivation: derive again on the new version.
-            match learner.derive_improvement(&task, reward, path)? {
+            match learner.rederive_improvement(&task, reward, path)? {
                 DerivationOutcome::Derived { run, .. } => Some(run),
                 _ => None,
             }
@@ -267,7 +282,7 @@ async fn retraining(ctx: &JobContext) -> Result<(), JobError> {
             Some(run) => Some(learner.retrain_improvement(run)?),
             None => None,
         };
-        Ok::<_, crate::learning::LearningError>((outcome, learner))
+        Ok::<_, JobError>((outcome, learner))
     });
     let (outcome, learner) = work.await??;
     let id = loaded.learner.id;
@@ -307,7 +322,12 @@ async fn retraining(ctx: &JobContext) -> Result<(), JobError> {
         }
     };
     let version = result["network_version"].as_i64().unwrap_or(base_version);
-    learners::set_state(&mut tx, id, version, &learner.counters()).await?;
+    if !learners::advance_version(&mut tx, id, base_version, version, &learner.counters()).await? {
+        // Another job moved the learner on while this one computed (only possible if a lease
+        // ran out): nothing of this job's is written; the retry rebases on the new version.
+        tx.rollback().await?;
+        return Err(JobError::Failed(format!("learner {id} is no longer at version {base_version}")));
+    }
     let event = json!({ "job_id": ctx.job.id, "episode_id": payload.episode_id, "task_id": loaded.task.id,
                         "result": result });
     networks::insert_event(&mut tx, id, "retraining", &event).await?;
@@ -337,6 +357,15 @@ async fn practice(ctx: &JobContext) -> Result<(), JobError> {
     for i in start..payload.episodes {
         if ctx.stopping.load(Ordering::Relaxed) {
             return Err(JobError::Interrupted);
+        }
+        // A worker that lost the lease plans no further episode. (A crash between an
+        // episode's reward and the progress below runs that episode again on resume: practice
+        // episodes are at least once; each reward is still accepted exactly once.)
+        let mut tx = service.db().write().await?;
+        let owned = jobs::renew(&mut tx, ctx.job.id, &ctx.worker, ctx.lease_ms).await?;
+        tx.commit().await?;
+        if !owned {
+            return Err(JobError::LostLease);
         }
         let task_id = payload.task_ids[(mix(payload.seed, i) % payload.task_ids.len() as u64) as usize];
         let request = CreateEpisode { task_id, mode: RequestedMode::Auto };

@@ -161,6 +161,7 @@ impl Worker {
             service: self.service.clone(),
             job,
             worker: self.name.clone(),
+            lease_ms,
             stopping: Arc::clone(&self.stopping),
         };
         let mut handler = tokio::spawn(async move { jobs::run(&ctx).await });
@@ -193,11 +194,23 @@ impl Worker {
         }
     }
 
+    /// Renews the lease; false only when the lease is known to be lost. A database error is
+    /// logged and retried at the next tick: if the lease runs out meanwhile, the job's final
+    /// write is refused, so nothing stale is committed.
     async fn renew(&self, id: i64, lease_ms: i64) -> bool {
-        let Ok(mut tx) = self.service.db().write().await else { return true };
-        let renewed = job_store::renew(&mut tx, id, &self.name, lease_ms).await.unwrap_or(true);
-        let _ = tx.commit().await;
-        renewed
+        let renewed = async {
+            let mut tx = self.service.db().write().await?;
+            let renewed = job_store::renew(&mut tx, id, &self.name, lease_ms).await?;
+            tx.commit().await?;
+            Ok::<_, crate::storage::StorageError>(renewed)
+        };
+        match renewed.await {
+            Ok(renewed) => renewed,
+            Err(error) => {
+                tracing::warn!(worker = %self.name, job = id, %error, "cannot renew the lease; retrying");
+                true
+            }
+        }
     }
 
     /// Hands a job back (no error) or records a failure with exponential backoff.

@@ -28,8 +28,9 @@ impl EpisodeMode {
         }
     }
 
-    fn parse(text: &str) -> Self {
-        if text == "explore" { EpisodeMode::Explore } else { EpisodeMode::Exploit }
+    fn parse(text: &str) -> Result<Self, StorageError> {
+        serde_json::from_value(serde_json::Value::String(text.to_owned()))
+            .map_err(|source| StorageError::Corrupt { what: "episode mode", source })
     }
 }
 
@@ -83,7 +84,7 @@ fn row(row: &SqliteRow) -> Result<EpisodeRow, StorageError> {
         planned: NewEpisode {
             learner_id: row.try_get("learner_id")?,
             task_id: row.try_get("task_id")?,
-            mode: EpisodeMode::parse(row.try_get("mode")?),
+            mode: EpisodeMode::parse(row.try_get("mode")?)?,
             network_version: row.try_get("network_version")?,
             sigma: row.try_get("sigma")?,
             search_seed: row.try_get::<i64, _>("search_seed")? as u64,
@@ -244,7 +245,7 @@ pub async fn reward_history(
             Ok(RewardPoint {
                 episode_id: r.try_get("id")?,
                 task_id: r.try_get("task_id")?,
-                mode: EpisodeMode::parse(r.try_get("mode")?),
+                mode: EpisodeMode::parse(r.try_get("mode")?)?,
                 network_version: r.try_get("network_version")?,
                 sigma: r.try_get("sigma")?,
                 reward: r.try_get("reward")?,

@@ -1,9 +1,9 @@
 //! The `jobs` table: the queue of off-line work and its leases.
 //!
 //! A worker claims a job by taking its lease (`lease_owner`, `lease_until`) and renews the
-//! lease while it works. Every later write of the job checks that the worker still owns the
-//! lease, so a stale worker whose lease expired and whose job was taken over cannot overwrite
-//! the new owner's work. Derivation and retraining jobs of one learner run one at a time, so
+//! lease while it works. Every later write of the job checks that the worker still owns an
+//! unexpired lease, so a stale worker whose lease ran out (whether or not the job was taken
+//! over yet) cannot overwrite anyone's work. Derivation and retraining jobs of one learner run one at a time, so
 //! its network versions form a line; practice jobs only plan episodes and post rewards, so
 //! they run beside them.
 
@@ -277,13 +277,16 @@ pub async fn claim(conn: &mut SqliteConnection, worker: &str, lease_ms: i64) -> 
 
 /// Extends the lease; false if the worker no longer owns it.
 pub async fn renew(conn: &mut SqliteConnection, id: i64, worker: &str, lease_ms: i64) -> Result<bool, StorageError> {
-    let done =
-        sqlx::query("UPDATE jobs SET lease_until = $3 WHERE id = $1 AND lease_owner = $2 AND status = 'running'")
-            .bind(id)
-            .bind(worker)
-            .bind(now_ms() + lease_ms)
-            .execute(conn)
-            .await?;
+    let now = now_ms();
+    let done = sqlx::query(
+        "UPDATE jobs SET lease_until = $3 WHERE id = $1 AND lease_owner = $2 AND status = 'running' AND lease_until >= $4",
+    )
+    .bind(id)
+    .bind(worker)
+    .bind(now + lease_ms)
+    .bind(now)
+    .execute(conn)
+    .await?;
     Ok(done.rows_affected() == 1)
 }
 
@@ -294,12 +297,15 @@ pub async fn set_progress(
     worker: &str,
     progress: &serde_json::Value,
 ) -> Result<bool, StorageError> {
-    let done = sqlx::query("UPDATE jobs SET progress = $3 WHERE id = $1 AND lease_owner = $2 AND status = 'running'")
-        .bind(id)
-        .bind(worker)
-        .bind(to_json(progress))
-        .execute(conn)
-        .await?;
+    let done = sqlx::query(
+        "UPDATE jobs SET progress = $3 WHERE id = $1 AND lease_owner = $2 AND status = 'running' AND lease_until >= $4",
+    )
+    .bind(id)
+    .bind(worker)
+    .bind(to_json(progress))
+    .bind(now_ms())
+    .execute(conn)
+    .await?;
     Ok(done.rows_affected() == 1)
 }
 
@@ -313,7 +319,7 @@ pub async fn succeed(
 ) -> Result<bool, StorageError> {
     let done = sqlx::query(
         "UPDATE jobs SET status = 'succeeded', result = $3, error = NULL, lease_owner = NULL, lease_until = NULL,
-             finished_at = $4 WHERE id = $1 AND lease_owner = $2 AND status = 'running'",
+             finished_at = $4 WHERE id = $1 AND lease_owner = $2 AND status = 'running' AND lease_until >= $4",
     )
     .bind(id)
     .bind(worker)
@@ -340,7 +346,7 @@ pub async fn fail(
              run_after = $4 + $5,
              finished_at = CASE WHEN attempts < max_attempts THEN NULL ELSE $4 END,
              error = $3, lease_owner = NULL, lease_until = NULL
-         WHERE id = $1 AND lease_owner = $2 AND status = 'running'",
+         WHERE id = $1 AND lease_owner = $2 AND status = 'running' AND lease_until >= $4",
     )
     .bind(id)
     .bind(worker)
@@ -356,10 +362,11 @@ pub async fn fail(
 pub async fn release(conn: &mut SqliteConnection, id: i64, worker: &str) -> Result<bool, StorageError> {
     let done = sqlx::query(
         "UPDATE jobs SET status = 'queued', attempts = attempts - 1, lease_owner = NULL, lease_until = NULL
-         WHERE id = $1 AND lease_owner = $2 AND status = 'running'",
+         WHERE id = $1 AND lease_owner = $2 AND status = 'running' AND lease_until >= $3",
     )
     .bind(id)
     .bind(worker)
+    .bind(now_ms())
     .execute(conn)
     .await?;
     Ok(done.rows_affected() == 1)

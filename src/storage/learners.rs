@@ -95,18 +95,32 @@ pub async fn count_exploration(conn: &mut SqliteConnection, id: i64) -> Result<i
     Ok(before)
 }
 
-/// Sets the current version and the counters.
-pub async fn set_state(
-    conn: &mut SqliteConnection,
-    id: i64,
-    network_version: i64,
-    counters: &Counters,
-) -> Result<(), StorageError> {
-    sqlx::query("UPDATE learners SET network_version = $2, counters = $3 WHERE id = $1")
+/// Sets the counters (a job that writes no version).
+pub async fn set_counters(conn: &mut SqliteConnection, id: i64, counters: &Counters) -> Result<(), StorageError> {
+    sqlx::query("UPDATE learners SET counters = $2 WHERE id = $1")
         .bind(id)
-        .bind(network_version)
         .bind(to_json(counters))
         .execute(conn)
         .await?;
     Ok(())
+}
+
+/// Moves the learner from version `base` to `version`, with its counters; false (and
+/// nothing written) if its version is no longer `base`: someone else moved it on.
+pub async fn advance_version(
+    conn: &mut SqliteConnection,
+    id: i64,
+    base: i64,
+    version: i64,
+    counters: &Counters,
+) -> Result<bool, StorageError> {
+    let done =
+        sqlx::query("UPDATE learners SET network_version = $3, counters = $4 WHERE id = $1 AND network_version = $2")
+            .bind(id)
+            .bind(base)
+            .bind(version)
+            .bind(to_json(counters))
+            .execute(conn)
+            .await?;
+    Ok(done.rows_affected() == 1)
 }

@@ -13,8 +13,10 @@
 //! however long the busy timeout. Plain reads use the pool directly.
 //!
 //! The queries are written in the SQL that SQLite and PostgreSQL share (`$n` parameters,
-//! `ON CONFLICT` upserts, `RETURNING`), so a PostgreSQL backend is a second pool type and a
-//! second migration folder, not a rewrite.
+//! `ON CONFLICT` upserts, `RETURNING`). A PostgreSQL backend would add its own migration,
+//! row locks in place of `BEGIN IMMEDIATE` (the job claim relies on SQLite's single writer),
+//! casts on the optional filters, and functions generic over the connection type; the
+//! schema and the queries themselves stay.
 
 pub mod episodes;
 pub mod jobs;
