@@ -178,6 +178,11 @@ async fn a_reward_is_accepted_once() {
     let progress = c.get_ok(&format!("/v1/learners/{learner}/progress")).await;
     assert_eq!(progress["practical_experiences"], 1);
     assert_eq!(progress["episodes"], 2);
+    let shown = c.get_ok(&format!("/v1/learners/{learner}")).await;
+    assert_eq!(
+        (shown["counters"]["practical_experiences"].as_u64(), shown["counters"]["steps"].as_u64()),
+        (Some(1), Some(2))
+    );
 }
 
 #[tokio::test]

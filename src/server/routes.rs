@@ -223,7 +223,7 @@ async fn get_learner(
     State(state): State<AppState>,
     ApiPath(id): ApiPath<i64>,
 ) -> Result<Json<views::Learner>, ApiError> {
-    Ok(Json(state.service().learner(id).await?))
+    Ok(Json(state.service().learner_view(id).await?))
 }
 
 async fn get_progress(State(state): State<AppState>, ApiPath(id): ApiPath<i64>) -> Result<Json<Progress>, ApiError> {

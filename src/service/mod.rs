@@ -263,10 +263,28 @@ impl Service {
         learners::get(&mut conn, id).await?.ok_or_else(|| ServiceError::NotFound(format!("no learner {id}")))
     }
 
-    /// A page of learners.
+    /// One learner as the API shows it: with p (practical experiences: rewarded episodes)
+    /// and the training steps (episodes handed out) counted from its episodes. Jobs write the
+    /// other counters; these two change with every request, so the row does not keep them.
+    pub async fn learner_view(&self, id: i64) -> Result<views::Learner, ServiceError> {
+        let mut row = self.learner(id).await?;
+        let mut conn = self.db().pool().acquire().await?;
+        let (handed_out, rewarded) = crate::storage::episodes::counts(&mut conn, id).await?;
+        row.counters.steps = handed_out as u64;
+        row.counters.practical_experiences = rewarded as u64;
+        Ok(row)
+    }
+
+    /// A page of learners, counted as [`Service::learner_view`] does.
     pub async fn learners(&self, after: i64, limit: i64) -> Result<Vec<views::Learner>, ServiceError> {
         let mut conn = self.db().pool().acquire().await?;
-        Ok(learners::list(&mut conn, after, limit).await?)
+        let mut rows = learners::list(&mut conn, after, limit).await?;
+        for row in &mut rows {
+            let (handed_out, rewarded) = crate::storage::episodes::counts(&mut conn, row.id).await?;
+            row.counters.steps = handed_out as u64;
+            row.counters.practical_experiences = rewarded as u64;
+        }
+        Ok(rows)
     }
 
     /// Creates a task from the catalog or from the client's spec.

@@ -103,6 +103,7 @@ impl Service {
             .sigma(learner.explorations as u64);
         let mut counters = learner.counters;
         counters.practical_experiences = rewarded as u64;
+        counters.steps = n_episodes as u64;
         Ok(Progress {
             learner_id,
             network_version: learner.network_version,
