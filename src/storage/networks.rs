@@ -174,7 +174,8 @@ pub struct LearnedRow {
     pub actions: Vec<Action>,
     /// Its state pairs.
     pub path: Vec<PathPair>,
-    /// The version at which it became the task's best.
+    /// The version that last wrote it: the one whose verification it passed (or, for a
+    /// greedy reward, the version that planned it).
     pub network_version: i64,
 }
 
