@@ -52,7 +52,7 @@ pub struct LearningConfig {
 
 impl Default for LearningConfig {
     /// The original program's constants (γ 0.995 every 100 rounds, u 500, d 100) except
-    /// three: 20 hidden units instead of 10, a margin ε of 4 instead of 0.6, and σ₀ 20
+    /// three: 20 hidden units instead of 10, a margin ε of 4 instead of 0.6, and σ₀ 15
     /// instead of 30.
     ///
     /// A 10-unit network fitted to a few hundred targets keeps a mean squared error of about
@@ -61,15 +61,15 @@ impl Default for LearningConfig {
     /// fastest and generalised best to the `new` group in `imitate experiment --quick`
     /// (the closing note of the learning-loop issue has the comparison).
     ///
-    /// σ₀: on the full protocol (60 runs, seed 1), σ₀ 20 needed 506 practical experiences
-    /// a run against 597 with 30, for the same 2nd-step scores within noise (simple 0.93
-    /// both, complex 0.87 against 0.89, new 0.55 against 0.54) and 60 of 60 stable runs
-    /// either way. Wider draws mostly try far-off policies that earn nothing, and each try
-    /// costs an experience. On the quick protocol, σ₀ 10 cut experiences further (225
-    /// against 329 for 30) but lost on the complex and new groups.
+    /// σ₀: on the full protocol (60 runs, seed 1), practical experiences a run were 437 with
+    /// σ₀ 15, 506 with 20 and 597 with 30, for the same 2nd-step scores within noise (simple
+    /// 0.93 each; complex 0.86, 0.87, 0.89; new 0.57, 0.55, 0.54) and 60 of 60 stable runs
+    /// each. Wider draws mostly try far-off policies that earn nothing, and each try costs
+    /// an experience. On the quick protocol σ₀ 10 cut experiences further (225 against 272
+    /// for 15) but lost on the complex and new groups.
     fn default() -> Self {
         Self {
-            sigma0: 20.0,
+            sigma0: 15.0,
             gamma: 0.995,
             sigma_every: 100,
             spread_sigma: true,
