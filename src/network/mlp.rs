@@ -143,12 +143,25 @@ impl Mlp {
         let input_weight_gradient = data.inputs_transposed() * &hidden_delta;
         let hidden_bias_gradient = hidden_delta.row_sum();
 
-        let gradient = input_weight_gradient
-            .iter()
-            .chain(hidden_bias_gradient.iter())
-            .chain(output_weight_gradient.iter())
-            .chain(std::iter::once(&output_bias_gradient));
-        (loss, DVector::from_iterator(self.n_parameters(), gradient.copied()))
+        let gradient = self.pack_gradient(
+            input_weight_gradient.iter(),
+            hidden_bias_gradient.iter(),
+            output_weight_gradient.iter(),
+            output_bias_gradient,
+        );
+        (loss, gradient)
+    }
+
+    /// A gradient in parameter order: input weights, hidden biases, output weights, output bias.
+    fn pack_gradient<'a>(
+        &self,
+        input_weights: impl Iterator<Item = &'a f64>,
+        hidden_biases: impl Iterator<Item = &'a f64>,
+        output_weights: impl Iterator<Item = &'a f64>,
+        output_bias: f64,
+    ) -> DVector<f64> {
+        let all = input_weights.chain(hidden_biases).chain(output_weights).copied().chain(std::iter::once(output_bias));
+        DVector::from_iterator(self.n_parameters(), all)
     }
 
     /// E(w) and ∂E/∂w visiting only the non-zero inputs.
@@ -194,12 +207,13 @@ impl Mlp {
         // it is in the parameter order, the weights into hidden unit 0 first.
         let input_weight_gradient = sparse_per_row_products(&hidden_delta, inputs.by_column()).transpose();
 
-        let gradient = input_weight_gradient
-            .iter()
-            .chain(hidden_bias_gradient.iter())
-            .chain(output_weight_gradient.iter())
-            .chain(std::iter::once(&output_bias_gradient));
-        (loss, DVector::from_iterator(self.n_parameters(), gradient.copied()))
+        let gradient = self.pack_gradient(
+            input_weight_gradient.iter(),
+            hidden_bias_gradient.iter(),
+            output_weight_gradient.iter(),
+            output_bias_gradient,
+        );
+        (loss, gradient)
     }
 }
 
