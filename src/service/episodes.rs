@@ -240,11 +240,7 @@ impl Service {
         }
         let p = &row.planned;
         let expected = episodes::known_reward(&mut tx, p.learner_id, p.task_id, &p.greedy_actions).await?;
-        let best = networks::learned(&mut tx, p.learner_id)
-            .await?
-            .into_iter()
-            .find(|l| l.task_id == p.task_id)
-            .map(|l| l.reward);
+        let best = networks::learned_reward(&mut tx, p.learner_id, p.task_id).await?;
         let current_version = learners::get(&mut tx, p.learner_id).await?.map(|l| l.network_version);
         let mut job = None;
         let beats = |known: Option<f64>| known.is_none_or(|k| reward > k + 1e-9);

@@ -269,20 +269,19 @@ impl Service {
     pub async fn learner_view(&self, id: i64) -> Result<views::Learner, ServiceError> {
         let mut row = self.learner(id).await?;
         let mut conn = self.db().pool().acquire().await?;
-        let (handed_out, rewarded) = crate::storage::episodes::counts(&mut conn, id).await?;
-        row.counters.steps = handed_out as u64;
-        row.counters.practical_experiences = rewarded as u64;
+        let counts = crate::storage::episodes::counts(&mut conn, id).await?;
+        with_episode_counts(&mut row, counts);
         Ok(row)
     }
 
-    /// A page of learners, counted as [`Service::learner_view`] does.
+    /// A page of learners, counted as [`Service::learner_view`] does (in one query).
     pub async fn learners(&self, after: i64, limit: i64) -> Result<Vec<views::Learner>, ServiceError> {
         let mut conn = self.db().pool().acquire().await?;
         let mut rows = learners::list(&mut conn, after, limit).await?;
+        let (first, last) = (rows.first().map_or(0, |r| r.id), rows.last().map_or(0, |r| r.id));
+        let counts = crate::storage::episodes::counts_by_learner(&mut conn, first, last).await?;
         for row in &mut rows {
-            let (handed_out, rewarded) = crate::storage::episodes::counts(&mut conn, row.id).await?;
-            row.counters.steps = handed_out as u64;
-            row.counters.practical_experiences = rewarded as u64;
+            with_episode_counts(row, counts.get(&row.id).copied().unwrap_or((0, 0)));
         }
         Ok(rows)
     }
@@ -374,4 +373,10 @@ impl Service {
             cache.insert((learner_id, task_id), best);
         }
     }
+}
+
+/// Sets the two counters that come from the episodes: (handed out, rewarded).
+fn with_episode_counts(row: &mut learners::LearnerRow, (handed_out, rewarded): (i64, i64)) {
+    row.counters.steps = handed_out as u64;
+    row.counters.practical_experiences = rewarded as u64;
 }

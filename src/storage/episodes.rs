@@ -206,6 +206,24 @@ pub async fn counts(conn: &mut SqliteConnection, learner_id: i64) -> Result<(i64
     Ok((r.try_get("n")?, r.try_get("rewarded")?))
 }
 
+/// [`counts`] of every learner with an id in `first..=last`, in one query; learners
+/// without episodes are absent.
+pub async fn counts_by_learner(
+    conn: &mut SqliteConnection,
+    first: i64,
+    last: i64,
+) -> Result<std::collections::HashMap<i64, (i64, i64)>, StorageError> {
+    let rows = sqlx::query(
+        "SELECT learner_id, COUNT(*) AS n, COUNT(reward) AS rewarded FROM episodes
+         WHERE learner_id BETWEEN $1 AND $2 GROUP BY learner_id",
+    )
+    .bind(first)
+    .bind(last)
+    .fetch_all(conn)
+    .await?;
+    rows.iter().map(|r| Ok((r.try_get("learner_id")?, (r.try_get("n")?, r.try_get("rewarded")?)))).collect()
+}
+
 /// One rewarded episode in a learner's reward history.
 #[derive(Debug, Clone, Serialize)]
 pub struct RewardPoint {

@@ -198,6 +198,19 @@ pub async fn learned(conn: &mut SqliteConnection, learner_id: i64) -> Result<Vec
         .collect()
 }
 
+/// The reward of one task's learned policy, if it has one.
+pub async fn learned_reward(
+    conn: &mut SqliteConnection,
+    learner_id: i64,
+    task_id: i64,
+) -> Result<Option<f64>, StorageError> {
+    Ok(sqlx::query_scalar("SELECT reward FROM learned_policies WHERE learner_id = $1 AND task_id = $2")
+        .bind(learner_id)
+        .bind(task_id)
+        .fetch_optional(conn)
+        .await?)
+}
+
 /// Adds a task's learned policy, or replaces it by one that earns at least as much.
 pub async fn upsert_learned(
     conn: &mut SqliteConnection,
