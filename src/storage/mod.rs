@@ -4,8 +4,8 @@
 //! The database is opened in WAL mode (readers never wait for the writer), with a busy
 //! timeout, foreign keys on and `synchronous = FULL`: the service promises that a reward it
 //! has answered is never lost, and under WAL, `NORMAL` can lose the last commits on power
-//! loss (not on a process crash). FULL costs one fsync per commit, a fraction of a
-//! millisecond next to planning an episode.
+//! loss (not on a process crash). FULL costs one fsync per commit; the README's load
+//! figures (`cargo bench --bench service_load`) are measured with it.
 //!
 //! Every transaction that reads and then writes starts with `BEGIN IMMEDIATE`
 //! ([`Database::write`]): a deferred transaction that read first cannot upgrade to a writer
