@@ -436,7 +436,7 @@ impl Learner {
         count: bool,
     ) -> Result<DerivationOutcome, LearningError> {
         let actions = super::derivation::path_actions(&path);
-        if self.learned.get(&task.id).is_some_and(|best| reward <= best.reward + 1e-9) {
+        if !self.beats_best(&task.id, reward) {
             return Ok(DerivationOutcome::NotBetter);
         }
         if self.failed_attempts.contains(&(task.id.clone(), actions.clone(), self.version)) {
@@ -463,17 +463,23 @@ impl Learner {
         }
     }
 
-    /// The reward of the task's best learned policy, if it has one.
-    pub fn learned_reward(&self, task_id: &str) -> Option<f64> {
-        self.learned.get(task_id).map(|l| l.reward)
+    /// Whether `reward` beats the task's best learned policy (or it has none).
+    fn beats_best(&self, task_id: &str, reward: f64) -> bool {
+        self.learned.get(task_id).is_none_or(|best| reward > best.reward + 1e-9)
     }
 
     /// Makes a better policy the task's best without deriving anything: what the retraining
     /// job does with the policy its derivation job handed on, before it adds the targets.
-    pub fn adopt_candidate(&mut self, task: &Task, reward: f64, path: Vec<PathPair>) {
+    /// False, and nothing changed, if the task's best already earns as much (an exploit
+    /// reward may have raised it since the derivation).
+    pub fn adopt_candidate(&mut self, task: &Task, reward: f64, path: Vec<PathPair>) -> bool {
+        if !self.beats_best(&task.id, reward) {
+            return false;
+        }
         let actions = super::derivation::path_actions(&path);
         self.rewards.insert((task.id.clone(), actions.clone()), reward);
         self.learned.insert(task.id.clone(), LearnedPolicy { task: task.clone(), reward, actions, path });
+        true
     }
 
     /// The retraining job: fits the network to every target, verifies, and derives again

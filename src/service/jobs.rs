@@ -263,20 +263,17 @@ async fn retraining(ctx: &JobContext) -> Result<(), JobError> {
     let rebase = base_version != payload.base_version;
     let work = tokio::task::spawn_blocking(move || {
         let mut learner = restore(parts, memory)?;
-        // An exploit reward may have raised the task's best since the derivation.
-        let superseded = learner.learned_reward(&task.id).is_some_and(|best| best + 1e-9 >= reward);
-        let run = if superseded {
-            None
-        } else if rebase {
+        let run = if rebase {
             // Another improvement landed since the derivation: derive again on the new version.
             match learner.rederive_improvement(&task, reward, path)? {
                 DerivationOutcome::Derived { run, .. } => Some(run),
                 _ => None,
             }
-        } else {
-            learner.adopt_candidate(&task, reward, path);
+        } else if learner.adopt_candidate(&task, reward, path) {
             learner.add_targets(&payload.targets);
             Some(payload.run.clone())
+        } else {
+            None
         };
         let outcome = match run {
             Some(run) => Some(learner.retrain_improvement(run)?),
