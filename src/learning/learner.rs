@@ -658,6 +658,7 @@ impl Learner {
                 }
                 continue;
             }
+            tracing::trace!(task = %id, ?actions, reward, now = ?plan.actions, new_reward, "policy lost");
             failing.push(id);
         }
         Ok(failing)
