@@ -46,6 +46,14 @@ pub struct LearningConfig {
     /// 300-step windows, 4 runs of cases 1 and 2 gave 0.49 with and 0.61 without on the `new`
     /// group, and 4 runs of all three cases gave 0.56 with and 0.52 without (within noise).
     pub comparisons: bool,
+    /// Whether the network's input ends with the summary block (relation pairs and attribute
+    /// differences counted over all objects, whatever their slot).
+    pub summary: bool,
+    /// Whether an improvement whose verification makes no progress may be accepted when the
+    /// policies it costs other tasks lose less reward, together, than it gains: those tasks'
+    /// bests then become what the network does. Off, the report's rule: nothing learned is
+    /// ever given up.
+    pub trade: bool,
     /// The most nodes one search may expand.
     pub node_budget: usize,
 }
@@ -83,6 +91,8 @@ impl Default for LearningConfig {
             vocabulary: FeatureVocabulary::report(),
             max_objects: 3,
             comparisons: false,
+            summary: false,
+            trade: false,
             node_budget: PlannerConfig::default().node_budget,
         }
     }
@@ -132,7 +142,9 @@ impl LearningConfig {
 
     /// The state-pair encoder the network uses.
     pub fn encoder(&self) -> Result<PairEncoder, EncodingError> {
-        Ok(PairEncoder::new(self.vocabulary.clone(), self.max_objects)?.with_comparisons(self.comparisons))
+        Ok(PairEncoder::new(self.vocabulary.clone(), self.max_objects)?
+            .with_comparisons(self.comparisons)
+            .with_summary(self.summary))
     }
 
     /// The planner's limits.

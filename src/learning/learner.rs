@@ -153,11 +153,32 @@ pub struct ImprovementRun {
     pub fewest_failing: u64,
     /// Rounds since that number last fell.
     pub rounds_without_progress: u64,
+    /// The task whose better policy is being learned.
+    #[serde(default)]
+    pub task_id: String,
+    /// How much more its new policy earns than its previous best (0 when it had none):
+    /// what a trade may give up on other tasks (see [`LearningConfig::trade`]).
+    #[serde(default)]
+    pub gain: f64,
+}
+
+impl ImprovementRun {
+    /// The start of learning a better policy for `task_id` that earns `gain` more.
+    pub fn new(task_id: &str, gain: f64) -> Self {
+        Self {
+            rounds: 0,
+            updates: 0,
+            fewest_failing: u64::MAX,
+            rounds_without_progress: 0,
+            task_id: task_id.to_owned(),
+            gain,
+        }
+    }
 }
 
 impl Default for ImprovementRun {
     fn default() -> Self {
-        Self { rounds: 0, updates: 0, fewest_failing: u64::MAX, rounds_without_progress: 0 }
+        Self::new("", 0.0)
     }
 }
 
@@ -208,6 +229,10 @@ pub struct Counters {
     /// Better policies found again under the network version at which learning them had
     /// failed: not tried again, and not counted as improvements.
     pub known_failures: u64,
+    /// Improvements accepted by a trade: other tasks' policies earn less, by less than the
+    /// improvement gained ([`LearningConfig::trade`]).
+    #[serde(default)]
+    pub trades: u64,
     /// The most derivation rounds one improvement needed.
     pub max_derivations: u64,
     /// The most SCG epochs one improvement needed.
@@ -231,6 +256,14 @@ pub struct StepOutcome {
     pub verified: bool,
     /// σ used for exploration.
     pub sigma: f64,
+}
+
+/// A learned task whose best policy the network no longer yields.
+#[derive(Debug)]
+struct LostPolicy {
+    task_id: String,
+    /// What the network's policy earns instead, if known.
+    reward: Option<f64>,
 }
 
 /// The network's distance of each state pair seen so far, for one task.
@@ -445,11 +478,12 @@ impl Learner {
             }
             return Ok(DerivationOutcome::KnownFailure);
         }
+        let gain = self.learned.get(&task.id).map_or(0.0, |best| reward - best.reward);
         self.adopt_candidate(task, reward, path);
         if count {
             self.counters.improvements += 1;
         }
-        let mut run = ImprovementRun::default();
+        let mut run = ImprovementRun::new(&task.id, gain);
         match self.derivation_round(&mut run)? {
             Some(true) => {
                 self.counters.verified += 1;
@@ -602,7 +636,8 @@ impl Learner {
             self.counters.improvements += 1;
             let previous = self.learned.get(&task.id).cloned();
             self.remember(task, explored_reward, &explored);
-            outcome.verified = self.improve()?;
+            let gain = previous.as_ref().map_or(0.0, |p| explored_reward - p.reward);
+            outcome.verified = self.improve(ImprovementRun::new(&task.id, gain))?;
             tracing::debug!(
                 task = %task.id,
                 expected_reward,
@@ -639,7 +674,7 @@ impl Learner {
     /// (it then becomes the task's best): insisting on the old action sequence would make
     /// tasks that share state pairs fight over them. Finding that out may execute the new
     /// policy, which counts as a practical experience.
-    fn failing(&mut self) -> Result<Vec<String>, LearningError> {
+    fn failing(&mut self) -> Result<Vec<LostPolicy>, LearningError> {
         let learned: Vec<(String, Task, Vec<Action>, f64)> =
             self.learned.iter().map(|(id, l)| (id.clone(), l.task.clone(), l.actions.clone(), l.reward)).collect();
         let mut failing = Vec::new();
@@ -649,7 +684,7 @@ impl Learner {
                 continue;
             }
             let Some(new_reward) = self.verification_reward(&task, &plan.actions)? else {
-                failing.push(id);
+                failing.push(LostPolicy { task_id: id, reward: None });
                 continue;
             };
             if new_reward + 1e-9 >= reward {
@@ -659,7 +694,7 @@ impl Learner {
                 continue;
             }
             tracing::trace!(task = %id, ?actions, reward, now = ?plan.actions, new_reward, "policy lost");
-            failing.push(id);
+            failing.push(LostPolicy { task_id: id, reward: Some(new_reward) });
         }
         Ok(failing)
     }
@@ -684,9 +719,8 @@ impl Learner {
 
     /// Derive, retrain and verify until the network yields every learned best policy, at
     /// most d rounds; on failure the network and targets are restored.
-    fn improve(&mut self) -> Result<bool, LearningError> {
+    fn improve(&mut self, mut run: ImprovementRun) -> Result<bool, LearningError> {
         let snapshot = (self.network.clone(), self.targets.clone(), self.version);
-        let mut run = ImprovementRun::default();
         let verified = loop {
             if let Some(verified) = self.derivation_round(&mut run)? {
                 break verified;
@@ -717,12 +751,16 @@ impl Learner {
         } else {
             run.rounds_without_progress += 1;
         }
+        if run.rounds_without_progress > 0 && self.config.trade && self.trade(run, &failing)? {
+            return Ok(Some(true));
+        }
         if run.rounds >= self.config.max_derivations as u64
             || run.rounds_without_progress >= self.config.patience as u64
         {
             return Ok(Some(false));
         }
         run.rounds += 1;
+        let failing: Vec<String> = failing.into_iter().map(|lost| lost.task_id).collect();
         tracing::trace!(round = run.rounds, ?failing, "verification failed");
         let encoder = self.network.encoder().clone();
         let derivation_config = DerivationConfig {
@@ -778,6 +816,31 @@ impl Learner {
         }
         run.updates += round_epochs;
         Ok(())
+    }
+
+    /// Accepts the network as it is when the improved task gets its new policy and the
+    /// policies lost on other tasks cost less reward, together, than the improvement gains:
+    /// their bests become what the network now does. False, and nothing changed, otherwise.
+    fn trade(&mut self, run: &ImprovementRun, failing: &[LostPolicy]) -> Result<bool, LearningError> {
+        let mut loss = 0.0;
+        for lost in failing {
+            let Some(reward) = lost.reward else { return Ok(false) };
+            if lost.task_id == run.task_id {
+                return Ok(false);
+            }
+            loss += self.learned[&lost.task_id].reward - reward;
+        }
+        if loss + 1e-9 >= run.gain {
+            return Ok(false);
+        }
+        for lost in failing {
+            let task = self.learned[&lost.task_id].task.clone();
+            let plan = self.policy(&task)?;
+            self.remember(&task, lost.reward.unwrap_or_default(), &plan);
+        }
+        self.counters.trades += 1;
+        tracing::debug!(task = %run.task_id, gain = run.gain, loss, lost = failing.len(), "traded");
+        Ok(true)
     }
 
     fn finish_improvement(&mut self, run: &ImprovementRun, verified: bool) {

@@ -57,6 +57,21 @@
 //! then `2·B + 1 + attributes` (49 with the report's vocabulary, 147 for three slots). Saved
 //! encoders without the flag have the layout above, unchanged.
 //!
+//! # Summary block
+//!
+//! An encoder built [`PairEncoder::with_summary`] appends one block after the last slot that
+//! does not depend on which slot an object fills:
+//!
+//! * for each pair (observed relation, internal relation) of `[NEXT, AWAY, HELD, ABSENT]`,
+//!   observed first, `max_objects` entries counting the objects with that pair as a
+//!   thermometer (the first `c` entries are 1 for `c` objects): 16 · `max_objects` entries;
+//! * then per attribute, `max_objects` entries counting, as a thermometer, the objects
+//!   present on both sides whose value of that attribute differs (or is missing on one
+//!   side only).
+//!
+//! With the report's vocabulary and three slots it is 16 · 3 + 2 · 3 = 54 wide. Every entry
+//! stays 0 or 1, so a pair is still identified by the indices that are 1.
+//!
 //! Any change to this layout must bump [`ENCODING_VERSION`]: saved networks record the version
 //! they were trained with and refuse to load under another.
 
@@ -84,6 +99,14 @@ pub fn relation_offset(relation: Relation) -> usize {
         Relation::Away => 1,
         Relation::Held => 2,
     }
+}
+
+/// Relations one side of a slot can show: the three of [`Relation`] and ABSENT.
+const SIDE_RELATIONS: usize = RELATION_WIDTH;
+
+/// A side's relation as an index into `[NEXT, AWAY, HELD, ABSENT]`.
+fn side_relation(object: Option<&ObservedObject>) -> usize {
+    object.map_or(ABSENT_OFFSET, |o| relation_offset(o.relation))
 }
 
 /// Why a vocabulary, an encoder or a state pair was refused.
@@ -229,6 +252,8 @@ pub struct PairEncoder {
     max_objects: usize,
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     comparisons: bool,
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    summary: bool,
 }
 
 /// The stored form of a [`PairEncoder`], validated on load.
@@ -238,20 +263,22 @@ struct PairEncoderFile {
     max_objects: usize,
     #[serde(default)]
     comparisons: bool,
+    #[serde(default)]
+    summary: bool,
 }
 
 impl TryFrom<PairEncoderFile> for PairEncoder {
     type Error = EncodingError;
 
     fn try_from(file: PairEncoderFile) -> Result<Self, Self::Error> {
-        Ok(Self::new(file.vocabulary, file.max_objects)?.with_comparisons(file.comparisons))
+        Ok(Self::new(file.vocabulary, file.max_objects)?.with_comparisons(file.comparisons).with_summary(file.summary))
     }
 }
 
 impl Default for PairEncoder {
     /// The report's vocabulary and three object slots.
     fn default() -> Self {
-        Self { vocabulary: FeatureVocabulary::report(), max_objects: 3, comparisons: false }
+        Self { vocabulary: FeatureVocabulary::report(), max_objects: 3, comparisons: false, summary: false }
     }
 }
 
@@ -267,7 +294,7 @@ impl PairEncoder {
         if max_objects == 0 {
             return Err(EncodingError::NoSlots);
         }
-        Ok(Self { vocabulary, max_objects, comparisons: false })
+        Ok(Self { vocabulary, max_objects, comparisons: false, summary: false })
     }
 
     /// The same encoder with (or without) a comparison block after each slot: whether the
@@ -284,6 +311,32 @@ impl PairEncoder {
     /// Whether each slot ends with a comparison block.
     pub fn comparisons(&self) -> bool {
         self.comparisons
+    }
+
+    /// The same encoder with (or without) the summary block after the last slot: how many
+    /// objects have each pair of relations, and how many differ in each attribute.
+    ///
+    /// Slots are filled in name order, so the same object plays a different slot in another
+    /// world (the toy is the second object in its world, the futon the first in its), and
+    /// what a network learns about "held here, dropped there" in one slot does not carry over
+    /// to another. The summary counts the same thing whatever the slot.
+    pub fn with_summary(mut self, summary: bool) -> Self {
+        self.summary = summary;
+        self
+    }
+
+    /// Whether the input ends with the summary block.
+    pub fn summary(&self) -> bool {
+        self.summary
+    }
+
+    /// Width of the summary block: (16 + attributes) · `max_objects`, or 0 without it.
+    pub fn summary_width(&self) -> usize {
+        if self.summary {
+            (SIDE_RELATIONS * SIDE_RELATIONS + self.vocabulary.attributes().len()) * self.max_objects
+        } else {
+            0
+        }
     }
 
     /// Width of a slot's comparison block: 1 + attributes, or 0 without comparisons.
@@ -313,7 +366,7 @@ impl PairEncoder {
 
     /// Width of the whole input vector.
     pub fn width(&self) -> usize {
-        self.max_objects * self.slot_width()
+        self.max_objects * self.slot_width() + self.summary_width()
     }
 
     /// Index of the first entry of a slot's observed block.
@@ -422,6 +475,32 @@ impl PairEncoder {
                         set_one(offset + 1 + k);
                     }
                 }
+            }
+        }
+        if self.summary {
+            self.write_summary(slots, &mut set_one);
+        }
+    }
+
+    /// The summary block: thermometer counts of relation pairs and attribute differences.
+    fn write_summary(&self, slots: &[Slot<'_>], set_one: &mut impl FnMut(usize)) {
+        let start = self.max_objects * self.slot_width();
+        let attributes = self.vocabulary.attributes();
+        let mut pairs = [0usize; SIDE_RELATIONS * SIDE_RELATIONS];
+        let mut differences = vec![0usize; attributes.len()];
+        for slot in slots {
+            pairs[side_relation(slot.observed) * SIDE_RELATIONS + side_relation(slot.internal)] += 1;
+            if let (Some(o), Some(i)) = (slot.observed, slot.internal) {
+                for (k, attribute) in attributes.iter().enumerate() {
+                    if o.features.get(&attribute.name) != i.features.get(&attribute.name) {
+                        differences[k] += 1;
+                    }
+                }
+            }
+        }
+        for (block, count) in pairs.iter().chain(&differences).enumerate() {
+            for entry in 0..(*count).min(self.max_objects) {
+                set_one(start + block * self.max_objects + entry);
             }
         }
     }
