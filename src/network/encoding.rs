@@ -683,6 +683,49 @@ mod tests {
     }
 
     #[test]
+    fn the_summary_counts_relation_pairs_and_differences_whatever_the_slot() {
+        let encoder = PairEncoder::default().with_summary(true);
+        assert_eq!(encoder.summary_width(), 54);
+        assert_eq!(encoder.width(), 138 + 54);
+        let start = 138;
+        // (observed, internal) relation pair → its thermometer block of three entries.
+        let pair = |o: usize, i: usize| start + (o * 4 + i) * 3;
+        let (next, held, absent) = (0, 2, 3);
+        let summary = |observed: Vec<ObservedObject>, internal: Vec<ObservedObject>| {
+            let input = encoder.encode(&Observation::new(observed), &Observation::new(internal)).expect("fits");
+            ones(&input).into_iter().filter(|i| *i >= start).collect::<Vec<_>>()
+        };
+        // The demonstrator dropped the object; the imitator still holds it.
+        let dropped = summary(
+            vec![object("A", "GREEN", "PAPER", Relation::Next), object("B", "RED", "WOOD", Relation::Next)],
+            vec![object("A", "GREEN", "PAPER", Relation::Held), object("B", "RED", "WOOD", Relation::Next)],
+        );
+        assert_eq!(dropped, vec![pair(next, next), pair(next, held)]);
+        // The same situation with the held object in the second slot sets the same entries.
+        let second_slot = summary(
+            vec![object("A", "RED", "WOOD", Relation::Next), object("B", "GREEN", "PAPER", Relation::Next)],
+            vec![object("A", "RED", "WOOD", Relation::Next), object("B", "GREEN", "PAPER", Relation::Held)],
+        );
+        assert_eq!(second_slot, dropped);
+        // Two objects with the same pair fill two entries; a colour that differs on both
+        // objects fills two entries of the colour block; a gone object counts as ABSENT.
+        let counted = summary(
+            vec![
+                object("A", "GREEN", "PAPER", Relation::Next),
+                object("B", "RED", "WOOD", Relation::Next),
+                object("C", "RED", "WOOD", Relation::Away),
+            ],
+            vec![object("A", "BLUE", "PAPER", Relation::Next), object("B", "BLUE", "WOOD", Relation::Next)],
+        );
+        let colour = start + 16 * 3;
+        assert_eq!(counted, vec![pair(next, next), pair(next, next) + 1, pair(1, absent), colour, colour + 1]);
+        let round_trip: PairEncoder =
+            serde_json::from_str(&serde_json::to_string(&encoder).expect("json")).expect("parse");
+        assert_eq!(round_trip, encoder);
+        assert!(!PairEncoder::default().summary());
+    }
+
+    #[test]
     fn width_follows_the_vocabulary_and_slot_count() {
         let vocabulary = FeatureVocabulary::new(vec![FeatureAttribute::new("shape", ["ROUND"])]).expect("valid");
         let encoder = PairEncoder::new(vocabulary, 5).expect("valid");
