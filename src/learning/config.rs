@@ -49,10 +49,18 @@ pub struct LearningConfig {
     /// Whether the network's input ends with the summary block (relation pairs and attribute
     /// differences counted over all objects, whatever their slot).
     pub summary: bool,
+    /// Whether the network's input has the per-slot blocks (on by default); off, the input is
+    /// the summary block alone.
+    pub per_slot: bool,
     /// Whether an improvement whose verification makes no progress may be accepted when the
-    /// policies it costs other tasks lose less reward, together, than it gains: those tasks'
-    /// bests then become what the network does. Off, the report's rule: nothing learned is
-    /// ever given up.
+    /// only policies it costs are ones that earned nothing (a best of at most 0), and they
+    /// lose less reward, together, than it gains: those tasks' bests then become what the
+    /// network does. Off, the report's rule: no learned policy is ever given up, which
+    /// leaves a task stuck where its first step up (walk to the toy and pick it up) makes
+    /// another task (push the toy into the corner) worse than doing nothing.
+    ///
+    /// A trade needs the reward of what the network now does on the tasks that pay: with
+    /// [`crate::learning::RewardSource::Known`] (the service) only posted rewards count.
     pub trade: bool,
     /// The most nodes one search may expand.
     pub node_budget: usize,
@@ -92,6 +100,7 @@ impl Default for LearningConfig {
             max_objects: 3,
             comparisons: false,
             summary: false,
+            per_slot: true,
             trade: false,
             node_budget: PlannerConfig::default().node_budget,
         }
@@ -144,7 +153,8 @@ impl LearningConfig {
     pub fn encoder(&self) -> Result<PairEncoder, EncodingError> {
         Ok(PairEncoder::new(self.vocabulary.clone(), self.max_objects)?
             .with_comparisons(self.comparisons)
-            .with_summary(self.summary))
+            .with_summary(self.summary)
+            .with_per_slot(self.per_slot)?)
     }
 
     /// The planner's limits.

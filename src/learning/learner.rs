@@ -818,17 +818,23 @@ impl Learner {
         Ok(())
     }
 
-    /// Accepts the network as it is when the improved task gets its new policy and the
-    /// policies lost on other tasks cost less reward, together, than the improvement gains:
-    /// their bests become what the network now does. False, and nothing changed, otherwise.
+    /// Accepts the network as it is when the improved task gets its new policy, every task
+    /// whose policy it lost had earned nothing with it (a best of at most 0), and together
+    /// they lose less reward than the improvement gains: their bests become what the network
+    /// now does. False, and nothing changed, otherwise.
+    ///
+    /// Only tasks that earned nothing may pay: on the full protocol, letting any task pay
+    /// cost the simple group 0.930 → 0.919 (learned single actions traded away for complex
+    /// tasks' gains), for no gain elsewhere.
     fn trade(&mut self, run: &ImprovementRun, failing: &[LostPolicy]) -> Result<bool, LearningError> {
         let mut loss = 0.0;
         for lost in failing {
             let Some(reward) = lost.reward else { return Ok(false) };
-            if lost.task_id == run.task_id {
+            let best = self.learned[&lost.task_id].reward;
+            if lost.task_id == run.task_id || best > 1e-9 {
                 return Ok(false);
             }
-            loss += self.learned[&lost.task_id].reward - reward;
+            loss += best - reward;
         }
         if loss + 1e-9 >= run.gain {
             return Ok(false);

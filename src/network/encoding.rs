@@ -126,6 +126,9 @@ pub enum EncodingError {
     /// An attribute or value name is empty.
     #[error("the feature vocabulary contains an empty name")]
     EmptyName,
+    /// Without per-slot blocks and without the summary the input would be empty.
+    #[error("an encoder without per-slot blocks needs the summary block")]
+    Empty,
     /// The encoder has no object slot.
     #[error("an encoder needs at least one object slot")]
     NoSlots,
@@ -254,6 +257,16 @@ pub struct PairEncoder {
     comparisons: bool,
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     summary: bool,
+    #[serde(default = "yes", skip_serializing_if = "is_yes")]
+    per_slot: bool,
+}
+
+fn yes() -> bool {
+    true
+}
+
+fn is_yes(value: &bool) -> bool {
+    *value
 }
 
 /// The stored form of a [`PairEncoder`], validated on load.
@@ -265,20 +278,31 @@ struct PairEncoderFile {
     comparisons: bool,
     #[serde(default)]
     summary: bool,
+    #[serde(default = "yes")]
+    per_slot: bool,
 }
 
 impl TryFrom<PairEncoderFile> for PairEncoder {
     type Error = EncodingError;
 
     fn try_from(file: PairEncoderFile) -> Result<Self, Self::Error> {
-        Ok(Self::new(file.vocabulary, file.max_objects)?.with_comparisons(file.comparisons).with_summary(file.summary))
+        Ok(Self::new(file.vocabulary, file.max_objects)?
+            .with_comparisons(file.comparisons)
+            .with_summary(file.summary)
+            .with_per_slot(file.per_slot)?)
     }
 }
 
 impl Default for PairEncoder {
     /// The report's vocabulary and three object slots.
     fn default() -> Self {
-        Self { vocabulary: FeatureVocabulary::report(), max_objects: 3, comparisons: false, summary: false }
+        Self {
+            vocabulary: FeatureVocabulary::report(),
+            max_objects: 3,
+            comparisons: false,
+            summary: false,
+            per_slot: true,
+        }
     }
 }
 
@@ -294,7 +318,7 @@ impl PairEncoder {
         if max_objects == 0 {
             return Err(EncodingError::NoSlots);
         }
-        Ok(Self { vocabulary, max_objects, comparisons: false, summary: false })
+        Ok(Self { vocabulary, max_objects, comparisons: false, summary: false, per_slot: true })
     }
 
     /// The same encoder with (or without) a comparison block after each slot: whether the
@@ -323,6 +347,21 @@ impl PairEncoder {
     pub fn with_summary(mut self, summary: bool) -> Self {
         self.summary = summary;
         self
+    }
+
+    /// The same encoder with (or without) the per-slot blocks; without them the input is the
+    /// summary block alone, which needs [`PairEncoder::with_summary`] first.
+    pub fn with_per_slot(mut self, per_slot: bool) -> Result<Self, EncodingError> {
+        if !per_slot && !self.summary {
+            return Err(EncodingError::Empty);
+        }
+        self.per_slot = per_slot;
+        Ok(self)
+    }
+
+    /// Whether the input has a block per object slot.
+    pub fn per_slot(&self) -> bool {
+        self.per_slot
     }
 
     /// Whether the input ends with the summary block.
@@ -361,7 +400,7 @@ impl PairEncoder {
 
     /// Width of one slot: observed block then internal block.
     pub fn slot_width(&self) -> usize {
-        2 * self.object_width() + self.comparison_width()
+        if self.per_slot { 2 * self.object_width() + self.comparison_width() } else { 0 }
     }
 
     /// Width of the whole input vector.
@@ -461,7 +500,7 @@ impl PairEncoder {
 
     /// Calls `set_one` with the index of every entry that is 1; all others stay 0.
     fn write_slots(&self, slots: &[Slot<'_>], mut set_one: impl FnMut(usize)) {
-        for (slot_idx, slot) in slots.iter().enumerate() {
+        for (slot_idx, slot) in slots.iter().enumerate().filter(|_| self.per_slot) {
             self.write_side(self.observed_offset(slot_idx), slot.observed, &mut set_one);
             self.write_side(self.internal_offset(slot_idx), slot.internal, &mut set_one);
             if let (true, Some(o), Some(i)) = (self.comparisons, slot.observed, slot.internal) {
@@ -723,6 +762,19 @@ mod tests {
             serde_json::from_str(&serde_json::to_string(&encoder).expect("json")).expect("parse");
         assert_eq!(round_trip, encoder);
         assert!(!PairEncoder::default().summary());
+
+        // Without the per-slot blocks the input is the summary alone, with the same entries.
+        let alone = encoder.clone().with_per_slot(false).expect("the summary is there");
+        assert_eq!(alone.width(), 54);
+        let observed = Observation::new(vec![object("A", "GREEN", "PAPER", Relation::Next)]);
+        let internal = Observation::new(vec![object("A", "GREEN", "PAPER", Relation::Held)]);
+        let full = ones(&encoder.encode(&observed, &internal).expect("fits"));
+        let only = ones(&alone.encode(&observed, &internal).expect("fits"));
+        assert_eq!(only, full.iter().filter(|i| **i >= start).map(|i| i - start).collect::<Vec<_>>());
+        let round_trip: PairEncoder =
+            serde_json::from_str(&serde_json::to_string(&alone).expect("json")).expect("parse");
+        assert_eq!(round_trip, alone);
+        assert_eq!(PairEncoder::default().with_per_slot(false), Err(EncodingError::Empty));
     }
 
     #[test]
