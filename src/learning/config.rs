@@ -151,10 +151,10 @@ impl LearningConfig {
 
     /// The state-pair encoder the network uses.
     pub fn encoder(&self) -> Result<PairEncoder, EncodingError> {
-        Ok(PairEncoder::new(self.vocabulary.clone(), self.max_objects)?
+        PairEncoder::new(self.vocabulary.clone(), self.max_objects)?
             .with_comparisons(self.comparisons)
             .with_summary(self.summary)
-            .with_per_slot(self.per_slot)?)
+            .with_per_slot(self.per_slot)
     }
 
     /// The planner's limits.

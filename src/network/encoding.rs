@@ -286,10 +286,10 @@ impl TryFrom<PairEncoderFile> for PairEncoder {
     type Error = EncodingError;
 
     fn try_from(file: PairEncoderFile) -> Result<Self, Self::Error> {
-        Ok(Self::new(file.vocabulary, file.max_objects)?
+        Self::new(file.vocabulary, file.max_objects)?
             .with_comparisons(file.comparisons)
             .with_summary(file.summary)
-            .with_per_slot(file.per_slot)?)
+            .with_per_slot(file.per_slot)
     }
 }
 
