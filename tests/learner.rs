@@ -1,8 +1,12 @@
-//! The learner on the conflict the report's rule cannot get past: in the toy world, the
-//! first better toy-collection policy (walk to the toy and pick it up) lowers the distance
-//! of holding the toy where the demonstration shows it in the corner, and that makes
-//! simple-12 (push the toy into the corner) pick the toy up and stop, which earns less than
-//! doing nothing. A trade lets the toy task improve at simple-12's expense.
+//! The learner, through its public API, in two situations the experiments ran into.
+//!
+//! * A conflict the report's rule cannot get past: in the toy world, the first better
+//!   toy-collection policy (walk to the toy and pick it up) lowers the distance of holding
+//!   the toy where the demonstration shows it in the corner, and that makes simple-12 (push
+//!   the toy into the corner) pick the toy up and stop, which earns less than doing nothing.
+//!   A trade lets the toy task improve at simple-12's expense.
+//! * A network whose units have all saturated has no gradient: without fresh weights every
+//!   later retraining stops before its first epoch and the learner never improves again.
 
 use imitate::learning::{Learner, LearningConfig};
 use imitate::task::Task;
@@ -58,4 +62,57 @@ fn a_trade_lets_a_task_improve_at_the_expense_of_one_that_earned_nothing() {
             assert!(yielded + 1e-9 >= recorded, "{id}: the network earns {yielded}, the record says {recorded}");
         }
     }
+}
+
+#[test]
+fn a_saturated_network_is_retrained_from_fresh_weights() {
+    use imitate::distance::HandCodedDistance;
+    use imitate::learning::derivation::policy_path;
+    use imitate::learning::{Counters, DerivationOutcome, LearnerMemory, RewardSource};
+    use imitate::network::{Differentiable, DistanceNetwork, Mlp};
+    use imitate::planner::{Imitation, PlannerConfig};
+    use rand::SeedableRng;
+
+    let config = LearningConfig::default();
+    let encoder = config.encoder().expect("valid");
+    // Output weights 0 and a far negative output bias: softplus is flat there, so every
+    // gradient is 0 and SCG stops before its first epoch.
+    let mut mlp = Mlp::new(encoder.width(), config.hidden_units, &mut rand_chacha::ChaCha8Rng::seed_from_u64(1))
+        .expect("valid sizes");
+    let mut parameters = mlp.parameters();
+    let n = parameters.len();
+    let hidden = config.hidden_units;
+    parameters.rows_mut(n - 1 - hidden, hidden).fill(0.0);
+    parameters[n - 1] = -1000.0;
+    mlp.set_parameters(&parameters).expect("same length");
+    let saturated = DistanceNetwork::new(encoder, mlp.into()).expect("matching widths");
+    let memory = LearnerMemory {
+        version: 0,
+        network: saturated,
+        targets: vec![],
+        learned: vec![],
+        rewards: vec![],
+        failed_attempts: vec![],
+        counters: Counters::default(),
+    };
+    let agent = AgentSpec::imitator();
+    let mut learner =
+        Learner::restore(agent.clone(), config, 5, memory, RewardSource::Simulator).expect("valid configuration");
+
+    // Learn simple-02 (grab the paper) from the hand-coded policy.
+    let task = Catalog::builtin().get("simple-02").expect("catalog task").clone();
+    let plan = Imitation::new(&task, &agent)
+        .expect("capable")
+        .plan(&HandCodedDistance::new(), &PlannerConfig::default())
+        .expect("plan");
+    let reward = task.execute(&agent, &plan.actions).expect("execute").score.reward;
+    let DerivationOutcome::Derived { run, .. } =
+        learner.derive_improvement(&task, reward, policy_path(&plan.search)).expect("derive")
+    else {
+        panic!("the saturated network yields nothing useful, so there is something to derive");
+    };
+    let outcome = learner.retrain_improvement(run).expect("retrain");
+    assert!(learner.counters().restarts >= 1, "{:?}", learner.counters());
+    assert!(outcome.verified, "{outcome:?}");
+    assert!(outcome.updates > 0, "{outcome:?}");
 }

@@ -233,6 +233,10 @@ pub struct Counters {
     /// improvement gained ([`LearningConfig::trade`]).
     #[serde(default)]
     pub trades: u64,
+    /// Retrainings that found the network saturated (no gradient at all, error above the
+    /// goal) and started again from fresh weights.
+    #[serde(default)]
+    pub restarts: u64,
     /// The most derivation rounds one improvement needed.
     pub max_derivations: u64,
     /// The most SCG epochs one improvement needed.
@@ -800,7 +804,18 @@ impl Learner {
                 goal: self.config.training_goal,
                 min_gradient: 1e-6,
             };
-            let report = self.network.train(&data, &ScgConfig::default(), &stop, &mut NoObserver)?;
+            let mut report = self.network.train(&data, &ScgConfig::default(), &stop, &mut NoObserver)?;
+            if report.epochs == 0 && report.stop_reason == StopReason::MinGradient && report.final_error > stop.goal {
+                // Every unit has saturated: no gradient is left to follow, and every later
+                // retraining would stop at once too. All targets are kept, so fresh weights
+                // (seeded from the learner's generator) lose nothing that verification
+                // would not catch.
+                tracing::debug!(error = report.final_error, "saturated network: fresh weights");
+                let encoder = self.network.encoder().clone();
+                self.network = DistanceNetwork::mlp(encoder, self.config.hidden_units, self.rng.random())?;
+                self.counters.restarts += 1;
+                report = self.network.train(&data, &ScgConfig::default(), &stop, &mut NoObserver)?;
+            }
             round_epochs += report.epochs;
             self.version += 1;
             tracing::debug!(
