@@ -69,7 +69,26 @@ pub struct LearningConfig {
 impl Default for LearningConfig {
     /// The original program's constants (γ 0.995 every 100 rounds, u 500, d 100) except
     /// three: 20 hidden units instead of 10, a margin ε of 4 instead of 0.6, and σ₀ 15
-    /// instead of 30.
+    /// instead of 30; and two choices the report does not make: the network's input is the
+    /// summary block alone (no per-slot blocks), and trades are on.
+    ///
+    /// Input and trades, on the full protocol (60 runs, seed 1; 2nd-step simple / complex /
+    /// new, practical experiences a run):
+    ///
+    /// | input | trades | simple | complex | new | experiences |
+    /// | --- | --- | --- | --- | --- | --- |
+    /// | per-slot blocks (before) | off | 0.93 | 0.86 | 0.57 | 437 |
+    /// | per-slot + summary | off | 0.93 | 0.89 | 0.64 | 443 |
+    /// | per-slot + summary | on | 0.93 | 0.93 | 0.66 | 442 |
+    /// | summary alone | on | 0.92 | 0.89 | 0.85 | 434 |
+    ///
+    /// The per-slot blocks let the network tell objects apart by slot and feature value,
+    /// which the complex group's toy task uses, but an object in another slot or with a
+    /// value held out of training (the `new` group) then looks like nothing it was trained
+    /// on. The summary alone generalises; its cost is one failing toy task (the toy is
+    /// picked up but not carried: complex 0.89 against 0.93) and simple-12 (0 → −5, the
+    /// trade that lets the toy task improve). Trades also end stalled verifications early:
+    /// the protocol ran in 97 s instead of about 440 s.
     ///
     /// A 10-unit network fitted to a few hundred targets keeps a mean squared error of about
     /// 0.1–0.3, errors of the order of 0.6, so the orderings a 0.6 margin protects do not
@@ -99,9 +118,9 @@ impl Default for LearningConfig {
             vocabulary: FeatureVocabulary::report(),
             max_objects: 3,
             comparisons: false,
-            summary: false,
-            per_slot: true,
-            trade: false,
+            summary: true,
+            per_slot: false,
+            trade: true,
             node_budget: PlannerConfig::default().node_budget,
         }
     }

@@ -126,6 +126,9 @@ pub enum EncodingError {
     /// An attribute or value name is empty.
     #[error("the feature vocabulary contains an empty name")]
     EmptyName,
+    /// Comparison blocks follow slot blocks: without the one there is no place for the other.
+    #[error("comparison blocks need the per-slot blocks")]
+    ComparisonsWithoutSlots,
     /// Without per-slot blocks and without the summary the input would be empty.
     #[error("an encoder without per-slot blocks needs the summary block")]
     Empty,
@@ -354,6 +357,9 @@ impl PairEncoder {
     pub fn with_per_slot(mut self, per_slot: bool) -> Result<Self, EncodingError> {
         if !per_slot && !self.summary {
             return Err(EncodingError::Empty);
+        }
+        if !per_slot && self.comparisons {
+            return Err(EncodingError::ComparisonsWithoutSlots);
         }
         self.per_slot = per_slot;
         Ok(self)
@@ -775,6 +781,7 @@ mod tests {
             serde_json::from_str(&serde_json::to_string(&alone).expect("json")).expect("parse");
         assert_eq!(round_trip, alone);
         assert_eq!(PairEncoder::default().with_per_slot(false), Err(EncodingError::Empty));
+        assert_eq!(encoder.with_comparisons(true).with_per_slot(false), Err(EncodingError::ComparisonsWithoutSlots));
     }
 
     #[test]
