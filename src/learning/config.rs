@@ -101,7 +101,10 @@ impl Default for LearningConfig {
     /// 0.93 each; complex 0.86, 0.87, 0.89; new 0.57, 0.55, 0.54) and 60 of 60 stable runs
     /// each. Wider draws mostly try far-off policies that earn nothing, and each try costs
     /// an experience. On the quick protocol σ₀ 10 cut experiences further (225 against 272
-    /// for 15) but lost on the complex and new groups.
+    /// for 15) but lost on the complex and new groups. With the summary input and trades
+    /// (full protocol, seed 1) σ₀ 10, 15 and 20 gave 353, 434 and 494 experiences for
+    /// 0.87, 0.89 and 0.91 on the complex group (0.84, 0.85, 0.86 on new; 0.92 on simple
+    /// each): 15 is the widest that stays under the report's 450.
     fn default() -> Self {
         Self {
             sigma0: 15.0,
