@@ -68,7 +68,7 @@ pub struct LearningConfig {
 
 impl Default for LearningConfig {
     /// The original program's constants (γ 0.995 every 100 rounds, u 500, d 100) except
-    /// three: 20 hidden units instead of 10, a margin ε of 4 instead of 0.6, and σ₀ 15
+    /// three: 20 hidden units instead of 10, a margin ε of 8 instead of 0.6, and σ₀ 15
     /// instead of 30; and two choices the report does not make: the network's input is the
     /// summary block alone (no per-slot blocks), and trades are on.
     ///
@@ -81,6 +81,7 @@ impl Default for LearningConfig {
     /// | per-slot + summary | off | 0.93 | 0.89 | 0.64 | 443 |
     /// | per-slot + summary | on | 0.93 | 0.93 | 0.66 | 442 |
     /// | summary alone | on | 0.92 | 0.89 | 0.85 | 434 |
+    /// | summary alone, ε 8 (the default) | on | 0.93 | 0.92 | 0.91 | 431 |
     ///
     /// The per-slot blocks let the network tell objects apart by slot and feature value,
     /// which the complex group's toy task uses, but an object in another slot or with a
@@ -88,13 +89,19 @@ impl Default for LearningConfig {
     /// on. The summary alone generalises; its cost is one failing toy task (the toy is
     /// picked up but not carried: complex 0.89 against 0.93) and simple-12 (0 → −5, the
     /// trade that lets the toy task improve). Trades also end stalled verifications early:
-    /// the protocol ran in 97 s instead of about 440 s.
+    /// the protocol ran in 97 s instead of about 440 s (ε 4 in these rows but the last).
     ///
     /// A 10-unit network fitted to a few hundred targets keeps a mean squared error of about
     /// 0.1–0.3, errors of the order of 0.6, so the orderings a 0.6 margin protects do not
-    /// survive retraining. With 20 units, margins of 2, 4, 6 and 10 all learned; 4 was the
-    /// fastest and generalised best to the `new` group in `imitate experiment --quick`
-    /// (the closing note of the learning-loop issue has the comparison).
+    /// survive retraining. With the per-slot input, margins of 2, 4, 6 and 10 all learned
+    /// and 4 did best on `imitate experiment --quick`. With the summary input the full
+    /// protocol (seed 1) prefers wider margins: ε 2, 4, 6, 7, 8 and 10 gave 0.88, 0.89,
+    /// 0.94, 0.92, 0.92 and 0.91 on the complex group and 0.79, 0.85, 0.90, 0.89, 0.91 and
+    /// 0.91 on the new one, with 407, 434, 447, 435, 431 and 410 practical experiences;
+    /// seed 2 gave 0.92 / 0.90 (ε 6) and 0.92 / 0.92 (ε 8). Eight keeps both groups above 0.9
+    /// with room under the report's 450 experiences. A summary collides more pairs than
+    /// per-slot blocks do, and a wider margin keeps the orderings of the pairs that differ
+    /// apart when retraining moves the shared ones.
     ///
     /// σ₀: on the full protocol (60 runs, seed 1), practical experiences a run were 437 with
     /// σ₀ 15, 506 with 20 and 597 with 30, for the same 2nd-step scores within noise (simple
@@ -111,7 +118,7 @@ impl Default for LearningConfig {
             gamma: 0.995,
             sigma_every: 100,
             spread_sigma: true,
-            margin: 4.0,
+            margin: 8.0,
             hidden_units: 20,
             max_updates: 500,
             check_every: 25,
