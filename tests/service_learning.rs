@@ -72,3 +72,42 @@ async fn rewards_lead_to_a_better_network_version() {
         imitate::network::DistanceNetwork::from_json(&exported.text().await.expect("text")).expect("a network file");
     assert!(net.encoder().width() > 0);
 }
+
+/// Practice in the toy world with trades: simple-12 (push the toy into the corner) earned
+/// nothing, and a toy-collection step up costs it. The best the service stores for each task
+/// must be what the network's greedy policy now earns, lowered ones included.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_traded_best_is_stored_as_what_the_network_now_earns() {
+    let server = spawn(2).await;
+    let c = &server.client;
+    let learner = create_learner(c, json!({})).await;
+    let ids = ["trash-metal", "toy-blue", "simple-05", "simple-12"];
+    let mut tasks = Vec::new();
+    for id in ids {
+        tasks.push((id, create_catalog_task(c, id).await));
+    }
+    let job = c
+        .post_ok(&format!("/v1/learners/{learner}/practice"), &json!({ "episodes": 300, "catalog_ids": ids }), 202)
+        .await;
+    let job_path = format!("/v1/jobs/{}", job["id"]);
+    wait_for(c, &job_path, Duration::from_secs(240), |j| j["status"] == "succeeded").await;
+    let progress = wait_for(c, &format!("/v1/learners/{learner}/progress"), Duration::from_secs(240), |p| {
+        p["jobs"]["queued"] == 0 && p["jobs"]["running"] == 0
+    })
+    .await;
+    assert!(progress["counters"]["trades"].as_u64().is_some_and(|t| t >= 1), "{}", progress["counters"]);
+    for (id, task) in tasks {
+        let best = progress["tasks"]
+            .as_array()
+            .expect("a list")
+            .iter()
+            .find(|t| t["task_id"] == task)
+            .and_then(|t| t["best_reward"].as_f64());
+        let Some(best) = best else { continue };
+        let greedy = c
+            .post_ok(&format!("/v1/learners/{learner}/episodes"), &json!({ "task_id": task, "mode": "exploit" }), 201)
+            .await;
+        let earned = simulate(id, &greedy);
+        assert!(earned + 1e-9 >= best, "{id}: the greedy policy earns {earned}, the stored best is {best}");
+    }
+}

@@ -370,6 +370,9 @@ pub struct Learner {
     best_rewards: HashMap<String, f64>,
     /// Improvements that failed verification: (task, policy, network version).
     failed_attempts: HashSet<(String, Vec<Action>, u64)>,
+    /// Tasks whose best a trade lowered, with the best they had before the first such trade:
+    /// what storage must replace rather than keep (it otherwise keeps the higher reward).
+    lowered: BTreeMap<String, f64>,
     counters: Counters,
     reward_source: RewardSource,
 }
@@ -394,6 +397,7 @@ impl Learner {
             means: HashMap::new(),
             best_rewards: HashMap::new(),
             failed_attempts: HashSet::new(),
+            lowered: BTreeMap::new(),
             counters: Counters::default(),
             reward_source: RewardSource::Simulator,
         })
@@ -427,6 +431,13 @@ impl Learner {
     /// The best policy of each learned task.
     pub fn learned(&self) -> impl Iterator<Item = &LearnedPolicy> {
         self.learned.values()
+    }
+
+    /// The tasks whose best a trade lowered since [`Learner::new`] or [`Learner::restore`],
+    /// each with the reward of its best before: their new best (in [`Learner::learned`])
+    /// replaces that one, although it earns less.
+    pub fn lowered(&self) -> impl Iterator<Item = (&str, f64)> {
+        self.lowered.iter().map(|(id, best)| (id.as_str(), *best))
     }
 
     /// The targets added or changed since [`Learner::restore`].
@@ -855,7 +866,9 @@ impl Learner {
             return Ok(false);
         }
         for lost in failing {
-            let task = self.learned[&lost.task_id].task.clone();
+            let learned = &self.learned[&lost.task_id];
+            let (task, best) = (learned.task.clone(), learned.reward);
+            self.lowered.entry(lost.task_id.clone()).or_insert(best);
             let plan = self.policy(&task)?;
             self.remember(&task, lost.reward.unwrap_or_default(), &plan);
         }

@@ -235,6 +235,31 @@ pub async fn upsert_learned(
     Ok(())
 }
 
+/// Replaces a task's learned policy by one that earns less (a trade), if the stored one still
+/// earns `previous`; false, and nothing changed, if it does not (something else replaced it
+/// since the job read it).
+pub async fn lower_learned(
+    conn: &mut SqliteConnection,
+    learner_id: i64,
+    policy: &LearnedRow,
+    previous: f64,
+) -> Result<bool, StorageError> {
+    let done = sqlx::query(
+        "UPDATE learned_policies SET reward = $3, actions = $4, path = $5, network_version = $6
+         WHERE learner_id = $1 AND task_id = $2 AND reward = $7",
+    )
+    .bind(learner_id)
+    .bind(policy.task_id)
+    .bind(policy.reward)
+    .bind(to_json(&policy.actions))
+    .bind(to_json(&policy.path))
+    .bind(policy.network_version)
+    .bind(previous)
+    .execute(conn)
+    .await?;
+    Ok(done.rows_affected() == 1)
+}
+
 /// Every failed attempt of a learner.
 pub async fn failed_attempts(conn: &mut SqliteConnection, learner_id: i64) -> Result<Vec<FailedAttempt>, StorageError> {
     let rows = sqlx::query("SELECT task_id, actions, network_version FROM failed_attempts WHERE learner_id = $1")
