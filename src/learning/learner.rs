@@ -229,8 +229,8 @@ pub struct Counters {
     /// Better policies found again under the network version at which learning them had
     /// failed: not tried again, and not counted as improvements.
     pub known_failures: u64,
-    /// Improvements accepted by a trade: other tasks' policies earn less, by less than the
-    /// improvement gained ([`LearningConfig::trade`]).
+    /// Improvements accepted by a trade: tasks that had earned nothing now earn less, by
+    /// less than the improvement gained ([`LearningConfig::trade`]).
     #[serde(default)]
     pub trades: u64,
     /// Retrainings that found the network saturated (no gradient at all, error above the
