@@ -433,11 +433,11 @@ impl Learner {
         self.learned.values()
     }
 
-    /// The tasks whose best a trade lowered since [`Learner::new`] or [`Learner::restore`],
-    /// each with the reward of its best before: their new best (in [`Learner::learned`])
-    /// replaces that one, although it earns less.
-    pub fn lowered(&self) -> impl Iterator<Item = (&str, f64)> {
-        self.lowered.iter().map(|(id, best)| (id.as_str(), *best))
+    /// If a trade lowered this task's best since [`Learner::new`] or [`Learner::restore`], the
+    /// reward of its best before: its new best (in [`Learner::learned`]) replaces that one,
+    /// although it earns less.
+    pub fn lowered_from(&self, task_id: &str) -> Option<f64> {
+        self.lowered.get(task_id).copied()
     }
 
     /// The targets added or changed since [`Learner::restore`].

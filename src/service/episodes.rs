@@ -256,7 +256,7 @@ impl Service {
                     path: p.path.clone(),
                     network_version: p.network_version,
                 };
-                networks::upsert_learned(&mut tx, p.learner_id, &learned).await?;
+                networks::upsert_learned(&mut tx, p.learner_id, &learned, None).await?;
             }
             // Something must be known to beat: the greedy policy's reward or the task's best.
             EpisodeMode::Explore if (expected.is_some() || best.is_some()) && beats(expected) && beats(best) => {

@@ -196,7 +196,6 @@ fn restore((agent, config, seed): LearnerParts, memory: LearnerMemory) -> Result
 /// Writes the learned policies a job's learner holds: only those that earn more win, except
 /// where a trade lowered a task's best, which replaces the best it lowered.
 async fn write_learned(tx: &mut WriteTx, learner: &Learner, learner_id: i64, version: i64) -> Result<(), JobError> {
-    let lowered: std::collections::HashMap<&str, f64> = learner.lowered().collect();
     for l in learner.learned() {
         let task_id: i64 = l.task.id.parse().map_err(|_| JobError::Failed(format!("bad task id {}", l.task.id)))?;
         let row = networks::LearnedRow {
@@ -206,13 +205,9 @@ async fn write_learned(tx: &mut WriteTx, learner: &Learner, learner_id: i64, ver
             path: l.path.clone(),
             network_version: version,
         };
-        match lowered.get(l.task.id.as_str()) {
-            Some(&previous) => {
-                if !networks::lower_learned(tx, learner_id, &row, previous).await? {
-                    tracing::warn!(task = %l.task.id, "a traded best changed meanwhile; kept the stored one");
-                }
-            }
-            None => networks::upsert_learned(tx, learner_id, &row).await?,
+        let lowered_from = learner.lowered_from(&l.task.id);
+        if !networks::upsert_learned(tx, learner_id, &row, lowered_from).await? && lowered_from.is_some() {
+            tracing::warn!(task = %l.task.id, "a traded best changed meanwhile; kept the stored one");
         }
     }
     Ok(())

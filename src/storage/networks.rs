@@ -211,18 +211,23 @@ pub async fn learned_reward(
         .await?)
 }
 
-/// Adds a task's learned policy, or replaces it by one that earns at least as much.
+/// Adds a task's learned policy, or replaces the stored one by one that earns at least as
+/// much; or, with `lowered_from`, by one that earns less, if the stored one still earns
+/// `lowered_from` (the best a trade gave up). False, and nothing changed, when the stored
+/// policy stays.
 pub async fn upsert_learned(
     conn: &mut SqliteConnection,
     learner_id: i64,
     policy: &LearnedRow,
-) -> Result<(), StorageError> {
-    sqlx::query(
+    lowered_from: Option<f64>,
+) -> Result<bool, StorageError> {
+    // `reward = NULL` is never true, so without `lowered_from` only a rise replaces.
+    let done = sqlx::query(
         "INSERT INTO learned_policies (learner_id, task_id, reward, actions, path, network_version)
          VALUES ($1, $2, $3, $4, $5, $6)
          ON CONFLICT (learner_id, task_id) DO UPDATE SET reward = excluded.reward, actions = excluded.actions,
              path = excluded.path, network_version = excluded.network_version
-         WHERE excluded.reward >= learned_policies.reward",
+         WHERE excluded.reward >= learned_policies.reward OR learned_policies.reward = $7",
     )
     .bind(learner_id)
     .bind(policy.task_id)
@@ -230,31 +235,7 @@ pub async fn upsert_learned(
     .bind(to_json(&policy.actions))
     .bind(to_json(&policy.path))
     .bind(policy.network_version)
-    .execute(conn)
-    .await?;
-    Ok(())
-}
-
-/// Replaces a task's learned policy by one that earns less (a trade), if the stored one still
-/// earns `previous`; false, and nothing changed, if it does not (something else replaced it
-/// since the job read it).
-pub async fn lower_learned(
-    conn: &mut SqliteConnection,
-    learner_id: i64,
-    policy: &LearnedRow,
-    previous: f64,
-) -> Result<bool, StorageError> {
-    let done = sqlx::query(
-        "UPDATE learned_policies SET reward = $3, actions = $4, path = $5, network_version = $6
-         WHERE learner_id = $1 AND task_id = $2 AND reward = $7",
-    )
-    .bind(learner_id)
-    .bind(policy.task_id)
-    .bind(policy.reward)
-    .bind(to_json(&policy.actions))
-    .bind(to_json(&policy.path))
-    .bind(policy.network_version)
-    .bind(previous)
+    .bind(lowered_from)
     .execute(conn)
     .await?;
     Ok(done.rows_affected() == 1)
