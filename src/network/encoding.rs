@@ -101,9 +101,6 @@ pub fn relation_offset(relation: Relation) -> usize {
     }
 }
 
-/// Relations one side of a slot can show: the three of [`Relation`] and ABSENT.
-const SIDE_RELATIONS: usize = RELATION_WIDTH;
-
 /// A side's relation as an index into `[NEXT, AWAY, HELD, ABSENT]`.
 fn side_relation(object: Option<&ObservedObject>) -> usize {
     object.map_or(ABSENT_OFFSET, |o| relation_offset(o.relation))
@@ -378,7 +375,7 @@ impl PairEncoder {
     /// Width of the summary block: (16 + attributes) · `max_objects`, or 0 without it.
     pub fn summary_width(&self) -> usize {
         if self.summary {
-            (SIDE_RELATIONS * SIDE_RELATIONS + self.vocabulary.attributes().len()) * self.max_objects
+            (RELATION_WIDTH * RELATION_WIDTH + self.vocabulary.attributes().len()) * self.max_objects
         } else {
             0
         }
@@ -506,7 +503,8 @@ impl PairEncoder {
 
     /// Calls `set_one` with the index of every entry that is 1; all others stay 0.
     fn write_slots(&self, slots: &[Slot<'_>], mut set_one: impl FnMut(usize)) {
-        for (slot_idx, slot) in slots.iter().enumerate().filter(|_| self.per_slot) {
+        let per_slot = if self.per_slot { slots } else { &[] };
+        for (slot_idx, slot) in per_slot.iter().enumerate() {
             self.write_side(self.observed_offset(slot_idx), slot.observed, &mut set_one);
             self.write_side(self.internal_offset(slot_idx), slot.internal, &mut set_one);
             if let (true, Some(o), Some(i)) = (self.comparisons, slot.observed, slot.internal) {
@@ -531,10 +529,10 @@ impl PairEncoder {
     fn write_summary(&self, slots: &[Slot<'_>], set_one: &mut impl FnMut(usize)) {
         let start = self.max_objects * self.slot_width();
         let attributes = self.vocabulary.attributes();
-        let mut pairs = [0usize; SIDE_RELATIONS * SIDE_RELATIONS];
+        let mut pairs = [0usize; RELATION_WIDTH * RELATION_WIDTH];
         let mut differences = vec![0usize; attributes.len()];
         for slot in slots {
-            pairs[side_relation(slot.observed) * SIDE_RELATIONS + side_relation(slot.internal)] += 1;
+            pairs[side_relation(slot.observed) * RELATION_WIDTH + side_relation(slot.internal)] += 1;
             if let (Some(o), Some(i)) = (slot.observed, slot.internal) {
                 for (k, attribute) in attributes.iter().enumerate() {
                     if o.features.get(&attribute.name) != i.features.get(&attribute.name) {
@@ -551,11 +549,8 @@ impl PairEncoder {
     }
 
     fn write_side(&self, offset: usize, object: Option<&ObservedObject>, set_one: &mut impl FnMut(usize)) {
-        let Some(object) = object else {
-            set_one(offset + ABSENT_OFFSET);
-            return;
-        };
-        set_one(offset + relation_offset(object.relation));
+        set_one(offset + side_relation(object));
+        let Some(object) = object else { return };
         let mut attribute_offset = offset + RELATION_WIDTH;
         for attribute in self.vocabulary.attributes() {
             if let Some(value) = object.features.get(&attribute.name) {
