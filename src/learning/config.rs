@@ -89,7 +89,7 @@ impl Default for LearningConfig {
     /// on. The summary alone generalises; its cost is one failing toy task (the toy is
     /// picked up but not carried: complex 0.89 against 0.93) and simple-12 (0 → −5, the
     /// trade that lets the toy task improve). Trades also end stalled verifications early:
-    /// the protocol ran in 97 s instead of about 440 s (ε 4 in these rows but the last).
+    /// the protocol ran in 86 s instead of 438 s (ε 4 in these rows but the last).
     ///
     /// A 10-unit network fitted to a few hundred targets keeps a mean squared error of about
     /// 0.1–0.3, errors of the order of 0.6, so the orderings a 0.6 margin protects do not
@@ -108,8 +108,8 @@ impl Default for LearningConfig {
     /// 0.93 each; complex 0.86, 0.87, 0.89; new 0.57, 0.55, 0.54) and 60 of 60 stable runs
     /// each. Wider draws mostly try far-off policies that earn nothing, and each try costs
     /// an experience. On the quick protocol σ₀ 10 cut experiences further (225 against 272
-    /// for 15) but lost on the complex and new groups. With the summary input and trades
-    /// (full protocol, seed 1) σ₀ 10, 15 and 20 gave 353, 434 and 494 experiences for
+    /// for 15) but lost on the complex and new groups. With the summary input and trades, at
+    /// ε 4 (full protocol, seed 1), σ₀ 10, 15 and 20 gave 353, 434 and 494 experiences for
     /// 0.87, 0.89 and 0.91 on the complex group (0.84, 0.85, 0.86 on new; 0.92 on simple
     /// each): 15 is the widest that stays under the report's 450.
     fn default() -> Self {
