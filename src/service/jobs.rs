@@ -108,7 +108,6 @@ pub(crate) struct JobContext {
     pub service: Service,
     pub job: JobRow,
     pub worker: String,
-    pub lease_ms: i64,
     pub stopping: Arc<AtomicBool>,
 }
 
@@ -359,15 +358,6 @@ async fn practice(ctx: &JobContext) -> Result<(), JobError> {
         if ctx.stopping.load(Ordering::Relaxed) {
             return Err(JobError::Interrupted);
         }
-        // A worker that lost the lease plans no further episode. (A crash between an
-        // episode's reward and the progress below runs that episode again on resume: practice
-        // episodes are at least once; each reward is still accepted exactly once.)
-        let mut tx = service.db().write().await?;
-        let owned = jobs::renew(&mut tx, ctx.job.id, &ctx.worker, ctx.lease_ms).await?;
-        tx.commit().await?;
-        if !owned {
-            return Err(JobError::LostLease);
-        }
         let task_id = payload.task_ids[(mix(payload.seed, i) % payload.task_ids.len() as u64) as usize];
         let request = CreateEpisode { task_id, mode: RequestedMode::Auto };
         let (episode, task) = service.create_episode(learner.id, request, Some(ctx.job.id)).await?;
@@ -387,6 +377,10 @@ async fn practice(ctx: &JobContext) -> Result<(), JobError> {
         total_reward += reward;
         let progress = json!({ "done": i + 1, "total": payload.episodes, "total_reward": total_reward,
                                "last_episode_id": episode.id });
+        // The progress write checks the lease (the worker renews it): a worker that lost it
+        // plans no further episode. (A crash between an episode's reward and this write runs
+        // that episode again on resume: practice episodes are at least once; each reward is
+        // still accepted exactly once.)
         let mut tx = service.db().write().await?;
         if !jobs::set_progress(&mut tx, ctx.job.id, &ctx.worker, &progress).await? {
             tx.rollback().await?;

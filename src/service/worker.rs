@@ -161,7 +161,6 @@ impl Worker {
             service: self.service.clone(),
             job,
             worker: self.name.clone(),
-            lease_ms,
             stopping: Arc::clone(&self.stopping),
         };
         let mut handler = tokio::spawn(async move { jobs::run(&ctx).await });
