@@ -176,12 +176,6 @@ impl ImprovementRun {
     }
 }
 
-impl Default for ImprovementRun {
-    fn default() -> Self {
-        Self::new("", 0.0)
-    }
-}
-
 /// What [`Learner::derive_improvement`] found.
 #[derive(Debug, Clone, PartialEq)]
 pub enum DerivationOutcome {
