@@ -197,3 +197,25 @@ fn write_routes_take_a_closed_json_body() {
     }
     assert!(wrong.is_empty(), "request bodies:\n  {}", wrong.join("\n  "));
 }
+
+#[test]
+fn the_learning_configuration_schemas_list_every_field_with_its_real_default() {
+    let doc = document();
+    let defaults = serde_json::to_value(imitate::learning::LearningConfig::default()).expect("serialisable");
+    let fields: BTreeSet<&str> = defaults.as_object().expect("an object").keys().map(String::as_str).collect();
+    for schema in ["LearningConfig", "LearningConfigInput"] {
+        let properties = doc["components"]["schemas"][schema]["properties"].as_object().expect("properties");
+        let documented: BTreeSet<&str> = properties.keys().map(String::as_str).collect();
+        assert_eq!(documented, fields, "{schema} must describe exactly the configuration's fields");
+    }
+    let input = doc["components"]["schemas"]["LearningConfigInput"]["properties"].as_object().expect("properties");
+    for (name, property) in input {
+        let Some(documented) = property.get("default") else { continue };
+        let actual = &defaults[name];
+        let same = match (documented.as_f64(), actual.as_f64()) {
+            (Some(a), Some(b)) => (a - b).abs() < 1e-12,
+            _ => documented == actual,
+        };
+        assert!(same, "LearningConfigInput.{name}: the document says {documented}, the default is {actual}");
+    }
+}
