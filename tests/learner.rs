@@ -7,6 +7,9 @@
 //!   A trade lets the toy task improve at simple-12's expense.
 //! * A network whose units have all saturated has no gradient: without fresh weights every
 //!   later retraining stops before its first epoch and the learner never improves again.
+//! * Pushing the toy into the corner: the demonstrator pushes, the imitator must grab, move
+//!   and drop. Per-pair exploration noise almost never proposes that sequence; weighing each
+//!   observed state's distances by its own factor does.
 
 use imitate::learning::{Learner, LearningConfig};
 use imitate::task::Task;
@@ -21,9 +24,9 @@ fn tasks() -> Vec<Task> {
         .collect()
 }
 
-/// Alternates the two tasks for `steps` steps.
+/// Takes the tasks in turn for `steps` steps, exploring as the report does.
 fn practise(trade: bool, steps: usize) -> Learner {
-    let config = LearningConfig { trade, ..LearningConfig::default() };
+    let config = LearningConfig { trade, observed_weight_spread: 0.0, ..LearningConfig::default() };
     let mut learner = Learner::new(AgentSpec::imitator(), config, 3).expect("valid configuration");
     let tasks = tasks();
     for step in 0..steps {
@@ -115,4 +118,27 @@ fn a_saturated_network_is_retrained_from_fresh_weights() {
     assert!(learner.counters().restarts >= 1, "{:?}", learner.counters());
     assert!(outcome.verified, "{outcome:?}");
     assert!(outcome.updates > 0, "{outcome:?}");
+}
+
+#[test]
+fn weighing_the_observed_states_finds_and_keeps_the_push_that_per_pair_noise_misses() {
+    let push = Catalog::builtin().get("simple-12").expect("catalog task").clone();
+    let tasks: Vec<Task> = Catalog::builtin().tasks().iter().filter(|t| t.id.starts_with("simple-")).cloned().collect();
+    let push_reward = |spread: f64| {
+        let config = LearningConfig { observed_weight_spread: spread, ..LearningConfig::default() };
+        let mut learner = Learner::new(AgentSpec::imitator(), config, 5).expect("valid configuration");
+        // 50 rounds of the 27 simple tasks; over 8 learner seeds the weights found the push
+        // in 7, per-pair noise alone in none.
+        for step in 0..50 * tasks.len() {
+            learner.step(&tasks[step % tasks.len()]).expect("step");
+        }
+        let plan = learner.policy(&push).expect("plan");
+        let yielded = learner.reward_of(&push, &plan.actions).expect("execute");
+        (yielded, plan.actions.len())
+    };
+    // Grab the toy, move to the corner, drop it: 20 for the toy in the corner, 16 in actions.
+    let (with_weights, actions) = push_reward(3.0);
+    assert_eq!((with_weights, actions), (4.0, 3), "the network's policy for simple-12 is the push");
+    let (without, _) = push_reward(0.0);
+    assert!(without < 4.0, "per-pair noise alone found the push ({without}); the weights are not what found it");
 }

@@ -2,6 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::exploration::{Exploration, SigmaSchedule};
 use crate::network::{EncodingError, FeatureVocabulary, PairEncoder};
 use crate::planner::PlannerConfig;
 
@@ -21,6 +22,11 @@ pub struct LearningConfig {
     /// (6 runs each) it raised the `new` group from 0.50 to 0.57, cut practical experiences
     /// from 732 to 602 a run and halved the wall time.
     pub spread_sigma: bool,
+    /// λ₀: each exploratory search also scales the distances matched to each observed state
+    /// by its own factor e^(λu), u uniform in (−1, 1) (see
+    /// [`crate::learning::exploration::ObservedWeights`]); λ decays with σ, λₜ = λ₀·σₜ/σ₀.
+    /// 0 is the report's exploration.
+    pub observed_weight_spread: f64,
     /// ε: the derivation margin.
     pub margin: f64,
     /// Hidden units of the distance network.
@@ -118,6 +124,7 @@ impl Default for LearningConfig {
             gamma: 0.995,
             sigma_every: 100,
             spread_sigma: true,
+            observed_weight_spread: 0.0,
             margin: 8.0,
             hidden_units: 20,
             max_updates: 500,
@@ -164,6 +171,8 @@ impl LearningConfig {
         range("sigma0", "a finite number > 0", self.sigma0, self.sigma0.is_finite() && self.sigma0 > 0.0)?;
         range("gamma", "in (0, 1)", self.gamma, self.gamma > 0.0 && self.gamma < 1.0)?;
         range("sigma_every", "≥ 1", self.sigma_every, self.sigma_every >= 1)?;
+        let spread = self.observed_weight_spread;
+        range("observed_weight_spread", "a finite number ≥ 0", spread, spread.is_finite() && spread >= 0.0)?;
         range("margin", "a finite number ≥ 0", self.margin, self.margin.is_finite() && self.margin >= 0.0)?;
         range("hidden_units", "≥ 1", self.hidden_units, self.hidden_units >= 1)?;
         range("max_updates", "≥ 1", self.max_updates, self.max_updates >= 1)?;
@@ -186,6 +195,16 @@ impl LearningConfig {
             .with_per_slot(self.per_slot)
     }
 
+    /// The exploration after `steps` exploratory searches: σ by Eq. 4.6, λ decaying with it.
+    pub fn exploration(&self, steps: u64) -> Exploration {
+        let sigma = SigmaSchedule { initial: self.sigma0, gamma: self.gamma, every: self.sigma_every }.sigma(steps);
+        Exploration {
+            sigma,
+            spread_sigma: self.spread_sigma,
+            weight_spread: self.observed_weight_spread * sigma / self.sigma0,
+        }
+    }
+
     /// The planner's limits.
     pub fn planner(&self) -> PlannerConfig {
         PlannerConfig { node_budget: self.node_budget }
@@ -203,6 +222,8 @@ mod tests {
         assert!(matches!(bad.validate(), Err(ConfigError::OutOfRange { name: "sigma0", .. })));
         let bad = LearningConfig { gamma: 1.0, ..LearningConfig::default() };
         assert!(matches!(bad.validate(), Err(ConfigError::OutOfRange { name: "gamma", .. })));
+        let bad = LearningConfig { observed_weight_spread: -1.0, ..LearningConfig::default() };
+        assert!(matches!(bad.validate(), Err(ConfigError::OutOfRange { name: "observed_weight_spread", .. })));
         let bad: Result<LearningConfig, _> = serde_json::from_str(r#"{"sigma": 3}"#);
         assert!(bad.is_err(), "unknown fields are refused");
     }

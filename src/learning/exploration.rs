@@ -1,5 +1,13 @@
 //! Exploration over policy space (§4.3.1, §4.4): each state pair's distance is a normal
 //! distribution around the network's distance, sampled once per pair and search.
+//!
+//! Besides the report's per-pair noise, a search may weigh the distances matched to each
+//! observed state by its own factor ([`ObservedWeights`]). Independent noise per pair almost
+//! never finds a policy that needs several actions where the demonstrator took one (the
+//! imitator cannot push: it grabs, moves and drops): that policy passes through state pairs
+//! the network rightly finds far, and doing nothing is cheaper unless many pairs at once are
+//! drawn the right way. One weight per observed state moves all of its pairs together: a
+//! heavy last state and a light earlier one make A* pay actions for a close final match.
 
 use std::collections::HashMap;
 
@@ -16,6 +24,7 @@ use crate::world::WorldState;
 pub struct SampledDistance<'a, P, R> {
     mean: &'a mut P,
     sigma: f64,
+    weights: ObservedWeights,
     rng: &'a mut R,
     samples: HashMap<(WorldState, usize), f64>,
 }
@@ -23,7 +32,44 @@ pub struct SampledDistance<'a, P, R> {
 impl<'a, P: PairDistance<WorldState>, R: Rng> SampledDistance<'a, P, R> {
     /// Samples around `mean` with standard deviation `sigma` (≥ 0).
     pub fn new(mean: &'a mut P, sigma: f64, rng: &'a mut R) -> Self {
-        Self { mean, sigma: sigma.max(0.0), rng, samples: HashMap::new() }
+        Self { mean, sigma: sigma.max(0.0), weights: ObservedWeights::none(), rng, samples: HashMap::new() }
+    }
+
+    /// The same sampler with the mean of the pairs matched to observed state `j` scaled by
+    /// `weights`' factor for `j` before the noise is added.
+    pub fn with_weights(mut self, weights: ObservedWeights) -> Self {
+        self.weights = weights;
+        self
+    }
+}
+
+/// One factor per observed state, drawn once per exploratory search: the pairs matched to
+/// observed state `j` have mean `w_j · D(obs_j, s)`.
+///
+/// `w_j = e^(λ·u_j)` with `u_j` uniform in (−1, 1), so the factors spread over
+/// `[e^−λ, e^λ]` and their logarithms are centred on 0 (no state is favoured on average).
+/// λ = 0 gives the report's exploration: every factor is 1.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ObservedWeights(Vec<f64>);
+
+impl ObservedWeights {
+    /// No weighting: every factor is 1.
+    pub fn none() -> Self {
+        Self(Vec::new())
+    }
+
+    /// Draws one factor for each of `n_observed` observed states. Draws nothing from `rng`
+    /// when `spread` is 0, so that searches of the report's exploration stay as they were.
+    pub fn draw<R: Rng + ?Sized>(spread: f64, n_observed: usize, rng: &mut R) -> Self {
+        if spread <= 0.0 {
+            return Self::none();
+        }
+        Self((0..n_observed).map(|_| (spread * (2.0 * rng.random::<f64>() - 1.0)).exp()).collect())
+    }
+
+    /// The factor of observed state `j` (1 where none was drawn).
+    pub fn get(&self, j: usize) -> f64 {
+        self.0.get(j).copied().unwrap_or(1.0)
     }
 }
 
@@ -39,6 +85,7 @@ pub fn standard_normal<R: Rng + ?Sized>(rng: &mut R) -> f64 {
 impl<P: PairDistance<WorldState>, R: Rng> PairDistance<WorldState> for SampledDistance<'_, P, R> {
     fn distances(&mut self, observed_idx: usize, states: &[&WorldState]) -> Vec<f64> {
         let means = self.mean.distances(observed_idx, states);
+        let weight = self.weights.get(observed_idx);
         states
             .iter()
             .zip(means)
@@ -47,11 +94,32 @@ impl<P: PairDistance<WorldState>, R: Rng> PairDistance<WorldState> for SampledDi
                 if let Some(&value) = self.samples.get(&key) {
                     return value;
                 }
-                let value = (mean + self.sigma * standard_normal(self.rng)).max(0.0);
+                let value = (weight * mean + self.sigma * standard_normal(self.rng)).max(0.0);
                 self.samples.insert(key, value);
                 value
             })
             .collect()
+    }
+}
+
+/// The exploration of one search: σ and the spread λ of the observed weights at this point
+/// of the schedule.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Exploration {
+    /// σₜ.
+    pub sigma: f64,
+    /// Whether the search draws its own σ uniformly from [0, σₜ].
+    pub spread_sigma: bool,
+    /// λₜ, the spread of [`ObservedWeights`].
+    pub weight_spread: f64,
+}
+
+impl Exploration {
+    /// Draws what one search samples with before A* starts: its own σ, then one weight per
+    /// observed state, in that order from `rng`.
+    pub fn draw<R: Rng + ?Sized>(&self, n_observed: usize, rng: &mut R) -> (f64, ObservedWeights) {
+        let sigma = if self.spread_sigma { self.sigma * rng.random::<f64>() } else { self.sigma };
+        (sigma, ObservedWeights::draw(self.weight_spread, n_observed, rng))
     }
 }
 
@@ -104,6 +172,29 @@ mod tests {
         let many: Vec<f64> = (0..200u8).flat_map(|i| sampled.distances(1, &[&state(i)])).collect();
         assert!(many.iter().all(|v| *v >= 0.0));
         assert!(many.iter().any(|v| (*v - 1.0).abs() > 1.0), "σ = 5 spreads the samples");
+    }
+
+    #[test]
+    fn observed_weights_scale_each_observed_states_pairs_and_spread_zero_draws_nothing() {
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        let weights = ObservedWeights::draw(3.0, 4, &mut rng);
+        let factors: Vec<f64> = (0..4).map(|j| weights.get(j)).collect();
+        assert!(factors.iter().all(|w| (-3.0..=3.0).contains(&w.ln())), "{factors:?}");
+        assert!(factors.windows(2).any(|w| (w[0] - w[1]).abs() > 1e-6), "one draw per observed state");
+        assert_eq!(weights.get(9).to_bits(), 1.0f64.to_bits(), "past the demonstration nothing is scaled");
+
+        // σ = 0 leaves only the weighting: the pairs of state j have mean w_j · 2.
+        let mut mean = Constant(2.0);
+        let mut sampled = SampledDistance::new(&mut mean, 0.0, &mut rng).with_weights(weights.clone());
+        for (j, w) in factors.iter().enumerate() {
+            assert!((sampled.distances(j, &[&state(0)])[0] - 2.0 * w).abs() < 1e-12);
+        }
+
+        // The report's exploration (λ = 0) takes nothing from the generator, so a seed
+        // explores exactly as it did before weights existed.
+        let (mut a, mut b) = (ChaCha8Rng::seed_from_u64(8), ChaCha8Rng::seed_from_u64(8));
+        assert_eq!(ObservedWeights::draw(0.0, 4, &mut a), ObservedWeights::none());
+        assert_eq!(a.random::<u64>(), b.random::<u64>());
     }
 
     #[test]

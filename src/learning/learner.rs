@@ -31,7 +31,7 @@ use serde::{Deserialize, Serialize};
 
 use super::config::{ConfigError, LearningConfig};
 use super::derivation::{DerivationConfig, PathPair, derive, policy_path};
-use super::exploration::{SampledDistance, SigmaSchedule};
+use super::exploration::SampledDistance;
 use crate::network::{
     Dataset, DatasetError, DistanceNetwork, NetworkError, NoObserver, ScgConfig, StopConditions, StopReason,
     TrainingError,
@@ -570,8 +570,7 @@ impl Learner {
 
     /// σ for the next exploratory search.
     pub fn sigma(&self) -> f64 {
-        SigmaSchedule { initial: self.config.sigma0, gamma: self.config.gamma, every: self.config.sigma_every }
-            .sigma(self.counters.steps)
+        self.config.exploration(self.counters.steps).sigma
     }
 
     /// The current (greedy) policy for a task, planned once per network version.
@@ -604,7 +603,8 @@ impl Learner {
 
     /// One training step on a task: exploit, explore, and improve if exploring paid off.
     pub fn step(&mut self, task: &Task) -> Result<StepOutcome, LearningError> {
-        let sigma = self.sigma();
+        let exploration = self.config.exploration(self.counters.steps);
+        let sigma = exploration.sigma;
         self.counters.steps += 1;
         let current = self.policy(task)?;
         let expected_reward = self.reward_of(task, &current.actions)?;
@@ -619,8 +619,8 @@ impl Learner {
             _ => HashMap::new(),
         };
         let mut mean = ObservedDistance::with_cache(task, &self.network, cache);
-        let search_sigma = if self.config.spread_sigma { sigma * self.rng.random::<f64>() } else { sigma };
-        let mut sampled = SampledDistance::new(&mut mean, search_sigma, &mut self.rng);
+        let (search_sigma, weights) = exploration.draw(task.demonstration.len(), &mut self.rng);
+        let mut sampled = SampledDistance::new(&mut mean, search_sigma, &mut self.rng).with_weights(weights);
         let explored = imitation.plan_with(&mut sampled, &self.config.planner());
         self.means.insert(task.id.clone(), (self.version, mean.into_cache()));
         let explored = explored?;

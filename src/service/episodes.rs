@@ -1,13 +1,13 @@
 //! Episodes: planning a policy for a task (greedy or exploratory) and accepting the reward a
 //! trainer posts for it, which may set off a derivation job.
 
-use rand::{RngExt, SeedableRng};
+use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
 use super::{Service, ServiceError, views};
 use crate::learning::derivation::policy_path;
-use crate::learning::exploration::{SampledDistance, SigmaSchedule};
+use crate::learning::exploration::SampledDistance;
 use crate::planner::household::ObservedDistance;
 use crate::planner::{Imitation, Plan};
 use crate::storage::episodes::{self, EpisodeMode, NewEpisode};
@@ -132,15 +132,14 @@ impl Service {
                     tx.commit().await?;
                     n
                 };
-                let c = &learner.config;
-                let sigma = SigmaSchedule { initial: c.sigma0, gamma: c.gamma, every: c.sigma_every }.sigma(n as u64);
+                let exploration = learner.config.exploration(n as u64);
+                let sigma = exploration.sigma;
                 let seed = search_seed(learner.seed, n);
-                let spread = c.spread_sigma;
                 let plan = tokio::task::spawn_blocking(move || {
                     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-                    let search_sigma = if spread { sigma * rng.random::<f64>() } else { sigma };
+                    let (search_sigma, weights) = exploration.draw(t.demonstration.len(), &mut rng);
                     let mut mean = ObservedDistance::new(&t, &*network);
-                    let mut sampled = SampledDistance::new(&mut mean, search_sigma, &mut rng);
+                    let mut sampled = SampledDistance::new(&mut mean, search_sigma, &mut rng).with_weights(weights);
                     Imitation::checked(&t, &agent, best).plan_with(&mut sampled, &planner)
                 })
                 .await??;
