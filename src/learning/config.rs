@@ -3,7 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::exploration::{Exploration, SigmaSchedule};
-use crate::network::{EncodingError, FeatureVocabulary, PairEncoder};
+use crate::network::{EncodingError, FeatureVocabulary, Layout, PairEncoder};
 use crate::planner::PlannerConfig;
 
 /// The hyper-parameters of one learner (Table 4.1 and §4.4–4.6 of the report).
@@ -58,6 +58,13 @@ pub struct LearningConfig {
     /// Whether the network's input has the per-slot blocks (on by default); off, the input is
     /// the summary block alone.
     pub per_slot: bool,
+    /// Whether the summary also counts the objects in the same relation on both sides
+    /// (see [`crate::network::Layout`]). Such objects are matched: counting them only says
+    /// how many the world has, and a world that had disposed of one object looked new.
+    pub summary_matched: bool,
+    /// Whether the summary ends with per-attribute difference counts. Off, the input sees
+    /// no feature at all.
+    pub summary_differences: bool,
     /// Whether an improvement whose verification makes no progress may be accepted when the
     /// only policies it costs are ones that earned nothing (a best of at most 0), and they
     /// lose less reward, together, than it gains: those tasks' bests then become what the
@@ -137,6 +144,8 @@ impl Default for LearningConfig {
             comparisons: false,
             summary: true,
             per_slot: false,
+            summary_matched: true,
+            summary_differences: true,
             trade: true,
             node_budget: PlannerConfig::default().node_budget,
         }
@@ -189,10 +198,14 @@ impl LearningConfig {
 
     /// The state-pair encoder the network uses.
     pub fn encoder(&self) -> Result<PairEncoder, EncodingError> {
-        PairEncoder::new(self.vocabulary.clone(), self.max_objects)?
-            .with_comparisons(self.comparisons)
-            .with_summary(self.summary)
-            .with_per_slot(self.per_slot)
+        let layout = Layout {
+            per_slot: self.per_slot,
+            comparisons: self.comparisons,
+            summary: self.summary,
+            summary_matched: self.summary_matched,
+            summary_differences: self.summary_differences,
+        };
+        PairEncoder::with_layout(self.vocabulary.clone(), self.max_objects, layout)
     }
 
     /// The exploration after `steps` exploratory searches: σ by Eq. 4.6, λ decaying with it.

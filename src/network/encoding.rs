@@ -51,7 +51,7 @@
 //!
 //! # Comparison blocks
 //!
-//! An encoder built [`PairEncoder::with_comparisons`] appends to every slot, after the
+//! An encoder whose [`Layout`] has `comparisons` appends to every slot, after the
 //! internal block, `1 + attributes` entries: 1 when the object is present on both sides with
 //! the same relation, then per attribute 1 when both sides have the same value. Slot width is
 //! then `2·B + 1 + attributes` (49 with the report's vocabulary, 147 for three slots). Saved
@@ -59,7 +59,7 @@
 //!
 //! # Summary block
 //!
-//! An encoder built [`PairEncoder::with_summary`] appends one block after the last slot that
+//! An encoder whose [`Layout`] has `summary` appends one block after the last slot that
 //! does not depend on which slot an object fills:
 //!
 //! * for each pair (observed relation, internal relation) of `[NEXT, AWAY, HELD, ABSENT]`,
@@ -71,6 +71,19 @@
 //!
 //! With the report's vocabulary and three slots it is 16 · 3 + 2 · 3 = 54 wide. Every entry
 //! stays 0 or 1, so a pair is still identified by the indices that are 1.
+//!
+//! Two options narrow the summary ([`Layout`]):
+//!
+//! * without `summary_matched`, the pairs with the same relation on both sides (NEXT/NEXT,
+//!   AWAY/AWAY, HELD/HELD; ABSENT/ABSENT cannot occur) are left out and the 12 others keep
+//!   their order. An object in the same relation on both sides is matched: counting it only
+//!   says how many such objects the world has, so a world that has disposed of one (two
+//!   pieces of trash, the first one gone) looked like nothing seen in training;
+//! * without `summary_differences`, the attribute blocks are left out and the input sees no
+//!   feature at all. A difference count cannot say *which* object differs: a sofa of another
+//!   texture in the room read like the trash of another texture in hand.
+//!
+//! Both off, with three slots, the block is 12 · 3 = 36 wide.
 //!
 //! Any change to this layout must bump [`ENCODING_VERSION`]: saved networks record the version
 //! they were trained with and refuse to load under another.
@@ -247,6 +260,31 @@ impl From<FeatureVocabulary> for Vec<FeatureAttribute> {
     }
 }
 
+/// Which blocks an encoder's input has; see the module documentation.
+///
+/// The default is the original layout: the per-slot blocks alone.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Layout {
+    /// The per-slot blocks: each object's relation and features, on each side.
+    pub per_slot: bool,
+    /// A comparison block after each slot (needs `per_slot`).
+    pub comparisons: bool,
+    /// The summary block after the slots.
+    pub summary: bool,
+    /// Whether the summary also counts the objects in the same relation on both sides.
+    /// Without the summary it means nothing and is stored as `true`.
+    pub summary_matched: bool,
+    /// Whether the summary ends with the attribute difference counts. Without the summary
+    /// it means nothing and is stored as `true`.
+    pub summary_differences: bool,
+}
+
+impl Default for Layout {
+    fn default() -> Self {
+        Self { per_slot: true, comparisons: false, summary: false, summary_matched: true, summary_differences: true }
+    }
+}
+
 /// Encodes state pairs into network inputs; see the module documentation for the layout.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(try_from = "PairEncoderFile")]
@@ -259,6 +297,10 @@ pub struct PairEncoder {
     summary: bool,
     #[serde(default = "yes", skip_serializing_if = "is_yes")]
     per_slot: bool,
+    #[serde(default = "yes", skip_serializing_if = "is_yes")]
+    summary_matched: bool,
+    #[serde(default = "yes", skip_serializing_if = "is_yes")]
+    summary_differences: bool,
 }
 
 fn yes() -> bool {
@@ -269,7 +311,8 @@ fn is_yes(value: &bool) -> bool {
     *value
 }
 
-/// The stored form of a [`PairEncoder`], validated on load.
+/// The stored form of a [`PairEncoder`], validated on load. Files written before an option
+/// existed load with the layout they were trained on.
 #[derive(Deserialize)]
 struct PairEncoderFile {
     vocabulary: FeatureVocabulary,
@@ -280,28 +323,39 @@ struct PairEncoderFile {
     summary: bool,
     #[serde(default = "yes")]
     per_slot: bool,
+    #[serde(default = "yes")]
+    summary_matched: bool,
+    #[serde(default = "yes")]
+    summary_differences: bool,
 }
 
 impl TryFrom<PairEncoderFile> for PairEncoder {
     type Error = EncodingError;
 
     fn try_from(file: PairEncoderFile) -> Result<Self, Self::Error> {
-        Self::new(file.vocabulary, file.max_objects)?
-            .with_comparisons(file.comparisons)
-            .with_summary(file.summary)
-            .with_per_slot(file.per_slot)
+        let layout = Layout {
+            per_slot: file.per_slot,
+            comparisons: file.comparisons,
+            summary: file.summary,
+            summary_matched: file.summary_matched,
+            summary_differences: file.summary_differences,
+        };
+        Self::with_layout(file.vocabulary, file.max_objects, layout)
     }
 }
 
 impl Default for PairEncoder {
-    /// The report's vocabulary and three object slots.
+    /// The report's vocabulary, three object slots and the default [`Layout`].
     fn default() -> Self {
+        let Layout { per_slot, comparisons, summary, summary_matched, summary_differences } = Layout::default();
         Self {
             vocabulary: FeatureVocabulary::report(),
             max_objects: 3,
-            comparisons: false,
-            summary: false,
-            per_slot: true,
+            comparisons,
+            summary,
+            per_slot,
+            summary_matched,
+            summary_differences,
         }
     }
 }
@@ -313,53 +367,58 @@ struct Slot<'a> {
 }
 
 impl PairEncoder {
-    /// An encoder with this vocabulary and number of object slots (at least one).
+    /// An encoder with this vocabulary and number of object slots (at least one), in the
+    /// default [`Layout`].
     pub fn new(vocabulary: FeatureVocabulary, max_objects: usize) -> Result<Self, EncodingError> {
+        Self::with_layout(vocabulary, max_objects, Layout::default())
+    }
+
+    /// An encoder with this vocabulary, number of object slots and layout, checked as a
+    /// whole: at least one slot, some block to encode into, comparisons only with slots.
+    pub fn with_layout(
+        vocabulary: FeatureVocabulary,
+        max_objects: usize,
+        layout: Layout,
+    ) -> Result<Self, EncodingError> {
         if max_objects == 0 {
             return Err(EncodingError::NoSlots);
         }
-        Ok(Self { vocabulary, max_objects, comparisons: false, summary: false, per_slot: true })
+        if !layout.per_slot && !layout.summary {
+            return Err(EncodingError::Empty);
+        }
+        if !layout.per_slot && layout.comparisons {
+            return Err(EncodingError::ComparisonsWithoutSlots);
+        }
+        Ok(Self {
+            vocabulary,
+            max_objects,
+            comparisons: layout.comparisons,
+            summary: layout.summary,
+            per_slot: layout.per_slot,
+            summary_matched: layout.summary_matched || !layout.summary,
+            summary_differences: layout.summary_differences || !layout.summary,
+        })
     }
 
-    /// The same encoder with (or without) a comparison block after each slot: whether the
-    /// object's relation, and each attribute's value, are the same on both sides.
+    /// The blocks this encoder's input has.
+    pub fn layout(&self) -> Layout {
+        Layout {
+            per_slot: self.per_slot,
+            comparisons: self.comparisons,
+            summary: self.summary,
+            summary_matched: self.summary_matched,
+            summary_differences: self.summary_differences,
+        }
+    }
+
+    /// Whether each slot ends with a comparison block: whether the object's relation, and
+    /// each attribute's value, are the same on both sides.
     ///
     /// The one-hot blocks alone leave a network nothing to go on for a feature value it never
     /// saw in training; "same relation" and "same colour" are relations between the two
     /// sides that do not depend on the values, so what is learned about them carries over.
-    pub fn with_comparisons(mut self, comparisons: bool) -> Self {
-        self.comparisons = comparisons;
-        self
-    }
-
-    /// Whether each slot ends with a comparison block.
     pub fn comparisons(&self) -> bool {
         self.comparisons
-    }
-
-    /// The same encoder with (or without) the summary block after the last slot: how many
-    /// objects have each pair of relations, and how many differ in each attribute.
-    ///
-    /// Slots are filled in name order, so the same object plays a different slot in another
-    /// world (the toy is the second object in its world, the futon the first in its), and
-    /// what a network learns about "held here, dropped there" in one slot does not carry over
-    /// to another. The summary counts the same thing whatever the slot.
-    pub fn with_summary(mut self, summary: bool) -> Self {
-        self.summary = summary;
-        self
-    }
-
-    /// The same encoder with (or without) the per-slot blocks; without them the input is the
-    /// summary block alone, which needs [`PairEncoder::with_summary`] first.
-    pub fn with_per_slot(mut self, per_slot: bool) -> Result<Self, EncodingError> {
-        if !per_slot && !self.summary {
-            return Err(EncodingError::Empty);
-        }
-        if !per_slot && self.comparisons {
-            return Err(EncodingError::ComparisonsWithoutSlots);
-        }
-        self.per_slot = per_slot;
-        Ok(self)
     }
 
     /// Whether the input has a block per object slot.
@@ -367,18 +426,44 @@ impl PairEncoder {
         self.per_slot
     }
 
-    /// Whether the input ends with the summary block.
+    /// Whether the input ends with the summary block: how many objects have each pair of
+    /// relations, and how many differ in each attribute.
+    ///
+    /// Slots are filled in name order, so the same object plays a different slot in another
+    /// world (the toy is the second object in its world, the futon the first in its), and
+    /// what a network learns about "held here, dropped there" in one slot does not carry over
+    /// to another. The summary counts the same thing whatever the slot.
     pub fn summary(&self) -> bool {
         self.summary
     }
 
-    /// Width of the summary block: (16 + attributes) · `max_objects`, or 0 without it.
-    pub fn summary_width(&self) -> usize {
-        if self.summary {
-            (RELATION_WIDTH * RELATION_WIDTH + self.vocabulary.attributes().len()) * self.max_objects
-        } else {
-            0
+    /// The relation pairs the summary counts, in order: observed relation first, the pairs
+    /// with the same relation on both sides left out without `summary_matched`.
+    fn summary_pairs(&self) -> usize {
+        if self.summary_matched { RELATION_WIDTH * RELATION_WIDTH } else { RELATION_WIDTH * (RELATION_WIDTH - 1) }
+    }
+
+    /// The summary block index of a relation pair, `None` for a pair it does not count.
+    fn summary_pair_index(&self, observed: usize, internal: usize) -> Option<usize> {
+        let index = observed * RELATION_WIDTH + internal;
+        match (self.summary_matched, observed.cmp(&internal)) {
+            (true, _) => Some(index),
+            (false, Ordering::Equal) => None,
+            // The same-relation pairs before this one in the 4 × 4 order: one per earlier row,
+            // and this row's own when it comes first.
+            (false, Ordering::Less) => Some(index - observed - 1),
+            (false, Ordering::Greater) => Some(index - observed),
         }
+    }
+
+    /// Width of the summary block: (relation pairs + attributes) · `max_objects`, or 0
+    /// without it; see the module documentation.
+    pub fn summary_width(&self) -> usize {
+        if !self.summary {
+            return 0;
+        }
+        let differences = if self.summary_differences { self.vocabulary.attributes().len() } else { 0 };
+        (self.summary_pairs() + differences) * self.max_objects
     }
 
     /// Width of a slot's comparison block: 1 + attributes, or 0 without comparisons.
@@ -528,11 +613,13 @@ impl PairEncoder {
     /// The summary block: thermometer counts of relation pairs and attribute differences.
     fn write_summary(&self, slots: &[Slot<'_>], set_one: &mut impl FnMut(usize)) {
         let start = self.max_objects * self.slot_width();
-        let attributes = self.vocabulary.attributes();
-        let mut pairs = [0usize; RELATION_WIDTH * RELATION_WIDTH];
+        let attributes = if self.summary_differences { self.vocabulary.attributes() } else { &[] };
+        let mut pairs = vec![0usize; self.summary_pairs()];
         let mut differences = vec![0usize; attributes.len()];
         for slot in slots {
-            pairs[side_relation(slot.observed) * RELATION_WIDTH + side_relation(slot.internal)] += 1;
+            if let Some(index) = self.summary_pair_index(side_relation(slot.observed), side_relation(slot.internal)) {
+                pairs[index] += 1;
+            }
             if let (Some(o), Some(i)) = (slot.observed, slot.internal) {
                 for (k, attribute) in attributes.iter().enumerate() {
                     if o.features.get(&attribute.name) != i.features.get(&attribute.name) {
@@ -600,6 +687,11 @@ mod tests {
             features: Features::new([("color", color), ("texture", texture)]),
             relation,
         }
+    }
+
+    /// The report's vocabulary and three slots in `layout`.
+    fn layout(layout: Layout) -> PairEncoder {
+        PairEncoder::with_layout(FeatureVocabulary::report(), 3, layout).expect("a valid layout")
     }
 
     /// The indices set to 1, after checking that every entry is exactly 0 or 1.
@@ -698,7 +790,7 @@ mod tests {
     #[test]
     fn comparison_blocks_mark_equal_relations_and_values() {
         use crate::world::Features;
-        let encoder = PairEncoder::default().with_comparisons(true);
+        let encoder = layout(Layout { comparisons: true, ..Layout::default() });
         assert_eq!(encoder.slot_width(), 49);
         assert_eq!(encoder.width(), 147);
         let object = |relation, texture: &str| ObservedObject {
@@ -724,7 +816,7 @@ mod tests {
 
     #[test]
     fn the_summary_counts_relation_pairs_and_differences_whatever_the_slot() {
-        let encoder = PairEncoder::default().with_summary(true);
+        let encoder = layout(Layout { summary: true, ..Layout::default() });
         assert_eq!(encoder.summary_width(), 54);
         assert_eq!(encoder.width(), 138 + 54);
         let start = 138;
@@ -765,7 +857,7 @@ mod tests {
         assert!(!PairEncoder::default().summary());
 
         // Without the per-slot blocks the input is the summary alone, with the same entries.
-        let alone = encoder.clone().with_per_slot(false).expect("the summary is there");
+        let alone = layout(Layout { per_slot: false, summary: true, ..Layout::default() });
         assert_eq!(alone.width(), 54);
         let observed = Observation::new(vec![object("A", "GREEN", "PAPER", Relation::Next)]);
         let internal = Observation::new(vec![object("A", "GREEN", "PAPER", Relation::Held)]);
@@ -775,8 +867,87 @@ mod tests {
         let round_trip: PairEncoder =
             serde_json::from_str(&serde_json::to_string(&alone).expect("json")).expect("parse");
         assert_eq!(round_trip, alone);
-        assert_eq!(PairEncoder::default().with_per_slot(false), Err(EncodingError::Empty));
-        assert_eq!(encoder.with_comparisons(true).with_per_slot(false), Err(EncodingError::ComparisonsWithoutSlots));
+        let report = || FeatureVocabulary::report();
+        let no_blocks = Layout { per_slot: false, ..Layout::default() };
+        assert_eq!(PairEncoder::with_layout(report(), 3, no_blocks), Err(EncodingError::Empty));
+        let comparisons_alone = Layout { per_slot: false, comparisons: true, summary: true, ..Layout::default() };
+        assert_eq!(
+            PairEncoder::with_layout(report(), 3, comparisons_alone),
+            Err(EncodingError::ComparisonsWithoutSlots)
+        );
+        let file = r#"{"vocabulary": [], "max_objects": 3, "summary": true, "per_slot": false, "comparisons": true}"#;
+        assert!(serde_json::from_str::<PairEncoder>(file).is_err(), "a stored encoder is checked the same way");
+    }
+
+    #[test]
+    fn without_matched_pairs_the_summary_counts_only_objects_whose_relation_changed() {
+        let encoder = layout(Layout { per_slot: false, summary: true, summary_matched: false, ..Layout::default() });
+        assert_eq!(encoder.width(), 12 * 3 + 2 * 3);
+        let blocks: Vec<usize> = (0..4)
+            .flat_map(|o| (0..4).map(move |i| (o, i)))
+            .filter_map(|(o, i)| encoder.summary_pair_index(o, i))
+            .collect();
+        assert_eq!(blocks, (0..12).collect::<Vec<_>>(), "the 12 mismatched pairs in the 4 × 4 order");
+        // 12 mismatched pairs, observed relation first, the same-relation pairs left out:
+        // NEXT→AWAY is the first, AWAY→NEXT the fourth, NEXT→HELD the second.
+        let (next_away, next_held, away_next, colour) = (0, 3, 3 * 3, 12 * 3);
+        let summary = |observed: Vec<ObservedObject>, internal: Vec<ObservedObject>| {
+            ones(&encoder.encode(&Observation::new(observed), &Observation::new(internal)).expect("fits"))
+        };
+        let moved = summary(
+            vec![object("A", "GREEN", "PAPER", Relation::Next), object("B", "RED", "WOOD", Relation::Away)],
+            vec![object("A", "GREEN", "PAPER", Relation::Away), object("B", "RED", "WOOD", Relation::Next)],
+        );
+        assert_eq!(moved, vec![next_away, away_next]);
+        // A third object away on both sides is matched and changes nothing: two pieces of
+        // trash with the first one disposed of read like the one-piece world.
+        let with_background = summary(
+            vec![
+                object("A", "GREEN", "PAPER", Relation::Next),
+                object("B", "RED", "WOOD", Relation::Away),
+                object("C", "RED", "WOOD", Relation::Away),
+            ],
+            vec![
+                object("A", "GREEN", "PAPER", Relation::Away),
+                object("B", "RED", "WOOD", Relation::Next),
+                object("C", "RED", "WOOD", Relation::Away),
+            ],
+        );
+        assert_eq!(with_background, moved);
+        // A matched object still counts in the differences when its features differ.
+        let held = summary(
+            vec![object("A", "GREEN", "PAPER", Relation::Next), object("B", "RED", "WOOD", Relation::Away)],
+            vec![object("A", "GREEN", "PAPER", Relation::Held), object("B", "BLUE", "WOOD", Relation::Away)],
+        );
+        assert_eq!(held, vec![next_held, colour]);
+        // Without the differences the input sees no feature at all.
+        let blind = layout(Layout {
+            per_slot: false,
+            comparisons: false,
+            summary: true,
+            summary_matched: false,
+            summary_differences: false,
+        });
+        assert_eq!(blind.width(), 12 * 3);
+        let observed = Observation::new(vec![object("A", "GREEN", "PAPER", Relation::Next)]);
+        let internal = Observation::new(vec![object("A", "BLUE", "WOOD", Relation::Next)]);
+        assert!(ones(&blind.encode(&observed, &internal).expect("fits")).is_empty(), "an exact match in relations");
+
+        // Both options round-trip, and a file from before they existed counts every pair.
+        for encoder in [&encoder, &blind] {
+            let round_trip: PairEncoder =
+                serde_json::from_str(&serde_json::to_string(encoder).expect("json")).expect("parse");
+            assert_eq!(&round_trip, encoder);
+        }
+        let old: PairEncoder = serde_json::from_str(
+            r#"{"vocabulary": [{"name": "color", "values": ["RED"]}], "max_objects": 3, "summary": true, "per_slot": false}"#,
+        )
+        .expect("parse");
+        assert_eq!(old.layout(), Layout { per_slot: false, summary: true, ..Layout::default() });
+        assert_eq!(old.summary_width(), (16 + 1) * 3);
+        // Without the summary its options mean nothing and are stored as their defaults.
+        let plain = layout(Layout { summary_matched: false, summary_differences: false, ..Layout::default() });
+        assert_eq!(plain, PairEncoder::default());
     }
 
     #[test]
