@@ -1,0 +1,53 @@
+//! The migrations on a real SQLite file: a learner stored before a learning option existed
+//! keeps the behaviour it was created with, rather than picking up today's default.
+
+use imitate::learning::LearningConfig;
+use imitate::storage::{Database, learners};
+use imitate::world::AgentSpec;
+
+const FIELDS_MIGRATION: &str = include_str!("../migrations/0002_learning_config_fields.sql");
+
+#[tokio::test]
+async fn a_configuration_stored_before_an_option_existed_keeps_the_earlier_behaviour() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let db = Database::open(dir.path().join("imitate.db").to_str().expect("utf-8 path")).await.expect("open");
+    let mut tx = db.write().await.expect("begin");
+    let current =
+        learners::insert(&mut tx, "new", &AgentSpec::imitator(), &LearningConfig::default(), 1).await.expect("insert");
+    let old =
+        learners::insert(&mut tx, "old", &AgentSpec::imitator(), &LearningConfig::default(), 2).await.expect("insert");
+    // The row as the first release wrote it: every option it knew, none added since.
+    let mut stored = serde_json::to_value(LearningConfig::default()).expect("json");
+    let stored_fields = stored.as_object_mut().expect("an object");
+    for added in ["summary", "per_slot", "trade", "summary_matched", "summary_differences", "observed_weight_spread"] {
+        stored_fields.remove(added).expect("a field of today's configuration");
+    }
+    stored_fields.insert("margin".into(), 4.0.into());
+    sqlx::query("UPDATE learners SET config = $1 WHERE id = $2")
+        .bind(stored.to_string())
+        .bind(old.id)
+        .execute(&mut *tx)
+        .await
+        .expect("update");
+    tx.commit().await.expect("commit");
+
+    // The migration is what a database at version 1 runs when the server starts; running
+    // it once more here applies it to the row written above.
+    sqlx::raw_sql(FIELDS_MIGRATION).execute(db.pool()).await.expect("migration");
+
+    let mut conn = db.pool().acquire().await.expect("connection");
+    let old = learners::get(&mut conn, old.id).await.expect("read").expect("stored");
+    let earlier = LearningConfig {
+        summary: false,
+        per_slot: true,
+        trade: false,
+        summary_matched: true,
+        summary_differences: true,
+        observed_weight_spread: 0.0,
+        margin: 4.0,
+        ..LearningConfig::default()
+    };
+    assert_eq!(old.config, earlier);
+    let current_after = learners::get(&mut conn, current.id).await.expect("read").expect("stored");
+    assert_eq!(current_after.config, LearningConfig::default(), "a full configuration is left as it is");
+}
