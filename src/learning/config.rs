@@ -82,11 +82,45 @@ pub struct LearningConfig {
 impl Default for LearningConfig {
     /// The original program's constants (γ 0.995 every 100 rounds, u 500, d 100) except
     /// three: 20 hidden units instead of 10, a margin ε of 8 instead of 0.6, and σ₀ 15
-    /// instead of 30; and two choices the report does not make: the network's input is the
-    /// summary block alone (no per-slot blocks), and trades are on.
+    /// instead of 30; and choices the report does not make: the network's input is the
+    /// summary block alone (no per-slot blocks), counting only the objects whose relation
+    /// differs between the two sides and no features; exploration weighs each observed
+    /// state's distances (λ₀ 4); and trades are on.
     ///
-    /// Input and trades, on the full protocol (60 runs, seed 1; 2nd-step simple / complex /
-    /// new, practical experiences a run):
+    /// Exploration and summary, on the full protocol (60 runs; 2nd-step simple / complex /
+    /// new, practical experiences a run; seed 1, and seed 2 where given):
+    ///
+    /// | λ₀ | summary counts | simple | complex | new | experiences |
+    /// | --- | --- | --- | --- | --- | --- |
+    /// | 0 (the report's exploration) | every pair, differences | 0.93 | 0.92 | 0.91 | 431 |
+    /// | 2 | every pair, differences | 0.95 | 0.97 | 0.91 | 427 |
+    /// | 3 | every pair, differences | 0.96 / 0.96 | 0.99 / 0.98 | 0.92 / 0.93 | 428 / 433 |
+    /// | 4 | every pair, differences | 0.96 / 0.96 | 0.99 / 0.99 | 0.91 / 0.92 | 429 / 428 |
+    /// | 2 | changed pairs, differences | 0.96 / 0.96 | 1.00 / 1.00 | 0.95 / 0.97 | 405 / 404 |
+    /// | 3 | changed pairs, differences | 0.96 / 0.96 | 1.00 / 1.00 | 0.94 / 0.95 | 408 / 412 |
+    /// | 4 | changed pairs, differences | 0.96 / 0.96 | 1.00 / 1.00 | 0.96 / 0.96 | 406 / 410 |
+    /// | 2 | changed pairs | 0.96 / 0.96 | 1.00 / 1.00 | 0.97 / 0.96 | 408 / 402 |
+    /// | 3 | changed pairs | 0.96 / 0.96 | 1.00 / 1.00 | 0.97 / 0.98 | 409 / 409 |
+    /// | 4 (the default) | changed pairs | 0.96 / 0.96 | 1.00 / 1.00 | 0.98 / 0.99 | 409 / 407 |
+    ///
+    /// The weights are what finds the imitator's grab–move–drop for the demonstrator's push
+    /// (simple-12 and the toy tasks); counting only changed pairs makes a world that has
+    /// disposed of one piece of trash read like one that never had it (the two-pieces task);
+    /// dropping the difference counts stops a sofa of another texture from reading like trash
+    /// of another texture (eval-move-stone, 6–11 failing runs of 60 with them, none without).
+    /// Around the default, 40 hidden units gave 0.96 / 1.00 / 0.96, ε 6 0.96 / 1.00 / 0.96
+    /// and ε 12 0.96 / 1.00 / 0.98 (seed 1). The per-slot blocks added to this summary learn
+    /// simple-14 in 39 of 60 runs (simple 0.97) but lose the new group (0.68) as before.
+    ///
+    /// What the default input cannot learn: a task where a feature decides what to do (take
+    /// the red block, not the blue one), since it sees no feature; `summary_differences` or
+    /// `per_slot` bring features back at the cost measured above. And simple-14 (push the toy
+    /// with a second object beside it) is never learned: the pair it must pass through while
+    /// carrying the toy counts every mismatch that doing nothing counts, plus one, so the
+    /// network cannot make the first cheap and the second dear without losing other tasks.
+    ///
+    /// Input and trades, before the two rows above existed (λ₀ 0, the summary with every
+    /// pair and the differences), on the full protocol (60 runs, seed 1):
     ///
     /// | input | trades | simple | complex | new | experiences |
     /// | --- | --- | --- | --- | --- | --- |
@@ -131,7 +165,7 @@ impl Default for LearningConfig {
             gamma: 0.995,
             sigma_every: 100,
             spread_sigma: true,
-            observed_weight_spread: 0.0,
+            observed_weight_spread: 4.0,
             margin: 8.0,
             hidden_units: 20,
             max_updates: 500,
@@ -144,8 +178,8 @@ impl Default for LearningConfig {
             comparisons: false,
             summary: true,
             per_slot: false,
-            summary_matched: true,
-            summary_differences: true,
+            summary_matched: false,
+            summary_differences: false,
             trade: true,
             node_budget: PlannerConfig::default().node_budget,
         }
