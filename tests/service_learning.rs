@@ -76,11 +76,16 @@ async fn rewards_lead_to_a_better_network_version() {
 /// Practice in the toy world with trades: simple-12 (push the toy into the corner) earned
 /// nothing, and a toy-collection step up costs it. The best the service stores for each task
 /// must be what the network's greedy policy now earns, lowered ones included.
+///
+/// The learner explores as the report does and counts every relation pair and difference:
+/// with the default observed weights and summary the practice usually finds the push
+/// itself, and then no trade is needed (a run of this test saw none).
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn a_traded_best_is_stored_as_what_the_network_now_earns() {
     let server = spawn(2).await;
     let c = &server.client;
-    let learner = create_learner(c, json!({})).await;
+    let before_weights = json!({ "observed_weight_spread": 0.0, "summary_matched": true, "summary_differences": true });
+    let learner = create_learner(c, before_weights).await;
     let ids = ["trash-metal", "toy-blue", "simple-05", "simple-12"];
     let mut tasks = Vec::new();
     for id in ids {
