@@ -568,11 +568,6 @@ impl Learner {
         self.targets.len()
     }
 
-    /// σ for the next exploratory search.
-    pub fn sigma(&self) -> f64 {
-        self.config.exploration(self.counters.steps).sigma
-    }
-
     /// The current (greedy) policy for a task, planned once per network version.
     pub fn policy(&mut self, task: &Task) -> Result<Plan, LearningError> {
         if let Some((version, plan)) = self.greedy.get(&task.id) {
