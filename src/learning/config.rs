@@ -23,7 +23,7 @@ pub struct LearningConfig {
     /// from 732 to 602 a run and halved the wall time.
     pub spread_sigma: bool,
     /// λ₀: each exploratory search also scales the distances matched to each observed state
-    /// by its own factor e^(λu), u uniform in (−1, 1) (see
+    /// by its own factor e^(λu), u uniform in [−1, 1) (see
     /// [`crate::learning::exploration::ObservedWeights`]); λ decays with σ, λₜ = λ₀·σₜ/σ₀.
     /// 0 is the report's exploration.
     pub observed_weight_spread: f64,
@@ -52,18 +52,19 @@ pub struct LearningConfig {
     /// 300-step windows, 4 runs of cases 1 and 2 gave 0.49 with and 0.61 without on the `new`
     /// group, and 4 runs of all three cases gave 0.56 with and 0.52 without (within noise).
     pub comparisons: bool,
-    /// Whether the network's input ends with the summary block (relation pairs and attribute
-    /// differences counted over all objects, whatever their slot).
+    /// Whether the network's input ends with the summary block (relation pairs, and unless
+    /// `summary_differences` is off attribute differences, counted over all objects,
+    /// whatever their slot).
     pub summary: bool,
-    /// Whether the network's input has the per-slot blocks (on by default); off, the input is
-    /// the summary block alone.
+    /// Whether the network's input has the per-slot blocks (off by default); off, the input
+    /// is the summary block alone.
     pub per_slot: bool,
     /// Whether the summary also counts the objects in the same relation on both sides
     /// (see [`crate::network::Layout`]). Such objects are matched: counting them only says
     /// how many the world has, and a world that had disposed of one object looked new.
     pub summary_matched: bool,
-    /// Whether the summary ends with per-attribute difference counts. Off, the input sees
-    /// no feature at all.
+    /// Whether the summary ends with per-attribute difference counts. Off, the summary sees
+    /// no feature; with `per_slot` off too (the default), neither does the network.
     pub summary_differences: bool,
     /// Whether an improvement whose verification makes no progress may be accepted when the
     /// only policies it costs are ones that earned nothing (a best of at most 0), and they

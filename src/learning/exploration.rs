@@ -46,7 +46,7 @@ impl<'a, P: PairDistance<WorldState>, R: Rng> SampledDistance<'a, P, R> {
 /// One factor per observed state, drawn once per exploratory search: the pairs matched to
 /// observed state `j` have mean `w_j · D(obs_j, s)`.
 ///
-/// `w_j = e^(λ·u_j)` with `u_j` uniform in (−1, 1), so the factors spread over
+/// `w_j = e^(λ·u_j)` with `u_j` uniform in [−1, 1), so the factors spread over
 /// `[e^−λ, e^λ]` and their logarithms are centred on 0 (no state is favoured on average).
 /// λ = 0 gives the report's exploration: every factor is 1.
 #[derive(Debug, Clone, PartialEq)]

@@ -79,14 +79,17 @@
 //!   their order. An object in the same relation on both sides is matched: counting it only
 //!   says how many such objects the world has, so a world that has disposed of one (two
 //!   pieces of trash, the first one gone) looked like nothing seen in training;
-//! * without `summary_differences`, the attribute blocks are left out and the input sees no
-//!   feature at all. A difference count cannot say *which* object differs: a sofa of another
+//! * without `summary_differences`, the attribute blocks are left out and the summary sees
+//!   no feature (nor does the input, without per-slot blocks). A difference count cannot say *which* object differs: a sofa of another
 //!   texture in the room read like the trash of another texture in hand.
 //!
 //! Both off, with three slots, the block is 12 · 3 = 36 wide.
 //!
 //! Any change to this layout must bump [`ENCODING_VERSION`]: saved networks record the version
-//! they were trained with and refuse to load under another.
+//! they were trained with and refuse to load under another. An option added to the layout
+//! (comparisons, the summary and its options) keeps the version: a file records its options,
+//! and files without one load as they were written. A binary older than an option ignores
+//! it in a file, and the network's input width then refuses the file.
 
 use std::cmp::Ordering;
 use std::collections::BTreeSet;
@@ -690,7 +693,7 @@ mod tests {
     }
 
     /// The report's vocabulary and three slots in `layout`.
-    fn layout(layout: Layout) -> PairEncoder {
+    fn encoder_with(layout: Layout) -> PairEncoder {
         PairEncoder::with_layout(FeatureVocabulary::report(), 3, layout).expect("a valid layout")
     }
 
@@ -790,7 +793,7 @@ mod tests {
     #[test]
     fn comparison_blocks_mark_equal_relations_and_values() {
         use crate::world::Features;
-        let encoder = layout(Layout { comparisons: true, ..Layout::default() });
+        let encoder = encoder_with(Layout { comparisons: true, ..Layout::default() });
         assert_eq!(encoder.slot_width(), 49);
         assert_eq!(encoder.width(), 147);
         let object = |relation, texture: &str| ObservedObject {
@@ -816,7 +819,7 @@ mod tests {
 
     #[test]
     fn the_summary_counts_relation_pairs_and_differences_whatever_the_slot() {
-        let encoder = layout(Layout { summary: true, ..Layout::default() });
+        let encoder = encoder_with(Layout { summary: true, ..Layout::default() });
         assert_eq!(encoder.summary_width(), 54);
         assert_eq!(encoder.width(), 138 + 54);
         let start = 138;
@@ -857,7 +860,7 @@ mod tests {
         assert!(!PairEncoder::default().summary());
 
         // Without the per-slot blocks the input is the summary alone, with the same entries.
-        let alone = layout(Layout { per_slot: false, summary: true, ..Layout::default() });
+        let alone = encoder_with(Layout { per_slot: false, summary: true, ..Layout::default() });
         assert_eq!(alone.width(), 54);
         let observed = Observation::new(vec![object("A", "GREEN", "PAPER", Relation::Next)]);
         let internal = Observation::new(vec![object("A", "GREEN", "PAPER", Relation::Held)]);
@@ -881,7 +884,8 @@ mod tests {
 
     #[test]
     fn without_matched_pairs_the_summary_counts_only_objects_whose_relation_changed() {
-        let encoder = layout(Layout { per_slot: false, summary: true, summary_matched: false, ..Layout::default() });
+        let encoder =
+            encoder_with(Layout { per_slot: false, summary: true, summary_matched: false, ..Layout::default() });
         assert_eq!(encoder.width(), 12 * 3 + 2 * 3);
         let blocks: Vec<usize> = (0..4)
             .flat_map(|o| (0..4).map(move |i| (o, i)))
@@ -921,7 +925,7 @@ mod tests {
         );
         assert_eq!(held, vec![next_held, colour]);
         // Without the differences the input sees no feature at all.
-        let blind = layout(Layout {
+        let blind = encoder_with(Layout {
             per_slot: false,
             comparisons: false,
             summary: true,
@@ -946,7 +950,7 @@ mod tests {
         assert_eq!(old.layout(), Layout { per_slot: false, summary: true, ..Layout::default() });
         assert_eq!(old.summary_width(), (16 + 1) * 3);
         // Without the summary its options mean nothing and are stored as their defaults.
-        let plain = layout(Layout { summary_matched: false, summary_differences: false, ..Layout::default() });
+        let plain = encoder_with(Layout { summary_matched: false, summary_differences: false, ..Layout::default() });
         assert_eq!(plain, PairEncoder::default());
     }
 

@@ -60,7 +60,8 @@ pub struct Episode {
     pub network_version: i64,
     /// σ of exploration (0 for exploit).
     pub sigma: f64,
-    /// The seed of the sampled distances.
+    /// The seed of the sampled distances: with the network version, σ and the learner's
+    /// `observed_weight_spread`, it reproduces the search.
     pub search_seed: u64,
     /// The policy to execute, in order.
     pub policy: Vec<NamedAction>,
