@@ -127,8 +127,8 @@ fn weighing_the_observed_states_finds_and_keeps_the_push_that_per_pair_noise_mis
     let push_reward = |spread: f64| {
         let config = LearningConfig { observed_weight_spread: spread, ..LearningConfig::default() };
         let mut learner = Learner::new(AgentSpec::imitator(), config, 5).expect("valid configuration");
-        // 50 rounds of the 27 simple tasks; over 8 learner seeds the weights found the push
-        // in 7, per-pair noise alone in none.
+        // 50 rounds of the 27 simple tasks. With the default input, over learner seeds 1–8
+        // the default weights found the push and kept it in all 8, per-pair noise alone in none.
         for step in 0..50 * tasks.len() {
             learner.step(&tasks[step % tasks.len()]).expect("step");
         }
@@ -137,7 +137,7 @@ fn weighing_the_observed_states_finds_and_keeps_the_push_that_per_pair_noise_mis
         (yielded, plan.actions.len())
     };
     // Grab the toy, move to the corner, drop it: 20 for the toy in the corner, 16 in actions.
-    let (with_weights, actions) = push_reward(3.0);
+    let (with_weights, actions) = push_reward(LearningConfig::default().observed_weight_spread);
     assert_eq!((with_weights, actions), (4.0, 3), "the network's policy for simple-12 is the push");
     let (without, _) = push_reward(0.0);
     assert!(without < 4.0, "per-pair noise alone found the push ({without}); the weights are not what found it");

@@ -208,9 +208,20 @@ fn the_learning_configuration_schemas_list_every_field_with_its_real_default() {
         let documented: BTreeSet<&str> = properties.keys().map(String::as_str).collect();
         assert_eq!(documented, fields, "{schema} must describe exactly the configuration's fields");
     }
+    let required: BTreeSet<&str> = doc["components"]["schemas"]["LearningConfig"]["required"]
+        .as_array()
+        .expect("a required list")
+        .iter()
+        .map(|v| v.as_str().expect("a field name"))
+        .collect();
+    assert_eq!(required, fields, "a stored configuration always has every field");
     let input = doc["components"]["schemas"]["LearningConfigInput"]["properties"].as_object().expect("properties");
     for (name, property) in input {
-        let Some(documented) = property.get("default") else { continue };
+        // The vocabulary's default is a list of attributes, described in words instead.
+        if name == "vocabulary" {
+            continue;
+        }
+        let documented = property.get("default").unwrap_or_else(|| panic!("LearningConfigInput.{name} has no default"));
         let actual = &defaults[name];
         let same = match (documented.as_f64(), actual.as_f64()) {
             (Some(a), Some(b)) => (a - b).abs() < 1e-12,
