@@ -116,9 +116,13 @@ impl Default for LearningConfig {
     /// What the default input cannot learn: a task where a feature decides what to do (take
     /// the red block, not the blue one), since it sees no feature; `summary_differences` or
     /// `per_slot` bring features back at the cost measured above. And simple-14 (push the toy
-    /// with a second object beside it) is never learned: the pair it must pass through while
-    /// carrying the toy counts every mismatch that doing nothing counts, plus one, so the
-    /// network cannot make the first cheap and the second dear without losing other tasks.
+    /// with ObjA beside it) can never be learned from it: carrying the toy to the corner while
+    /// matched to the first observed state (toy held, ObjA left, corner reached) encodes
+    /// exactly like grabbing the toy and matching the last one at once (toy held, ObjA still
+    /// beside, corner not reached) — the same three changed pairs, ObjA's and the corner's
+    /// swapped. Whatever the network, grab-move-drop then costs 11 more than grab alone.
+    /// Only an input that tells ObjA from the corner (per-slot blocks, features) separates
+    /// the two.
     ///
     /// Input and trades, before the two rows above existed (λ₀ 0, the summary with every
     /// pair and the differences), on the full protocol (60 runs, seed 1):
