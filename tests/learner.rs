@@ -9,7 +9,9 @@
 //!   later retraining stops before its first epoch and the learner never improves again.
 //! * Pushing the toy into the corner: the demonstrator pushes, the imitator must grab, move
 //!   and drop. Per-pair exploration noise almost never proposes that sequence; weighing each
-//!   observed state's distances by its own factor does.
+//!   observed state's distances by its own factor does. Where a second object stands beside
+//!   the toy (simple-14) the default input cannot tell two pairs of the push apart, which is
+//!   why that instance is never learned.
 
 use imitate::learning::{Learner, LearningConfig};
 use imitate::task::Task;
@@ -141,4 +143,35 @@ fn weighing_the_observed_states_finds_and_keeps_the_push_that_per_pair_noise_mis
     assert_eq!((with_weights, actions), (4.0, 3), "the network's policy for simple-12 is the push");
     let (without, _) = push_reward(0.0);
     assert!(without < 4.0, "per-pair noise alone found the push ({without}); the weights are not what found it");
+}
+
+#[test]
+fn the_default_input_cannot_tell_simple_14s_carried_toy_from_its_grabbed_toy() {
+    use imitate::network::PairEncoder;
+    use imitate::planner::{Imitation, StatePairSpace};
+    use imitate::world::{NamedAction, Observation, WorldState};
+    let task = Catalog::builtin().get("simple-14").expect("catalog task").clone();
+    let agent = AgentSpec::imitator();
+    let imitation = Imitation::new(&task, &agent).expect("imitable");
+    let (space, env) = (imitation.space(), &task.environment);
+    let after = |state: &WorldState, action: &str| {
+        let action: NamedAction = serde_json::from_str(action).expect("an action");
+        let action = action.resolve(env).expect("an object of the world");
+        let mut next = Vec::new();
+        space.successors(state, &mut next);
+        next.into_iter().find(|(a, _, _)| *a == action).expect("available here").1
+    };
+    let grabbed = after(&space.start(), r#"{"grab": "Toy"}"#);
+    let carried = after(&grabbed, r#"{"move": "ToyCorner"}"#);
+    let observed = task.demonstration.states();
+    let encode = |encoder: &PairEncoder, j: usize, state: &WorldState| {
+        encoder.encode(&observed[j], &Observation::of(env, state)).expect("three objects fit")
+    };
+    // Carried to the corner but matched to the first observed state, and just grabbed but
+    // matched to the last: the same changed pairs, ObjA's and the corner's swapped. A* on any
+    // distance then finds grab alone 11 cheaper than grab, move and drop.
+    let default = LearningConfig::default().encoder().expect("valid");
+    assert_eq!(encode(&default, 0, &carried), encode(&default, 1, &grabbed));
+    let per_slot = LearningConfig { per_slot: true, ..LearningConfig::default() }.encoder().expect("valid");
+    assert_ne!(encode(&per_slot, 0, &carried), encode(&per_slot, 1, &grabbed), "per-slot blocks tell them apart");
 }
