@@ -4,7 +4,6 @@ use serde::Serialize;
 
 use super::{Service, ServiceError};
 use crate::learning::Counters;
-use crate::learning::exploration::SigmaSchedule;
 use crate::storage::episodes::{self, RewardPoint, TaskProgress};
 use crate::storage::jobs::{self, JobStatus};
 use crate::storage::networks::{self, NetworkVersionRow, ProgressEvent};
@@ -98,9 +97,7 @@ impl Service {
             let best_reward = learned.iter().find(|l| l.task_id == p.task_id).map(|l| l.reward);
             tasks.push(TaskView { progress: p, name, best_reward });
         }
-        let c = &learner.config;
-        let sigma = SigmaSchedule { initial: c.sigma0, gamma: c.gamma, every: c.sigma_every }
-            .sigma(learner.explorations as u64);
+        let sigma = learner.config.exploration(learner.explorations as u64).sigma;
         let mut counters = learner.counters;
         counters.practical_experiences = rewarded as u64;
         counters.steps = n_episodes as u64;
