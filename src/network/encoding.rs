@@ -265,20 +265,28 @@ impl From<FeatureVocabulary> for Vec<FeatureAttribute> {
 
 /// Which blocks an encoder's input has; see the module documentation.
 ///
-/// The default is the original layout: the per-slot blocks alone.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// The default is the original layout: the per-slot blocks alone. A saved encoder stores
+/// only the options that differ from it, and a file written before an option existed loads
+/// with the layout it was trained on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(default)]
 pub struct Layout {
-    /// The per-slot blocks: each object's relation and features, on each side.
-    pub per_slot: bool,
     /// A comparison block after each slot (needs `per_slot`).
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
     pub comparisons: bool,
     /// The summary block after the slots.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
     pub summary: bool,
+    /// The per-slot blocks: each object's relation and features, on each side.
+    #[serde(skip_serializing_if = "is_yes")]
+    pub per_slot: bool,
     /// Whether the summary also counts the objects in the same relation on both sides.
     /// Without the summary it means nothing and is stored as `true`.
+    #[serde(skip_serializing_if = "is_yes")]
     pub summary_matched: bool,
     /// Whether the summary ends with the attribute difference counts. Without the summary
     /// it means nothing and is stored as `true`.
+    #[serde(skip_serializing_if = "is_yes")]
     pub summary_differences: bool,
 }
 
@@ -294,72 +302,35 @@ impl Default for Layout {
 pub struct PairEncoder {
     vocabulary: FeatureVocabulary,
     max_objects: usize,
-    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
-    comparisons: bool,
-    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
-    summary: bool,
-    #[serde(default = "yes", skip_serializing_if = "is_yes")]
-    per_slot: bool,
-    #[serde(default = "yes", skip_serializing_if = "is_yes")]
-    summary_matched: bool,
-    #[serde(default = "yes", skip_serializing_if = "is_yes")]
-    summary_differences: bool,
-}
-
-fn yes() -> bool {
-    true
+    #[serde(flatten)]
+    layout: Layout,
 }
 
 fn is_yes(value: &bool) -> bool {
     *value
 }
 
-/// The stored form of a [`PairEncoder`], validated on load. Files written before an option
-/// existed load with the layout they were trained on.
+/// The stored form of a [`PairEncoder`], validated on load.
 #[derive(Deserialize)]
 struct PairEncoderFile {
     vocabulary: FeatureVocabulary,
     max_objects: usize,
-    #[serde(default)]
-    comparisons: bool,
-    #[serde(default)]
-    summary: bool,
-    #[serde(default = "yes")]
-    per_slot: bool,
-    #[serde(default = "yes")]
-    summary_matched: bool,
-    #[serde(default = "yes")]
-    summary_differences: bool,
+    #[serde(flatten)]
+    layout: Layout,
 }
 
 impl TryFrom<PairEncoderFile> for PairEncoder {
     type Error = EncodingError;
 
     fn try_from(file: PairEncoderFile) -> Result<Self, Self::Error> {
-        let layout = Layout {
-            per_slot: file.per_slot,
-            comparisons: file.comparisons,
-            summary: file.summary,
-            summary_matched: file.summary_matched,
-            summary_differences: file.summary_differences,
-        };
-        Self::with_layout(file.vocabulary, file.max_objects, layout)
+        Self::with_layout(file.vocabulary, file.max_objects, file.layout)
     }
 }
 
 impl Default for PairEncoder {
     /// The report's vocabulary, three object slots and the default [`Layout`].
     fn default() -> Self {
-        let Layout { per_slot, comparisons, summary, summary_matched, summary_differences } = Layout::default();
-        Self {
-            vocabulary: FeatureVocabulary::report(),
-            max_objects: 3,
-            comparisons,
-            summary,
-            per_slot,
-            summary_matched,
-            summary_differences,
-        }
+        Self { vocabulary: FeatureVocabulary::report(), max_objects: 3, layout: Layout::default() }
     }
 }
 
@@ -392,26 +363,17 @@ impl PairEncoder {
         if !layout.per_slot && layout.comparisons {
             return Err(EncodingError::ComparisonsWithoutSlots);
         }
-        Ok(Self {
-            vocabulary,
-            max_objects,
-            comparisons: layout.comparisons,
-            summary: layout.summary,
-            per_slot: layout.per_slot,
+        let layout = Layout {
             summary_matched: layout.summary_matched || !layout.summary,
             summary_differences: layout.summary_differences || !layout.summary,
-        })
+            ..layout
+        };
+        Ok(Self { vocabulary, max_objects, layout })
     }
 
     /// The blocks this encoder's input has.
     pub fn layout(&self) -> Layout {
-        Layout {
-            per_slot: self.per_slot,
-            comparisons: self.comparisons,
-            summary: self.summary,
-            summary_matched: self.summary_matched,
-            summary_differences: self.summary_differences,
-        }
+        self.layout
     }
 
     /// Whether each slot ends with a comparison block: whether the object's relation, and
@@ -421,12 +383,12 @@ impl PairEncoder {
     /// saw in training; "same relation" and "same colour" are relations between the two
     /// sides that do not depend on the values, so what is learned about them carries over.
     pub fn comparisons(&self) -> bool {
-        self.comparisons
+        self.layout.comparisons
     }
 
     /// Whether the input has a block per object slot.
     pub fn per_slot(&self) -> bool {
-        self.per_slot
+        self.layout.per_slot
     }
 
     /// Whether the input ends with the summary block: how many objects have each pair of
@@ -437,19 +399,23 @@ impl PairEncoder {
     /// what a network learns about "held here, dropped there" in one slot does not carry over
     /// to another. The summary counts the same thing whatever the slot.
     pub fn summary(&self) -> bool {
-        self.summary
+        self.layout.summary
     }
 
     /// The relation pairs the summary counts, in order: observed relation first, the pairs
     /// with the same relation on both sides left out without `summary_matched`.
     fn summary_pairs(&self) -> usize {
-        if self.summary_matched { RELATION_WIDTH * RELATION_WIDTH } else { RELATION_WIDTH * (RELATION_WIDTH - 1) }
+        if self.layout.summary_matched {
+            RELATION_WIDTH * RELATION_WIDTH
+        } else {
+            RELATION_WIDTH * (RELATION_WIDTH - 1)
+        }
     }
 
     /// The summary block index of a relation pair, `None` for a pair it does not count.
     fn summary_pair_index(&self, observed: usize, internal: usize) -> Option<usize> {
         let index = observed * RELATION_WIDTH + internal;
-        match (self.summary_matched, observed.cmp(&internal)) {
+        match (self.layout.summary_matched, observed.cmp(&internal)) {
             (true, _) => Some(index),
             (false, Ordering::Equal) => None,
             // The same-relation pairs before this one in the 4 × 4 order: one per earlier row,
@@ -462,16 +428,16 @@ impl PairEncoder {
     /// Width of the summary block: (relation pairs + attributes) · `max_objects`, or 0
     /// without it; see the module documentation.
     pub fn summary_width(&self) -> usize {
-        if !self.summary {
+        if !self.layout.summary {
             return 0;
         }
-        let differences = if self.summary_differences { self.vocabulary.attributes().len() } else { 0 };
+        let differences = if self.layout.summary_differences { self.vocabulary.attributes().len() } else { 0 };
         (self.summary_pairs() + differences) * self.max_objects
     }
 
     /// Width of a slot's comparison block: 1 + attributes, or 0 without comparisons.
     pub fn comparison_width(&self) -> usize {
-        if self.comparisons { 1 + self.vocabulary.attributes().len() } else { 0 }
+        if self.layout.comparisons { 1 + self.vocabulary.attributes().len() } else { 0 }
     }
 
     /// The feature vocabulary.
@@ -491,7 +457,7 @@ impl PairEncoder {
 
     /// Width of one slot: observed block then internal block.
     pub fn slot_width(&self) -> usize {
-        if self.per_slot { 2 * self.object_width() + self.comparison_width() } else { 0 }
+        if self.layout.per_slot { 2 * self.object_width() + self.comparison_width() } else { 0 }
     }
 
     /// Width of the whole input vector.
@@ -591,11 +557,11 @@ impl PairEncoder {
 
     /// Calls `set_one` with the index of every entry that is 1; all others stay 0.
     fn write_slots(&self, slots: &[Slot<'_>], mut set_one: impl FnMut(usize)) {
-        let per_slot = if self.per_slot { slots } else { &[] };
+        let per_slot = if self.layout.per_slot { slots } else { &[] };
         for (slot_idx, slot) in per_slot.iter().enumerate() {
             self.write_side(self.observed_offset(slot_idx), slot.observed, &mut set_one);
             self.write_side(self.internal_offset(slot_idx), slot.internal, &mut set_one);
-            if let (true, Some(o), Some(i)) = (self.comparisons, slot.observed, slot.internal) {
+            if let (true, Some(o), Some(i)) = (self.layout.comparisons, slot.observed, slot.internal) {
                 let offset = self.internal_offset(slot_idx) + self.object_width();
                 if o.relation == i.relation {
                     set_one(offset);
@@ -608,7 +574,7 @@ impl PairEncoder {
                 }
             }
         }
-        if self.summary {
+        if self.layout.summary {
             self.write_summary(slots, &mut set_one);
         }
     }
@@ -616,7 +582,7 @@ impl PairEncoder {
     /// The summary block: thermometer counts of relation pairs and attribute differences.
     fn write_summary(&self, slots: &[Slot<'_>], set_one: &mut impl FnMut(usize)) {
         let start = self.max_objects * self.slot_width();
-        let attributes = if self.summary_differences { self.vocabulary.attributes() } else { &[] };
+        let attributes = if self.layout.summary_differences { self.vocabulary.attributes() } else { &[] };
         let mut pairs = vec![0usize; self.summary_pairs()];
         let mut differences = vec![0usize; attributes.len()];
         for slot in slots {
