@@ -583,7 +583,9 @@ impl PairEncoder {
     fn write_summary(&self, slots: &[Slot<'_>], set_one: &mut impl FnMut(usize)) {
         let start = self.max_objects * self.slot_width();
         let attributes = if self.layout.summary_differences { self.vocabulary.attributes() } else { &[] };
-        let mut pairs = vec![0usize; self.summary_pairs()];
+        // On the stack: this runs for every state pair A* asks about.
+        let mut all_pairs = [0usize; RELATION_WIDTH * RELATION_WIDTH];
+        let pairs = &mut all_pairs[..self.summary_pairs()];
         let mut differences = vec![0usize; attributes.len()];
         for slot in slots {
             if let Some(index) = self.summary_pair_index(side_relation(slot.observed), side_relation(slot.internal)) {
