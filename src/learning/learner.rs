@@ -487,12 +487,11 @@ impl Learner {
             }
             return Ok(DerivationOutcome::KnownFailure);
         }
-        let gain = self.learned.get(&task.id).map_or(0.0, |best| reward - best.reward);
+        let mut run = self.improvement_run(&task.id, reward);
         self.adopt_candidate(task, reward, path);
         if count {
             self.counters.improvements += 1;
         }
-        let mut run = ImprovementRun::new(&task.id, gain);
         match self.derivation_round(&mut run)? {
             Some(true) => {
                 self.counters.verified += 1;
@@ -639,9 +638,9 @@ impl Learner {
             outcome.improved = true;
             self.counters.improvements += 1;
             let previous = self.learned.get(&task.id).cloned();
+            let run = self.improvement_run(&task.id, explored_reward);
             self.remember(task, explored_reward, &explored);
-            let gain = previous.as_ref().map_or(0.0, |p| explored_reward - p.reward);
-            outcome.verified = self.improve(ImprovementRun::new(&task.id, gain))?;
+            outcome.verified = self.improve(run)?;
             tracing::debug!(
                 task = %task.id,
                 expected_reward,
@@ -660,6 +659,12 @@ impl Learner {
             }
         }
         Ok(outcome)
+    }
+
+    /// The start of learning a policy that earns `reward` for a task, before it is recorded
+    /// as the task's best: the gain is over the best recorded until now (0 without one).
+    fn improvement_run(&self, task_id: &str, reward: f64) -> ImprovementRun {
+        ImprovementRun::new(task_id, self.learned.get(task_id).map_or(0.0, |best| reward - best.reward))
     }
 
     fn remember(&mut self, task: &Task, reward: f64, plan: &Plan) {
@@ -843,23 +848,23 @@ impl Learner {
     /// tasks' gains), for no gain elsewhere.
     fn trade(&mut self, run: &ImprovementRun, failing: &[LostPolicy]) -> Result<bool, LearningError> {
         let mut loss = 0.0;
+        let mut paying = Vec::with_capacity(failing.len());
         for lost in failing {
             let Some(reward) = lost.reward else { return Ok(false) };
-            let best = self.learned[&lost.task_id].reward;
-            if lost.task_id == run.task_id || best > 1e-9 {
+            let learned = &self.learned[&lost.task_id];
+            if lost.task_id == run.task_id || learned.reward > 1e-9 {
                 return Ok(false);
             }
-            loss += best - reward;
+            loss += learned.reward - reward;
+            paying.push((learned.task.clone(), learned.reward, reward));
         }
         if loss + 1e-9 >= run.gain {
             return Ok(false);
         }
-        for lost in failing {
-            let learned = &self.learned[&lost.task_id];
-            let (task, best) = (learned.task.clone(), learned.reward);
-            self.lowered.entry(lost.task_id.clone()).or_insert(best);
+        for (task, best, reward) in paying {
+            self.lowered.entry(task.id.clone()).or_insert(best);
             let plan = self.policy(&task)?;
-            self.remember(&task, lost.reward.unwrap_or_default(), &plan);
+            self.remember(&task, reward, &plan);
         }
         self.counters.trades += 1;
         tracing::debug!(task = %run.task_id, gain = run.gain, loss, lost = failing.len(), "traded");
