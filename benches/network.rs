@@ -1,9 +1,10 @@
 //! The distance network at the size the household tasks need: forward passes per second
 //! (one state pair, and a successor set of 64 as A* asks for it) and SCG epochs per second on
-//! 5,000 examples, for an MLP (138 inputs = 2 sides × 3 objects × (4 + 8 + 11), 20 hidden
+//! 5,000 examples, for an MLP (288 inputs: the comparison bins of two attributes, 20 hidden
 //! units) and an RBF network with 20 centres; the MLP also on 1,000 examples, the size of an
-//! early curriculum step. The examples are real one-hot pair encodings (about 17 ones in 138),
-//! the sparsity that MLP training exploits.
+//! early curriculum step. The examples are real pair encodings of random three-object scenes
+//! (a few dozen ones in 288), the sparsity that MLP training exploits, and the targets are
+//! the hand-coded distance of each pair.
 //!
 //! `cargo bench --bench network`. Criterion's "thrpt" line is state pairs per second for the
 //! forward passes and epochs per second for training; medians are in
@@ -16,12 +17,12 @@ use nalgebra::DVector;
 use rand::{Rng, RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use imitate::distance::DistanceFunction;
+use imitate::distance::{DistanceFunction, HandCodedDistance};
 use imitate::network::{
     Dataset, DistanceNetwork, Mlp, Model, NoObserver, PairEncoder, Rbf, RbfConfig, Scg, ScgConfig, StopConditions,
     train,
 };
-use imitate::world::{Features, Observation, ObservedObject, Relation};
+use imitate::world::{Features, Relation, Scene, SceneObject};
 
 const N_EXAMPLES: usize = 5_000;
 const N_EXAMPLES_SMALL: usize = 1_000;
@@ -29,13 +30,13 @@ const N_HIDDEN: usize = 20;
 const BATCH: usize = 64;
 const EPOCHS_PER_ITERATION: u64 = 10;
 
-/// A random observation of up to three objects, with now and then a colour nobody declared.
-fn random_observation(rng: &mut impl Rng) -> Observation {
+/// A random scene of up to three objects, with now and then a colour nobody declared.
+fn random_scene(rng: &mut impl Rng) -> Scene {
     const COLORS: [&str; 8] = ["RED", "BLUE", "GREEN", "YELLOW", "BLACK", "BROWN", "WHITE", "PURPLE"];
     const TEXTURES: [&str; 5] = ["METAL", "PAPER", "COTTON", "WOOD", "GLASS"];
     let held = rng.random_range(0..4);
     let mut objects = Vec::new();
-    for (i, name) in ["bin", "toy", "trash"].into_iter().enumerate() {
+    for i in 0..3 {
         if rng.random_bool(0.1) {
             continue;
         }
@@ -50,43 +51,35 @@ fn random_observation(rng: &mut impl Rng) -> Observation {
             ("color", COLORS[rng.random_range(0..COLORS.len())]),
             ("texture", TEXTURES[rng.random_range(0..TEXTURES.len())]),
         ]);
-        objects.push(ObservedObject { name: name.to_owned(), features, relation });
+        objects.push(SceneObject { features, relation, initial: Some(Relation::Away) });
     }
-    Observation::new(objects)
+    Scene::new(objects)
 }
 
-/// `n_examples` encoded random state pairs; the target counts the entries in which the two
-/// sides differ, a distance an MLP of this size can learn.
+/// `n_examples` encoded random state pairs, each with its hand-coded distance as target.
 fn training_data(encoder: &PairEncoder, n_examples: usize, rng: &mut impl Rng) -> Dataset {
-    let observed = random_observation(rng);
-    let internals: Vec<Observation> = (0..n_examples).map(|_| random_observation(rng)).collect();
-    let refs: Vec<&Observation> = internals.iter().collect();
-    let inputs = encoder.encode_batch(&observed, &refs).expect("three objects fit three slots");
-    let half = encoder.object_width();
-    let targets = DVector::from_fn(n_examples, |row, _| {
-        (0..encoder.max_objects())
-            .map(|slot| {
-                let start = slot * encoder.slot_width();
-                (0..half).filter(|&k| (inputs[(row, start + k)] - inputs[(row, start + half + k)]).abs() > 0.5).count()
-            })
-            .sum::<usize>() as f64
-    });
+    let observed = random_scene(rng);
+    let internals: Vec<Scene> = (0..n_examples).map(|_| random_scene(rng)).collect();
+    let refs: Vec<&Scene> = internals.iter().collect();
+    let inputs = encoder.encode_batch(&observed, &refs);
+    let hand_coded = HandCodedDistance::new();
+    let targets = DVector::from_iterator(n_examples, refs.iter().map(|i| hand_coded.distance(&observed, i)));
     Dataset::new(inputs, targets).expect("finite examples")
 }
 
 fn networks(c: &mut Criterion) {
     let mut rng = ChaCha8Rng::seed_from_u64(1);
     let encoder = PairEncoder::default();
-    assert_eq!(encoder.width(), 138);
+    assert_eq!(encoder.width(), 288);
     let data = training_data(&encoder, N_EXAMPLES, &mut rng);
     let mlp = Mlp::new(encoder.width(), N_HIDDEN, &mut rng).expect("valid sizes");
     let rbf_config = RbfConfig { n_centres: N_HIDDEN, ..RbfConfig::default() };
     let rbf = Rbf::from_inputs(data.inputs(), &rbf_config, &mut rng).expect("valid sizes");
-    let models: [(&str, Model); 2] = [("mlp 138-20", mlp.into()), ("rbf 138-20", rbf.into())];
+    let models: [(&str, Model); 2] = [("mlp 288-20", mlp.into()), ("rbf 288-20", rbf.into())];
 
-    let observed = random_observation(&mut rng);
-    let successors: Vec<Observation> = (0..BATCH).map(|_| random_observation(&mut rng)).collect();
-    let successor_refs: Vec<&Observation> = successors.iter().collect();
+    let observed = random_scene(&mut rng);
+    let successors: Vec<Scene> = (0..BATCH).map(|_| random_scene(&mut rng)).collect();
+    let successor_refs: Vec<&Scene> = successors.iter().collect();
     // From a generator of its own, so that the data and weights above stay what they were
     // before this data set was added and older measurements remain comparable.
     let small_data = training_data(&encoder, N_EXAMPLES_SMALL, &mut ChaCha8Rng::seed_from_u64(2));

@@ -10,8 +10,8 @@
 //! * Pushing the toy into the corner: the demonstrator pushes, the imitator must grab, move
 //!   and drop. Per-pair exploration noise almost never proposes that sequence; weighing each
 //!   observed state's distances by its own factor does. Where a second object stands beside
-//!   the toy (simple-14) the default input cannot tell two pairs of the push apart, which is
-//!   why that instance is never learned.
+//!   the toy (simple-14) the previous release's input could not tell two pairs of the push
+//!   apart; today's can.
 
 use imitate::learning::{Learner, LearningConfig};
 use imitate::task::Task;
@@ -146,10 +146,9 @@ fn weighing_the_observed_states_finds_and_keeps_the_push_that_per_pair_noise_mis
 }
 
 #[test]
-fn the_default_input_cannot_tell_simple_14s_carried_toy_from_its_grabbed_toy() {
-    use imitate::network::PairEncoder;
+fn the_input_tells_simple_14s_carried_toy_from_its_grabbed_toy() {
     use imitate::planner::{Imitation, StatePairSpace};
-    use imitate::world::{NamedAction, Observation, WorldState};
+    use imitate::world::{NamedAction, WorldState};
     let task = Catalog::builtin().get("simple-14").expect("catalog task").clone();
     let agent = AgentSpec::imitator();
     let imitation = Imitation::new(&task, &agent).expect("imitable");
@@ -163,15 +162,12 @@ fn the_default_input_cannot_tell_simple_14s_carried_toy_from_its_grabbed_toy() {
     };
     let grabbed = after(&space.start(), r#"{"grab": "Toy"}"#);
     let carried = after(&grabbed, r#"{"move": "ToyCorner"}"#);
-    let observed = task.demonstration.states();
-    let encode = |encoder: &PairEncoder, j: usize, state: &WorldState| {
-        encoder.encode(&observed[j], &Observation::of(env, state)).expect("three objects fit")
-    };
+    let observed = task.demonstration.scenes();
+    let encoder = LearningConfig::default().encoder().expect("valid");
+    let encode = |j: usize, state: &WorldState| encoder.encode(&observed[j], &task.internal_scene(state));
     // Carried to the corner but matched to the first observed state, and just grabbed but
-    // matched to the last: the same changed pairs, ObjA's and the corner's swapped. A* on any
-    // distance then finds grab alone 11 cheaper than grab, move and drop.
-    let default = LearningConfig::default().encoder().expect("valid");
-    assert_eq!(encode(&default, 0, &carried), encode(&default, 1, &grabbed));
-    let per_slot = LearningConfig { per_slot: true, ..LearningConfig::default() }.encoder().expect("valid");
-    assert_ne!(encode(&per_slot, 0, &carried), encode(&per_slot, 1, &grabbed), "per-slot blocks tell them apart");
+    // matched to the last: the previous release's input (relation pairs of the objects
+    // named alike) encoded the two alike, so A* on any distance found grab alone 11 cheaper
+    // than grab, move and drop. Comparing every object with every other tells them apart.
+    assert_ne!(encode(0, &carried), encode(1, &grabbed));
 }

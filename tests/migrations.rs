@@ -1,11 +1,13 @@
 //! The migrations on a real SQLite file: a learner stored before a learning option existed
-//! keeps the behaviour it was created with, rather than picking up today's default.
+//! keeps the behaviour it was created with, rather than picking up today's default, and a
+//! learner stored with options since retired still reads.
 
 use imitate::learning::LearningConfig;
 use imitate::storage::{Database, learners};
 use imitate::world::AgentSpec;
 
 const FIELDS_MIGRATION: &str = include_str!("../migrations/0002_learning_config_fields.sql");
+const RETIRED_MIGRATION: &str = include_str!("../migrations/0003_name_free_input.sql");
 
 #[tokio::test]
 async fn a_configuration_stored_before_an_option_existed_keeps_the_earlier_behaviour() {
@@ -19,10 +21,11 @@ async fn a_configuration_stored_before_an_option_existed_keeps_the_earlier_behav
     // The row as the first release wrote it: every option it knew, none added since.
     let mut stored = serde_json::to_value(LearningConfig::default()).expect("json");
     let stored_fields = stored.as_object_mut().expect("an object");
-    for added in ["summary", "per_slot", "trade", "summary_matched", "summary_differences", "observed_weight_spread"] {
+    for added in ["trade", "observed_weight_spread"] {
         stored_fields.remove(added).expect("a field of today's configuration");
     }
     stored_fields.insert("margin".into(), 4.0.into());
+    stored_fields.insert("max_objects".into(), 3.into());
     sqlx::query("UPDATE learners SET config = $1 WHERE id = $2")
         .bind(stored.to_string())
         .bind(old.id)
@@ -31,22 +34,17 @@ async fn a_configuration_stored_before_an_option_existed_keeps_the_earlier_behav
         .expect("update");
     tx.commit().await.expect("commit");
 
-    // The migration is what a database at version 1 runs when the server starts; running
-    // it once more here applies it to the row written above.
+    // The migrations are what a database at version 1 runs when the server starts; running
+    // them once more here applies them to the row written above.
     sqlx::raw_sql(FIELDS_MIGRATION).execute(db.pool()).await.expect("migration");
+    sqlx::raw_sql(RETIRED_MIGRATION).execute(db.pool()).await.expect("migration");
 
     let mut conn = db.pool().acquire().await.expect("connection");
     let old = learners::get(&mut conn, old.id).await.expect("read").expect("stored");
-    let earlier = LearningConfig {
-        summary: false,
-        per_slot: true,
-        trade: false,
-        summary_matched: true,
-        summary_differences: true,
-        observed_weight_spread: 0.0,
-        margin: 4.0,
-        ..LearningConfig::default()
-    };
+    // 0002 wrote the retired layout options (per-slot blocks, no summary) and 0003 removed
+    // them again with max_objects; the options still in use keep the earlier behaviour.
+    let earlier =
+        LearningConfig { trade: false, observed_weight_spread: 0.0, margin: 4.0, ..LearningConfig::default() };
     assert_eq!(old.config, earlier);
     let current_after = learners::get(&mut conn, current.id).await.expect("read").expect("stored");
     assert_eq!(current_after.config, LearningConfig::default(), "a full configuration is left as it is");

@@ -1,18 +1,27 @@
 //! The *hand-coded* baseline of §5.4: a distance written by someone who knows the training
 //! tasks, stated only in terms of features and relations.
 //!
-//! Objects are compared by name (the observed object with the internal object of the same
-//! name). An object counts as *recognised* when its features are equal on both sides, or
-//! equal once a [`FeatureWildcard`] lets an attribute be ignored, or when the two sides
-//! show the same feature pattern (the report's "as long as the objects in the internal
-//! state have the same color and texture": the futon and the sofa match each other on both
-//! sides, whatever the fabric). Then, per object:
+//! Nothing ties an observed object to an internal one but what they look like: the distance
+//! first decides which internal object each observed object stands for, then compares
+//! relations. Two objects *match exactly* when their features are equal, and *partially*
+//! when a [`FeatureWildcard`] lets an attribute be ignored, or when each has a twin on its
+//! own side (another object with the same features: the report's "as long as the objects in
+//! the internal state have the same color and texture", which pairs the futon and the sofa
+//! that match each other on both sides, whatever the fabric). The correspondence is the
+//! assignment (each object used at most once, some left over where the sides differ in
+//! number) that matches best as a whole: exact matches before partial ones before none,
+//! then, among objects that look alike, pairs that started alike (the same relation in each
+//! side's first state: the futon that lay away from the agent, not the sofa next to it),
+//! and among equally good assignments the one that costs least below. Matching all objects
+//! at once is what finds the toy in DESIGN.md's worked case: the distractor and the corner
+//! match exactly, so the toy is the remaining PLASTIC object, whatever colour it has now.
+//! Then, per object:
 //!
-//! * recognised, same relation: 0;
-//! * recognised, HELD where the demonstrator had it NEXT while a [`CarryRule`] applies: a
+//! * matched, same relation: 0;
+//! * matched, HELD where the demonstrator had it NEXT while a [`CarryRule`] applies: a
 //!   small cost, and the relations of the other objects are not counted while it is carried;
 //!   this is how the report lets the imitator replace PUSH by grab, move and drop;
-//! * recognised, different relation; present on one side only; or not recognised: the
+//! * matched, different relation; left over on one side; or paired without any match: the
 //!   mismatch cost.
 //!
 //! The default rules are the report's: with a trash bin (BLACK/PLASTIC) around, a GREEN
@@ -22,7 +31,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::DistanceFunction;
-use crate::world::{FeatureMatch, Observation, ObservedObject, Relation};
+use crate::world::{FeatureMatch, Relation, Scene, SceneObject};
 
 /// "When an object like `when_present` is around, objects like `subject` match whatever
 /// their `ignore` attributes are."
@@ -58,7 +67,8 @@ pub struct HandCodedRules {
     pub wildcards: Vec<FeatureWildcard>,
     /// When carrying may stand in for pushing.
     pub carry: Vec<CarryRule>,
-    /// Whether objects whose feature pattern matches across the sides are recognised.
+    /// Whether objects that have a twin on their side (the same features) match partially
+    /// objects with a twin on the other side.
     pub feature_patterns: bool,
 }
 
@@ -93,6 +103,66 @@ pub struct HandCodedDistance {
     rules: HandCodedRules,
 }
 
+/// How well an observed object's features and an internal one's match, best first.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+enum Match {
+    Exact,
+    Partial,
+    None,
+}
+
+/// How well a pair matches as a whole, lower being better: features first, then (among
+/// objects that look alike) whether they started alike. An object left without a partner
+/// ranks between a partial match and none, so that two objects that do not match at all are
+/// paired (one mismatch) rather than both left over (two).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct Quality {
+    features: Match,
+    rank: u32,
+}
+
+const LEFT_OVER_RANK: u32 = 4;
+
+impl Quality {
+    fn of(features: Match, o: &SceneObject, i: &SceneObject) -> Self {
+        let started_apart = matches!((o.initial, i.initial), (Some(a), Some(b)) if a != b);
+        let level = match features {
+            Match::Exact => 0,
+            Match::Partial => 2,
+            Match::None => 6,
+        };
+        Self { features, rank: level + u32::from(started_apart) }
+    }
+}
+
+/// An assignment's quality: how well it matches (lower is better), then what it costs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Value {
+    rank: u32,
+    cost: f64,
+}
+
+impl Value {
+    fn plus(self, rank: u32, cost: f64) -> Self {
+        Self { rank: self.rank + rank, cost: self.cost + cost }
+    }
+
+    fn better_than(self, other: Option<Value>) -> bool {
+        other.is_none_or(|o| self.rank < o.rank || (self.rank == o.rank && self.cost < o.cost))
+    }
+}
+
+/// Scenes with more internal objects than this are matched greedily: the exact assignment
+/// is a search over subsets of them. The service allows 8.
+const MAX_EXACT_OBJECTS: usize = 12;
+
+/// Whether the carry rule is being applied to an assignment.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Mode {
+    Relations,
+    Carrying,
+}
+
 impl HandCodedDistance {
     /// A hand-coded distance with the report's rules.
     pub fn new() -> Self {
@@ -104,19 +174,21 @@ impl HandCodedDistance {
         Self { rules }
     }
 
-    fn around(pattern: &FeatureMatch, observed: &Observation, internal: &Observation) -> bool {
+    fn around(pattern: &FeatureMatch, observed: &Scene, internal: &Scene) -> bool {
         observed.objects().iter().chain(internal.objects()).any(|o| pattern.matches(&o.features))
     }
 
-    fn recognised(
-        &self,
-        o: &ObservedObject,
-        i: &ObservedObject,
-        observed: &Observation,
-        internal: &Observation,
-    ) -> bool {
+    fn has_twin(object: &SceneObject, scene: &Scene) -> bool {
+        scene.objects().iter().filter(|other| other.features == object.features).count() > 1
+    }
+
+    fn quality(&self, o: &SceneObject, i: &SceneObject, observed: &Scene, internal: &Scene) -> Quality {
+        Quality::of(self.features_match(o, i, observed, internal), o, i)
+    }
+
+    fn features_match(&self, o: &SceneObject, i: &SceneObject, observed: &Scene, internal: &Scene) -> Match {
         if o.features == i.features {
-            return true;
+            return Match::Exact;
         }
         let wildcard = self.rules.wildcards.iter().any(|w| {
             w.subject.matches(&o.features)
@@ -124,19 +196,12 @@ impl HandCodedDistance {
                 && Self::around(&w.when_present, observed, internal)
                 && o.features.equal_except(&i.features, &w.ignore.iter().map(String::as_str).collect::<Vec<_>>())
         });
-        if wildcard {
-            return true;
-        }
-        self.rules.feature_patterns
-            && observed.objects().iter().any(|other_o| {
-                other_o.name != o.name
-                    && other_o.features == o.features
-                    && internal.get(&other_o.name).is_some_and(|other_i| other_i.features == i.features)
-            })
+        let twins = self.rules.feature_patterns && Self::has_twin(o, observed) && Self::has_twin(i, internal);
+        if wildcard || twins { Match::Partial } else { Match::None }
     }
 
     /// The carry rule that lets `i` be held where `o` was NEXT, if one applies.
-    fn carrying(&self, o: &ObservedObject, i: &ObservedObject, observed: &Observation) -> Option<&CarryRule> {
+    fn carrying(&self, o: &SceneObject, i: &SceneObject, observed: &Scene) -> Option<&CarryRule> {
         if o.relation != Relation::Next || i.relation != Relation::Held {
             return None;
         }
@@ -145,6 +210,98 @@ impl HandCodedDistance {
                 && observed.objects().iter().any(|p| p.relation == Relation::Away && rule.place.matches(&p.features))
         })
     }
+
+    /// The cost of pairing `o` with `i`, and whether the pair is carried.
+    fn pair_cost(
+        &self,
+        mode: Mode,
+        quality: Quality,
+        o: &SceneObject,
+        i: &SceneObject,
+        observed: &Scene,
+    ) -> (f64, bool) {
+        if quality.features == Match::None {
+            return (self.rules.mismatch, false);
+        }
+        match mode {
+            Mode::Relations if o.relation == i.relation => (0.0, false),
+            Mode::Relations => (self.rules.mismatch, false),
+            // Carrying stands for the whole push: the demonstrator walks with the object,
+            // so where the other objects are relative to the agent is not counted.
+            Mode::Carrying => self.carrying(o, i, observed).map_or((0.0, false), |rule| (rule.cost, true)),
+        }
+    }
+
+    /// The best assignment's value in one mode (`None` in carrying mode when no pair of
+    /// the best assignments can be carried), exactly: dynamic programming over the observed
+    /// objects in turn and the set of internal objects taken so far.
+    fn best_assignment(
+        &self,
+        mode: Mode,
+        quality: &[Vec<Quality>],
+        observed: &Scene,
+        internal: &Scene,
+    ) -> Option<Value> {
+        let (os, is) = (observed.objects(), internal.objects());
+        let mismatch = self.rules.mismatch;
+        let states = 1usize << is.len();
+        // best[mask][carried]
+        let mut best: Vec<[Option<Value>; 2]> = vec![[None, None]; states];
+        best[0][0] = Some(Value { rank: 0, cost: 0.0 });
+        for (k, o) in os.iter().enumerate() {
+            let mut next: Vec<[Option<Value>; 2]> = vec![[None, None]; states];
+            for mask in 0..states {
+                for carried in 0..2 {
+                    let Some(value) = best[mask][carried] else { continue };
+                    let mut offer = |mask: usize, carried: usize, v: Value| {
+                        if v.better_than(next[mask][carried]) {
+                            next[mask][carried] = Some(v);
+                        }
+                    };
+                    offer(mask, carried, value.plus(LEFT_OVER_RANK, mismatch));
+                    for (j, i) in is.iter().enumerate() {
+                        if mask & (1 << j) != 0 {
+                            continue;
+                        }
+                        let (cost, carries) = self.pair_cost(mode, quality[k][j], o, i, observed);
+                        offer(mask | (1 << j), carried | usize::from(carries), value.plus(quality[k][j].rank, cost));
+                    }
+                }
+            }
+            best = next;
+        }
+        let mut answer: Option<Value> = None;
+        for (mask, values) in best.iter().enumerate() {
+            let left = (is.len() - mask.count_ones() as usize) as u32;
+            let carried = if mode == Mode::Carrying { &values[1..] } else { &values[..] };
+            for value in carried.iter().flatten() {
+                let v =
+                    Value { rank: value.rank + left * LEFT_OVER_RANK, cost: value.cost + mismatch * f64::from(left) };
+                if v.better_than(answer) {
+                    answer = Some(v);
+                }
+            }
+        }
+        answer
+    }
+
+    /// For scenes too large for the exact search: each observed object in turn takes the
+    /// best-matching internal object still free.
+    fn greedy_assignment(&self, quality: &[Vec<Quality>], observed: &Scene, internal: &Scene) -> f64 {
+        let mut taken = vec![false; internal.len()];
+        let mut cost = 0.0;
+        for (k, o) in observed.objects().iter().enumerate() {
+            let partner = (0..internal.len()).filter(|&j| !taken[j]).min_by_key(|&j| quality[k][j].rank);
+            match partner {
+                Some(j) => {
+                    taken[j] = true;
+                    cost += self.pair_cost(Mode::Relations, quality[k][j], o, &internal.objects()[j], observed).0;
+                }
+                None => cost += self.rules.mismatch,
+            }
+        }
+        cost + self.rules.mismatch * taken.iter().filter(|t| !**t).count() as f64
+    }
 }
 
 impl DistanceFunction for HandCodedDistance {
@@ -152,32 +309,24 @@ impl DistanceFunction for HandCodedDistance {
         "hand-coded"
     }
 
-    fn distance(&self, observed: &Observation, internal: &Observation) -> f64 {
-        let rule_carried = observed.objects().iter().find_map(|o| {
-            let i = internal.get(&o.name)?;
-            self.carrying(o, i, observed).filter(|_| self.recognised(o, i, observed, internal)).map(|r| (o, r))
-        });
-        let mut total = 0.0;
-        for o in observed.objects() {
-            let Some(i) = internal.get(&o.name) else {
-                total += self.rules.mismatch;
-                continue;
-            };
-            if !self.recognised(o, i, observed, internal) {
-                total += self.rules.mismatch;
-            } else if o.relation == i.relation {
-            } else if let Some((carried, rule)) = rule_carried {
-                // Carrying stands for the whole push: the demonstrator walks with the object,
-                // so where the other objects are relative to the agent is not counted.
-                if carried.name == o.name {
-                    total += rule.cost;
-                }
-            } else {
-                total += self.rules.mismatch;
-            }
+    fn distance(&self, observed: &Scene, internal: &Scene) -> f64 {
+        let quality: Vec<Vec<Quality>> = observed
+            .objects()
+            .iter()
+            .map(|o| internal.objects().iter().map(|i| self.quality(o, i, observed, internal)).collect())
+            .collect();
+        if internal.len() > MAX_EXACT_OBJECTS {
+            return self.greedy_assignment(&quality, observed, internal);
         }
-        let only_internal = internal.objects().iter().filter(|i| observed.get(&i.name).is_none()).count();
-        total + self.rules.mismatch * only_internal as f64
+        let relations = self.best_assignment(Mode::Relations, &quality, observed, internal);
+        let carrying = self.best_assignment(Mode::Carrying, &quality, observed, internal);
+        let best = match (relations, carrying) {
+            (Some(r), Some(c)) if c.better_than(Some(r)) => c,
+            (Some(r), _) => r,
+            (None, Some(c)) => c,
+            (None, None) => return 0.0,
+        };
+        best.cost
     }
 }
 
@@ -186,13 +335,18 @@ impl DistanceFunction for HandCodedDistance {
 mod tests {
     use super::*;
     use crate::task::catalog::Catalog;
+    use crate::world::Features;
+
+    fn object(color: &str, texture: &str, relation: Relation) -> SceneObject {
+        SceneObject { features: Features::new([("color", color), ("texture", texture)]), relation, initial: None }
+    }
 
     #[test]
     fn a_state_is_at_distance_zero_from_itself() {
         let d = HandCodedDistance::new();
         for task in Catalog::builtin().tasks() {
-            for state in task.demonstration.states() {
-                assert_eq!(d.distance(state, state), 0.0, "{}: {state}", task.id);
+            for state in task.demonstration.scenes() {
+                assert_eq!(d.distance(&state, &state), 0.0, "{}: {state}", task.id);
             }
         }
     }
@@ -203,15 +357,80 @@ mod tests {
         let catalog = Catalog::builtin();
         let paper = catalog.get("trash-paper").expect("in catalog");
         let cotton = catalog.get("eval-trash-cotton").expect("in catalog");
-        let observed = &paper.demonstration.states()[1];
-        let internal = Observation::of(&cotton.environment, cotton.environment.start());
-        // NEXT ObjA observed against all AWAY: ObjA's relation differs.
-        assert_eq!(d.distance(observed, &internal), 20.0);
+        let demo = paper.demonstration.scenes();
+        let internal = cotton.internal_scene(cotton.environment.start());
+        // NEXT trash observed against all AWAY: the trash's relation differs.
+        assert_eq!(d.distance(&demo[1], &internal), 20.0);
 
         let no_bin = HandCodedDistance::with_rules(HandCodedRules { wildcards: vec![], ..HandCodedRules::default() });
-        // Not recognised: the same mismatch whatever ObjA's relation, so the policy ignores it.
-        assert_eq!(no_bin.distance(observed, &internal), 20.0);
-        assert_eq!(no_bin.distance(&paper.demonstration.states()[0], &internal), 20.0);
-        assert_eq!(d.distance(&paper.demonstration.states()[0], &internal), 0.0);
+        // Not recognised: the same mismatch whatever its relation, so the policy ignores it.
+        assert_eq!(no_bin.distance(&demo[1], &internal), 20.0);
+        assert_eq!(no_bin.distance(&demo[0], &internal), 20.0);
+        assert_eq!(d.distance(&demo[0], &internal), 0.0);
+    }
+
+    #[test]
+    fn the_toy_is_the_plastic_object_left_once_the_others_match_exactly() {
+        use Relation::*;
+        // DESIGN.md's worked case: the demonstrator is next to the BLUE toy; the imitator's
+        // toy is BROWN, like the corner, and a GREEN/PLASTIC distractor is on both sides.
+        let observed = Scene::new(vec![
+            object("BLUE", "PLASTIC", Next),
+            object("GREEN", "PLASTIC", Away),
+            object("BROWN", "WOOD", Away),
+        ]);
+        let next_to_toy = Scene::new(vec![
+            object("BROWN", "PLASTIC", Next),
+            object("GREEN", "PLASTIC", Away),
+            object("BROWN", "WOOD", Away),
+        ]);
+        let next_to_distractor = Scene::new(vec![
+            object("BROWN", "PLASTIC", Away),
+            object("GREEN", "PLASTIC", Next),
+            object("BROWN", "WOOD", Away),
+        ]);
+        let d = HandCodedDistance::new();
+        assert_eq!(d.distance(&observed, &next_to_toy), 0.0);
+        // Pairing the toy with the distractor would make this 0 too; the whole assignment
+        // keeps the distractor with the distractor.
+        assert_eq!(d.distance(&observed, &next_to_distractor), 40.0);
+    }
+
+    #[test]
+    fn the_green_object_is_the_trash_whichever_the_world_lists_first() {
+        use Relation::*;
+        let observed = Scene::new(vec![
+            object("GREEN", "PAPER", Held),
+            object("RED", "PAPER", Away),
+            object("BLACK", "PLASTIC", Next),
+        ]);
+        let holding_green = Scene::new(vec![
+            object("RED", "PAPER", Away),
+            object("BLACK", "PLASTIC", Next),
+            object("GREEN", "COTTON", Held),
+        ]);
+        let holding_red = Scene::new(vec![
+            object("RED", "PAPER", Held),
+            object("GREEN", "COTTON", Away),
+            object("BLACK", "PLASTIC", Next),
+        ]);
+        let d = HandCodedDistance::new();
+        assert_eq!(d.distance(&observed, &holding_green), 0.0);
+        assert_eq!(d.distance(&observed, &holding_red), 40.0);
+    }
+
+    #[test]
+    fn left_over_objects_cost_a_mismatch_each() {
+        use Relation::*;
+        let observed = Scene::new(vec![object("GREEN", "PAPER", Held), object("BLACK", "PLASTIC", Next)]);
+        let gone = Scene::new(vec![object("BLACK", "PLASTIC", Next)]);
+        let extra = Scene::new(vec![
+            object("GREEN", "PAPER", Held),
+            object("BLACK", "PLASTIC", Next),
+            object("WHITE", "COTTON", Away),
+        ]);
+        let d = HandCodedDistance::new();
+        assert_eq!(d.distance(&observed, &gone), 20.0);
+        assert_eq!(d.distance(&observed, &extra), 20.0);
     }
 }

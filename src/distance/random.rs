@@ -1,7 +1,7 @@
 //! The *random* baseline of §5.4: a fixed random value per state pair.
 
 use super::DistanceFunction;
-use crate::world::Observation;
+use crate::world::Scene;
 
 /// A distance that knows nothing about the task: every state pair gets a value drawn once,
 /// uniformly from `[0, max)`, by hashing the seed and the pair. The same seed and pair give
@@ -32,9 +32,8 @@ impl Fnv {
         }
     }
 
-    fn write_observation(&mut self, observation: &Observation) {
-        for object in observation.objects() {
-            self.write(object.name.as_bytes());
+    fn write_scene(&mut self, scene: &Scene) {
+        for object in scene.objects() {
             self.write(&[0xfe]);
             for (attribute, value) in object.features.iter() {
                 self.write(attribute.as_bytes());
@@ -59,12 +58,12 @@ impl DistanceFunction for RandomDistance {
         "random"
     }
 
-    fn distance(&self, observed: &Observation, internal: &Observation) -> f64 {
+    fn distance(&self, observed: &Scene, internal: &Scene) -> f64 {
         let mut h = Fnv(0xcbf2_9ce4_8422_2325);
         h.write(&self.seed.to_le_bytes());
-        h.write_observation(observed);
+        h.write_scene(observed);
         h.write(&[0xaa, 0x55]);
-        h.write_observation(internal);
+        h.write_scene(internal);
         let unit = (mix(h.0) >> 11) as f64 / (1u64 << 53) as f64;
         unit * self.max
     }
@@ -78,7 +77,7 @@ mod tests {
     #[test]
     fn values_are_fixed_per_pair_and_seed_and_in_range() {
         let task = Catalog::builtin().get("trash-paper").expect("in catalog");
-        let states = task.demonstration.states();
+        let states = &task.demonstration.scenes();
         let d = RandomDistance::new(7);
         let first = d.distance(&states[0], &states[1]);
         assert_eq!(first.to_bits(), RandomDistance::new(7).distance(&states[0], &states[1]).to_bits());

@@ -3,7 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::exploration::{Exploration, SigmaSchedule};
-use crate::network::{EncodingError, FeatureVocabulary, Layout, PairEncoder};
+use crate::network::{EncodingError, FeatureVocabulary, PairEncoder};
 use crate::planner::PlannerConfig;
 
 /// The hyper-parameters of one learner (Table 4.1 and §4.4–4.6 of the report).
@@ -43,29 +43,9 @@ pub struct LearningConfig {
     pub patience: usize,
     /// The training error (MSE) at which retraining stops early.
     pub training_goal: f64,
-    /// The features the network distinguishes; others fall into `other`.
+    /// The features of objects: the network compares the objects of the two sides on each
+    /// of these attributes (at most four), whatever their values.
     pub vocabulary: FeatureVocabulary,
-    /// Object slots of the network's input.
-    pub max_objects: usize,
-    /// Whether the network's input has comparison blocks (same relation, same feature value
-    /// on both sides) after each object slot. Off by default until a full comparison: with
-    /// 300-step windows, 4 runs of cases 1 and 2 gave 0.49 with and 0.61 without on the `new`
-    /// group, and 4 runs of all three cases gave 0.56 with and 0.52 without (within noise).
-    pub comparisons: bool,
-    /// Whether the network's input ends with the summary block (relation pairs, and unless
-    /// `summary_differences` is off attribute differences, counted over all objects,
-    /// whatever their slot).
-    pub summary: bool,
-    /// Whether the network's input has the per-slot blocks (off by default); off, the input
-    /// is the summary block alone.
-    pub per_slot: bool,
-    /// Whether the summary also counts the objects in the same relation on both sides
-    /// (see [`crate::network::Layout`]). Such objects are matched: counting them only says
-    /// how many the world has, and a world that had disposed of one object looked new.
-    pub summary_matched: bool,
-    /// Whether the summary ends with per-attribute difference counts. Off, the summary sees
-    /// no feature; with `per_slot` off too (the default), neither does the network.
-    pub summary_differences: bool,
     /// Whether an improvement whose verification makes no progress may be accepted when the
     /// only policies it costs are ones that earned nothing (a best of at most 0), and they
     /// lose less reward, together, than it gains: those tasks' bests then become what the
@@ -179,12 +159,6 @@ impl Default for LearningConfig {
             patience: 5,
             training_goal: 1e-4,
             vocabulary: FeatureVocabulary::report(),
-            max_objects: 3,
-            comparisons: false,
-            summary: true,
-            per_slot: false,
-            summary_matched: false,
-            summary_differences: false,
             trade: true,
             node_budget: PlannerConfig::default().node_budget,
         }
@@ -229,7 +203,6 @@ impl LearningConfig {
         range("patience", "≥ 1", self.patience, self.patience >= 1)?;
         let goal = self.training_goal;
         range("training_goal", "a finite number ≥ 0", goal, goal.is_finite() && goal >= 0.0)?;
-        range("max_objects", "≥ 1", self.max_objects, self.max_objects >= 1)?;
         range("node_budget", "≥ 1", self.node_budget, self.node_budget >= 1)?;
         self.encoder()?;
         Ok(())
@@ -237,14 +210,7 @@ impl LearningConfig {
 
     /// The state-pair encoder the network uses.
     pub fn encoder(&self) -> Result<PairEncoder, EncodingError> {
-        let layout = Layout {
-            per_slot: self.per_slot,
-            comparisons: self.comparisons,
-            summary: self.summary,
-            summary_matched: self.summary_matched,
-            summary_differences: self.summary_differences,
-        };
-        PairEncoder::with_layout(self.vocabulary.clone(), self.max_objects, layout)
+        PairEncoder::new(&self.vocabulary)
     }
 
     /// The exploration after `steps` exploratory searches: σ by Eq. 4.6, λ decaying with it.

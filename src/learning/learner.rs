@@ -39,7 +39,7 @@ use crate::network::{
 use crate::planner::household::ObservedDistance;
 use crate::planner::{Imitation, ImitationError, Plan};
 use crate::task::{ExecuteError, Task};
-use crate::world::{Action, AgentSpec, Observation, WorldState};
+use crate::world::{Action, AgentSpec, WorldState};
 
 /// Why learning stopped with an error.
 #[derive(Debug, thiserror::Error)]
@@ -785,10 +785,10 @@ impl Learner {
             let derivation =
                 derive(&imitation.space(), &mut pairs, &[&current.search], &learned.path, &derivation_config)
                     .map_err(|source| ImitationError::Plan { task: id.clone(), source })?;
-            let demo = learned.task.demonstration.states();
+            let demo = learned.task.demonstration.scenes();
             for target in &derivation.targets {
-                let internal = Observation::of(&learned.task.environment, &target.pair.0);
-                let (input, _) = encoder.encode_truncating(&demo[target.pair.1], &internal);
+                let internal = learned.task.internal_scene(&target.pair.0);
+                let input = encoder.encode(&demo[target.pair.1], &internal);
                 self.targets.set(input.as_slice(), target.value, target.changed);
             }
         }

@@ -8,9 +8,9 @@
 //!
 //! ```json
 //! {
-//!   "encoding_version": 1,
-//!   "encoder": { "vocabulary": [{ "name": "color", "values": ["RED", "…"] }], "max_objects": 3 },
-//!   "model": { "kind": "mlp", "n_inputs": 138, "n_hidden": 20, "input_weights": [[…]], "…": "…" },
+//!   "encoding_version": 2,
+//!   "encoder": { "attributes": ["color", "texture"], "cap": 3 },
+//!   "model": { "kind": "mlp", "n_inputs": 207, "n_hidden": 20, "input_weights": [[…]], "…": "…" },
 //!   "stats": { "n_examples": 5000, "epochs": 500, "initial_error": 0.9, "final_error": 0.01, "stop_reason": "max_epochs" }
 //! }
 //! ```
@@ -32,7 +32,7 @@ use super::mlp::Mlp;
 use super::model::{Differentiable, Model, ModelError};
 use super::scg::{Observer, Scg, ScgConfig, StopConditions, StopReason, TrainingError, TrainingReport, train};
 use crate::distance::DistanceFunction;
-use crate::world::Observation;
+use crate::world::Scene;
 
 /// Stands in for a distance that came out NaN or infinite, which finite weights cannot
 /// produce: large enough to steer A* away, small enough that sums of a few stay finite.
@@ -56,7 +56,10 @@ pub enum NetworkError {
     #[error("the network file has no encoding_version")]
     MissingEncodingVersion,
     /// The file was written for another encoding version.
-    #[error("the network expects state-pair encoding version {found}, this program encodes version {expected}")]
+    #[error(
+        "the network was trained on state-pair encoding version {found}, and this program encodes version {expected}{}",
+        if *found == 1 { " (version 1 matched objects across the two sides by name; such a network cannot be used here: train a new one)" } else { "" }
+    )]
     EncodingVersion {
         /// The version in the file.
         found: u64,
@@ -199,9 +202,8 @@ impl SavedNetwork {
 /// matches it.
 ///
 /// Distances are the network's softplus output, so they are ≥ 0; with finite weights (which
-/// construction, loading and training guarantee) they are finite. A state pair with more
-/// objects than the encoder has slots is encoded by [`PairEncoder::encode_truncating`]'s
-/// rule, with a warning in the log, so the planner never sees a panic or an error.
+/// construction, loading and training guarantee) they are finite. The encoding has no object
+/// slots, so a state pair of any size is encoded.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(try_from = "SavedNetwork", into = "SavedNetwork")]
 pub struct DistanceNetwork {
@@ -304,22 +306,15 @@ impl DistanceFunction for DistanceNetwork {
         "network"
     }
 
-    fn distance(&self, observed: &Observation, internal: &Observation) -> f64 {
+    fn distance(&self, observed: &Scene, internal: &Scene) -> f64 {
         self.distances(observed, &[internal]).first().copied().unwrap_or(NON_FINITE_DISTANCE)
     }
 
-    fn distances(&self, observed: &Observation, internals: &[&Observation]) -> Vec<f64> {
+    fn distances(&self, observed: &Scene, internals: &[&Scene]) -> Vec<f64> {
         if internals.is_empty() {
             return Vec::new();
         }
-        let (inputs, dropped) = self.encoder.encode_batch_truncating(observed, internals);
-        if dropped > 0 {
-            tracing::warn!(
-                dropped,
-                max_objects = self.encoder.max_objects(),
-                "state pair has more objects than the encoder has slots; the last by name are ignored"
-            );
-        }
+        let inputs = self.encoder.encode_batch(observed, internals);
         self.model
             .predict(&inputs)
             .iter()
@@ -340,28 +335,29 @@ mod tests {
     use super::*;
     use crate::network::rbf::{Rbf, RbfConfig};
     use crate::network::scg::NoObserver;
-    use crate::world::{Features, ObservedObject, Relation};
+    use crate::world::{Features, Relation, SceneObject};
     use nalgebra::DMatrix;
 
-    fn object(name: &str, color: &str, relation: Relation) -> ObservedObject {
-        ObservedObject {
-            name: name.to_owned(),
-            features: Features::new([("color", color), ("texture", "PAPER")]),
-            relation,
-        }
+    fn scene(objects: &[(&str, Relation)]) -> Scene {
+        Scene::new(
+            objects
+                .iter()
+                .map(|(color, relation)| SceneObject {
+                    features: Features::new([("color", *color), ("texture", "PAPER")]),
+                    relation: *relation,
+                    initial: None,
+                })
+                .collect(),
+        )
     }
 
-    fn observation(objects: &[(&str, &str, Relation)]) -> Observation {
-        Observation::new(objects.iter().map(|(n, c, r)| object(n, c, *r)).collect())
-    }
-
-    fn successors() -> (Observation, Vec<Observation>) {
-        let observed = observation(&[("bin", "BLACK", Relation::Next), ("trash", "GREEN", Relation::Held)]);
+    fn successors() -> (Scene, Vec<Scene>) {
+        let observed = scene(&[("BLACK", Relation::Next), ("GREEN", Relation::Held)]);
         let internals = vec![
-            observation(&[("bin", "BLACK", Relation::Next), ("trash", "GREEN", Relation::Held)]),
-            observation(&[("bin", "BLACK", Relation::Away), ("trash", "GREEN", Relation::Next)]),
-            observation(&[("bin", "BLACK", Relation::Next)]),
-            observation(&[]),
+            scene(&[("BLACK", Relation::Next), ("GREEN", Relation::Held)]),
+            scene(&[("BLACK", Relation::Away), ("GREEN", Relation::Next)]),
+            scene(&[("BLACK", Relation::Next)]),
+            scene(&[]),
         ];
         (observed, internals)
     }
@@ -370,7 +366,7 @@ mod tests {
     fn batched_distances_equal_single_distances_and_are_non_negative() {
         let network = DistanceNetwork::mlp(PairEncoder::default(), 10, 1).expect("valid network");
         let (observed, internals) = successors();
-        let refs: Vec<&Observation> = internals.iter().collect();
+        let refs: Vec<&Scene> = internals.iter().collect();
         let batch = network.distances(&observed, &refs);
         assert_eq!(batch.len(), internals.len());
         for (internal, batched) in internals.iter().zip(&batch) {
@@ -386,8 +382,8 @@ mod tests {
     fn a_trained_network_learns_to_tell_matching_pairs_apart() {
         let mut network = DistanceNetwork::mlp(PairEncoder::default(), 8, 2).expect("valid network");
         let (observed, internals) = successors();
-        let refs: Vec<&Observation> = internals.iter().collect();
-        let inputs = network.encoder().encode_batch(&observed, &refs).expect("fits");
+        let refs: Vec<&Scene> = internals.iter().collect();
+        let inputs = network.encoder().encode_batch(&observed, &refs);
         let targets = nalgebra::DVector::from_column_slice(&[0.0, 5.0, 10.0, 20.0]);
         let data = Dataset::new(inputs, targets.clone()).expect("finite examples");
         let stop = StopConditions { max_epochs: 300, ..StopConditions::default() };
@@ -400,12 +396,22 @@ mod tests {
     }
 
     #[test]
-    fn more_objects_than_slots_does_not_panic() {
-        let encoder = PairEncoder::new(crate::network::FeatureVocabulary::report(), 1).expect("valid");
-        let network = DistanceNetwork::mlp(encoder, 4, 3).expect("valid network");
-        let (observed, internals) = successors();
-        let distance = network.distance(&observed, &internals[0]);
+    fn eight_objects_are_encoded_like_two() {
+        let network = DistanceNetwork::mlp(PairEncoder::default(), 4, 3).expect("valid network");
+        let colors = ["BLACK", "GREEN", "RED", "BLUE", "WHITE", "BROWN", "YELLOW", "PINK"];
+        let many: Vec<(&str, Relation)> = colors.iter().map(|c| (*c, Relation::Away)).collect();
+        let distance = network.distance(&scene(&many), &scene(&many[..7]));
         assert!(distance.is_finite() && distance >= 0.0);
+    }
+
+    #[test]
+    fn a_version_1_network_is_refused_with_a_reason() {
+        let json = DistanceNetwork::mlp(PairEncoder::default(), 3, 5).expect("valid network").to_json();
+        let mut value: serde_json::Value = serde_json::from_str(&json).expect("valid JSON");
+        value["encoding_version"] = serde_json::json!(1);
+        let error = DistanceNetwork::from_json(&value.to_string()).expect_err("version 1");
+        let message = error.to_string();
+        assert!(message.contains("version 1") && message.contains("by name"), "{message}");
     }
 
     #[test]
@@ -434,7 +440,7 @@ mod tests {
             matches!(error, NetworkError::EncodingVersion { found, expected } if found == u64::from(ENCODING_VERSION) + 1 && expected == ENCODING_VERSION),
             "{error}"
         );
-        assert!(error.to_string().contains("encoding version 2"), "{error}");
+        assert!(error.to_string().contains("encoding version 3"), "{error}");
         let mut missing: serde_json::Value = serde_json::from_str(&json).expect("valid JSON");
         missing.as_object_mut().expect("an object").remove("encoding_version");
         assert!(matches!(DistanceNetwork::from_json(&missing.to_string()), Err(NetworkError::MissingEncodingVersion)));
@@ -451,7 +457,7 @@ mod tests {
         .expect("valid");
         assert!(matches!(
             DistanceNetwork::new(PairEncoder::default(), rbf.clone().into()),
-            Err(NetworkError::Width { encoder: 138, model: 3 })
+            Err(NetworkError::Width { encoder: 288, model: 3 })
         ));
         let raw = SavedNetwork::new(None, rbf.into(), None).expect("no encoder to disagree with");
         let json = raw.to_json();

@@ -1,115 +1,65 @@
 //! The state-pair encoding: how an (observed state, internal state) pair becomes the input
 //! vector of a distance network.
 //!
-//! The network sees what a distance function may see (§5.1.1): each object's relation to the
-//! agent and its features, on both sides of the pair. Objects are tied across the two sides
-//! by name only; nothing in the encoding names an object's role in a task.
+//! The network sees what a distance function may see: two [`Scene`]s, each a set of objects
+//! with a relation to the agent and features, no names and no order (DESIGN.md,
+//! *Correspondence*). Which observed object an internal object stands for is not given; the
+//! input describes how the objects of the two sides *compare*, so that the network can learn
+//! which comparisons identify a part (the trash is the object whose colour equals the
+//! demonstrated trash's, whatever its texture), and so that what it learns does not depend
+//! on the feature values themselves: a texture never seen in training, or a value nobody
+//! declared, compares exactly as a known one does.
 //!
 //! # Layout (encoding version [`ENCODING_VERSION`])
 //!
-//! * **Object slots.** The union of the object names present in the observed and in the
-//!   internal observation, sorted by name, gives one slot per name. Slots are filled in that
-//!   order and the remaining slots up to [`PairEncoder::max_objects`] stay all zeros.
-//! * **Per slot**: the *observed* side's block, then the *internal* side's block, each
-//!   [`PairEncoder::object_width`] wide:
-//!   * relation one-hot `[NEXT, AWAY, HELD, ABSENT]`, where ABSENT means the object is present
-//!     on the other side only (it has been disposed of on this side);
-//!   * then, per vocabulary attribute in declared order, a one-hot over the attribute's
-//!     declared values followed by its `other` bucket, which takes every undeclared value.
+//! For two objects `a`, `b`, their *agreement* is the set of compared attributes (the
+//! vocabulary's, in declared order, at most [`MAX_ATTRIBUTES`]) on which both have a value
+//! and the values are equal, written as a bit mask `p` (bit `t` for attribute `t`); with `k`
+//! attributes there are `P = 2^k − 1` non-empty agreements. Relations are indexed NEXT 0,
+//! AWAY 1, HELD 2. The input counts, in *bins*:
 //!
-//!   An ABSENT side carries no features (its feature blocks are zeros): the features of the
-//!   object on the other side belong to that side's world, and copying them over would hide
-//!   the very differences the distance has to learn. An object without an attribute at all
-//!   also has zeros in that attribute's block, which keeps "no value" apart from "a value
-//!   nobody declared". Attributes outside the vocabulary are ignored.
-//! * **Index formula**, with `B = object_width() = 4 + Σ_a (values_a + 1)`: slot `s` starts at
-//!   `2·B·s`; its observed block at `2·B·s`, its internal block at `2·B·s + B`; the whole
-//!   vector is `2·B·max_objects` wide.
+//! 1. **across the pair**: for every observed object `o` and internal object `i` that
+//!    agree on something, the bin of (relation of `o`, relation of `i`, agreement, whether
+//!    they *started alike*: both have an initial relation, the same; see
+//!    [`crate::world::Scene`]): `18·P` bins, bin `2·((3·r_o + r_i)·P + p − 1) + s`;
+//! 2. **left without a partner**: per side (observed 0, internal 1) and relation, the objects
+//!    that agree on nothing with any object of the other side (the trash that has been
+//!    disposed of on one side only): 6 bins after the first block, `18·P + 3·side + r`;
+//! 3. **within each side**: for every two objects of one side that agree on something, the
+//!    bin of (side, their two relations unordered, agreement): the futon and the sofa whose
+//!    colour and texture are equal, both NEXT to the agent. Unordered relation pairs are
+//!    indexed NN 0, NA 1, NH 2, AA 3, AH 4, HH 5; bin `18·P + 6 + (6·side + pair)·P + p − 1`.
 //!
-//! With the report's vocabulary ([`FeatureVocabulary::report`]) `B = 4 + 8 + 11 = 23`:
+//! Each bin is written as a thermometer of [`PairEncoder::cap`] entries (entry `t` is 1 when
+//! the count exceeds `t`), so the input is `cap · (30·P + 6)` wide and every entry is 0 or 1:
+//! with the report's two attributes and a cap of 3, `3 · 96 = 288`. A count above the cap
+//! reads as the cap, which is how any number of objects fits the same input.
 //!
-//! | offset in a side block | meaning |
-//! | --- | --- |
-//! | 0, 1, 2, 3 | NEXT, AWAY, HELD, ABSENT |
-//! | 4 … 10 | color RED, BLUE, GREEN, YELLOW, BLACK, BROWN, WHITE |
-//! | 11 | color other |
-//! | 12 … 21 | texture METAL, GLASS, STONE, PAPER, PLASTIC, WOOD, COTTON, LEATHER, DENIM, TROPIC |
-//! | 22 | texture other |
-//!
-//! and with three slots the input is 138 wide: slot 0 observed 0–22, slot 0 internal 23–45,
-//! slot 1 observed 46–68, slot 1 internal 69–91, slot 2 observed 92–114, slot 2 internal
-//! 115–137. For example, index 23 + 6 = 29 is "the first object (by name) is GREEN in the
-//! internal state".
-//!
-//! # More objects than slots
-//!
-//! [`PairEncoder::encode`] refuses a pair with more names than slots
-//! ([`EncodingError::TooManyObjects`]). [`PairEncoder::encode_truncating`] instead keeps the
-//! first `max_objects` names in name order and drops the rest; the distance network uses it so
-//! that A* never fails on an unexpectedly large world, and it logs a warning when it drops
-//! objects.
-//!
-//! # Comparison blocks
-//!
-//! An encoder whose [`Layout`] has `comparisons` appends to every slot, after the
-//! internal block, `1 + attributes` entries: 1 when the object is present on both sides with
-//! the same relation, then per attribute 1 when both sides have the same value. Slot width is
-//! then `2·B + 1 + attributes` (49 with the report's vocabulary, 147 for three slots). Saved
-//! encoders without the flag have the layout above, unchanged.
-//!
-//! # Summary block
-//!
-//! An encoder whose [`Layout`] has `summary` appends one block after the last slot that
-//! does not depend on which slot an object fills:
-//!
-//! * for each pair (observed relation, internal relation) of `[NEXT, AWAY, HELD, ABSENT]`,
-//!   observed first, `max_objects` entries counting the objects with that pair as a
-//!   thermometer (the first `c` entries are 1 for `c` objects): 16 · `max_objects` entries;
-//! * then per attribute, `max_objects` entries counting, as a thermometer, the objects
-//!   present on both sides whose value of that attribute differs (or is missing on one
-//!   side only).
-//!
-//! With the report's vocabulary and three slots it is 16 · 3 + 2 · 3 = 54 wide. Every entry
-//! stays 0 or 1, so a pair is still identified by the indices that are 1.
-//!
-//! Two options narrow the summary ([`Layout`]):
-//!
-//! * without `summary_matched`, the pairs with the same relation on both sides (NEXT/NEXT,
-//!   AWAY/AWAY, HELD/HELD; ABSENT/ABSENT cannot occur) are left out and the 12 others keep
-//!   their order. An object in the same relation on both sides is matched: counting it only
-//!   says how many such objects the world has, so a world that has disposed of one (two
-//!   pieces of trash, the first one gone) looked like nothing seen in training;
-//! * without `summary_differences`, the attribute blocks are left out and the summary sees
-//!   no feature (nor does the input, without per-slot blocks). A difference count cannot say *which* object differs: a sofa of another
-//!   texture in the room read like the trash of another texture in hand.
-//!
-//! Both off, with three slots, the block is 12 · 3 = 36 wide.
-//!
-//! Any change to this layout must bump [`ENCODING_VERSION`]: saved networks record the version
-//! they were trained with and refuse to load under another. An option added to the layout
-//! (comparisons, the summary and its options) keeps the version: a file records its options,
-//! and files without one load as they were written. A binary older than an option ignores
-//! it in a file, and the network's input width then refuses the file.
+//! Any change to this layout must bump [`ENCODING_VERSION`]: saved networks record the
+//! version they were trained with and refuse to load under another. Version 1 tied objects
+//! across the two sides by name (object slots in name order, and a summary of each named
+//! object's relation on both sides); it is no longer read.
 
-use std::cmp::Ordering;
 use std::collections::BTreeSet;
 
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 
-use crate::world::{Observation, ObservedObject, Relation};
+use crate::world::{Relation, Scene, SceneObject};
 
 /// The version of the layout described in this module, stored in every saved network.
-pub const ENCODING_VERSION: u32 = 1;
+pub const ENCODING_VERSION: u32 = 2;
 
-/// Width of the relation one-hot `[NEXT, AWAY, HELD, ABSENT]` at the start of a side block.
-pub const RELATION_WIDTH: usize = 4;
+/// The most attributes an encoder compares: the input grows as 2^attributes.
+pub const MAX_ATTRIBUTES: usize = 4;
 
-/// Offset of the ABSENT flag inside a side block.
-pub const ABSENT_OFFSET: usize = 3;
+/// Relations per side: NEXT, AWAY, HELD.
+const RELATIONS: usize = 3;
 
-/// Offset of a relation's flag inside a side block.
-pub fn relation_offset(relation: Relation) -> usize {
+/// Unordered pairs of relations.
+const RELATION_PAIRS: usize = 6;
+
+fn relation_index(relation: Relation) -> usize {
     match relation {
         Relation::Next => 0,
         Relation::Away => 1,
@@ -117,12 +67,20 @@ pub fn relation_offset(relation: Relation) -> usize {
     }
 }
 
-/// A side's relation as an index into `[NEXT, AWAY, HELD, ABSENT]`.
-fn side_relation(object: Option<&ObservedObject>) -> usize {
-    object.map_or(ABSENT_OFFSET, |o| relation_offset(o.relation))
+/// The index of an unordered pair of relations: NN 0, NA 1, NH 2, AA 3, AH 4, HH 5.
+fn relation_pair(a: Relation, b: Relation) -> usize {
+    let (x, y) = {
+        let (a, b) = (relation_index(a), relation_index(b));
+        (a.min(b), a.max(b))
+    };
+    match (x, y) {
+        (0, y) => y,
+        (1, y) => 2 + y,
+        _ => 5,
+    }
 }
 
-/// Why a vocabulary, an encoder or a state pair was refused.
+/// Why a vocabulary or an encoder was refused.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum EncodingError {
     /// An attribute was declared twice.
@@ -139,23 +97,15 @@ pub enum EncodingError {
     /// An attribute or value name is empty.
     #[error("the feature vocabulary contains an empty name")]
     EmptyName,
-    /// Comparison blocks follow slot blocks: without the one there is no place for the other.
-    #[error("comparison blocks need the per-slot blocks")]
-    ComparisonsWithoutSlots,
-    /// Without per-slot blocks and without the summary the input would be empty.
-    #[error("an encoder without per-slot blocks needs the summary block")]
-    Empty,
-    /// The encoder has no object slot.
-    #[error("an encoder needs at least one object slot")]
-    NoSlots,
-    /// A state pair has more distinct object names than the encoder has slots.
-    #[error("the state pair has {objects} objects but the encoder has {max_objects} slots")]
-    TooManyObjects {
-        /// Distinct object names in the pair.
-        objects: usize,
-        /// Slots of the encoder.
-        max_objects: usize,
-    },
+    /// No attribute to compare.
+    #[error("the feature vocabulary declares no attribute; the network compares objects by their attributes")]
+    NoAttributes,
+    /// Too many attributes to compare.
+    #[error("the feature vocabulary declares {0} attributes; the network compares at most {MAX_ATTRIBUTES}")]
+    TooManyAttributes(usize),
+    /// A thermometer cap of 0 would leave the input empty.
+    #[error("the count cap must be at least 1")]
+    ZeroCap,
 }
 
 /// One attribute of a feature vocabulary and its declared values, in order.
@@ -164,7 +114,10 @@ pub enum EncodingError {
 pub struct FeatureAttribute {
     /// The attribute name, e.g. `color`.
     pub name: String,
-    /// The declared values, e.g. `RED`, `BLUE`; anything else falls into `other`.
+    /// Values the learner expects, e.g. `RED`, `BLUE`. The network compares values rather
+    /// than recognising them, so any value works, declared or not; the list documents the
+    /// learner's world and is checked for duplicates.
+    #[serde(default)]
     pub values: Vec<String>,
 }
 
@@ -173,22 +126,12 @@ impl FeatureAttribute {
     pub fn new<V: Into<String>>(name: impl Into<String>, values: impl IntoIterator<Item = V>) -> Self {
         Self { name: name.into(), values: values.into_iter().map(Into::into).collect() }
     }
-
-    /// Width of this attribute's one-hot block: its values plus the `other` bucket.
-    pub fn width(&self) -> usize {
-        self.values.len() + 1
-    }
-
-    /// Offset inside the attribute's block for a value; undeclared values get `other`.
-    pub fn value_offset(&self, value: &str) -> usize {
-        self.values.iter().position(|v| v == value).unwrap_or(self.values.len())
-    }
 }
 
-/// The features a learner declares: ordered attributes, each with ordered values.
+/// The features a learner declares: ordered attributes, each with its expected values.
 ///
-/// Declaration order fixes the encoding layout, so two learners with the same vocabulary get
-/// the same input indices.
+/// Declaration order fixes the encoding layout (attribute `t` is bit `t` of an agreement), so
+/// two learners with the same vocabulary get the same input indices.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(try_from = "Vec<FeatureAttribute>", into = "Vec<FeatureAttribute>")]
 pub struct FeatureVocabulary {
@@ -219,7 +162,8 @@ impl FeatureVocabulary {
         Ok(Self { attributes })
     }
 
-    /// The report's vocabulary (§5.1): seven colours and ten textures.
+    /// The report's vocabulary (§5.1): colour and texture, with its seven colours and ten
+    /// textures.
     pub fn report() -> Self {
         Self {
             attributes: vec![
@@ -235,11 +179,6 @@ impl FeatureVocabulary {
     /// The attributes in declaration order.
     pub fn attributes(&self) -> &[FeatureAttribute] {
         &self.attributes
-    }
-
-    /// Width of all feature blocks of one side of one slot.
-    pub fn width(&self) -> usize {
-        self.attributes.iter().map(FeatureAttribute::width).sum()
     }
 }
 
@@ -263,736 +202,346 @@ impl From<FeatureVocabulary> for Vec<FeatureAttribute> {
     }
 }
 
-/// Which blocks an encoder's input has; see the module documentation.
-///
-/// The default is the original layout: the per-slot blocks alone. A saved encoder stores
-/// only the options that differ from it, and a file written before an option existed loads
-/// with the layout it was trained on.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(default)]
-pub struct Layout {
-    /// A comparison block after each slot (needs `per_slot`).
-    #[serde(skip_serializing_if = "std::ops::Not::not")]
-    pub comparisons: bool,
-    /// The summary block after the slots.
-    #[serde(skip_serializing_if = "std::ops::Not::not")]
-    pub summary: bool,
-    /// The per-slot blocks: each object's relation and features, on each side.
-    #[serde(skip_serializing_if = "is_yes")]
-    pub per_slot: bool,
-    /// Whether the summary also counts the objects in the same relation on both sides.
-    /// Without the summary it means nothing and is stored as `true`.
-    #[serde(skip_serializing_if = "is_yes")]
-    pub summary_matched: bool,
-    /// Whether the summary ends with the attribute difference counts. Without the summary
-    /// it means nothing and is stored as `true`.
-    #[serde(skip_serializing_if = "is_yes")]
-    pub summary_differences: bool,
-}
-
-impl Default for Layout {
-    fn default() -> Self {
-        Self { per_slot: true, comparisons: false, summary: false, summary_matched: true, summary_differences: true }
-    }
-}
+/// The count cap of an encoder built by [`PairEncoder::new`].
+pub const DEFAULT_CAP: usize = 3;
 
 /// Encodes state pairs into network inputs; see the module documentation for the layout.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(try_from = "PairEncoderFile")]
+#[serde(try_from = "PairEncoderFile", into = "PairEncoderFile")]
 pub struct PairEncoder {
-    vocabulary: FeatureVocabulary,
-    max_objects: usize,
-    #[serde(flatten)]
-    layout: Layout,
-}
-
-fn is_yes(value: &bool) -> bool {
-    *value
+    attributes: Vec<String>,
+    cap: usize,
 }
 
 /// The stored form of a [`PairEncoder`], validated on load.
-#[derive(Deserialize)]
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 struct PairEncoderFile {
-    vocabulary: FeatureVocabulary,
-    max_objects: usize,
-    #[serde(flatten)]
-    layout: Layout,
+    attributes: Vec<String>,
+    cap: usize,
 }
 
 impl TryFrom<PairEncoderFile> for PairEncoder {
     type Error = EncodingError;
 
     fn try_from(file: PairEncoderFile) -> Result<Self, Self::Error> {
-        Self::with_layout(file.vocabulary, file.max_objects, file.layout)
+        Self::with_attributes(file.attributes, file.cap)
+    }
+}
+
+impl From<PairEncoder> for PairEncoderFile {
+    fn from(encoder: PairEncoder) -> Self {
+        Self { attributes: encoder.attributes, cap: encoder.cap }
     }
 }
 
 impl Default for PairEncoder {
-    /// The report's vocabulary, three object slots and the default [`Layout`].
+    /// The report's two attributes, colour and texture, and a cap of [`DEFAULT_CAP`].
     fn default() -> Self {
-        Self { vocabulary: FeatureVocabulary::report(), max_objects: 3, layout: Layout::default() }
+        Self { attributes: vec!["color".into(), "texture".into()], cap: DEFAULT_CAP }
     }
-}
-
-/// One object slot of a state pair: the object on each side, if present there.
-struct Slot<'a> {
-    observed: Option<&'a ObservedObject>,
-    internal: Option<&'a ObservedObject>,
 }
 
 impl PairEncoder {
-    /// An encoder with this vocabulary and number of object slots (at least one), in the
-    /// default [`Layout`].
-    pub fn new(vocabulary: FeatureVocabulary, max_objects: usize) -> Result<Self, EncodingError> {
-        Self::with_layout(vocabulary, max_objects, Layout::default())
+    /// An encoder comparing the vocabulary's attributes, with a cap of [`DEFAULT_CAP`].
+    pub fn new(vocabulary: &FeatureVocabulary) -> Result<Self, EncodingError> {
+        Self::with_attributes(vocabulary.attributes().iter().map(|a| a.name.clone()).collect(), DEFAULT_CAP)
     }
 
-    /// An encoder with this vocabulary, number of object slots and layout, checked as a
-    /// whole: at least one slot, some block to encode into, comparisons only with slots.
-    pub fn with_layout(
-        vocabulary: FeatureVocabulary,
-        max_objects: usize,
-        layout: Layout,
-    ) -> Result<Self, EncodingError> {
-        if max_objects == 0 {
-            return Err(EncodingError::NoSlots);
+    /// An encoder comparing these attributes (1 to [`MAX_ATTRIBUTES`], distinct), each bin
+    /// counted up to `cap`.
+    pub fn with_attributes(attributes: Vec<String>, cap: usize) -> Result<Self, EncodingError> {
+        if attributes.is_empty() {
+            return Err(EncodingError::NoAttributes);
         }
-        if !layout.per_slot && !layout.summary {
-            return Err(EncodingError::Empty);
+        if attributes.len() > MAX_ATTRIBUTES {
+            return Err(EncodingError::TooManyAttributes(attributes.len()));
         }
-        if !layout.per_slot && layout.comparisons {
-            return Err(EncodingError::ComparisonsWithoutSlots);
+        let mut seen = BTreeSet::new();
+        for attribute in &attributes {
+            if attribute.is_empty() {
+                return Err(EncodingError::EmptyName);
+            }
+            if !seen.insert(attribute.as_str()) {
+                return Err(EncodingError::DuplicateAttribute(attribute.clone()));
+            }
         }
-        let layout = Layout {
-            summary_matched: layout.summary_matched || !layout.summary,
-            summary_differences: layout.summary_differences || !layout.summary,
-            ..layout
-        };
-        Ok(Self { vocabulary, max_objects, layout })
-    }
-
-    /// The blocks this encoder's input has.
-    pub fn layout(&self) -> Layout {
-        self.layout
-    }
-
-    /// Whether each slot ends with a comparison block: whether the object's relation, and
-    /// each attribute's value, are the same on both sides.
-    ///
-    /// The one-hot blocks alone leave a network nothing to go on for a feature value it never
-    /// saw in training; "same relation" and "same colour" are relations between the two
-    /// sides that do not depend on the values, so what is learned about them carries over.
-    pub fn comparisons(&self) -> bool {
-        self.layout.comparisons
-    }
-
-    /// Whether the input has a block per object slot.
-    pub fn per_slot(&self) -> bool {
-        self.layout.per_slot
-    }
-
-    /// Whether the input ends with the summary block: how many objects have each pair of
-    /// relations, and how many differ in each attribute.
-    ///
-    /// Slots are filled in name order, so the same object plays a different slot in another
-    /// world (the toy is the second object in its world, the futon the first in its), and
-    /// what a network learns about "held here, dropped there" in one slot does not carry over
-    /// to another. The summary counts the same thing whatever the slot.
-    pub fn summary(&self) -> bool {
-        self.layout.summary
-    }
-
-    /// The relation pairs the summary counts, in order: observed relation first, the pairs
-    /// with the same relation on both sides left out without `summary_matched`.
-    fn summary_pairs(&self) -> usize {
-        if self.layout.summary_matched {
-            RELATION_WIDTH * RELATION_WIDTH
-        } else {
-            RELATION_WIDTH * (RELATION_WIDTH - 1)
+        if cap == 0 {
+            return Err(EncodingError::ZeroCap);
         }
+        Ok(Self { attributes, cap })
     }
 
-    /// The summary block index of a relation pair, `None` for a pair it does not count.
-    fn summary_pair_index(&self, observed: usize, internal: usize) -> Option<usize> {
-        let index = observed * RELATION_WIDTH + internal;
-        match (self.layout.summary_matched, observed.cmp(&internal)) {
-            (true, _) => Some(index),
-            (false, Ordering::Equal) => None,
-            // The same-relation pairs before this one in the 4 × 4 order: one per earlier row,
-            // and this row's own when it comes first.
-            (false, Ordering::Less) => Some(index - observed - 1),
-            (false, Ordering::Greater) => Some(index - observed),
-        }
+    /// The compared attributes, in order.
+    pub fn attributes(&self) -> &[String] {
+        &self.attributes
     }
 
-    /// Width of the summary block: (relation pairs + attributes) · `max_objects`, or 0
-    /// without it; see the module documentation.
-    pub fn summary_width(&self) -> usize {
-        if !self.layout.summary {
-            return 0;
-        }
-        let differences = if self.layout.summary_differences { self.vocabulary.attributes().len() } else { 0 };
-        (self.summary_pairs() + differences) * self.max_objects
+    /// How far each bin's count is told apart: counts above it read as it.
+    pub fn cap(&self) -> usize {
+        self.cap
     }
 
-    /// Width of a slot's comparison block: 1 + attributes, or 0 without comparisons.
-    pub fn comparison_width(&self) -> usize {
-        if self.layout.comparisons { 1 + self.vocabulary.attributes().len() } else { 0 }
+    /// Non-empty agreements: `2^attributes − 1`.
+    fn agreements(&self) -> usize {
+        (1 << self.attributes.len()) - 1
     }
 
-    /// The feature vocabulary.
-    pub fn vocabulary(&self) -> &FeatureVocabulary {
-        &self.vocabulary
+    fn unpartnered_base(&self) -> usize {
+        2 * RELATIONS * RELATIONS * self.agreements()
     }
 
-    /// The number of object slots.
-    pub fn max_objects(&self) -> usize {
-        self.max_objects
+    fn within_base(&self) -> usize {
+        self.unpartnered_base() + 2 * RELATIONS
     }
 
-    /// Width of one side of one slot: relation one-hot plus feature blocks (`B`).
-    pub fn object_width(&self) -> usize {
-        RELATION_WIDTH + self.vocabulary.width()
+    /// How many bins the input counts.
+    pub fn n_bins(&self) -> usize {
+        self.within_base() + 2 * RELATION_PAIRS * self.agreements()
     }
 
-    /// Width of one slot: observed block then internal block.
-    pub fn slot_width(&self) -> usize {
-        if self.layout.per_slot { 2 * self.object_width() + self.comparison_width() } else { 0 }
-    }
-
-    /// Width of the whole input vector.
+    /// The input width: `cap` entries per bin.
     pub fn width(&self) -> usize {
-        self.max_objects * self.slot_width() + self.summary_width()
+        self.n_bins() * self.cap
     }
 
-    /// Index of the first entry of a slot's observed block.
-    pub fn observed_offset(&self, slot: usize) -> usize {
-        slot * self.slot_width()
+    /// The bin of an observed and an internal object that agree on `p` (≠ 0) and started
+    /// alike or not.
+    pub fn across_bin(&self, observed: Relation, internal: Relation, p: usize, started_alike: bool) -> usize {
+        2 * ((RELATIONS * relation_index(observed) + relation_index(internal)) * self.agreements() + p - 1)
+            + usize::from(started_alike)
     }
 
-    /// Index of the first entry of a slot's internal block.
-    pub fn internal_offset(&self, slot: usize) -> usize {
-        slot * self.slot_width() + self.object_width()
+    /// The bin of a side's (0 observed, 1 internal) objects in `relation` without a partner.
+    pub fn unpartnered_bin(&self, side: usize, relation: Relation) -> usize {
+        self.unpartnered_base() + RELATIONS * side + relation_index(relation)
     }
 
-    /// Offset inside a side block of an attribute's one-hot block, if the attribute is declared.
-    pub fn attribute_offset(&self, attribute: &str) -> Option<usize> {
-        let mut offset = RELATION_WIDTH;
-        for declared in self.vocabulary.attributes() {
-            if declared.name == attribute {
-                return Some(offset);
+    /// The bin of two objects of one side that agree on `p` (≠ 0).
+    pub fn within_bin(&self, side: usize, a: Relation, b: Relation, p: usize) -> usize {
+        self.within_base() + (RELATION_PAIRS * side + relation_pair(a, b)) * self.agreements() + p - 1
+    }
+
+    /// The attributes on which two objects agree, as a bit mask.
+    pub fn agreement(&self, a: &SceneObject, b: &SceneObject) -> usize {
+        self.attributes.iter().enumerate().fold(0, |mask, (t, attribute)| {
+            match (a.features.get(attribute), b.features.get(attribute)) {
+                (Some(x), Some(y)) if x == y => mask | (1 << t),
+                _ => mask,
             }
-            offset += declared.width();
-        }
-        None
+        })
     }
 
-    /// Encodes one state pair; refuses a pair with more objects than slots.
-    pub fn encode(&self, observed: &Observation, internal: &Observation) -> Result<DVector<f64>, EncodingError> {
-        let slots = self.checked_slots(observed, internal)?;
-        let mut input = DVector::zeros(self.width());
-        self.write_slots(&slots, |index| input[index] = 1.0);
-        Ok(input)
-    }
-
-    /// Encodes one state pair, keeping the first `max_objects` names in name order.
-    ///
-    /// Returns the input and how many objects were dropped.
-    pub fn encode_truncating(&self, observed: &Observation, internal: &Observation) -> (DVector<f64>, usize) {
-        let (slots, dropped) = self.truncated_slots(observed, internal);
-        let mut input = DVector::zeros(self.width());
-        self.write_slots(&slots, |index| input[index] = 1.0);
-        (input, dropped)
-    }
-
-    /// Encodes the pairs (observed, internal) for many internal states: one row per pair.
-    pub fn encode_batch(
-        &self,
-        observed: &Observation,
-        internals: &[&Observation],
-    ) -> Result<DMatrix<f64>, EncodingError> {
-        let mut inputs = DMatrix::zeros(internals.len(), self.width());
-        for (row, internal) in internals.iter().enumerate() {
-            let slots = self.checked_slots(observed, internal)?;
-            self.write_slots(&slots, |index| inputs[(row, index)] = 1.0);
-        }
-        Ok(inputs)
-    }
-
-    /// Like [`PairEncoder::encode_batch`], dropping objects beyond the slots as
-    /// [`PairEncoder::encode_truncating`] does; also returns the largest number dropped in a row.
-    pub fn encode_batch_truncating(&self, observed: &Observation, internals: &[&Observation]) -> (DMatrix<f64>, usize) {
-        let mut inputs = DMatrix::zeros(internals.len(), self.width());
-        let mut most_dropped = 0;
-        for (row, internal) in internals.iter().enumerate() {
-            let (slots, dropped) = self.truncated_slots(observed, internal);
-            most_dropped = most_dropped.max(dropped);
-            self.write_slots(&slots, |index| inputs[(row, index)] = 1.0);
-        }
-        (inputs, most_dropped)
-    }
-
-    /// The pair's first `max_objects` slots and how many objects did not fit.
-    fn truncated_slots<'a>(&self, observed: &'a Observation, internal: &'a Observation) -> (Vec<Slot<'a>>, usize) {
-        let mut slots = slots(observed, internal);
-        let dropped = slots.len().saturating_sub(self.max_objects);
-        slots.truncate(self.max_objects);
-        (slots, dropped)
-    }
-
-    /// The pair's slots, refusing a pair with more objects than slots.
-    fn checked_slots<'a>(
-        &self,
-        observed: &'a Observation,
-        internal: &'a Observation,
-    ) -> Result<Vec<Slot<'a>>, EncodingError> {
-        match self.truncated_slots(observed, internal) {
-            (slots, 0) => Ok(slots),
-            (_, dropped) => Err(EncodingError::TooManyObjects {
-                objects: self.max_objects + dropped,
-                max_objects: self.max_objects,
-            }),
-        }
-    }
-
-    /// Calls `set_one` with the index of every entry that is 1; all others stay 0.
-    fn write_slots(&self, slots: &[Slot<'_>], mut set_one: impl FnMut(usize)) {
-        let per_slot = if self.layout.per_slot { slots } else { &[] };
-        for (slot_idx, slot) in per_slot.iter().enumerate() {
-            self.write_side(self.observed_offset(slot_idx), slot.observed, &mut set_one);
-            self.write_side(self.internal_offset(slot_idx), slot.internal, &mut set_one);
-            if let (true, Some(o), Some(i)) = (self.layout.comparisons, slot.observed, slot.internal) {
-                let offset = self.internal_offset(slot_idx) + self.object_width();
-                if o.relation == i.relation {
-                    set_one(offset);
+    /// The count of every bin.
+    pub fn counts(&self, observed: &Scene, internal: &Scene) -> Vec<usize> {
+        let mut counts = vec![0; self.n_bins()];
+        let (os, is) = (observed.objects(), internal.objects());
+        let mut internal_partnered = vec![false; is.len()];
+        for o in os {
+            let mut partnered = false;
+            for (j, i) in is.iter().enumerate() {
+                let p = self.agreement(o, i);
+                if p != 0 {
+                    let started_alike = o.initial.is_some() && o.initial == i.initial;
+                    counts[self.across_bin(o.relation, i.relation, p, started_alike)] += 1;
+                    partnered = true;
+                    internal_partnered[j] = true;
                 }
-                for (k, attribute) in self.vocabulary.attributes().iter().enumerate() {
-                    let value = o.features.get(&attribute.name);
-                    if value.is_some() && value == i.features.get(&attribute.name) {
-                        set_one(offset + 1 + k);
+            }
+            if !partnered {
+                counts[self.unpartnered_bin(0, o.relation)] += 1;
+            }
+        }
+        for (i, partnered) in is.iter().zip(&internal_partnered) {
+            if !partnered {
+                counts[self.unpartnered_bin(1, i.relation)] += 1;
+            }
+        }
+        for (side, objects) in [os, is].into_iter().enumerate() {
+            for (x, a) in objects.iter().enumerate() {
+                for b in &objects[x + 1..] {
+                    let p = self.agreement(a, b);
+                    if p != 0 {
+                        counts[self.within_bin(side, a.relation, b.relation, p)] += 1;
                     }
                 }
             }
         }
-        if self.layout.summary {
-            self.write_summary(slots, &mut set_one);
-        }
+        counts
     }
 
-    /// The summary block: thermometer counts of relation pairs and attribute differences.
-    fn write_summary(&self, slots: &[Slot<'_>], set_one: &mut impl FnMut(usize)) {
-        let start = self.max_objects * self.slot_width();
-        let attributes = if self.layout.summary_differences { self.vocabulary.attributes() } else { &[] };
-        // On the stack: this runs for every state pair A* asks about.
-        let mut all_pairs = [0usize; RELATION_WIDTH * RELATION_WIDTH];
-        let pairs = &mut all_pairs[..self.summary_pairs()];
-        let mut differences = vec![0usize; attributes.len()];
-        for slot in slots {
-            if let Some(index) = self.summary_pair_index(side_relation(slot.observed), side_relation(slot.internal)) {
-                pairs[index] += 1;
-            }
-            if let (Some(o), Some(i)) = (slot.observed, slot.internal) {
-                for (k, attribute) in attributes.iter().enumerate() {
-                    if o.features.get(&attribute.name) != i.features.get(&attribute.name) {
-                        differences[k] += 1;
-                    }
-                }
-            }
-        }
-        for (block, count) in pairs.iter().chain(&differences).enumerate() {
-            for entry in 0..(*count).min(self.max_objects) {
-                set_one(start + block * self.max_objects + entry);
+    fn write(&self, observed: &Scene, internal: &Scene, mut set_one: impl FnMut(usize)) {
+        for (bin, &count) in self.counts(observed, internal).iter().enumerate() {
+            for t in 0..count.min(self.cap) {
+                set_one(bin * self.cap + t);
             }
         }
     }
 
-    fn write_side(&self, offset: usize, object: Option<&ObservedObject>, set_one: &mut impl FnMut(usize)) {
-        set_one(offset + side_relation(object));
-        let Some(object) = object else { return };
-        let mut attribute_offset = offset + RELATION_WIDTH;
-        for attribute in self.vocabulary.attributes() {
-            if let Some(value) = object.features.get(&attribute.name) {
-                set_one(attribute_offset + attribute.value_offset(value));
-            }
-            attribute_offset += attribute.width();
-        }
+    /// Encodes one state pair.
+    pub fn encode(&self, observed: &Scene, internal: &Scene) -> DVector<f64> {
+        let mut input = DVector::zeros(self.width());
+        self.write(observed, internal, |i| input[i] = 1.0);
+        input
     }
-}
 
-/// The union of object names on both sides, sorted by name, with each side's object.
-fn slots<'a>(observed: &'a Observation, internal: &'a Observation) -> Vec<Slot<'a>> {
-    // Both observations keep their objects sorted by name, so one merge walk gives the union.
-    let (observed, internal) = (observed.objects(), internal.objects());
-    let mut slots = Vec::with_capacity(observed.len().max(internal.len()));
-    let (mut observed_idx, mut internal_idx) = (0, 0);
-    loop {
-        let slot = match (observed.get(observed_idx), internal.get(internal_idx)) {
-            (None, None) => break,
-            (Some(o), None) => Slot { observed: Some(o), internal: None },
-            (None, Some(i)) => Slot { observed: None, internal: Some(i) },
-            (Some(o), Some(i)) => match o.name.cmp(&i.name) {
-                Ordering::Less => Slot { observed: Some(o), internal: None },
-                Ordering::Greater => Slot { observed: None, internal: Some(i) },
-                Ordering::Equal => Slot { observed: Some(o), internal: Some(i) },
-            },
-        };
-        if slot.observed.is_some() {
-            observed_idx += 1;
+    /// Encodes one observed state against many internal states: one row per internal state.
+    pub fn encode_batch(&self, observed: &Scene, internals: &[&Scene]) -> DMatrix<f64> {
+        let mut inputs = DMatrix::zeros(internals.len(), self.width());
+        for (row, internal) in internals.iter().enumerate() {
+            self.write(observed, internal, |i| inputs[(row, i)] = 1.0);
         }
-        if slot.internal.is_some() {
-            internal_idx += 1;
-        }
-        slots.push(slot);
+        inputs
     }
-    slots
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::world::Features;
+    use Relation::*;
 
-    fn object(name: &str, color: &str, texture: &str, relation: Relation) -> ObservedObject {
-        ObservedObject {
-            name: name.to_owned(),
-            features: Features::new([("color", color), ("texture", texture)]),
-            relation,
-        }
+    fn object(color: &str, texture: &str, relation: Relation) -> SceneObject {
+        SceneObject { features: Features::new([("color", color), ("texture", texture)]), relation, initial: None }
     }
 
-    /// The report's vocabulary and three slots in `layout`.
-    fn encoder_with(layout: Layout) -> PairEncoder {
-        PairEncoder::with_layout(FeatureVocabulary::report(), 3, layout).expect("a valid layout")
-    }
-
-    /// The indices set to 1, after checking that every entry is exactly 0 or 1.
     fn ones(input: &DVector<f64>) -> Vec<usize> {
-        assert!(input.iter().all(|v| v.to_bits() == 0f64.to_bits() || v.to_bits() == 1f64.to_bits()));
-        input.iter().enumerate().filter(|(_, v)| v.to_bits() == 1f64.to_bits()).map(|(i, _)| i).collect()
+        input.iter().enumerate().filter(|(_, v)| **v == 1.0).map(|(i, _)| i).collect()
     }
 
     #[test]
-    fn default_encoder_is_138_wide() {
-        let encoder = PairEncoder::default();
-        assert_eq!(encoder.object_width(), 23);
-        assert_eq!(encoder.slot_width(), 46);
-        assert_eq!(encoder.width(), 138);
-        assert_eq!(encoder.attribute_offset("color"), Some(4));
-        assert_eq!(encoder.attribute_offset("texture"), Some(12));
-        assert_eq!(encoder.attribute_offset("size"), None);
+    fn the_report_vocabulary_gives_96_bins_of_3() {
+        let encoder = PairEncoder::new(&FeatureVocabulary::report()).expect("valid");
+        assert_eq!(encoder.n_bins(), 96);
+        assert_eq!(encoder.width(), 288);
+        assert_eq!(encoder, PairEncoder::default());
     }
 
     #[test]
-    fn layout_puts_relations_and_features_at_the_documented_indices() {
+    fn bins_are_at_the_documented_indices() {
         let encoder = PairEncoder::default();
-        let observed = Observation::new(vec![
-            object("b_trash", "GREEN", "PAPER", Relation::Held),
-            object("a_bin", "BLACK", "METAL", Relation::Next),
-        ]);
-        let internal = Observation::new(vec![
-            object("a_bin", "BLACK", "METAL", Relation::Away),
-            object("b_trash", "RED", "COTTON", Relation::Next),
-        ]);
-        let input = encoder.encode(&observed, &internal).expect("two objects fit three slots");
+        // color is bit 0, texture bit 1; P = 3.
+        assert_eq!(encoder.across_bin(Next, Next, 1, false), 0);
+        assert_eq!(encoder.across_bin(Next, Next, 1, true), 1);
+        assert_eq!(encoder.across_bin(Held, Held, 3, true), 53);
+        assert_eq!(encoder.unpartnered_bin(0, Next), 54);
+        assert_eq!(encoder.unpartnered_bin(1, Held), 59);
+        assert_eq!(encoder.within_bin(0, Next, Next, 1), 60);
+        assert_eq!(encoder.within_bin(1, Held, Held, 3), 95);
+        assert_eq!(encoder.within_bin(0, Away, Next, 2), encoder.within_bin(0, Next, Away, 2));
+
+        let observed = Scene::new(vec![object("GREEN", "PAPER", Held), object("BLACK", "PLASTIC", Next)]);
+        let internal = Scene::new(vec![object("GREEN", "COTTON", Held), object("RED", "WOOD", Away)]);
+        let counts = encoder.counts(&observed, &internal);
+        let mut expected = vec![0; 96];
+        expected[encoder.across_bin(Held, Held, 1, false)] = 1; // the two green objects
+        expected[encoder.unpartnered_bin(0, Next)] = 1; // the bin, which nothing resembles
+        expected[encoder.unpartnered_bin(1, Away)] = 1; // the red object
+        assert_eq!(counts, expected);
+        let input = encoder.encode(&observed, &internal);
         assert_eq!(
             ones(&input),
-            vec![
-                // slot 0 = a_bin, observed: NEXT, BLACK (4 + 4), METAL (12 + 0)
-                0, 8, 12, //
-                // slot 0 internal (offset 23): AWAY, BLACK, METAL
-                24, 31, 35, //
-                // slot 1 = b_trash, observed (offset 46): HELD, GREEN (4 + 2), PAPER (12 + 3)
-                48, 52, 61, //
-                // slot 1 internal (offset 69): NEXT, RED (4 + 0), COTTON (12 + 6)
-                69, 73, 87,
-            ]
+            [encoder.across_bin(Held, Held, 1, false) * 3, 54 * 3, encoder.unpartnered_bin(1, Away) * 3]
         );
-        // slot 2 is padding
-        assert!(ones(&input).iter().all(|&index| index < 92));
     }
 
     #[test]
-    fn undeclared_values_fall_into_the_other_bucket() {
+    fn the_green_object_held_reads_unlike_the_red_one_held() {
         let encoder = PairEncoder::default();
-        let observed = Observation::new(vec![object("x", "PURPLE", "VELVET", Relation::Away)]);
-        let input = encoder.encode(&observed, &observed).expect("one object fits");
-        // AWAY, color other (4 + 7), texture other (12 + 10), on both sides
-        assert_eq!(ones(&input), vec![1, 11, 22, 24, 34, 45]);
+        let observed = Scene::new(vec![object("GREEN", "PAPER", Held), object("RED", "PAPER", Away)]);
+        let holding_green = Scene::new(vec![object("GREEN", "METAL", Held), object("RED", "PAPER", Away)]);
+        let holding_red = Scene::new(vec![object("GREEN", "METAL", Away), object("RED", "PAPER", Held)]);
+        assert_ne!(encoder.encode(&observed, &holding_green), encoder.encode(&observed, &holding_red));
     }
 
     #[test]
-    fn missing_attributes_leave_their_block_empty_and_unknown_attributes_are_ignored() {
+    fn values_are_compared_not_recognised() {
+        // A texture of the vocabulary and one nobody declared encode alike.
         let encoder = PairEncoder::default();
-        let thing = ObservedObject {
-            name: "x".to_owned(),
-            features: Features::new([("color", "RED"), ("size", "BIG")]),
-            relation: Relation::Next,
-        };
-        let observed = Observation::new(vec![thing]);
-        let input = encoder.encode(&observed, &observed).expect("one object fits");
-        assert_eq!(ones(&input), vec![0, 4, 23, 27]);
+        let observed = Scene::new(vec![object("GREEN", "PAPER", Next), object("BLACK", "PLASTIC", Away)]);
+        let metal = Scene::new(vec![object("GREEN", "METAL", Next), object("BLACK", "PLASTIC", Away)]);
+        let unheard_of = Scene::new(vec![object("GREEN", "VELVET", Next), object("BLACK", "PLASTIC", Away)]);
+        assert_eq!(encoder.encode(&observed, &metal), encoder.encode(&observed, &unheard_of));
+        let recoloured = Scene::new(vec![object("PURPLE", "PAPER", Next), object("ORANGE", "PLASTIC", Away)]);
+        let observed_recoloured = Scene::new(vec![object("PINK", "PAPER", Next), object("ORANGE", "PLASTIC", Away)]);
+        let original = Scene::new(vec![object("GREEN", "METAL", Next), object("BLACK", "PLASTIC", Away)]);
+        let observed_original = Scene::new(vec![object("GREEN", "PAPER", Next), object("BLACK", "PLASTIC", Away)]);
+        assert_ne!(encoder.encode(&observed_recoloured, &recoloured), encoder.encode(&observed_original, &original));
     }
 
     #[test]
-    fn an_object_on_one_side_only_is_absent_on_the_other() {
+    fn twins_on_one_side_are_counted_within_it() {
         let encoder = PairEncoder::default();
-        let observed = Observation::new(vec![object("trash", "GREEN", "PAPER", Relation::Next)]);
-        let internal = Observation::new(vec![]);
-        let input = encoder.encode(&observed, &internal).expect("one object fits");
-        // observed NEXT GREEN PAPER; internal ABSENT with no features
-        assert_eq!(ones(&input), vec![0, 6, 15, 23 + ABSENT_OFFSET]);
-        let swapped = encoder.encode(&internal, &observed).expect("one object fits");
-        assert_eq!(ones(&swapped), vec![ABSENT_OFFSET, 23, 29, 38]);
-    }
-
-    #[test]
-    fn slots_follow_the_union_of_names_in_name_order() {
-        let encoder = PairEncoder::default();
-        let observed = Observation::new(vec![object("c", "RED", "WOOD", Relation::Away)]);
-        let internal = Observation::new(vec![object("a", "RED", "WOOD", Relation::Away)]);
-        let input = encoder.encode(&observed, &internal).expect("two objects fit");
-        // slot 0 = a: observed ABSENT, internal AWAY; slot 1 = c: observed AWAY, internal ABSENT
-        let set = ones(&input);
-        for index in [ABSENT_OFFSET, 23 + 1, 46 + 1, 69 + ABSENT_OFFSET] {
-            assert!(set.contains(&index), "{index} not set in {set:?}");
-        }
-    }
-
-    #[test]
-    fn comparison_blocks_mark_equal_relations_and_values() {
-        use crate::world::Features;
-        let encoder = encoder_with(Layout { comparisons: true, ..Layout::default() });
-        assert_eq!(encoder.slot_width(), 49);
-        assert_eq!(encoder.width(), 147);
-        let object = |relation, texture: &str| ObservedObject {
-            name: "ObjA".into(),
-            features: Features::new([("color", "GREEN"), ("texture", texture)]),
-            relation,
-        };
-        let observed = Observation::new(vec![object(Relation::Next, "PAPER")]);
-        let internal = Observation::new(vec![object(Relation::Next, "COTTON")]);
-        let input = encoder.encode(&observed, &internal).expect("fits");
-        let block = 2 * encoder.object_width();
-        assert_eq!(&input.as_slice()[block..block + 3], &[1.0, 1.0, 0.0], "same relation, same colour, other texture");
-        let away = Observation::new(vec![object(Relation::Away, "PAPER")]);
-        let input = encoder.encode(&observed, &away).expect("fits");
-        assert_eq!(&input.as_slice()[block..block + 3], &[0.0, 1.0, 1.0]);
-        let round_trip: PairEncoder =
-            serde_json::from_str(&serde_json::to_string(&encoder).expect("json")).expect("parse");
-        assert_eq!(round_trip, encoder);
-        let plain: PairEncoder =
-            serde_json::from_str(&serde_json::to_string(&PairEncoder::default()).expect("json")).expect("parse");
-        assert!(!plain.comparisons());
-    }
-
-    #[test]
-    fn the_summary_counts_relation_pairs_and_differences_whatever_the_slot() {
-        let encoder = encoder_with(Layout { summary: true, ..Layout::default() });
-        assert_eq!(encoder.summary_width(), 54);
-        assert_eq!(encoder.width(), 138 + 54);
-        let start = 138;
-        // (observed, internal) relation pair → its thermometer block of three entries.
-        let pair = |o: usize, i: usize| start + (o * 4 + i) * 3;
-        let (next, held, absent) = (0, 2, 3);
-        let summary = |observed: Vec<ObservedObject>, internal: Vec<ObservedObject>| {
-            let input = encoder.encode(&Observation::new(observed), &Observation::new(internal)).expect("fits");
-            ones(&input).into_iter().filter(|i| *i >= start).collect::<Vec<_>>()
-        };
-        // The demonstrator dropped the object; the imitator still holds it.
-        let dropped = summary(
-            vec![object("A", "GREEN", "PAPER", Relation::Next), object("B", "RED", "WOOD", Relation::Next)],
-            vec![object("A", "GREEN", "PAPER", Relation::Held), object("B", "RED", "WOOD", Relation::Next)],
-        );
-        assert_eq!(dropped, vec![pair(next, next), pair(next, held)]);
-        // The same situation with the held object in the second slot sets the same entries.
-        let second_slot = summary(
-            vec![object("A", "RED", "WOOD", Relation::Next), object("B", "GREEN", "PAPER", Relation::Next)],
-            vec![object("A", "RED", "WOOD", Relation::Next), object("B", "GREEN", "PAPER", Relation::Held)],
-        );
-        assert_eq!(second_slot, dropped);
-        // Two objects with the same pair fill two entries; a colour that differs on both
-        // objects fills two entries of the colour block; a gone object counts as ABSENT.
-        let counted = summary(
-            vec![
-                object("A", "GREEN", "PAPER", Relation::Next),
-                object("B", "RED", "WOOD", Relation::Next),
-                object("C", "RED", "WOOD", Relation::Away),
-            ],
-            vec![object("A", "BLUE", "PAPER", Relation::Next), object("B", "BLUE", "WOOD", Relation::Next)],
-        );
-        let colour = start + 16 * 3;
-        assert_eq!(counted, vec![pair(next, next), pair(next, next) + 1, pair(1, absent), colour, colour + 1]);
-        let round_trip: PairEncoder =
-            serde_json::from_str(&serde_json::to_string(&encoder).expect("json")).expect("parse");
-        assert_eq!(round_trip, encoder);
-        assert!(!PairEncoder::default().summary());
-
-        // Without the per-slot blocks the input is the summary alone, with the same entries.
-        let alone = encoder_with(Layout { per_slot: false, summary: true, ..Layout::default() });
-        assert_eq!(alone.width(), 54);
-        let observed = Observation::new(vec![object("A", "GREEN", "PAPER", Relation::Next)]);
-        let internal = Observation::new(vec![object("A", "GREEN", "PAPER", Relation::Held)]);
-        let full = ones(&encoder.encode(&observed, &internal).expect("fits"));
-        let only = ones(&alone.encode(&observed, &internal).expect("fits"));
-        assert_eq!(only, full.iter().filter(|i| **i >= start).map(|i| i - start).collect::<Vec<_>>());
-        let round_trip: PairEncoder =
-            serde_json::from_str(&serde_json::to_string(&alone).expect("json")).expect("parse");
-        assert_eq!(round_trip, alone);
-        let report = || FeatureVocabulary::report();
-        let no_blocks = Layout { per_slot: false, ..Layout::default() };
-        assert_eq!(PairEncoder::with_layout(report(), 3, no_blocks), Err(EncodingError::Empty));
-        let comparisons_alone = Layout { per_slot: false, comparisons: true, summary: true, ..Layout::default() };
-        assert_eq!(
-            PairEncoder::with_layout(report(), 3, comparisons_alone),
-            Err(EncodingError::ComparisonsWithoutSlots)
-        );
-        let file = r#"{"vocabulary": [], "max_objects": 3, "summary": true, "per_slot": false, "comparisons": true}"#;
-        assert!(serde_json::from_str::<PairEncoder>(file).is_err(), "a stored encoder is checked the same way");
-    }
-
-    #[test]
-    fn without_matched_pairs_the_summary_counts_only_objects_whose_relation_changed() {
-        let encoder =
-            encoder_with(Layout { per_slot: false, summary: true, summary_matched: false, ..Layout::default() });
-        assert_eq!(encoder.width(), 12 * 3 + 2 * 3);
-        let blocks: Vec<usize> = (0..4)
-            .flat_map(|o| (0..4).map(move |i| (o, i)))
-            .filter_map(|(o, i)| encoder.summary_pair_index(o, i))
-            .collect();
-        assert_eq!(blocks, (0..12).collect::<Vec<_>>(), "the 12 mismatched pairs in the 4 × 4 order");
-        // 12 mismatched pairs, observed relation first, the same-relation pairs left out:
-        // NEXT→AWAY is the first, AWAY→NEXT the fourth, NEXT→HELD the second.
-        let (next_away, next_held, away_next, colour) = (0, 3, 3 * 3, 12 * 3);
-        let summary = |observed: Vec<ObservedObject>, internal: Vec<ObservedObject>| {
-            ones(&encoder.encode(&Observation::new(observed), &Observation::new(internal)).expect("fits"))
-        };
-        let moved = summary(
-            vec![object("A", "GREEN", "PAPER", Relation::Next), object("B", "RED", "WOOD", Relation::Away)],
-            vec![object("A", "GREEN", "PAPER", Relation::Away), object("B", "RED", "WOOD", Relation::Next)],
-        );
-        assert_eq!(moved, vec![next_away, away_next]);
-        // A third object away on both sides is matched and changes nothing: two pieces of
-        // trash with the first one disposed of read like the one-piece world.
-        let with_background = summary(
-            vec![
-                object("A", "GREEN", "PAPER", Relation::Next),
-                object("B", "RED", "WOOD", Relation::Away),
-                object("C", "RED", "WOOD", Relation::Away),
-            ],
-            vec![
-                object("A", "GREEN", "PAPER", Relation::Away),
-                object("B", "RED", "WOOD", Relation::Next),
-                object("C", "RED", "WOOD", Relation::Away),
-            ],
-        );
-        assert_eq!(with_background, moved);
-        // A matched object still counts in the differences when its features differ.
-        let held = summary(
-            vec![object("A", "GREEN", "PAPER", Relation::Next), object("B", "RED", "WOOD", Relation::Away)],
-            vec![object("A", "GREEN", "PAPER", Relation::Held), object("B", "BLUE", "WOOD", Relation::Away)],
-        );
-        assert_eq!(held, vec![next_held, colour]);
-        // Without the differences the input sees no feature at all.
-        let blind = encoder_with(Layout {
-            per_slot: false,
-            comparisons: false,
-            summary: true,
-            summary_matched: false,
-            summary_differences: false,
-        });
-        assert_eq!(blind.width(), 12 * 3);
-        let observed = Observation::new(vec![object("A", "GREEN", "PAPER", Relation::Next)]);
-        let internal = Observation::new(vec![object("A", "BLUE", "WOOD", Relation::Next)]);
-        assert!(ones(&blind.encode(&observed, &internal).expect("fits")).is_empty(), "an exact match in relations");
-
-        // Both options round-trip, and a file from before they existed counts every pair.
-        for encoder in [&encoder, &blind] {
-            let round_trip: PairEncoder =
-                serde_json::from_str(&serde_json::to_string(encoder).expect("json")).expect("parse");
-            assert_eq!(&round_trip, encoder);
-        }
-        let old: PairEncoder = serde_json::from_str(
-            r#"{"vocabulary": [{"name": "color", "values": ["RED"]}], "max_objects": 3, "summary": true, "per_slot": false}"#,
-        )
-        .expect("parse");
-        assert_eq!(old.layout(), Layout { per_slot: false, summary: true, ..Layout::default() });
-        assert_eq!(old.summary_width(), (16 + 1) * 3);
-        // Without the summary its options mean nothing and are stored as their defaults.
-        let plain = encoder_with(Layout { summary_matched: false, summary_differences: false, ..Layout::default() });
-        assert_eq!(plain, PairEncoder::default());
-    }
-
-    #[test]
-    fn width_follows_the_vocabulary_and_slot_count() {
-        let vocabulary = FeatureVocabulary::new(vec![FeatureAttribute::new("shape", ["ROUND"])]).expect("valid");
-        let encoder = PairEncoder::new(vocabulary, 5).expect("valid");
-        assert_eq!(encoder.object_width(), 4 + 2);
-        assert_eq!(encoder.width(), 5 * 2 * 6);
-        let objects: Vec<_> = (0..5)
-            .map(|i| ObservedObject {
-                name: format!("o{i}"),
-                features: Features::new([("shape", "ROUND")]),
-                relation: Relation::Away,
-            })
-            .collect();
-        let observation = Observation::new(objects);
-        let input = encoder.encode(&observation, &observation).expect("five objects fit five slots");
-        let set = ones(&input);
-        assert_eq!(set.len(), 5 * 2 * 2);
-        assert!(set.contains(&(encoder.internal_offset(4) + 1)));
-        assert!(set.contains(&(encoder.internal_offset(4) + RELATION_WIDTH)));
-    }
-
-    #[test]
-    fn too_many_objects_is_an_error_or_truncated_by_name() {
-        let encoder = PairEncoder::new(FeatureVocabulary::report(), 1).expect("valid");
-        let observed = Observation::new(vec![
-            object("b", "RED", "WOOD", Relation::Next),
-            object("a", "BLUE", "WOOD", Relation::Away),
+        let futon_on_sofa = Scene::new(vec![
+            object("WHITE", "LEATHER", Next),
+            object("WHITE", "LEATHER", Next),
+            object("BLACK", "LEATHER", Away),
         ]);
-        assert_eq!(
-            encoder.encode(&observed, &observed),
-            Err(EncodingError::TooManyObjects { objects: 2, max_objects: 1 })
-        );
-        let (input, dropped) = encoder.encode_truncating(&observed, &observed);
-        assert_eq!(dropped, 1);
-        // "a" (AWAY, BLUE) is kept, "b" dropped
-        assert_eq!(ones(&input), vec![1, 5, 17, 24, 28, 40]);
-        let (batch, most_dropped) = encoder.encode_batch_truncating(&observed, &[&observed]);
-        assert_eq!(most_dropped, 1);
-        assert_eq!(batch.row(0).transpose(), input);
+        let counts = encoder.counts(&futon_on_sofa, &futon_on_sofa);
+        assert_eq!(counts[encoder.within_bin(0, Next, Next, 3)], 1);
+        assert_eq!(counts[encoder.within_bin(1, Next, Next, 3)], 1);
+        assert_eq!(counts[encoder.within_bin(0, Next, Away, 2)], 2);
+    }
+
+    #[test]
+    fn any_number_of_objects_fits_and_counts_saturate_at_the_cap() {
+        let encoder = PairEncoder::default();
+        let many: Vec<SceneObject> = (0..8).map(|_| object("GREEN", "PAPER", Away)).collect();
+        let scene = Scene::new(many);
+        let input = encoder.encode(&scene, &scene);
+        assert_eq!(input.len(), 288);
+        let bin = encoder.across_bin(Away, Away, 3, false);
+        assert_eq!(encoder.counts(&scene, &scene)[bin], 64);
+        assert_eq!(&ones(&input)[..3], &[bin * 3, bin * 3 + 1, bin * 3 + 2]);
+        let empty = Scene::new(vec![]);
+        assert!(ones(&encoder.encode(&empty, &empty)).is_empty());
+    }
+
+    #[test]
+    fn objects_that_look_alike_are_told_apart_by_where_they_started() {
+        // The white futon (started away) and the white sofa (started next to the agent).
+        let with_initial =
+            |relation, initial| SceneObject { initial: Some(initial), ..object("WHITE", "COTTON", relation) };
+        let encoder = PairEncoder::default();
+        let observed = Scene::new(vec![with_initial(Next, Away), with_initial(Away, Next)]);
+        let at_futon = Scene::new(vec![with_initial(Next, Away), with_initial(Away, Next)]);
+        let at_sofa = Scene::new(vec![with_initial(Away, Away), with_initial(Next, Next)]);
+        assert_ne!(encoder.encode(&observed, &at_futon), encoder.encode(&observed, &at_sofa));
+        let counts = encoder.counts(&observed, &at_futon);
+        assert_eq!(counts[encoder.across_bin(Next, Next, 3, true)], 1);
+        assert_eq!(counts[encoder.across_bin(Next, Away, 3, false)], 1);
     }
 
     #[test]
     fn batch_rows_equal_single_encodings() {
         let encoder = PairEncoder::default();
-        let observed = Observation::new(vec![object("a", "RED", "WOOD", Relation::Next)]);
-        let first = Observation::new(vec![object("a", "RED", "WOOD", Relation::Held)]);
-        let second = Observation::new(vec![object("b", "WHITE", "GLASS", Relation::Away)]);
-        let batch = encoder.encode_batch(&observed, &[&first, &second]).expect("fits");
-        assert_eq!(batch.nrows(), 2);
-        for (row, internal) in [&first, &second].into_iter().enumerate() {
-            let single = encoder.encode(&observed, internal).expect("fits");
-            assert_eq!(batch.row(row).transpose(), single);
-        }
+        let observed = Scene::new(vec![object("GREEN", "PAPER", Held), object("BLACK", "PLASTIC", Next)]);
+        let a = Scene::new(vec![object("GREEN", "PAPER", Next), object("BLACK", "PLASTIC", Away)]);
+        let b = Scene::new(vec![object("BLACK", "PLASTIC", Next)]);
+        let batch = encoder.encode_batch(&observed, &[&a, &b]);
+        assert_eq!(batch.row(0).transpose(), encoder.encode(&observed, &a));
+        assert_eq!(batch.row(1).transpose(), encoder.encode(&observed, &b));
     }
 
     #[test]
     fn vocabulary_and_encoder_are_validated() {
-        let twice = vec![FeatureAttribute::new("color", ["RED"]), FeatureAttribute::new("color", ["BLUE"])];
-        assert_eq!(FeatureVocabulary::new(twice), Err(EncodingError::DuplicateAttribute("color".to_owned())));
-        let value_twice = vec![FeatureAttribute::new("color", ["RED", "RED"])];
-        assert!(matches!(FeatureVocabulary::new(value_twice), Err(EncodingError::DuplicateValue { .. })));
-        assert_eq!(PairEncoder::new(FeatureVocabulary::report(), 0), Err(EncodingError::NoSlots));
-        let json = r#"{"vocabulary": [{"name": "color", "values": ["RED"]}], "max_objects": 0}"#;
-        assert!(serde_json::from_str::<PairEncoder>(json).is_err());
+        let twice = FeatureVocabulary::new(vec![FeatureAttribute::new("color", ["RED", "RED"])]);
+        assert!(matches!(twice, Err(EncodingError::DuplicateValue { .. })));
+        assert_eq!(PairEncoder::with_attributes(vec![], 3), Err(EncodingError::NoAttributes));
+        let five: Vec<String> = ["a", "b", "c", "d", "e"].iter().map(|s| (*s).to_owned()).collect();
+        assert_eq!(PairEncoder::with_attributes(five, 3), Err(EncodingError::TooManyAttributes(5)));
+        assert_eq!(PairEncoder::with_attributes(vec!["color".into()], 0), Err(EncodingError::ZeroCap));
+        let values_optional: FeatureVocabulary =
+            serde_json::from_str(r#"[{"name": "color"}, {"name": "shape", "values": ["ROUND"]}]"#).expect("valid");
+        assert_eq!(PairEncoder::new(&values_optional).expect("valid").width(), 3 * (30 * 3 + 6));
     }
 
     #[test]
     fn encoder_round_trips_through_json() {
-        let encoder = PairEncoder::default();
-        let json = serde_json::to_string(&encoder).expect("serialisable");
-        let back: PairEncoder = serde_json::from_str(&json).expect("valid");
-        assert_eq!(back, encoder);
+        let encoder = PairEncoder::with_attributes(vec!["texture".into(), "color".into()], 2).expect("valid");
+        let json = serde_json::to_string(&encoder).expect("serialise");
+        assert_eq!(json, r#"{"attributes":["texture","color"],"cap":2}"#);
+        assert_eq!(serde_json::from_str::<PairEncoder>(&json).expect("parse"), encoder);
+        assert!(serde_json::from_str::<PairEncoder>(r#"{"attributes":[],"cap":2}"#).is_err());
     }
 }

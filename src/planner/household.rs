@@ -9,7 +9,7 @@ use super::astar::{self, PairDistance, PlanError, PlannerConfig, Search, StatePa
 use crate::distance::DistanceFunction;
 use crate::task::Task;
 use crate::task::best::{BestError, best_reward};
-use crate::world::{Action, AgentSpec, Environment, NamedAction, Observation, WorldState, simulator};
+use crate::world::{Action, AgentSpec, Environment, NamedAction, Observation, Scene, WorldState, simulator};
 
 /// Why a task cannot be imitated.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -68,11 +68,15 @@ impl StatePairSpace for HouseholdSpace<'_> {
 
 /// State-pair distances of a task under a [`DistanceFunction`], each pair computed once per
 /// search.
+///
+/// The distance function sees each side as a [`Scene`]: the demonstration's observed states
+/// and the imitator's internal states without names or object order.
 pub struct ObservedDistance<'a, D: ?Sized> {
     env: &'a Environment,
-    demonstration: &'a [Observation],
+    start: Observation,
+    demonstration: Vec<Scene>,
     distance: &'a D,
-    observations: HashMap<WorldState, Observation>,
+    scenes: HashMap<WorldState, Scene>,
     cache: HashMap<(WorldState, usize), f64>,
 }
 
@@ -87,9 +91,10 @@ impl<'a, D: DistanceFunction + ?Sized> ObservedDistance<'a, D> {
     pub fn with_cache(task: &'a Task, distance: &'a D, cache: HashMap<(WorldState, usize), f64>) -> Self {
         Self {
             env: &task.environment,
-            demonstration: task.demonstration.states(),
+            start: task.start_observation(),
+            demonstration: task.demonstration.scenes(),
             distance,
-            observations: HashMap::new(),
+            scenes: HashMap::new(),
             cache,
         }
     }
@@ -106,11 +111,11 @@ impl<D: DistanceFunction + ?Sized> PairDistance<WorldState> for ObservedDistance
             states.iter().copied().filter(|s| !self.cache.contains_key(&((*s).clone(), observed_idx))).collect();
         if !missing.is_empty() {
             for state in &missing {
-                if !self.observations.contains_key(*state) {
-                    self.observations.insert((*state).clone(), Observation::of(self.env, state));
+                if !self.scenes.contains_key(*state) {
+                    self.scenes.insert((*state).clone(), Observation::of(self.env, state).scene(&self.start));
                 }
             }
-            let internals: Vec<&Observation> = missing.iter().map(|s| &self.observations[*s]).collect();
+            let internals: Vec<&Scene> = missing.iter().map(|s| &self.scenes[*s]).collect();
             let values = self.distance.distances(&self.demonstration[observed_idx], &internals);
             for (state, value) in missing.iter().zip(values) {
                 self.cache.insert(((*state).clone(), observed_idx), value);

@@ -93,15 +93,6 @@ impl Service {
             Err(ServiceError::NotFound(m)) => return Err(ServiceError::Invalid(m)),
             other => other?,
         };
-        if task.task.n_objects() > learner.config.max_objects {
-            return Err(ServiceError::Invalid(format!(
-                "task {} has {} objects; learner {} distinguishes at most {} (config.max_objects)",
-                task.id,
-                task.task.n_objects(),
-                learner.id,
-                learner.config.max_objects
-            )));
-        }
         let best = self.checked_best(&learner, &task).await?;
         let version = learner.network_version;
         let network = self.network(learner.id, version).await?;

@@ -247,7 +247,6 @@ impl Service {
         check("hidden_units", config.hidden_units as u64, limits.max_hidden_units as u64)?;
         check("max_updates", config.max_updates, limits.max_updates)?;
         check("max_derivations", config.max_derivations as u64, limits.max_derivations as u64)?;
-        check("max_objects", config.max_objects as u64, limits.max_objects as u64)?;
         // The vocabulary sets the network's input width: bound it, or one request could ask
         // for a network that does not fit in memory.
         let width = config.encoder().map_err(|e| ServiceError::Invalid(e.to_string()))?.width();

@@ -64,8 +64,7 @@ impl Ord for Cost {
 /// Finds the best reward `agent` can earn on `task`.
 pub fn best_reward(task: &Task, agent: &AgentSpec) -> Result<BestReward, BestError> {
     let env = &task.environment;
-    let demo = task.demonstration.states();
-    let names: Vec<&str> = env.objects().iter().map(|o| o.name.as_str()).collect();
+    let scorer = task.scorer();
     let start = env.start().clone();
 
     let mut states: Vec<WorldState> = vec![start.clone()];
@@ -108,9 +107,9 @@ pub fn best_reward(task: &Task, agent: &AgentSpec) -> Result<BestReward, BestErr
     let mut best_task_score = f64::NEG_INFINITY;
     for (id, state) in states.iter().enumerate() {
         let seen = Observation::of(env, state);
-        let score = task.reward.task_score(demo, &seen);
+        let score = scorer.task_score(&seen);
         best_task_score = best_task_score.max(score);
-        let reward = score - task.reward.harm(demo, &names, &seen) - cost[id];
+        let reward = score - scorer.harm(&seen) - cost[id];
         // Strictly better only, so ties keep the state found first (the cheaper, shorter one).
         if best.is_none_or(|(r, _)| reward > r + 1e-9) {
             best = Some((reward, id));

@@ -128,7 +128,7 @@ impl Catalog {
                         actions: entry.script.clone(),
                     }),
                     environment: EnvironmentSpec { objects: imitator_objects, start: entry.start.clone() },
-                    reward: RewardSpec { score: score.clone(), harm_penalty: 40.0 },
+                    reward: RewardSpec::new(score.clone()),
                 };
                 let task = spec.build()?;
                 if tasks.iter().any(|t| t.id == task.id) {

@@ -53,8 +53,7 @@ impl Task {
             cost += action_cost;
             visited.push(Observation::of(env, &state));
         }
-        let names: Vec<&str> = env.objects().iter().map(|o| o.name.as_str()).collect();
-        let score = self.reward.score(self.demonstration.states(), &names, &visited, cost);
+        let score = self.scorer().score(&visited, cost);
         Ok(Execution { visited, score })
     }
 }

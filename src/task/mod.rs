@@ -9,8 +9,10 @@
 //! * [`catalog`] holds the report's task instances as data.
 //! * [`best`] finds the best reward any action sequence of an agent can earn on a task.
 //!
-//! **Invariant:** roles (which object is the trash) live only in reward functions; the
-//! demonstration and environment describe objects by name, features and relations.
+//! **Invariant:** roles (which object is the trash) live only in reward functions. The
+//! demonstration and the imitator's environment each name their own objects; which
+//! imitator object plays which demonstrated part is known to the reward function alone
+//! ([`RewardSpec::correspondence`]), never to the planner or the learner.
 
 pub mod best;
 pub mod catalog;
@@ -20,14 +22,17 @@ pub mod reward;
 mod spec;
 
 pub use execute::{ExecuteError, Execution};
-pub use reward::{RewardSpec, Score, ScoreRule};
+pub use reward::{PartsError, RewardSpec, Score, ScoreRule, Scorer};
 pub use spec::{DemonstrationSpec, ObservedObjectSpec, ScriptedDemonstration, TaskSpec};
 
+use std::collections::BTreeMap;
 use std::fmt;
 
+use rand::seq::SliceRandom;
+use rand::{Rng, RngExt};
 use serde::{Deserialize, Serialize};
 
-use crate::world::{Environment, EnvironmentError, Observation};
+use crate::world::{Environment, EnvironmentError, EnvironmentSpec, Features, Observation, Scene, StartSpec};
 
 /// The catalog set an instance belongs to.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
@@ -141,8 +146,8 @@ pub enum TaskError {
         /// How many states it has.
         len: usize,
     },
-    /// A demonstration state names an object the imitator's environment lacks.
-    #[error("task {task}: observed state {state} refers to {object:?}, which is not an object of the task")]
+    /// A demonstration state names an object the demonstration does not list.
+    #[error("task {task}: observed state {state} refers to {object:?}, which is not an object of the demonstration")]
     UnknownObject {
         /// The task id.
         task: String,
@@ -179,6 +184,39 @@ pub enum TaskError {
         /// The unknown name.
         object: String,
     },
+    /// The demonstration shows more objects than the imitator's world has, so some
+    /// demonstrated object could play no part there.
+    #[error(
+        "task {task}: the demonstration has {demonstrated} objects but the imitator's environment only {imitator}; every demonstrated object needs an imitator object that plays its part"
+    )]
+    TooManyDemonstrated {
+        /// The task id.
+        task: String,
+        /// Objects in the demonstration.
+        demonstrated: usize,
+        /// Objects in the imitator's environment.
+        imitator: usize,
+    },
+    /// An object has no feature at all: nothing could tell it from another.
+    #[error(
+        "task {task}: {which} object {object:?} has no features; objects are matched by their features (e.g. {{\"color\": \"GREEN\"}})"
+    )]
+    NoFeatures {
+        /// The task id.
+        task: String,
+        /// `demonstration` or `imitator`.
+        which: &'static str,
+        /// The object's name.
+        object: String,
+    },
+    /// The reward function cannot tell which imitator object plays a demonstrated part.
+    #[error("task {task}: {source}")]
+    Parts {
+        /// The task id.
+        task: String,
+        /// Why.
+        source: PartsError,
+    },
 }
 
 /// A demonstration: the observed states, in order. The demonstrator's actions are not part
@@ -213,6 +251,24 @@ impl Demonstration {
     /// The last observed state: what the task should end like.
     pub fn last(&self) -> Option<&Observation> {
         self.states.last()
+    }
+
+    /// The observed states as a distance function sees them.
+    pub fn scenes(&self) -> Vec<Scene> {
+        let Some(first) = self.states.first() else { return Vec::new() };
+        self.states.iter().map(|s| s.scene(first)).collect()
+    }
+
+    /// Every object the demonstration shows, by its name there, with its features (as first
+    /// seen), in name order.
+    pub fn objects(&self) -> BTreeMap<&str, &Features> {
+        let mut objects = BTreeMap::new();
+        for state in &self.states {
+            for object in state.objects() {
+                objects.entry(object.name.as_str()).or_insert(&object.features);
+            }
+        }
+        objects
     }
 }
 
@@ -268,8 +324,10 @@ impl<'a> From<&'a Task> for TaskSummary<'a> {
 }
 
 impl Task {
-    /// A validated task: the demonstration has at least two states, refers only to objects
-    /// of the imitator's environment, and the reward names only objects that exist.
+    /// A validated task: the demonstration has at least two states, holds at most one object
+    /// at a time and shows no more objects than the imitator's world has; every object has
+    /// features; the reward names only the imitator's objects and knows which of them plays
+    /// each demonstrated part (explicitly, or by equal names).
     pub fn new(
         id: String,
         set: TaskSet,
@@ -286,26 +344,111 @@ impl Task {
             return Err(TaskError::TooShort { task: id, len: demonstration.len() });
         }
         for (state_idx, state) in demonstration.states().iter().enumerate() {
-            for object in state.objects() {
-                if environment.index_of(&object.name).is_none() {
-                    return Err(TaskError::UnknownObject { task: id, state: state_idx, object: object.name.clone() });
-                }
-            }
             let held = state.objects().iter().filter(|o| o.relation == crate::world::Relation::Held).count();
             if held > 1 {
                 return Err(TaskError::TwoHeld { task: id, state: state_idx });
             }
+        }
+        let demonstrated = demonstration.objects();
+        if demonstrated.len() > environment.objects().len() {
+            return Err(TaskError::TooManyDemonstrated {
+                task: id,
+                demonstrated: demonstrated.len(),
+                imitator: environment.objects().len(),
+            });
+        }
+        let featureless = demonstrated
+            .iter()
+            .find(|(_, f)| f.is_empty())
+            .map(|(name, _)| ("demonstration", (*name).to_owned()))
+            .or_else(|| {
+                environment.objects().iter().find(|o| o.features.is_empty()).map(|o| ("imitator", o.name.clone()))
+            });
+        if let Some((which, object)) = featureless {
+            return Err(TaskError::NoFeatures { task: id, which, object });
         }
         for object in reward.objects() {
             if environment.index_of(object).is_none() {
                 return Err(TaskError::RewardObject { task: id, object: object.to_owned() });
             }
         }
+        let names: Vec<&str> = demonstrated.keys().copied().collect();
+        if let Err(source) = reward.parts(&names, &environment.names()) {
+            return Err(TaskError::Parts { task: id, source });
+        }
         Ok(Self { id, set, kind, case, demonstration, environment, reward })
+    }
+
+    /// What the imitator sees of its start.
+    pub fn start_observation(&self) -> Observation {
+        Observation::of(&self.environment, self.environment.start())
+    }
+
+    /// An internal state as a distance function sees it.
+    pub fn internal_scene(&self, state: &crate::world::WorldState) -> Scene {
+        Observation::of(&self.environment, state).scene(&self.start_observation())
+    }
+
+    /// The reward function bound to this task: what scores an executed policy.
+    pub fn scorer(&self) -> Scorer<'_> {
+        let demonstrated: Vec<&str> = self.demonstration.objects().keys().copied().collect();
+        let imitator = self.environment.names();
+        // `Task::new` checked the parts; a stored task that predates a check scores with the
+        // parts it has.
+        let parts = self.reward.parts(&demonstrated, &imitator).unwrap_or_else(|e| {
+            tracing::warn!(task = %self.id, error = %e, "scoring with the objects of equal names only");
+            demonstrated.iter().filter(|d| imitator.contains(d)).map(|d| ((*d).to_owned(), (*d).to_owned())).collect()
+        });
+        Scorer::new(&self.reward, self.demonstration.states(), parts, &imitator)
+    }
+
+    /// The same task with the imitator's objects under fresh names and in a shuffled order,
+    /// both drawn from `rng`: only features and relations can then tell what plays what.
+    /// The reward function follows the renaming (it is the environment's, which knows).
+    pub fn with_fresh_names(&self, rng: &mut impl Rng) -> Result<Task, TaskError> {
+        let spec = EnvironmentSpec::from(self.environment.clone());
+        let mut rename: BTreeMap<String, String> = BTreeMap::new();
+        for object in &spec.objects {
+            let fresh = loop {
+                let candidate = fresh_name(rng);
+                if !rename.values().any(|v| *v == candidate) {
+                    break candidate;
+                }
+            };
+            rename.insert(object.name.clone(), fresh);
+        }
+        let name = |n: &String| rename.get(n).cloned().unwrap_or_else(|| n.clone());
+        let mut objects = spec.objects.clone();
+        for object in &mut objects {
+            object.name = name(&object.name);
+        }
+        objects.shuffle(rng);
+        let start = StartSpec {
+            agent_next_to: spec.start.agent_next_to.as_ref().map(name),
+            holding: spec.start.holding.as_ref().map(name),
+            beside: spec.start.beside.iter().map(|(a, b)| (name(a), name(b))).collect(),
+        };
+        let environment = Environment::new(EnvironmentSpec { objects, start })
+            .map_err(|source| TaskError::Environment { task: self.id.clone(), which: "imitator", source })?;
+        let demonstrated: Vec<&str> = self.demonstration.objects().keys().copied().collect();
+        let parts = self
+            .reward
+            .parts(&demonstrated, &self.environment.names())
+            .map_err(|source| TaskError::Parts { task: self.id.clone(), source })?;
+        let reward = self.reward.renamed(&rename, &parts);
+        Task::new(self.id.clone(), self.set, self.kind, self.case, self.demonstration.clone(), environment, reward)
     }
 
     /// The number of objects in the imitator's environment.
     pub fn n_objects(&self) -> usize {
         self.environment.objects().len()
     }
+}
+
+/// A name that says nothing: two letters and two digits, e.g. `KX37`.
+fn fresh_name(rng: &mut impl Rng) -> String {
+    const LETTERS: &[u8] = b"ABCDEFGHJKLMNPQRSTUVWXYZ";
+    let first = LETTERS[rng.random_range(0..LETTERS.len())] as char;
+    let second = LETTERS[rng.random_range(0..LETTERS.len())] as char;
+    format!("{first}{second}{:02}", rng.random_range(0..100u32))
 }

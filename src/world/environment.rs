@@ -21,8 +21,9 @@ pub enum Mobility {
 /// One object of an environment.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
 pub struct ObjectSpec {
-    /// The object's name. Objects of a demonstration and of the imitator's environment
-    /// correspond by name; the name says nothing about the object's role.
+    /// The object's name: a label local to its environment, which the agent's actions and
+    /// the reward rules use. It says nothing about the object's role, and nothing ties it
+    /// to a name of another environment.
     pub name: String,
     /// What the object looks like.
     pub features: Features,
@@ -188,6 +189,11 @@ impl Environment {
     /// The objects, in the environment's order.
     pub fn objects(&self) -> &[ObjectSpec] {
         &self.objects
+    }
+
+    /// The objects' names, in the environment's order.
+    pub fn names(&self) -> Vec<&str> {
+        self.objects.iter().map(|o| o.name.as_str()).collect()
     }
 
     /// The index of the object with this name.

@@ -19,6 +19,11 @@ impl Features {
         Self(pairs.into_iter().map(|(a, v)| (a.into(), v.into())).collect())
     }
 
+    /// Whether the object has no feature at all.
+    pub fn is_empty(&self) -> bool {
+        self.0.is_empty()
+    }
+
     /// The value of one attribute, if the object has it.
     pub fn get(&self, attribute: &str) -> Option<&str> {
         self.0.get(attribute).map(String::as_str)

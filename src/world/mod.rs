@@ -8,8 +8,9 @@
 //! * [`Action`] and [`AgentSpec`] say what an agent can do and what each action costs; the
 //!   [`simulator`] applies actions to physical states.
 //! * [`Observation`] is what anyone looking at a state sees: every present object NEXT to or
-//!   AWAY from the agent (or held), with its features. Distance functions see observations
-//!   only, never the physical state and never an object's role in a task.
+//!   AWAY from the agent (or held), with its features, under its side's own name.
+//! * [`Scene`] is an observation without names or order: what a distance function sees.
+//!   Distance functions never see the physical state, an object's name or its role.
 //!
 //! **Invariant:** nothing here knows about tasks, rewards, planning or storage.
 
@@ -17,6 +18,7 @@ mod action;
 mod environment;
 mod features;
 mod observation;
+mod scene;
 pub mod simulator;
 
 pub use action::{Action, ActionKind, AgentSpec, AgentSpecError, AgentSpecFile, NamedAction};
@@ -25,3 +27,4 @@ pub use environment::{
 };
 pub use features::{FeatureMatch, Features};
 pub use observation::{Observation, ObservedObject, Relation};
+pub use scene::{Scene, SceneObject};

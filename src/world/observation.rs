@@ -7,6 +7,7 @@ use serde::{Deserialize, Serialize};
 
 use super::environment::{Environment, Position, WorldState};
 use super::features::Features;
+use super::scene::Scene;
 
 /// How one present object relates to the agent.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
@@ -30,10 +31,14 @@ impl fmt::Display for Relation {
     }
 }
 
-/// One present object as seen: its name (for correspondence only), features and relation.
+/// One present object as seen: its name, features and relation.
+///
+/// The name is a label local to the side it belongs to (the demonstration's objects, or the
+/// imitator's): it ties an object to the actions and reward rules of that side, never to an
+/// object of the other side (DESIGN.md, *Correspondence*).
 #[derive(Debug, Clone, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
 pub struct ObservedObject {
-    /// The object's name, which ties it to the object of the same name on the other side.
+    /// The object's name on its own side.
     pub name: String,
     /// What the object looks like.
     pub features: Features,
@@ -92,12 +97,10 @@ impl Observation {
         self.objects.iter().find(|o| o.relation == Relation::Held)
     }
 
-    /// Whether two observations show the same relations, whatever the objects' features.
-    ///
-    /// This is how the environment's score functions compare states: by relation names only.
-    pub fn same_relations(&self, other: &Observation) -> bool {
-        self.objects.len() == other.objects.len()
-            && self.objects.iter().zip(&other.objects).all(|(a, b)| a.name == b.name && a.relation == b.relation)
+    /// What a distance function sees of this observation, a state of a side whose first
+    /// state is `first`: no names, no order, each object's initial relation.
+    pub fn scene(&self, first: &Observation) -> Scene {
+        Scene::of(self, first)
     }
 
     /// The relation of the named object, or `None` when it is absent.
