@@ -5,13 +5,15 @@
 //! ([`crate::task::best`]). The report plots `reward / best` per instance; we report both
 //! that ratio and the raw reward.
 
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 
 use crate::distance::DistanceFunction;
 use crate::planner::{Imitation, ImitationError, PlannerConfig};
 use crate::task::Task;
 use crate::task::catalog::Catalog;
-use crate::task::{ExecuteError, TaskSet};
+use crate::task::{ExecuteError, TaskError, TaskSet};
 use crate::world::AgentSpec;
 
 /// The three evaluation groups of the report's figures.
@@ -24,11 +26,13 @@ pub enum Group {
     Complex,
     /// The 7 evaluation instances of one case.
     New,
+    /// Our scenarios that only features decide ([`Catalog::decided_group`]).
+    Decided,
 }
 
 impl Group {
-    /// Every group, in the figures' order.
-    pub const ALL: [Group; 3] = [Group::Simple, Group::Complex, Group::New];
+    /// Every group: the report's figures' three, then ours.
+    pub const ALL: [Group; 4] = [Group::Simple, Group::Complex, Group::New, Group::Decided];
 
     /// The group's name.
     pub fn name(self) -> &'static str {
@@ -36,6 +40,7 @@ impl Group {
             Group::Simple => "simple",
             Group::Complex => "complex",
             Group::New => "new",
+            Group::Decided => "decided",
         }
     }
 
@@ -45,8 +50,55 @@ impl Group {
             Group::Simple => catalog.set(TaskSet::Simple),
             Group::Complex => catalog.set(TaskSet::Complex),
             Group::New => catalog.new_group(case),
+            Group::Decided => catalog.decided_group(),
         }
     }
+}
+
+/// How the imitator's objects are named in the tasks an evaluation or experiment presents.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Names {
+    /// Every training scenario and evaluation instance gets fresh names and a shuffled object
+    /// order, drawn from a seed, so that only features and relations can tell which object
+    /// plays which part (DESIGN.md, *Correspondence*).
+    #[default]
+    Fresh,
+    /// The catalog's names and order, the demonstrator's own: only to compare.
+    Given,
+}
+
+impl Names {
+    /// The task as presented under this naming.
+    pub fn present(self, task: &Task, rng: &mut ChaCha8Rng) -> Result<Task, TaskError> {
+        match self {
+            Names::Fresh => task.with_fresh_names(rng),
+            Names::Given => Ok(task.clone()),
+        }
+    }
+}
+
+/// Salt that gives the naming of evaluation instances a stream of its own.
+const EVALUATION_NAMES: u64 = 0x6e61_6d65_6576_616c;
+
+/// The evaluation instances: the report's three groups (with `new_group` as the new one),
+/// presented as `names` says from a generator seeded by `seed`, and our feature-decided
+/// scenarios, which are written with misleading names and evaluated as written.
+pub fn evaluation_groups(
+    catalog: &Catalog,
+    new_group: &[Task],
+    names: Names,
+    seed: u64,
+) -> Result<Vec<(Group, Vec<Task>)>, TaskError> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ EVALUATION_NAMES);
+    let mut present =
+        |tasks: Vec<&Task>| -> Result<Vec<Task>, TaskError> { tasks.into_iter().map(|t| names.present(t, &mut rng)).collect() };
+    Ok(vec![
+        (Group::Simple, present(Group::Simple.tasks(catalog, 1))?),
+        (Group::Complex, present(Group::Complex.tasks(catalog, 1))?),
+        (Group::New, present(new_group.iter().collect())?),
+        (Group::Decided, catalog.decided_group().into_iter().cloned().collect()),
+    ])
 }
 
 /// How one instance went.
@@ -178,6 +230,48 @@ mod tests {
                     assert_eq!(instance.reward, instance.best, "case {case} {}: {:?}", instance.id, instance.actions);
                 }
             }
+        }
+    }
+
+    /// The three single-step instances whose demonstration cannot say which of two objects
+    /// it shows: the demonstrator walks to a WHITE/COTTON object while the other one (the
+    /// futon and the sofa, which look alike) stands away, and both started away.
+    const AMBIGUOUS: [&str; 3] = ["simple-15", "simple-16", "simple-20"];
+
+    #[test]
+    fn the_hand_coded_distance_needs_no_names_nor_order() {
+        use rand::SeedableRng;
+        let catalog = Catalog::builtin();
+        let agent = AgentSpec::imitator();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        for _ in 0..10 {
+            for task in catalog.tasks() {
+                let renamed = task.with_fresh_names(&mut rng).expect("renamed");
+                let result =
+                    evaluate_task(&renamed, &agent, &HandCodedDistance::new(), &PlannerConfig::default()).expect("plans");
+                if !AMBIGUOUS.contains(&task.id.as_str()) {
+                    assert_eq!(result.reward, result.best, "{}: {:?} in {:?}", task.id, result.actions, renamed.environment);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn where_two_objects_look_and_started_alike_the_demonstration_cannot_say_which_it_shows() {
+        use crate::world::{Action, simulator};
+        let catalog = Catalog::builtin();
+        for id in AMBIGUOUS {
+            let task = catalog.get(id).expect("catalog task");
+            let env = &task.environment;
+            let [futon, sofa] = ["Futon1", "Sofa1"].map(|n| env.index_of(n).expect("an object"));
+            let start = env.start();
+            let to = |target| simulator::step(env, start, &Action::Move(target)).expect("applicable");
+            let (at_futon, at_sofa) = (to(futon), to(sofa));
+            // Every distance sees the same pair either way; only the reward tells them apart.
+            assert_eq!(task.internal_scene(&at_futon), task.internal_scene(&at_sofa), "{id}");
+            let agent = AgentSpec::imitator();
+            let reward = |actions: &[Action]| task.execute(&agent, actions).expect("executes").score.reward;
+            assert!(reward(&[Action::Move(futon)]) > reward(&[Action::Move(sofa)]), "{id}");
         }
     }
 

@@ -6,11 +6,12 @@ use std::path::PathBuf;
 use clap::Args;
 use serde::Serialize;
 
-use imitate::evaluate::{GroupSummary, evaluate_tasks};
+use imitate::evaluate::{GroupSummary, Names, evaluate_tasks, evaluation_groups};
 use imitate::planner::PlannerConfig;
+use imitate::task::Task;
 use imitate::task::catalog::Catalog;
 
-use super::{CliError, DistanceArgs, load_agent, print_json};
+use super::{CliError, DistanceArgs, NamesChoice, load_agent, print_json};
 
 #[derive(Debug, Args)]
 pub struct EvaluateArgs {
@@ -22,6 +23,13 @@ pub struct EvaluateArgs {
     /// The agent (JSON); default: the report's imitator.
     #[arg(long)]
     agent: Option<PathBuf>,
+    /// How the imitator's objects are named: fresh names and a shuffled order drawn from
+    /// `--names-seed` (the default), or the catalog's, only to compare.
+    #[arg(long, value_enum, default_value_t = NamesChoice::Fresh)]
+    names: NamesChoice,
+    /// The seed of the fresh names and order.
+    #[arg(long, default_value_t = 1)]
+    names_seed: u64,
     /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,
@@ -31,6 +39,7 @@ pub struct EvaluateArgs {
 struct EvaluateReport<'a> {
     distance: &'a str,
     case: u8,
+    names: Names,
     groups: BTreeMap<&'static str, GroupSummary>,
 }
 
@@ -38,17 +47,23 @@ pub fn run(args: &EvaluateArgs) -> Result<(), CliError> {
     let catalog = Catalog::builtin();
     let agent = load_agent(args.agent.as_deref())?;
     let distance = args.distance.build()?;
+    let names = Names::from(args.names);
+    let new_group: Vec<Task> = catalog.new_group(args.case).into_iter().cloned().collect();
     let mut groups = BTreeMap::new();
-    for group in imitate::evaluate::Group::ALL {
-        let summary =
-            evaluate_tasks(&group.tasks(catalog, args.case), &agent, distance.as_ref(), &PlannerConfig::default())?;
+    for (group, tasks) in evaluation_groups(catalog, &new_group, names, args.names_seed)? {
+        let refs: Vec<&Task> = tasks.iter().collect();
+        let summary = evaluate_tasks(&refs, &agent, distance.as_ref(), &PlannerConfig::default())?;
         groups.insert(group.name(), summary);
     }
-    let report = EvaluateReport { distance: distance.name(), case: args.case, groups };
+    let report = EvaluateReport { distance: distance.name(), case: args.case, names, groups };
     if args.json {
         return print_json(&report);
     }
-    say!("distance {}, case {}", report.distance, report.case);
+    let naming = match names {
+        Names::Fresh => format!("fresh names (seed {})", args.names_seed),
+        Names::Given => "the catalog's names".to_owned(),
+    };
+    say!("distance {}, case {}, {naming}", report.distance, report.case);
     say!("{:<8} {:>3}  {:>16}  {:>7}  {:>14}", "group", "n", "reward ± std", "best", "reward/best");
     for group in imitate::evaluate::Group::ALL {
         let g = &report.groups[group.name()];

@@ -10,7 +10,7 @@ use imitate::learning::experiment::{ExperimentConfig, Progress, run_experiment};
 use imitate::learning::report;
 use imitate::task::catalog::Catalog;
 
-use super::{CliError, print_json, read_file};
+use super::{CliError, NamesChoice, print_json, read_file};
 
 #[derive(Debug, Args)]
 pub struct ExperimentArgs {
@@ -32,6 +32,10 @@ pub struct ExperimentArgs {
     /// Write report.json, report.md, SVG charts and every run's final network here.
     #[arg(long)]
     out: Option<PathBuf>,
+    /// How the imitator's objects are named (default: the configuration's, fresh names and a
+    /// shuffled order in every scenario and instance).
+    #[arg(long, value_enum)]
+    names: Option<NamesChoice>,
     /// Threads (default: every core); results do not depend on it.
     #[arg(long)]
     threads: Option<usize>,
@@ -58,6 +62,9 @@ pub fn run(args: &ExperimentArgs) -> Result<(), CliError> {
     }
     if let Some(runs) = args.runs {
         config.runs = runs;
+    }
+    if let Some(names) = args.names {
+        config.names = names.into();
     }
     let threads = args.threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, usize::from));
     let total = config.cases.len() * config.runs;

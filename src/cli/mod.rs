@@ -70,6 +70,24 @@ impl DistanceChoice {
     }
 }
 
+/// How `evaluate` and `experiment` name the imitator's objects.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum NamesChoice {
+    /// Fresh names and a shuffled order in every scenario and instance (the default).
+    Fresh,
+    /// The catalog's names and order, only to compare.
+    Given,
+}
+
+impl From<NamesChoice> for imitate::evaluate::Names {
+    fn from(choice: NamesChoice) -> Self {
+        match choice {
+            NamesChoice::Fresh => imitate::evaluate::Names::Fresh,
+            NamesChoice::Given => imitate::evaluate::Names::Given,
+        }
+    }
+}
+
 /// How `plan` and `evaluate` choose their distance: a baseline, or a saved network.
 #[derive(Debug, clap::Args)]
 pub struct DistanceArgs {

@@ -1,6 +1,7 @@
 //! The two-phase curriculum of §5.2: a phase practises a list of task families until no
-//! better policy has been found for a number of steps (the report's stability criterion)
-//! or until a step limit.
+//! better policy has been found for a number of steps (the report's stability criterion,
+//! taken literally: finding again a better policy whose learning failed counts as finding
+//! one) or until a step limit.
 
 use rand::{Rng, RngExt};
 use serde::{Deserialize, Serialize};
@@ -12,8 +13,8 @@ use crate::task::Task;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PhaseConfig {
-    /// The phase is *stable*, and ends, after this many steps without a better policy
-    /// (the report: 6,000).
+    /// The phase is *stable*, and ends, after this many steps without a better policy found,
+    /// whether learning it is tried or was tried and failed before (the report: 6,000).
     pub stability_window: u64,
     /// The phase ends, unstable, after this many steps at most.
     pub max_steps: u64,
@@ -26,8 +27,10 @@ pub struct PhaseOutcome {
     pub steps: u64,
     /// Whether it ended by the stability criterion.
     pub stable: bool,
-    /// Better policies found.
+    /// Better policies found and tried.
     pub improvements: u64,
+    /// Better policies found again whose learning had failed on the same network version.
+    pub known_failures: u64,
     /// The longest stretch of steps without a better policy.
     pub longest_stretch: u64,
 }
@@ -42,7 +45,7 @@ pub fn run_phase<R: Rng>(
     rng: &mut R,
     mut on_step: impl FnMut(&StepOutcome),
 ) -> Result<PhaseOutcome, LearningError> {
-    let mut outcome = PhaseOutcome { steps: 0, stable: false, improvements: 0, longest_stretch: 0 };
+    let mut outcome = PhaseOutcome { steps: 0, stable: false, improvements: 0, known_failures: 0, longest_stretch: 0 };
     let families: Vec<&Vec<Task>> = families.iter().filter(|f| !f.is_empty()).collect();
     if families.is_empty() {
         outcome.stable = true;
@@ -55,8 +58,9 @@ pub fn run_phase<R: Rng>(
         let step = learner.step(task)?;
         on_step(&step);
         outcome.steps += 1;
-        if step.improved {
-            outcome.improvements += 1;
+        outcome.improvements += u64::from(step.improved);
+        outcome.known_failures += u64::from(step.known_failure);
+        if step.improved || step.known_failure {
             stretch = 0;
         } else {
             stretch += 1;

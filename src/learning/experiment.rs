@@ -19,7 +19,7 @@ use super::config::{ConfigError, LearningConfig};
 use super::curriculum::{PhaseConfig, PhaseOutcome, run_phase};
 use super::learner::{Counters, Learner, LearningError};
 use crate::distance::{DistanceFunction, HandCodedDistance, RandomDistance};
-use crate::evaluate::{EvaluateError, Group, evaluate_tasks, mean_std};
+use crate::evaluate::{EvaluateError, Group, Names, evaluate_tasks, evaluation_groups, mean_std};
 use crate::network::DistanceNetwork;
 use crate::task::catalog::Catalog;
 use crate::task::{Task, TaskSet};
@@ -58,6 +58,8 @@ pub struct CaseConfig {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct ExperimentConfig {
+    /// How the imitator's objects are named.
+    pub names: Names,
     /// The cases.
     pub cases: Vec<CaseConfig>,
     /// Runs per case.
@@ -102,6 +104,7 @@ impl ExperimentConfig {
             ],
         };
         Self {
+            names: Names::Fresh,
             cases: vec![
                 case(
                     1,
@@ -218,6 +221,9 @@ pub enum ExperimentError {
     /// Evaluation failed.
     #[error(transparent)]
     Evaluate(#[from] EvaluateError),
+    /// A task could not be presented under fresh names (a defect in the catalog or a family).
+    #[error(transparent)]
+    Task(#[from] crate::task::TaskError),
 }
 
 /// The tasks of one case: the second phase's training families and the `new` group.
@@ -288,7 +294,8 @@ pub struct RunResult {
     pub run: usize,
     /// The run's seed.
     pub seed: u64,
-    /// Per distance (`random`, `1st`, `2nd`), mean reward/best per group.
+    /// Per distance (`random`, `1st`, `2nd`, `hand-coded`), mean reward/best per group, on
+    /// the run's evaluation instances.
     pub scores: BTreeMap<String, GroupScores>,
     /// Per distance, each instance's reward/best.
     pub instances: BTreeMap<String, BTreeMap<String, f64>>,
@@ -339,26 +346,24 @@ fn run_seed(seed: u64, case: u8, run: usize) -> u64 {
 
 /// Group means and each instance's reward/best for one distance function.
 fn group_scores(
-    catalog: &Catalog,
-    new_group: &[Task],
+    groups: &[(Group, Vec<Task>)],
     distance: &dyn DistanceFunction,
     agent: &AgentSpec,
     config: &LearningConfig,
 ) -> Result<(GroupScores, BTreeMap<String, f64>), ExperimentError> {
-    let new_refs: Vec<&Task> = new_group.iter().collect();
     let mut scores = GroupScores::new();
     let mut instances = BTreeMap::new();
-    for group in Group::ALL {
-        let tasks = match group {
-            Group::New => new_refs.clone(),
-            _ => group.tasks(catalog, 1),
-        };
-        let summary = evaluate_tasks(&tasks, agent, distance, &config.planner())?;
+    for (group, tasks) in groups {
+        let refs: Vec<&Task> = tasks.iter().collect();
+        let summary = evaluate_tasks(&refs, agent, distance, &config.planner())?;
         scores.insert(group.name().to_owned(), summary.normalized_mean);
         instances.extend(summary.instances.into_iter().map(|i| (i.id, i.normalized)));
     }
     Ok((scores, instances))
 }
+
+/// Salt that gives a run's naming of training scenarios a stream of its own.
+const TRAINING_NAMES: u64 = 0x6e61_6d65_7472_6169;
 
 /// One run of the curriculum.
 pub fn run_once(
@@ -374,22 +379,34 @@ pub fn run_once(
     let agent = AgentSpec::imitator();
     let mut learner = Learner::new(agent.clone(), config.learning.clone(), seed)?;
     let mut rng = ChaCha8Rng::seed_from_u64(seed.rotate_left(17) ^ 0x00c0_ffee);
+    let mut naming = ChaCha8Rng::seed_from_u64(seed ^ TRAINING_NAMES);
+    let groups = evaluation_groups(catalog, &tasks.new_group, config.names, seed)?;
     let mut scores = BTreeMap::new();
     let mut instances = BTreeMap::new();
     let mut record = |name: &str, (groups, each): (GroupScores, BTreeMap<String, f64>)| {
         scores.insert(name.to_owned(), groups);
         instances.insert(name.to_owned(), each);
     };
-    record("random", group_scores(catalog, &tasks.new_group, &RandomDistance::new(seed), &agent, &config.learning)?);
+    record("random", group_scores(&groups, &RandomDistance::new(seed), &agent, &config.learning)?);
+    record("hand-coded", group_scores(&groups, &HandCodedDistance::new(), &agent, &config.learning)?);
 
     progress(Progress::Phase { case: case.id, run, phase: 1 });
-    let simple: Vec<Vec<Task>> = catalog.set(TaskSet::Simple).into_iter().map(|t| vec![t.clone()]).collect();
+    let simple: Vec<Vec<Task>> = catalog
+        .set(TaskSet::Simple)
+        .into_iter()
+        .map(|t| config.names.present(t, &mut naming).map(|t| vec![t]))
+        .collect::<Result<_, _>>()?;
     let phase1 = run_phase(&mut learner, &simple, &config.phase1, &mut rng, |_| {})?;
-    record("1st", group_scores(catalog, &tasks.new_group, learner.network(), &agent, &config.learning)?);
+    record("1st", group_scores(&groups, learner.network(), &agent, &config.learning)?);
 
     progress(Progress::Phase { case: case.id, run, phase: 2 });
-    let phase2 = run_phase(&mut learner, &tasks.training, &config.phase2, &mut rng, |_| {})?;
-    record("2nd", group_scores(catalog, &tasks.new_group, learner.network(), &agent, &config.learning)?);
+    let training: Vec<Vec<Task>> = tasks
+        .training
+        .iter()
+        .map(|family| family.iter().map(|t| config.names.present(t, &mut naming)).collect())
+        .collect::<Result<_, _>>()?;
+    let phase2 = run_phase(&mut learner, &training, &config.phase2, &mut rng, |_| {})?;
+    record("2nd", group_scores(&groups, learner.network(), &agent, &config.learning)?);
 
     Ok(RunResult {
         case: case.id,
@@ -429,37 +446,50 @@ pub struct ExperimentReport {
     pub seed: u64,
     /// Every run, in case and run order.
     pub runs: Vec<RunResult>,
-    /// Hand-coded reward/best per case and group (deterministic, so evaluated once a case).
-    pub hand_coded: BTreeMap<u8, GroupScores>,
     /// Over all runs.
     pub all: Aggregate,
     /// Over the stable runs.
     pub stable: Aggregate,
     /// Per case, over all runs and over the stable runs.
     pub per_case: BTreeMap<u8, (Aggregate, Aggregate)>,
+    /// Our feature-decided scenarios: in how many (scenario, run) pairs the 2nd-step network
+    /// earned at least 0.95 of what Hand-coded earned, of how many.
+    pub decided_pairs: (usize, usize),
+    /// In how many runs the 2nd-step network earned the best reward on simple-14 (push the
+    /// toy into the corner with a second object beside it).
+    pub simple_14_learned: usize,
     /// Wall time in seconds.
     pub seconds: f64,
     /// Threads used.
     pub threads: usize,
 }
 
-/// Aggregates runs; Hand-coded comes in as a distance with the same groups.
-pub fn aggregate(runs: &[&RunResult], hand_coded: &BTreeMap<u8, GroupScores>) -> Aggregate {
+/// Of the runs' instances of one group, how many the 2nd-step network played to at least
+/// `fraction` of Hand-coded's reward/best, and how many there were.
+pub fn pairs_near_hand_coded(runs: &[RunResult], group: &[&Task], fraction: f64) -> (usize, usize) {
+    let mut met = 0;
+    let mut all = 0;
+    for run in runs {
+        let (Some(learned), Some(hand)) = (run.instances.get("2nd"), run.instances.get("hand-coded")) else { continue };
+        for task in group {
+            if let (Some(l), Some(h)) = (learned.get(&task.id), hand.get(&task.id)) {
+                all += 1;
+                met += usize::from(*l + 1e-9 >= fraction * h);
+            }
+        }
+    }
+    (met, all)
+}
+
+/// Aggregates runs.
+pub fn aggregate(runs: &[&RunResult]) -> Aggregate {
     let mut scores: BTreeMap<String, BTreeMap<String, (f64, f64)>> = BTreeMap::new();
     let distances = ["random", "1st", "2nd", "hand-coded"];
     for distance in distances {
         let mut per_group = BTreeMap::new();
         for group in Group::ALL {
-            let values: Vec<f64> = runs
-                .iter()
-                .filter_map(|r| {
-                    if distance == "hand-coded" {
-                        hand_coded.get(&r.case).and_then(|g| g.get(group.name())).copied()
-                    } else {
-                        r.scores.get(distance).and_then(|g| g.get(group.name())).copied()
-                    }
-                })
-                .collect();
+            let values: Vec<f64> =
+                runs.iter().filter_map(|r| r.scores.get(distance).and_then(|g| g.get(group.name())).copied()).collect();
             per_group.insert(group.name().to_owned(), mean_std(&values));
         }
         scores.insert(distance.to_owned(), per_group);
@@ -518,31 +548,30 @@ pub fn run_experiment(
         runs.push(slot?);
     }
 
-    let agent = AgentSpec::imitator();
-    let mut hand_coded = BTreeMap::new();
-    for case in &config.cases {
-        let tasks = case_tasks(catalog, case)?;
-        let (groups, _) = group_scores(catalog, &tasks.new_group, &HandCodedDistance::new(), &agent, &config.learning)?;
-        hand_coded.insert(case.id, groups);
-    }
     let all_refs: Vec<&RunResult> = runs.iter().collect();
     let stable_refs: Vec<&RunResult> = runs.iter().filter(|r| r.stable).collect();
+    let decided_pairs = pairs_near_hand_coded(&runs, &catalog.decided_group(), 0.95);
+    let simple_14_learned = runs
+        .iter()
+        .filter(|r| r.instances.get("2nd").and_then(|i| i.get("simple-14")).is_some_and(|v| *v > 1.0 - 1e-9))
+        .count();
     let per_case = config
         .cases
         .iter()
         .map(|case| {
             let of_case: Vec<&RunResult> = runs.iter().filter(|r| r.case == case.id).collect();
             let stable: Vec<&RunResult> = of_case.iter().copied().filter(|r| r.stable).collect();
-            (case.id, (aggregate(&of_case, &hand_coded), aggregate(&stable, &hand_coded)))
+            (case.id, (aggregate(&of_case), aggregate(&stable)))
         })
         .collect();
     Ok(ExperimentReport {
         seed,
-        all: aggregate(&all_refs, &hand_coded),
-        stable: aggregate(&stable_refs, &hand_coded),
+        all: aggregate(&all_refs),
+        stable: aggregate(&stable_refs),
         per_case,
         runs,
-        hand_coded,
+        decided_pairs,
+        simple_14_learned,
         seconds: started.elapsed().as_secs_f64(),
         threads,
     })

@@ -248,8 +248,11 @@ pub struct StepOutcome {
     pub expected_reward: f64,
     /// The reward of the exploratory policy (equal to R̄ₖ when it is the same policy).
     pub explored_reward: f64,
-    /// Whether a better policy was found.
+    /// Whether a better policy was found and learning it was tried.
     pub improved: bool,
+    /// Whether the better policy found is one whose learning already failed on this network
+    /// version: found, but not tried again.
+    pub known_failure: bool,
     /// Whether, having found one, the retrained network yields it (and every earlier one).
     pub verified: bool,
     /// σ used for exploration.
@@ -628,11 +631,13 @@ impl Learner {
             expected_reward,
             explored_reward,
             improved: false,
+            known_failure: false,
             verified: false,
             sigma,
         };
         let attempt = (task.id.clone(), explored.actions.clone(), self.version);
         if explored_reward > expected_reward + 1e-9 && self.failed_attempts.contains(&attempt) {
+            outcome.known_failure = true;
             self.counters.known_failures += 1;
         } else if explored_reward > expected_reward + 1e-9 {
             outcome.improved = true;

@@ -8,7 +8,7 @@ use super::experiment::{Aggregate, ExperimentReport};
 
 const DISTANCES: [(&str, &str); 4] =
     [("random", "Random"), ("1st", "1st"), ("2nd", "2nd"), ("hand-coded", "Hand-coded")];
-const GROUPS: [&str; 3] = ["simple", "complex", "new"];
+const GROUPS: [&str; 4] = ["simple", "complex", "new", "decided"];
 
 fn cell(aggregate: &Aggregate, distance: &str, group: &str) -> String {
     match aggregate.scores.get(distance).and_then(|g| g.get(group)) {
@@ -21,16 +21,17 @@ fn cell(aggregate: &Aggregate, distance: &str, group: &str) -> String {
 pub fn text_table(title: &str, aggregate: &Aggregate) -> String {
     let mut out = String::new();
     let _ = writeln!(out, "{title} ({} runs)", aggregate.n_runs);
-    let _ = writeln!(out, "{:<11} {:>13} {:>13} {:>13}", "", "simple", "complex", "new");
+    let _ = write!(out, "{:<11}", "");
+    for group in GROUPS {
+        let _ = write!(out, " {group:>13}");
+    }
+    out.push('\n');
     for (key, label) in DISTANCES {
-        let _ = writeln!(
-            out,
-            "{:<11} {:>13} {:>13} {:>13}",
-            label,
-            cell(aggregate, key, "simple"),
-            cell(aggregate, key, "complex"),
-            cell(aggregate, key, "new")
-        );
+        let _ = write!(out, "{label:<11}");
+        for group in GROUPS {
+            let _ = write!(out, " {:>13}", cell(aggregate, key, group));
+        }
+        out.push('\n');
     }
     out
 }
@@ -51,22 +52,39 @@ pub fn text(report: &ExperimentReport) -> String {
     out.push_str(&text_table("all runs", &report.all));
     out.push('\n');
     out.push_str(&text_table("stable runs", &report.stable));
-    let _ = writeln!(out, "\nstable runs: {stable} of {n}");
+    let _ = writeln!(out, "\nstable runs: {stable} of {n} (no better policy found in the last stability_window steps)");
     let _ = writeln!(out, "Table 4.1: {}", table41(&report.all));
+    out.push_str(&learned_lines(report));
     let _ = writeln!(out, "wall time {:.1} s on {} threads", report.seconds, report.threads);
     out
 }
 
+/// What the runs learned that the table does not show: the feature-decided scenarios
+/// against Hand-coded, and simple-14.
+fn learned_lines(report: &ExperimentReport) -> String {
+    let (met, pairs) = report.decided_pairs;
+    let n = report.runs.len();
+    format!(
+        "feature-decided scenarios: the 2nd step earned at least 0.95 of Hand-coded in {met} of {pairs} (scenario, run) pairs\n\
+         simple-14 learned (the 2nd step earns its best) in {} of {n} runs\n",
+        report.simple_14_learned
+    )
+}
+
 fn markdown_table(aggregate: &Aggregate) -> String {
-    let mut out = String::from("| | simple | complex | new |\n| --- | --- | --- | --- |\n");
+    let mut out = String::from("|");
+    for group in [""].iter().chain(GROUPS.iter()) {
+        let _ = write!(out, " {group} |");
+    }
+    out.push_str("\n|");
+    out.push_str(&" --- |".repeat(GROUPS.len() + 1));
+    out.push('\n');
     for (key, label) in DISTANCES {
-        let _ = writeln!(
-            out,
-            "| {label} | {} | {} | {} |",
-            cell(aggregate, key, "simple"),
-            cell(aggregate, key, "complex"),
-            cell(aggregate, key, "new")
-        );
+        let _ = write!(out, "| {label} |");
+        for group in GROUPS {
+            let _ = write!(out, " {} |", cell(aggregate, key, group));
+        }
+        out.push('\n');
     }
     out
 }
@@ -86,6 +104,7 @@ pub fn markdown(report: &ExperimentReport) -> String {
     let _ = writeln!(out, "## Overall ({} runs)\n\n{}", report.all.n_runs, markdown_table(&report.all));
     let _ = writeln!(out, "## Overall, stable runs ({stable})\n\n{}", markdown_table(&report.stable));
     let _ = writeln!(out, "Table 4.1: {}.\n", table41(&report.all));
+    let _ = writeln!(out, "{}", learned_lines(report));
     for (case, (all, stable)) in &report.per_case {
         let _ = writeln!(out, "## Case {case} ({} runs)\n\n{}", all.n_runs, markdown_table(all));
         let _ = writeln!(out, "### Case {case}, stable runs ({})\n\n{}", stable.n_runs, markdown_table(stable));
@@ -102,7 +121,7 @@ pub fn svg_chart(title: &str, aggregate: &Aggregate) -> String {
     let plot_h = height - top - bottom;
     let (y_min, y_max) = (-0.2, 1.2);
     let y = |v: f64| top + plot_h * (y_max - v.clamp(y_min, y_max)) / (y_max - y_min);
-    let colours = ["#4c72b0", "#dd8452", "#55a868"];
+    let colours = ["#4c72b0", "#dd8452", "#55a868", "#8172b3"];
     let mut svg = String::new();
     let _ = writeln!(
         svg,
@@ -128,9 +147,9 @@ pub fn svg_chart(title: &str, aggregate: &Aggregate) -> String {
         top + plot_h / 2.0
     );
     let slot = plot_w / DISTANCES.len() as f64;
-    let bar = slot / 4.5;
+    let bar = slot / (GROUPS.len() as f64 + 1.5);
     for (d, (key, label)) in DISTANCES.iter().enumerate() {
-        let x0 = left + slot * d as f64 + slot / 2.0 - 1.5 * bar;
+        let x0 = left + slot * d as f64 + slot / 2.0 - GROUPS.len() as f64 / 2.0 * bar;
         for (g, group) in GROUPS.iter().enumerate() {
             let Some(&(mean, std)) = aggregate.scores.get(*key).and_then(|s| s.get(*group)) else { continue };
             if aggregate.n_runs == 0 {

@@ -5,7 +5,9 @@
 //! demonstrator's start and script, the score rule, and the imitator's feature changes.
 //! An instance with `variants` expands into one task per variant; a variant may move to
 //! another set (the evaluation instances of Tables 5.1 and 5.2 are variants of the
-//! training demonstrations).
+//! training demonstrations). An instance with an `imitator` world of its own (other names,
+//! order or objects than the demonstrator's) says in `correspondence` which of its objects
+//! plays which demonstrated one, for the reward alone.
 
 use std::collections::BTreeMap;
 use std::sync::OnceLock;
@@ -41,6 +43,13 @@ struct InstanceEntry {
     features: BTreeMap<String, Features>,
     #[serde(default)]
     variants: Vec<VariantEntry>,
+    /// The imitator's own world, where it is not the demonstrator's with feature changes:
+    /// other names, another order, other objects.
+    #[serde(default)]
+    imitator: Option<EnvironmentSpec>,
+    /// Which imitator object plays which demonstrated one, for scoring (with `imitator`).
+    #[serde(default)]
+    correspondence: Option<BTreeMap<String, String>>,
 }
 
 #[derive(Deserialize)]
@@ -110,9 +119,12 @@ impl Catalog {
             };
             for variant in variants {
                 let demonstrator_env = EnvironmentSpec { objects: objects.clone(), start: entry.start.clone() };
-                let mut imitator_objects = objects.clone();
+                let mut imitator = entry
+                    .imitator
+                    .clone()
+                    .unwrap_or_else(|| EnvironmentSpec { objects: objects.clone(), start: entry.start.clone() });
                 for (name, changes) in &variant.features {
-                    if let Some(object) = imitator_objects.iter_mut().find(|o| &o.name == name) {
+                    if let Some(object) = imitator.objects.iter_mut().find(|o| &o.name == name) {
                         for (attribute, value) in changes.iter() {
                             object.features.set(attribute, value);
                         }
@@ -127,8 +139,8 @@ impl Catalog {
                         environment: demonstrator_env,
                         actions: entry.script.clone(),
                     }),
-                    environment: EnvironmentSpec { objects: imitator_objects, start: entry.start.clone() },
-                    reward: RewardSpec::new(score.clone()),
+                    environment: imitator,
+                    reward: RewardSpec { correspondence: entry.correspondence.clone(), ..RewardSpec::new(score.clone()) },
                 };
                 let task = spec.build()?;
                 if tasks.iter().any(|t| t.id == task.id) {
@@ -153,6 +165,13 @@ impl Catalog {
     /// The tasks of one set, in catalog order.
     pub fn set(&self, set: TaskSet) -> Vec<&Task> {
         self.tasks.iter().filter(|t| t.set == set).collect()
+    }
+
+    /// Scenarios of ours in which only features can tell what plays what: names swapped
+    /// between objects, every object renamed, distractors that share an attribute with the
+    /// part they are not, values outside the report's vocabulary. No training uses them.
+    pub fn decided_group(&self) -> Vec<&Task> {
+        self.set(TaskSet::EvalDecided)
     }
 
     /// The report's seven evaluation instances for one case of Tables 5.1/5.2: the three new
@@ -182,6 +201,7 @@ mod tests {
         assert_eq!(catalog.set(TaskSet::EvalSimple).len(), 3);
         assert_eq!(catalog.set(TaskSet::EvalComplex).len(), 6);
         assert_eq!(catalog.set(TaskSet::EvalNew).len(), 2);
+        assert_eq!(catalog.decided_group().len(), 7);
         for case in 1..=3 {
             assert_eq!(catalog.new_group(case).len(), 7, "case {case}");
         }

@@ -48,6 +48,9 @@ pub enum TaskSet {
     EvalComplex,
     /// New tasks: two sofas with one futon; two pieces of trash.
     EvalNew,
+    /// Scenarios of ours that only features decide (misleading names, distractors, values
+    /// outside the vocabulary).
+    EvalDecided,
     /// A task that a user supplied.
     Custom,
 }
@@ -61,6 +64,7 @@ impl TaskSet {
             TaskSet::EvalSimple => "eval-simple",
             TaskSet::EvalComplex => "eval-complex",
             TaskSet::EvalNew => "eval-new",
+            TaskSet::EvalDecided => "eval-decided",
             TaskSet::Custom => "custom",
         }
     }
