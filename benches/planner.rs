@@ -1,6 +1,11 @@
-//! Planning one complex instance with A*: time per search and nodes expanded per second.
+//! Planning with A*: time per search and nodes expanded per second, on two complex
+//! instances of the catalog and on trash cleaning with 3 to 8 objects (an obstacle, a bin and
+//! 1 to 6 pieces of GREEN trash of different textures, all cleaned in the demonstration),
+//! with the hand-coded distance. Beyond three objects the exhaustive best-reward search
+//! gives up (more than 100,000 reachable states from 6 objects on) and A* plans anyway.
 //!
-//! `cargo bench --bench planner`. Criterion's "thrpt" line is expanded nodes per second.
+//! `cargo bench --bench planner`. Criterion's "thrpt" line is expanded nodes per second; the
+//! benchmark names carry the nodes expanded and the reward earned.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use std::hint::black_box;
@@ -8,7 +13,58 @@ use std::hint::black_box;
 use imitate::distance::{HandCodedDistance, RandomDistance};
 use imitate::planner::{Imitation, PlannerConfig};
 use imitate::task::catalog::Catalog;
+use imitate::task::{Task, TaskSpec};
 use imitate::world::AgentSpec;
+
+/// Trash cleaning with `pieces` pieces of trash, a bin and an obstacle.
+fn trash_task(pieces: usize) -> Task {
+    const TEXTURES: [&str; 6] = ["PAPER", "METAL", "GLASS", "STONE", "WOOD", "COTTON"];
+    let mut objects = vec![
+        serde_json::json!({"name": "Bin", "features": {"color": "BLACK", "texture": "PLASTIC"}, "mobility": "disposal"}),
+        serde_json::json!({"name": "Obstacle", "features": {"color": "RED", "texture": "WOOD"}, "mobility": "fixed"}),
+    ];
+    let mut script = Vec::new();
+    let mut trash = Vec::new();
+    for (i, texture) in TEXTURES.iter().take(pieces).enumerate() {
+        let name = format!("Trash{i}");
+        objects.push(serde_json::json!({"name": name, "features": {"color": "GREEN", "texture": texture}, "mobility": "carriable"}));
+        script.extend([
+            serde_json::json!({"move": name}),
+            serde_json::json!({"grab": name}),
+            serde_json::json!({"move": "Bin"}),
+            serde_json::json!("drop"),
+        ]);
+        trash.push(name);
+    }
+    let spec = serde_json::json!({
+        "id": format!("trash-{}-objects", pieces + 2),
+        "demonstration": {"scripted": {"environment": {"objects": objects}, "actions": script}},
+        "environment": {"objects": objects},
+        "reward": {"score": {"rule": "trash-cleaning", "trash": trash, "bin": "Bin", "per_piece": 80}},
+    });
+    let spec: TaskSpec = serde_json::from_value(spec).expect("a task file");
+    spec.build().expect("a valid task")
+}
+
+fn plan_many_objects(c: &mut Criterion) {
+    let agent = AgentSpec::imitator();
+    let config = PlannerConfig::default();
+    let distance = HandCodedDistance::new();
+    let mut group = c.benchmark_group("objects");
+    group.sample_size(10);
+    for pieces in 1..=6 {
+        let task = trash_task(pieces);
+        let imitation = Imitation::new(&task, &agent).expect("capable or too large to check");
+        let plan = imitation.plan(&distance, &config).expect("plans");
+        let reward = task.execute(&agent, &plan.actions).expect("executes").score.reward;
+        let expanded = plan.search.expanded;
+        group.throughput(Throughput::Elements(expanded as u64));
+        group.bench_function(format!("{} objects ({expanded} nodes, reward {reward})", pieces + 2), |b| {
+            b.iter(|| imitation.plan(black_box(&distance), &config).expect("plans"))
+        });
+    }
+    group.finish();
+}
 
 fn plan_complex(c: &mut Criterion) {
     let catalog = Catalog::builtin();
@@ -32,5 +88,5 @@ fn plan_complex(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, plan_complex);
+criterion_group!(benches, plan_complex, plan_many_objects);
 criterion_main!(benches);

@@ -91,8 +91,9 @@ pub fn evaluation_groups(
     seed: u64,
 ) -> Result<Vec<(Group, Vec<Task>)>, TaskError> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed ^ EVALUATION_NAMES);
-    let mut present =
-        |tasks: Vec<&Task>| -> Result<Vec<Task>, TaskError> { tasks.into_iter().map(|t| names.present(t, &mut rng)).collect() };
+    let mut present = |tasks: Vec<&Task>| -> Result<Vec<Task>, TaskError> {
+        tasks.into_iter().map(|t| names.present(t, &mut rng)).collect()
+    };
     Ok(vec![
         (Group::Simple, present(Group::Simple.tasks(catalog, 1))?),
         (Group::Complex, present(Group::Complex.tasks(catalog, 1))?),
@@ -141,6 +142,10 @@ pub enum EvaluateError {
     /// Planning failed on an instance.
     #[error(transparent)]
     Imitation(#[from] ImitationError),
+    /// The task is too large for the exhaustive search of its best reward, so a reward
+    /// cannot be put on the report's 0..1 axis.
+    #[error("task {0}: its best reward is unknown (too many reachable states), so it cannot be evaluated against it")]
+    BestUnknown(String),
     /// A planned policy could not be executed (a planner defect).
     #[error("task {task}: {source}")]
     Execute {
@@ -170,11 +175,11 @@ pub fn evaluate_task(
     config: &PlannerConfig,
 ) -> Result<InstanceResult, EvaluateError> {
     let imitation = Imitation::new(task, agent)?;
+    let best = imitation.best_reward().ok_or_else(|| EvaluateError::BestUnknown(task.id.clone()))?;
     let plan = imitation.plan(distance, config)?;
     let execution = task
         .execute(agent, &plan.actions)
         .map_err(|source| EvaluateError::Execute { task: task.id.clone(), source })?;
-    let best = imitation.best_reward();
     let reward = execution.score.reward;
     Ok(InstanceResult {
         id: task.id.clone(),
@@ -247,10 +252,14 @@ mod tests {
         for _ in 0..10 {
             for task in catalog.tasks() {
                 let renamed = task.with_fresh_names(&mut rng).expect("renamed");
-                let result =
-                    evaluate_task(&renamed, &agent, &HandCodedDistance::new(), &PlannerConfig::default()).expect("plans");
+                let result = evaluate_task(&renamed, &agent, &HandCodedDistance::new(), &PlannerConfig::default())
+                    .expect("plans");
                 if !AMBIGUOUS.contains(&task.id.as_str()) {
-                    assert_eq!(result.reward, result.best, "{}: {:?} in {:?}", task.id, result.actions, renamed.environment);
+                    assert_eq!(
+                        result.reward, result.best,
+                        "{}: {:?} in {:?}",
+                        task.id, result.actions, renamed.environment
+                    );
                 }
             }
         }

@@ -42,8 +42,9 @@ struct PlanReport<'a> {
     nodes_expanded: usize,
     nodes_generated: usize,
     score: Score,
-    best: f64,
-    normalized: f64,
+    /// `null` where the task has too many reachable states for the exhaustive search.
+    best: Option<f64>,
+    normalized: Option<f64>,
 }
 
 pub fn run(args: &PlanArgs) -> Result<(), CliError> {
@@ -64,7 +65,7 @@ pub fn run(args: &PlanArgs) -> Result<(), CliError> {
         nodes_generated: plan.search.nodes.len(),
         score: execution.score,
         best,
-        normalized: normalize(execution.score.reward, best),
+        normalized: best.map(|best| normalize(execution.score.reward, best)),
     };
     if args.json {
         return print_json(&report);
@@ -96,14 +97,16 @@ pub fn run(args: &PlanArgs) -> Result<(), CliError> {
         report.nodes_generated
     );
     let s = execution.score;
+    let against_best = match (best, report.normalized) {
+        (Some(best), Some(normalized)) => format!("best {best:.2}; reward/best {normalized:.2}"),
+        _ => "best unknown (too many reachable states for the exhaustive search)".to_owned(),
+    };
     say!(
-        "reward {:.2} (task score {:.2} − harm {:.2} − action cost {:.2}); best {:.2}; reward/best {:.2}",
+        "reward {:.2} (task score {:.2} − harm {:.2} − action cost {:.2}); {against_best}",
         s.reward,
         s.task_score,
         s.harm,
-        s.action_cost,
-        best,
-        report.normalized
+        s.action_cost
     );
     Ok(())
 }

@@ -31,6 +31,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::DistanceFunction;
+use super::assignment::{PairScore, Value, best_assignment};
 use crate::world::{FeatureMatch, Relation, Scene, SceneObject};
 
 /// "When an object like `when_present` is around, objects like `subject` match whatever
@@ -135,26 +136,10 @@ impl Quality {
     }
 }
 
-/// An assignment's quality: how well it matches (lower is better), then what it costs.
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct Value {
-    rank: u32,
-    cost: f64,
-}
-
-impl Value {
-    fn plus(self, rank: u32, cost: f64) -> Self {
-        Self { rank: self.rank + rank, cost: self.cost + cost }
-    }
-
-    fn better_than(self, other: Option<Value>) -> bool {
-        other.is_none_or(|o| self.rank < o.rank || (self.rank == o.rank && self.cost < o.cost))
-    }
-}
-
 /// Scenes with more internal objects than this are matched greedily: the exact assignment
 /// is a search over subsets of them. The service allows 8.
 const MAX_EXACT_OBJECTS: usize = 12;
+const _: () = assert!(MAX_EXACT_OBJECTS <= super::assignment::MAX_OBJECTS);
 
 /// Whether the carry rule is being applied to an assignment.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -232,9 +217,8 @@ impl HandCodedDistance {
         }
     }
 
-    /// The best assignment's value in one mode (`None` in carrying mode when no pair of
-    /// the best assignments can be carried), exactly: dynamic programming over the observed
-    /// objects in turn and the set of internal objects taken so far.
+    /// The best assignment's cost in one mode (`None` in carrying mode when no pair of
+    /// the best assignments can be carried).
     fn best_assignment(
         &self,
         mode: Mode,
@@ -243,46 +227,12 @@ impl HandCodedDistance {
         internal: &Scene,
     ) -> Option<Value> {
         let (os, is) = (observed.objects(), internal.objects());
-        let mismatch = self.rules.mismatch;
-        let states = 1usize << is.len();
-        // best[mask][carried]
-        let mut best: Vec<[Option<Value>; 2]> = vec![[None, None]; states];
-        best[0][0] = Some(Value { rank: 0, cost: 0.0 });
-        for (k, o) in os.iter().enumerate() {
-            let mut next: Vec<[Option<Value>; 2]> = vec![[None, None]; states];
-            for mask in 0..states {
-                for carried in 0..2 {
-                    let Some(value) = best[mask][carried] else { continue };
-                    let mut offer = |mask: usize, carried: usize, v: Value| {
-                        if v.better_than(next[mask][carried]) {
-                            next[mask][carried] = Some(v);
-                        }
-                    };
-                    offer(mask, carried, value.plus(LEFT_OVER_RANK, mismatch));
-                    for (j, i) in is.iter().enumerate() {
-                        if mask & (1 << j) != 0 {
-                            continue;
-                        }
-                        let (cost, carries) = self.pair_cost(mode, quality[k][j], o, i, observed);
-                        offer(mask | (1 << j), carried | usize::from(carries), value.plus(quality[k][j].rank, cost));
-                    }
-                }
-            }
-            best = next;
-        }
-        let mut answer: Option<Value> = None;
-        for (mask, values) in best.iter().enumerate() {
-            let left = (is.len() - mask.count_ones() as usize) as u32;
-            let carried = if mode == Mode::Carrying { &values[1..] } else { &values[..] };
-            for value in carried.iter().flatten() {
-                let v =
-                    Value { rank: value.rank + left * LEFT_OVER_RANK, cost: value.cost + mismatch * f64::from(left) };
-                if v.better_than(answer) {
-                    answer = Some(v);
-                }
-            }
-        }
-        answer
+        let pair = |k: usize, j: usize| {
+            let (cost, marked) = self.pair_cost(mode, quality[k][j], &os[k], &is[j], observed);
+            Some(PairScore { rank: quality[k][j].rank, cost, marked })
+        };
+        let left_over = (LEFT_OVER_RANK, self.rules.mismatch);
+        best_assignment(os.len(), is.len(), pair, left_over, mode == Mode::Carrying).map(|(value, _)| value)
     }
 
     /// For scenes too large for the exact search: each observed object in turn takes the
@@ -320,13 +270,12 @@ impl DistanceFunction for HandCodedDistance {
         }
         let relations = self.best_assignment(Mode::Relations, &quality, observed, internal);
         let carrying = self.best_assignment(Mode::Carrying, &quality, observed, internal);
-        let best = match (relations, carrying) {
-            (Some(r), Some(c)) if c.better_than(Some(r)) => c,
-            (Some(r), _) => r,
-            (None, Some(c)) => c,
-            (None, None) => return 0.0,
-        };
-        best.cost
+        match (relations, carrying) {
+            (Some(r), Some(c)) if c.rank < r.rank || (c.rank == r.rank && c.cost < r.cost) => c.cost,
+            (Some(r), _) => r.cost,
+            (None, Some(c)) => c.cost,
+            (None, None) => 0.0,
+        }
     }
 }
 

@@ -5,6 +5,7 @@
 //! of §5.4: [`RandomDistance`] (knows nothing) and [`HandCodedDistance`] (knows the training
 //! tasks). The learned network (`crate::network`) implements the same trait.
 
+pub(crate) mod assignment;
 mod hand_coded;
 mod random;
 

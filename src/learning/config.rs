@@ -3,7 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::exploration::{Exploration, SigmaSchedule};
-use crate::network::{EncodingError, FeatureVocabulary, PairEncoder};
+use crate::network::{EncodingError, FeatureVocabulary, InputConfig, PairEncoder};
 use crate::planner::PlannerConfig;
 
 /// The hyper-parameters of one learner (Table 4.1 and §4.4–4.6 of the report).
@@ -46,6 +46,8 @@ pub struct LearningConfig {
     /// The features of objects: the network compares the objects of the two sides on each
     /// of these attributes (at most four), whatever their values.
     pub vocabulary: FeatureVocabulary,
+    /// What the network's input counts of those comparisons.
+    pub input: InputConfig,
     /// Whether an improvement whose verification makes no progress may be accepted when the
     /// only policies it costs are ones that earned nothing (a best of at most 0), and they
     /// lose less reward, together, than it gains: those tasks' bests then become what the
@@ -159,6 +161,7 @@ impl Default for LearningConfig {
             patience: 5,
             training_goal: 1e-4,
             vocabulary: FeatureVocabulary::report(),
+            input: InputConfig::default(),
             trade: true,
             node_budget: PlannerConfig::default().node_budget,
         }
@@ -210,7 +213,7 @@ impl LearningConfig {
 
     /// The state-pair encoder the network uses.
     pub fn encoder(&self) -> Result<PairEncoder, EncodingError> {
-        PairEncoder::new(&self.vocabulary)
+        PairEncoder::with_input(&self.vocabulary, self.input)
     }
 
     /// The exploration after `steps` exploratory searches: σ by Eq. 4.6, λ decaying with it.

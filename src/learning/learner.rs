@@ -336,7 +336,7 @@ impl TargetSet {
 
 /// The task as an imitation, checked once per task (the check is an exhaustive search).
 fn checked_imitation<'a>(
-    best_rewards: &mut HashMap<String, f64>,
+    best_rewards: &mut HashMap<String, Option<f64>>,
     task: &'a Task,
     agent: &'a AgentSpec,
 ) -> Result<Imitation<'a>, LearningError> {
@@ -364,7 +364,7 @@ pub struct Learner {
     means: HashMap<String, (u64, PairCache)>,
     /// The best reward of each task practised so far: the capability check of
     /// [`Imitation::new`] is an exhaustive search, done once per task, not once per step.
-    best_rewards: HashMap<String, f64>,
+    best_rewards: HashMap<String, Option<f64>>,
     /// Improvements that failed verification: (task, policy, network version).
     failed_attempts: HashSet<(String, Vec<Action>, u64)>,
     /// Tasks whose best a trade lowered, with the best they had before the first such trade:

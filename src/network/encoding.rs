@@ -45,6 +45,7 @@ use std::collections::BTreeSet;
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 
+use crate::distance::assignment::{MAX_OBJECTS, PairScore, best_assignment};
 use crate::world::{Relation, Scene, SceneObject};
 
 /// The version of the layout described in this module, stored in every saved network.
@@ -205,12 +206,39 @@ impl From<FeatureVocabulary> for Vec<FeatureAttribute> {
 /// The count cap of an encoder built by [`PairEncoder::new`].
 pub const DEFAULT_CAP: usize = 3;
 
+/// Which comparisons the input counts; see the module documentation.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum InputKind {
+    /// Every agreeing pair across the sides and within each side.
+    #[default]
+    Pooled,
+    /// The pairs of the best assignment by agreement, settled and unsettled apart.
+    Assigned,
+}
+
+/// The network input of a learner: what it compares and how far it counts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct InputConfig {
+    /// Which comparisons the input counts.
+    pub kind: InputKind,
+    /// How far each bin's count is told apart.
+    pub cap: usize,
+}
+
+impl Default for InputConfig {
+    fn default() -> Self {
+        Self { kind: InputKind::default(), cap: DEFAULT_CAP }
+    }
+}
+
 /// Encodes state pairs into network inputs; see the module documentation for the layout.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(try_from = "PairEncoderFile", into = "PairEncoderFile")]
 pub struct PairEncoder {
     attributes: Vec<String>,
-    cap: usize,
+    input: InputConfig,
 }
 
 /// The stored form of a [`PairEncoder`], validated on load.
@@ -218,6 +246,8 @@ pub struct PairEncoder {
 #[serde(deny_unknown_fields)]
 struct PairEncoderFile {
     attributes: Vec<String>,
+    #[serde(default)]
+    kind: InputKind,
     cap: usize,
 }
 
@@ -225,32 +255,37 @@ impl TryFrom<PairEncoderFile> for PairEncoder {
     type Error = EncodingError;
 
     fn try_from(file: PairEncoderFile) -> Result<Self, Self::Error> {
-        Self::with_attributes(file.attributes, file.cap)
+        Self::with_attributes(file.attributes, InputConfig { kind: file.kind, cap: file.cap })
     }
 }
 
 impl From<PairEncoder> for PairEncoderFile {
     fn from(encoder: PairEncoder) -> Self {
-        Self { attributes: encoder.attributes, cap: encoder.cap }
+        Self { attributes: encoder.attributes, kind: encoder.input.kind, cap: encoder.input.cap }
     }
 }
 
 impl Default for PairEncoder {
-    /// The report's two attributes, colour and texture, and a cap of [`DEFAULT_CAP`].
+    /// The report's two attributes, colour and texture, and the default [`InputConfig`].
     fn default() -> Self {
-        Self { attributes: vec!["color".into(), "texture".into()], cap: DEFAULT_CAP }
+        Self { attributes: vec!["color".into(), "texture".into()], input: InputConfig::default() }
     }
 }
 
 impl PairEncoder {
-    /// An encoder comparing the vocabulary's attributes, with a cap of [`DEFAULT_CAP`].
+    /// An encoder comparing the vocabulary's attributes, with the default [`InputConfig`].
     pub fn new(vocabulary: &FeatureVocabulary) -> Result<Self, EncodingError> {
-        Self::with_attributes(vocabulary.attributes().iter().map(|a| a.name.clone()).collect(), DEFAULT_CAP)
+        Self::with_input(vocabulary, InputConfig::default())
+    }
+
+    /// An encoder comparing the vocabulary's attributes.
+    pub fn with_input(vocabulary: &FeatureVocabulary, input: InputConfig) -> Result<Self, EncodingError> {
+        Self::with_attributes(vocabulary.attributes().iter().map(|a| a.name.clone()).collect(), input)
     }
 
     /// An encoder comparing these attributes (1 to [`MAX_ATTRIBUTES`], distinct), each bin
-    /// counted up to `cap`.
-    pub fn with_attributes(attributes: Vec<String>, cap: usize) -> Result<Self, EncodingError> {
+    /// counted up to `input.cap`.
+    pub fn with_attributes(attributes: Vec<String>, input: InputConfig) -> Result<Self, EncodingError> {
         if attributes.is_empty() {
             return Err(EncodingError::NoAttributes);
         }
@@ -266,10 +301,15 @@ impl PairEncoder {
                 return Err(EncodingError::DuplicateAttribute(attribute.clone()));
             }
         }
-        if cap == 0 {
+        if input.cap == 0 {
             return Err(EncodingError::ZeroCap);
         }
-        Ok(Self { attributes, cap })
+        Ok(Self { attributes, input })
+    }
+
+    /// Which comparisons the input counts.
+    pub fn kind(&self) -> InputKind {
+        self.input.kind
     }
 
     /// The compared attributes, in order.
@@ -279,7 +319,7 @@ impl PairEncoder {
 
     /// How far each bin's count is told apart: counts above it read as it.
     pub fn cap(&self) -> usize {
-        self.cap
+        self.input.cap
     }
 
     /// Non-empty agreements: `2^attributes − 1`.
@@ -297,12 +337,43 @@ impl PairEncoder {
 
     /// How many bins the input counts.
     pub fn n_bins(&self) -> usize {
-        self.within_base() + 2 * RELATION_PAIRS * self.agreements()
+        match self.input.kind {
+            InputKind::Pooled => self.within_base() + 2 * RELATION_PAIRS * self.agreements(),
+            InputKind::Assigned => self.twins_base() + 2 * RELATION_PAIRS,
+        }
     }
 
     /// The input width: `cap` entries per bin.
     pub fn width(&self) -> usize {
-        self.n_bins() * self.cap
+        self.n_bins() * self.input.cap
+    }
+
+    /// Assigned input: the bin of an assigned pair whose relations differ.
+    pub fn unsettled_bin(&self, observed: Relation, internal: Relation, p: usize, started_alike: bool) -> usize {
+        let (o, i) = (relation_index(observed), relation_index(internal));
+        // The six ordered pairs of different relations: NA NH AN AH HN HA.
+        let pair = 2 * o + if i > o { i - 1 } else { i };
+        2 * (pair * self.agreements() + p - 1) + usize::from(started_alike)
+    }
+
+    /// Assigned input: the bin of an assigned pair in the same relation.
+    pub fn settled_bin(&self, relation: Relation, p: usize, started_alike: bool) -> usize {
+        let base = 12 * self.agreements();
+        base + 2 * (relation_index(relation) * self.agreements() + p - 1) + usize::from(started_alike)
+    }
+
+    /// Assigned input: the bin of a side's objects in `relation` left without a partner.
+    pub fn left_over_bin(&self, side: usize, relation: Relation) -> usize {
+        18 * self.agreements() + RELATIONS * side + relation_index(relation)
+    }
+
+    fn twins_base(&self) -> usize {
+        18 * self.agreements() + 2 * RELATIONS
+    }
+
+    /// Assigned input: the bin of two objects of one side alike in every attribute.
+    pub fn twins_bin(&self, side: usize, a: Relation, b: Relation) -> usize {
+        self.twins_base() + RELATION_PAIRS * side + relation_pair(a, b)
     }
 
     /// The bin of an observed and an internal object that agree on `p` (≠ 0) and started
@@ -334,6 +405,67 @@ impl PairEncoder {
 
     /// The count of every bin.
     pub fn counts(&self, observed: &Scene, internal: &Scene) -> Vec<usize> {
+        match self.input.kind {
+            InputKind::Pooled => self.pooled_counts(observed, internal),
+            InputKind::Assigned => self.assigned_counts(observed, internal),
+        }
+    }
+
+    fn assigned_counts(&self, observed: &Scene, internal: &Scene) -> Vec<usize> {
+        let mut counts = vec![0; self.n_bins()];
+        let (os, is) = (observed.objects(), internal.objects());
+        let k = self.attributes.len() as u32;
+        let started_alike = |o: &SceneObject, i: &SceneObject| o.initial.is_some() && o.initial == i.initial;
+        let pair = |a: usize, b: usize| {
+            let p = self.agreement(&os[a], &is[b]);
+            (p != 0).then(|| PairScore {
+                rank: 2 * (k - p.count_ones()) + u32::from(!started_alike(&os[a], &is[b])),
+                cost: f64::from(u8::from(os[a].relation != is[b].relation)),
+                marked: false,
+            })
+        };
+        let partners = if is.len() <= MAX_OBJECTS {
+            best_assignment(os.len(), is.len(), pair, (2 * k + 2, 1.0), false).map(|(_, p)| p)
+        } else {
+            None
+        }
+        .unwrap_or_else(|| vec![None; os.len()]);
+        let mut taken = vec![false; is.len()];
+        for (o, partner) in os.iter().zip(&partners) {
+            match partner {
+                Some(j) => {
+                    taken[*j] = true;
+                    let i = &is[*j];
+                    let p = self.agreement(o, i);
+                    let bin = if o.relation == i.relation {
+                        self.settled_bin(o.relation, p, started_alike(o, i))
+                    } else {
+                        self.unsettled_bin(o.relation, i.relation, p, started_alike(o, i))
+                    };
+                    counts[bin] += 1;
+                }
+                None => counts[self.left_over_bin(0, o.relation)] += 1,
+            }
+        }
+        for (i, taken) in is.iter().zip(&taken) {
+            if !taken {
+                counts[self.left_over_bin(1, i.relation)] += 1;
+            }
+        }
+        let all = (1 << self.attributes.len()) - 1;
+        for (side, objects) in [os, is].into_iter().enumerate() {
+            for (x, a) in objects.iter().enumerate() {
+                for b in &objects[x + 1..] {
+                    if self.agreement(a, b) == all {
+                        counts[self.twins_bin(side, a.relation, b.relation)] += 1;
+                    }
+                }
+            }
+        }
+        counts
+    }
+
+    fn pooled_counts(&self, observed: &Scene, internal: &Scene) -> Vec<usize> {
         let mut counts = vec![0; self.n_bins()];
         let (os, is) = (observed.objects(), internal.objects());
         let mut internal_partnered = vec![false; is.len()];
@@ -371,9 +503,10 @@ impl PairEncoder {
     }
 
     fn write(&self, observed: &Scene, internal: &Scene, mut set_one: impl FnMut(usize)) {
+        let cap = self.input.cap;
         for (bin, &count) in self.counts(observed, internal).iter().enumerate() {
-            for t in 0..count.min(self.cap) {
-                set_one(bin * self.cap + t);
+            for t in 0..count.min(cap) {
+                set_one(bin * cap + t);
             }
         }
     }
@@ -527,10 +660,12 @@ mod tests {
     fn vocabulary_and_encoder_are_validated() {
         let twice = FeatureVocabulary::new(vec![FeatureAttribute::new("color", ["RED", "RED"])]);
         assert!(matches!(twice, Err(EncodingError::DuplicateValue { .. })));
-        assert_eq!(PairEncoder::with_attributes(vec![], 3), Err(EncodingError::NoAttributes));
+        let input = InputConfig::default();
+        assert_eq!(PairEncoder::with_attributes(vec![], input), Err(EncodingError::NoAttributes));
         let five: Vec<String> = ["a", "b", "c", "d", "e"].iter().map(|s| (*s).to_owned()).collect();
-        assert_eq!(PairEncoder::with_attributes(five, 3), Err(EncodingError::TooManyAttributes(5)));
-        assert_eq!(PairEncoder::with_attributes(vec!["color".into()], 0), Err(EncodingError::ZeroCap));
+        assert_eq!(PairEncoder::with_attributes(five, input), Err(EncodingError::TooManyAttributes(5)));
+        let zero = InputConfig { cap: 0, ..input };
+        assert_eq!(PairEncoder::with_attributes(vec!["color".into()], zero), Err(EncodingError::ZeroCap));
         let values_optional: FeatureVocabulary =
             serde_json::from_str(r#"[{"name": "color"}, {"name": "shape", "values": ["ROUND"]}]"#).expect("valid");
         assert_eq!(PairEncoder::new(&values_optional).expect("valid").width(), 3 * (30 * 3 + 6));
@@ -538,9 +673,10 @@ mod tests {
 
     #[test]
     fn encoder_round_trips_through_json() {
-        let encoder = PairEncoder::with_attributes(vec!["texture".into(), "color".into()], 2).expect("valid");
+        let input = InputConfig { cap: 2, ..InputConfig::default() };
+        let encoder = PairEncoder::with_attributes(vec!["texture".into(), "color".into()], input).expect("valid");
         let json = serde_json::to_string(&encoder).expect("serialise");
-        assert_eq!(json, r#"{"attributes":["texture","color"],"cap":2}"#);
+        assert_eq!(json, r#"{"attributes":["texture","color"],"kind":"pooled","cap":2}"#);
         assert_eq!(serde_json::from_str::<PairEncoder>(&json).expect("parse"), encoder);
         assert!(serde_json::from_str::<PairEncoder>(r#"{"attributes":[],"cap":2}"#).is_err());
     }

@@ -28,7 +28,9 @@ pub mod scg;
 
 pub use dataset::{Dataset, DatasetError};
 pub use distance_net::{DistanceNetwork, NetworkError, SavedNetwork, TrainingStats};
-pub use encoding::{ENCODING_VERSION, EncodingError, FeatureAttribute, FeatureVocabulary, PairEncoder};
+pub use encoding::{
+    ENCODING_VERSION, EncodingError, FeatureAttribute, FeatureVocabulary, InputConfig, InputKind, PairEncoder,
+};
 pub use fit::{FitConfig, FitError, FitOutcome, PredictOutcome};
 pub use jsonl::{JsonlError, read_examples, read_examples_file};
 pub use mlp::Mlp;

@@ -9,6 +9,7 @@ use super::astar::{self, PairDistance, PlanError, PlannerConfig, Search, StatePa
 use crate::distance::DistanceFunction;
 use crate::task::Task;
 use crate::task::best::{BestError, best_reward};
+
 use crate::world::{Action, AgentSpec, Environment, NamedAction, Observation, Scene, WorldState, simulator};
 
 /// Why a task cannot be imitated.
@@ -28,9 +29,6 @@ pub enum ImitationError {
         /// The score of the finished task.
         full_score: f64,
     },
-    /// The exhaustive capability check gave up.
-    #[error(transparent)]
-    Best(#[from] BestError),
     /// The search failed.
     #[error("task {task}: {source}")]
     Plan {
@@ -159,14 +157,23 @@ pub struct Plan {
 pub struct Imitation<'a> {
     task: &'a Task,
     agent: &'a AgentSpec,
-    best_reward: f64,
+    best_reward: Option<f64>,
 }
 
 impl<'a> Imitation<'a> {
     /// Checks that the agent can finish the task at all (an exhaustive search over its
-    /// actions must reach the task's full score).
+    /// actions must reach the task's full score). Where the reachable state graph is too
+    /// large for that search ([`crate::task::best::MAX_STATES`]), the best reward is unknown
+    /// and the check is skipped: A* still plans, since it explores only what the
+    /// demonstration leads it to.
     pub fn new(task: &'a Task, agent: &'a AgentSpec) -> Result<Self, ImitationError> {
-        let best = best_reward(task, agent)?;
+        let best = match best_reward(task, agent) {
+            Ok(best) => best,
+            Err(BestError::TooLarge { .. }) => {
+                tracing::info!(task = %task.id, "too many reachable states to find the best reward; planning without it");
+                return Ok(Self { task, agent, best_reward: None });
+            }
+        };
         let full_score = task.reward.full_score(task.demonstration.states());
         if best.best_task_score + 1e-9 < full_score {
             let actions: Vec<&str> = agent.kinds().map(|k| k.name()).collect();
@@ -177,19 +184,20 @@ impl<'a> Imitation<'a> {
                 full_score,
             });
         }
-        Ok(Self { task, agent, best_reward: best.reward })
+        Ok(Self { task, agent, best_reward: Some(best.reward) })
     }
 
     /// An imitation whose check [`Imitation::new`] already passed for this task and agent,
-    /// with the best reward it found: callers that plan the same task again and again (the
-    /// learner) keep that instead of repeating the exhaustive search.
-    pub fn checked(task: &'a Task, agent: &'a AgentSpec, best_reward: f64) -> Self {
+    /// with the best reward it found (if it could): callers that plan the same task again
+    /// and again (the learner) keep that instead of repeating the exhaustive search.
+    pub fn checked(task: &'a Task, agent: &'a AgentSpec, best_reward: Option<f64>) -> Self {
         Self { task, agent, best_reward }
     }
 
     /// The best reward any action sequence of the agent earns on the task
-    /// ([`crate::task::best`]), found by the check.
-    pub fn best_reward(&self) -> f64 {
+    /// ([`crate::task::best`]), found by the check; `None` where the task was too large
+    /// for it.
+    pub fn best_reward(&self) -> Option<f64> {
         self.best_reward
     }
 

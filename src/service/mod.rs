@@ -164,7 +164,7 @@ struct Inner {
     /// The latest network of each learner that was asked for: (version, network).
     networks: Mutex<HashMap<i64, (i64, Arc<DistanceNetwork>)>>,
     /// The best reward of (learner, task): the capability check is an exhaustive search.
-    best_rewards: Mutex<HashMap<(i64, i64), f64>>,
+    best_rewards: Mutex<HashMap<(i64, i64), Option<f64>>>,
     /// Wakes idle workers when a job is queued.
     job_queued: tokio::sync::Notify,
 }
@@ -363,11 +363,11 @@ impl Service {
         Ok(network)
     }
 
-    pub(crate) fn cached_best_reward(&self, learner_id: i64, task_id: i64) -> Option<f64> {
+    pub(crate) fn cached_best_reward(&self, learner_id: i64, task_id: i64) -> Option<Option<f64>> {
         self.inner.best_rewards.lock().ok().and_then(|c| c.get(&(learner_id, task_id)).copied())
     }
 
-    pub(crate) fn cache_best_reward(&self, learner_id: i64, task_id: i64, best: f64) {
+    pub(crate) fn cache_best_reward(&self, learner_id: i64, task_id: i64, best: Option<f64>) {
         if let Ok(mut cache) = self.inner.best_rewards.lock() {
             cache.insert((learner_id, task_id), best);
         }

@@ -140,7 +140,10 @@ impl Catalog {
                         actions: entry.script.clone(),
                     }),
                     environment: imitator,
-                    reward: RewardSpec { correspondence: entry.correspondence.clone(), ..RewardSpec::new(score.clone()) },
+                    reward: RewardSpec {
+                        correspondence: entry.correspondence.clone(),
+                        ..RewardSpec::new(score.clone())
+                    },
                 };
                 let task = spec.build()?;
                 if tasks.iter().any(|t| t.id == task.id) {

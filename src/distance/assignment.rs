@@ -1,0 +1,144 @@
+//! Which object of one side stands for which object of the other: the best assignment
+//! between the objects of two scenes under a pair score, found exactly.
+//!
+//! Both the hand-coded distance and the network's input decide correspondence this way,
+//! each with its own score: every object is used at most once, objects may be left without a
+//! partner (the sides may differ in number), and assignments compare by a *rank* first
+//! (how well they match) and a *cost* second. The search is dynamic programming over the
+//! first side's objects in turn and the set of the second side's objects taken so far, so it
+//! is exact and costs `m · 2ⁿ · n` steps: nothing for the report's three objects, a few
+//! thousand for the service's limit of eight.
+
+/// An assignment's quality: lower rank is better; among equal ranks, lower cost.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Value {
+    /// How well the assignment matches, summed over its pairs and left-over objects.
+    pub rank: u32,
+    /// What it costs, summed likewise.
+    pub cost: f64,
+}
+
+impl Value {
+    const ZERO: Value = Value { rank: 0, cost: 0.0 };
+
+    fn plus(self, rank: u32, cost: f64) -> Self {
+        Self { rank: self.rank + rank, cost: self.cost + cost }
+    }
+
+    fn better_than(self, other: Option<Value>) -> bool {
+        other.is_none_or(|o| self.rank < o.rank || (self.rank == o.rank && self.cost < o.cost))
+    }
+}
+
+/// What pairing two objects scores.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct PairScore {
+    pub rank: u32,
+    pub cost: f64,
+    /// Whether the pair is *marked* (see [`best_assignment`]'s `require_mark`).
+    pub marked: bool,
+}
+
+/// The most objects the second side may have: the search is over its subsets.
+pub(crate) const MAX_OBJECTS: usize = 16;
+
+/// The best assignment of `m` first-side objects to `n` second-side ones (`n` ≤
+/// [`MAX_OBJECTS`]): `pair(i, j)` scores pairing them (`None`: they may not be paired), and
+/// every object left without a partner scores `left_over`. With `require_mark`, only
+/// assignments with at least one marked pair count, and `None` is returned if there is none.
+/// The assignment gives each first-side object its partner, if any.
+pub(crate) fn best_assignment(
+    m: usize,
+    n: usize,
+    pair: impl Fn(usize, usize) -> Option<PairScore>,
+    left_over: (u32, f64),
+    require_mark: bool,
+) -> Option<(Value, Vec<Option<usize>>)> {
+    assert!(n <= MAX_OBJECTS, "assignment over {n} objects; at most {MAX_OBJECTS}");
+    let states = 1usize << n;
+    let index = |mask: usize, marked: usize| mask * 2 + marked;
+    // best[k][state]: the best value after the first k objects; how[k][state] the choice.
+    let mut best: Vec<Vec<Option<Value>>> = vec![vec![None; 2 * states]; m + 1];
+    let mut how: Vec<Vec<(usize, Option<usize>)>> = vec![vec![(0, None); 2 * states]; m + 1];
+    best[0][index(0, 0)] = Some(Value::ZERO);
+    for i in 0..m {
+        for mask in 0..states {
+            for marked in 0..2 {
+                let from = index(mask, marked);
+                let Some(value) = best[i][from] else { continue };
+                let mut offer = |to: usize, v: Value, partner: Option<usize>| {
+                    if v.better_than(best[i + 1][to]) {
+                        best[i + 1][to] = Some(v);
+                        how[i + 1][to] = (from, partner);
+                    }
+                };
+                offer(from, value.plus(left_over.0, left_over.1), None);
+                for j in (0..n).filter(|j| mask & (1 << j) == 0) {
+                    if let Some(score) = pair(i, j) {
+                        let to = index(mask | (1 << j), marked | usize::from(score.marked));
+                        offer(to, value.plus(score.rank, score.cost), Some(j));
+                    }
+                }
+            }
+        }
+    }
+    let mut answer: Option<(Value, usize)> = None;
+    for mask in 0..states {
+        for marked in 0..2 {
+            if require_mark && marked == 0 {
+                continue;
+            }
+            let Some(value) = best[m][index(mask, marked)] else { continue };
+            let left = n as u32 - mask.count_ones();
+            let total = value.plus(left * left_over.0, f64::from(left) * left_over.1);
+            if total.better_than(answer.map(|(v, _)| v)) {
+                answer = Some((total, index(mask, marked)));
+            }
+        }
+    }
+    let (value, mut state) = answer?;
+    let mut partners = vec![None; m];
+    for i in (0..m).rev() {
+        let (from, partner) = how[i + 1][state];
+        partners[i] = partner;
+        state = from;
+    }
+    Some((value, partners))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn score(rank: u32, cost: f64) -> Option<PairScore> {
+        Some(PairScore { rank, cost, marked: false })
+    }
+
+    #[test]
+    fn the_best_assignment_ranks_before_it_costs() {
+        // Object 0 matches 1 better (rank 0) but dearer; 1 can only go with 0.
+        let ranks = [[score(1, 0.0), score(0, 5.0)], [score(0, 0.0), None]];
+        let (value, partners) = best_assignment(2, 2, |i, j| ranks[i][j], (4, 20.0), false).expect("some assignment");
+        assert_eq!(partners, [Some(1), Some(0)]);
+        assert_eq!(value, Value { rank: 0, cost: 5.0 });
+    }
+
+    #[test]
+    fn objects_may_be_left_over_on_either_side() {
+        let (value, partners) = best_assignment(1, 3, |_, j| score(j as u32, 0.0), (4, 20.0), false).expect("some");
+        assert_eq!(partners, [Some(0)]);
+        assert_eq!(value, Value { rank: 8, cost: 40.0 });
+        let (value, partners) = best_assignment(2, 0, |_, _| None, (4, 20.0), false).expect("some");
+        assert_eq!(partners, [None, None]);
+        assert_eq!(value.rank, 8);
+    }
+
+    #[test]
+    fn a_required_mark_excludes_unmarked_assignments() {
+        let marked =
+            |i: usize, j: usize| Some(PairScore { rank: u32::from(i != j), cost: 0.0, marked: i == 1 && j == 0 });
+        let (_, partners) = best_assignment(2, 2, marked, (4, 20.0), true).expect("a marked one");
+        assert_eq!(partners, [Some(1), Some(0)]);
+        assert!(best_assignment(1, 1, |_, _| score(0, 0.0), (4, 20.0), true).is_none());
+    }
+}
