@@ -116,3 +116,116 @@ async fn a_traded_best_is_stored_as_what_the_network_now_earns() {
         assert!(earned + 1e-9 >= best, "{id}: the greedy policy earns {earned}, the stored best is {best}");
     }
 }
+
+/// A trash-cleaning task whose imitator names its objects its own way: the GREEN object is
+/// `green`, the others `red` and `bin` (and the demonstration calls them Trash, Obstacle
+/// and Trashcan). Only the reward, the environment's, knows which plays which part.
+fn renamed_trash_task(id: &str, green: &str, red: &str, bin: &str, texture: &str) -> serde_json::Value {
+    let object = |name: &str, color: &str, texture: &str, mobility: &str| json!({ "name": name, "features": { "color": color, "texture": texture }, "mobility": mobility });
+    json!({
+        "id": id,
+        "demonstration": { "scripted": {
+            "environment": { "objects": [
+                object("Trash", "GREEN", "PAPER", "carriable"),
+                object("Obstacle", "RED", "WOOD", "fixed"),
+                object("Trashcan", "BLACK", "PLASTIC", "disposal"),
+            ] },
+            "actions": [{ "move": "Trash" }, { "grab": "Trash" }, { "move": "Trashcan" }, "drop"],
+        } },
+        "environment": { "objects": [
+            object(red, "RED", "WOOD", "fixed"),
+            object(bin, "BLACK", "PLASTIC", "disposal"),
+            object(green, "GREEN", texture, "carriable"),
+        ] },
+        "reward": {
+            "score": { "rule": "trash-cleaning", "trash": [green], "bin": bin, "per_piece": 80 },
+            "correspondence": { "Trash": green, "Obstacle": red, "Trashcan": bin },
+        },
+    })
+}
+
+/// The reward the simulator gives an episode of a stored task.
+async fn simulate_stored(c: &common::service::Client, task_id: i64, episode: &serde_json::Value) -> f64 {
+    let stored = c.get_ok(&format!("/v1/tasks/{task_id}")).await;
+    let task: imitate::task::Task = serde_json::from_value(stored["task"].clone()).expect("a stored task");
+    let named: Vec<imitate::world::NamedAction> = serde_json::from_value(episode["policy"].clone()).expect("a policy");
+    let actions: Vec<_> = named.iter().map(|a| a.resolve(&task.environment).expect("the task's objects")).collect();
+    task.execute(&imitate::world::AgentSpec::imitator(), &actions).expect("executes").score.reward
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn practice_teaches_a_learner_to_bin_the_green_object_whatever_it_is_called() {
+    let server = spawn(2).await;
+    let c = &server.client;
+    let learner = create_learner(c, json!({})).await;
+    // Two worlds to practise in, named unlike the demonstration and unlike each other; in the
+    // second, the green object carries the name the demonstration gives its obstacle.
+    let mut practised = Vec::new();
+    for spec in [
+        renamed_trash_task("cans", "Can7", "Crate", "Bin", "METAL"),
+        renamed_trash_task("misleading", "Obstacle", "Trash", "Trashcan", "GLASS"),
+    ] {
+        let task = c.post_ok("/v1/tasks", &json!({ "task": spec }), 201).await;
+        practised.push(task["id"].as_i64().expect("a task id"));
+    }
+    let job = c
+        .post_ok(
+            &format!("/v1/learners/{learner}/practice"),
+            &json!({ "episodes": 200, "task_ids": practised, "seed": 3 }),
+            202,
+        )
+        .await;
+    wait_for(c, &format!("/v1/jobs/{}", job["id"]), Duration::from_secs(240), |j| j["status"] == "succeeded").await;
+    wait_for(c, &format!("/v1/learners/{learner}/progress"), Duration::from_secs(240), |p| {
+        p["jobs"]["queued"] == 0 && p["jobs"]["running"] == 0
+    })
+    .await;
+    // A third world, named yet otherwise and with a texture never practised.
+    let unseen =
+        c.post_ok("/v1/tasks", &json!({ "task": renamed_trash_task("unseen", "X1", "X2", "X3", "VELVET") }), 201).await;
+    let unseen = unseen["id"].as_i64().expect("a task id");
+    for (task, green, bin) in
+        [(practised[0], "Can7", "Bin"), (practised[1], "Obstacle", "Trashcan"), (unseen, "X1", "X3")]
+    {
+        let greedy = c
+            .post_ok(&format!("/v1/learners/{learner}/episodes"), &json!({ "task_id": task, "mode": "exploit" }), 201)
+            .await;
+        assert_eq!(
+            greedy["policy"],
+            json!([{ "move": green }, { "grab": green }, { "move": bin }, "drop"]),
+            "task {task}: the greedy policy bins the green object"
+        );
+        assert_eq!(simulate_stored(c, task, &greedy).await, 58.0);
+    }
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_task_that_cannot_establish_correspondence_is_refused_and_nothing_is_stored() {
+    let server = spawn(1).await;
+    let c = &server.client;
+    let before = c.get_ok("/v1/tasks").await.as_array().map_or(0, Vec::len);
+    let good = renamed_trash_task("good", "Can7", "Crate", "Bin", "METAL");
+    let mut more_demonstrated = good.clone();
+    more_demonstrated["environment"]["objects"].as_array_mut().expect("a list").pop();
+    more_demonstrated["reward"] = json!({ "score": { "rule": "state-match", "per_state": 20 } });
+    let mut featureless = good.clone();
+    featureless["environment"]["objects"][0]["features"] = json!({});
+    let mut number = good.clone();
+    number["environment"]["objects"][0]["features"]["color"] = json!(3);
+    let mut unplayed = good.clone();
+    unplayed["reward"].as_object_mut().expect("an object").remove("correspondence");
+    for (what, spec, status, says) in [
+        ("more demonstrated objects than the imitator has", more_demonstrated, 422, "the demonstration has 3 objects"),
+        ("an object without features", featureless, 422, "has no features"),
+        ("a feature value that is not a string", number, 422, "invalid type"),
+        ("no way to score which object plays which part", unplayed, 422, "reward.correspondence"),
+    ] {
+        let (got, body) = c.post("/v1/tasks", &json!({ "task": spec })).await;
+        assert_eq!(got, status, "{what}: {body}");
+        let message = body["error"]["message"].as_str().unwrap_or_default();
+        assert!(message.contains(says), "{what}: {message}");
+    }
+    let after = c.get_ok("/v1/tasks").await.as_array().map_or(0, Vec::len);
+    assert_eq!(after, before, "nothing is stored");
+    c.post_ok("/v1/tasks", &json!({ "task": good }), 201).await;
+}

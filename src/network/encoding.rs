@@ -210,9 +210,13 @@ pub const DEFAULT_CAP: usize = 3;
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum InputKind {
-    /// Every agreeing pair across the sides and within each side.
+    /// Every agreeing pair across the sides and within each side, by the set of
+    /// attributes they agree on.
     #[default]
     Pooled,
+    /// Every agreeing pair across the sides and within each side, once per attribute they
+    /// agree on.
+    Factored,
     /// The pairs of the best assignment by agreement, settled and unsettled apart.
     Assigned,
 }
@@ -339,6 +343,7 @@ impl PairEncoder {
     pub fn n_bins(&self) -> usize {
         match self.input.kind {
             InputKind::Pooled => self.within_base() + 2 * RELATION_PAIRS * self.agreements(),
+            InputKind::Factored => 30 * self.attributes.len() + 2 * RELATIONS,
             InputKind::Assigned => self.twins_base() + 2 * RELATION_PAIRS,
         }
     }
@@ -407,8 +412,67 @@ impl PairEncoder {
     pub fn counts(&self, observed: &Scene, internal: &Scene) -> Vec<usize> {
         match self.input.kind {
             InputKind::Pooled => self.pooled_counts(observed, internal),
+            InputKind::Factored => self.factored_counts(observed, internal),
             InputKind::Assigned => self.assigned_counts(observed, internal),
         }
+    }
+
+    /// Factored input: the bin of an observed and an internal object that agree on
+    /// attribute `t` and started alike or not.
+    pub fn factored_across_bin(&self, observed: Relation, internal: Relation, t: usize, started_alike: bool) -> usize {
+        let k = self.attributes.len();
+        2 * ((RELATIONS * relation_index(observed) + relation_index(internal)) * k + t) + usize::from(started_alike)
+    }
+
+    /// Factored input: the bin of a side's objects in `relation` that agree on nothing with
+    /// the other side.
+    pub fn factored_unpartnered_bin(&self, side: usize, relation: Relation) -> usize {
+        18 * self.attributes.len() + RELATIONS * side + relation_index(relation)
+    }
+
+    /// Factored input: the bin of two objects of one side that agree on attribute `t`.
+    pub fn factored_within_bin(&self, side: usize, a: Relation, b: Relation, t: usize) -> usize {
+        let k = self.attributes.len();
+        18 * k + 2 * RELATIONS + (RELATION_PAIRS * side + relation_pair(a, b)) * k + t
+    }
+
+    fn factored_counts(&self, observed: &Scene, internal: &Scene) -> Vec<usize> {
+        let mut counts = vec![0; self.n_bins()];
+        let (os, is) = (observed.objects(), internal.objects());
+        let bits = |p: usize| (0..self.attributes.len()).filter(move |t| p & (1 << t) != 0);
+        let mut internal_partnered = vec![false; is.len()];
+        for o in os {
+            let mut partnered = false;
+            for (j, i) in is.iter().enumerate() {
+                let p = self.agreement(o, i);
+                let started_alike = o.initial.is_some() && o.initial == i.initial;
+                for t in bits(p) {
+                    counts[self.factored_across_bin(o.relation, i.relation, t, started_alike)] += 1;
+                }
+                if p != 0 {
+                    partnered = true;
+                    internal_partnered[j] = true;
+                }
+            }
+            if !partnered {
+                counts[self.factored_unpartnered_bin(0, o.relation)] += 1;
+            }
+        }
+        for (i, partnered) in is.iter().zip(&internal_partnered) {
+            if !partnered {
+                counts[self.factored_unpartnered_bin(1, i.relation)] += 1;
+            }
+        }
+        for (side, objects) in [os, is].into_iter().enumerate() {
+            for (x, a) in objects.iter().enumerate() {
+                for b in &objects[x + 1..] {
+                    for t in bits(self.agreement(a, b)) {
+                        counts[self.factored_within_bin(side, a.relation, b.relation, t)] += 1;
+                    }
+                }
+            }
+        }
+        counts
     }
 
     fn assigned_counts(&self, observed: &Scene, internal: &Scene) -> Vec<usize> {
