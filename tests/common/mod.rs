@@ -29,4 +29,5 @@ pub fn fails_with(args: &[&str], message: &str) {
 }
 
 pub mod load;
+pub mod raw;
 pub mod service;

@@ -79,18 +79,33 @@ pub struct TestServer {
 
 /// Starts the service in-process on 127.0.0.1:0 over a fresh database, with a token.
 pub async fn spawn(workers: usize) -> TestServer {
+    spawn_with(workers, |_| {}).await
+}
+
+/// Like [`spawn`], with the configuration changed by `adjust` first (a server without a
+/// token, short connection timeouts, …).
+pub async fn spawn_with(workers: usize, adjust: impl FnOnce(&mut ServerConfig)) -> TestServer {
     let dir = tempfile::tempdir().expect("a temp dir");
-    let config = ServerConfig {
+    let mut config = ServerConfig {
         bind: "127.0.0.1:0".parse().expect("address"),
         db: dir.path().join("imitate.db").display().to_string(),
         token: Some(TOKEN.to_owned()),
         workers: WorkerConfig { workers, lease: Duration::from_secs(10), ..WorkerConfig::default() },
         ..ServerConfig::default()
     };
+    adjust(&mut config);
+    let token = config.token.clone();
     let app = Application::build(config).await.expect("the server starts");
     let addr = app.local_addr().expect("bound");
     tokio::spawn(app.run_until(std::future::pending()));
-    TestServer { client: Client::new(format!("http://{addr}"), Some(TOKEN)), dir }
+    TestServer { client: Client::new(format!("http://{addr}"), token.as_deref()), dir }
+}
+
+impl TestServer {
+    /// `127.0.0.1:PORT`.
+    pub fn addr(&self) -> String {
+        self.client.base.trim_start_matches("http://").to_owned()
+    }
 }
 
 /// The `imitate serve` binary, running.
@@ -100,6 +115,8 @@ pub struct ServerProcess {
     pub base: String,
     /// Lines it logged (stderr), collected in the background.
     pub log: mpsc::Receiver<String>,
+    /// What it logged up to and including the line with the address it listens on.
+    pub startup_log: Vec<String>,
 }
 
 impl ServerProcess {
@@ -108,11 +125,17 @@ impl ServerProcess {
     pub fn start(dir: &Path, db: &Path, extra: &[&str]) -> Self {
         let token_file: PathBuf = dir.join("token");
         std::fs::write(&token_file, format!("{TOKEN}\n")).expect("token file");
+        Self::start_with_token_file(&token_file, db, extra)
+    }
+
+    /// Starts the binary as [`ServerProcess::start`] does, with the token in `token_file` as
+    /// it is.
+    pub fn start_with_token_file(token_file: &Path, db: &Path, extra: &[&str]) -> Self {
         let mut child = Command::new(env!("CARGO_BIN_EXE_imitate"))
             .args(["serve", "--bind", "127.0.0.1:0", "--db"])
             .arg(db)
             .arg("--token-file")
-            .arg(&token_file)
+            .arg(token_file)
             .args(extra)
             .env("RUST_LOG", "warn,imitate=info")
             .stdout(Stdio::null())
@@ -130,18 +153,20 @@ impl ServerProcess {
             });
         }
         let deadline = Instant::now() + Duration::from_secs(30);
+        let mut startup_log = Vec::new();
         loop {
             match rx.recv_timeout(deadline.saturating_duration_since(Instant::now())) {
                 Ok(line) => {
+                    startup_log.push(line.clone());
                     if let Some(rest) = line.split("addr=").nth(1).filter(|_| line.contains("listening")) {
                         let addr = rest.split_whitespace().next().unwrap_or_default().to_owned();
-                        return Self { child, base: format!("http://{addr}"), log: rx };
+                        return Self { child, base: format!("http://{addr}"), log: rx, startup_log };
                     }
                 }
                 Err(error) => {
                     let _ = child.kill();
                     let _ = child.wait();
-                    panic!("the server did not log the address it listens on: {error}");
+                    panic!("the server did not log the address it listens on: {error}; it logged {startup_log:#?}");
                 }
             }
         }
@@ -159,14 +184,25 @@ impl ServerProcess {
     }
 
     /// Sends SIGTERM and waits (at most `limit`) for it to exit; returns its exit status.
-    pub fn terminate(mut self, limit: Duration) -> std::process::ExitStatus {
+    pub fn terminate(self, limit: Duration) -> std::process::ExitStatus {
+        self.terminate_logged(limit).0
+    }
+
+    /// Sends SIGTERM and waits (at most `limit`) for it to exit; returns its exit status and
+    /// every line it logged after start-up.
+    pub fn terminate_logged(mut self, limit: Duration) -> (std::process::ExitStatus, Vec<String>) {
         let pid = self.child.id().to_string();
         let sent = Command::new("kill").args(["-TERM", &pid]).status().expect("kill runs");
         assert!(sent.success(), "SIGTERM sent");
         let deadline = Instant::now() + limit;
         loop {
             if let Some(status) = self.child.try_wait().expect("waitable") {
-                return status;
+                // The process is gone, so its stderr ends soon: collect what is left.
+                let mut lines = Vec::new();
+                while let Ok(line) = self.log.recv_timeout(Duration::from_secs(5)) {
+                    lines.push(line);
+                }
+                return (status, lines);
             }
             assert!(Instant::now() < deadline, "the server did not exit within {limit:?} of SIGTERM");
             std::thread::sleep(Duration::from_millis(50));
