@@ -207,3 +207,46 @@ async fn a_non_loopback_address_needs_a_token() {
     let error = Application::build(config).await.err().expect("refused");
     assert!(error.to_string().contains("without a write token"), "{error}");
 }
+
+/// POSTs `body` as it is (not re-serialised), with the token; returns (status, body).
+async fn post_raw(c: &Client, path: &str, body: &str) -> (u16, Value) {
+    let response = c
+        .http()
+        .post(format!("{}{path}", c.base))
+        .bearer_auth(TOKEN)
+        .header("content-type", "application/json")
+        .body(body.to_owned())
+        .send()
+        .await
+        .expect("answered");
+    let status = response.status().as_u16();
+    (status, response.json().await.unwrap_or(Value::Null))
+}
+
+#[tokio::test]
+async fn a_key_given_twice_is_refused_at_any_depth() {
+    let server = spawn(1).await;
+    let c = &server.client;
+    let learner = create_learner(c, json!({})).await;
+    let task = create_catalog_task(c, "simple-00").await;
+    let episode = c.post_ok(&format!("/v1/learners/{learner}/episodes"), &json!({ "task_id": task }), 201).await;
+    let id = episode["id"].as_i64().expect("id");
+
+    let (status, body) = post_raw(c, &format!("/v1/episodes/{id}/reward"), r#"{"reward": 1, "reward": 50}"#).await;
+    assert_eq!((status, body["error"]["code"].as_str()), (400, Some("duplicate_key")), "{body}");
+    assert!(body["error"]["message"].as_str().is_some_and(|m| m.contains("reward")), "{body}");
+    assert_eq!(c.get_ok(&format!("/v1/episodes/{id}")).await["reward"], Value::Null, "nothing was stored");
+
+    for duplicated in [
+        r#"{"name": "a", "config": {"margin": 4, "margin": 5}}"#,
+        r#"{"agent": {"actions": {"move": 1, "grab": 5, "move": 2}}}"#,
+        r#"{"name": "a", "name": "a"}"#,
+    ] {
+        let (status, body) = post_raw(c, "/v1/learners", duplicated).await;
+        assert_eq!((status, body["error"]["code"].as_str()), (400, Some("duplicate_key")), "{duplicated}: {body}");
+    }
+    // The same key in different objects is no repetition.
+    let (status, body) = post_raw(c, "/v1/tasks", &format!(r#"{{"task": {CUP_TASK}}}"#)).await;
+    assert_eq!(status, 201, "{body}");
+    assert_eq!(c.get_ok("/v1/learners").await.as_array().map(Vec::len), Some(1), "no learner was created");
+}

@@ -10,8 +10,9 @@ use serde::de::DeserializeOwned;
 
 use super::{ApiError, strict};
 
-/// A JSON body: `Content-Type: application/json`, valid JSON (else 400 `bad_json`), and the
-/// expected shape (else 422 `invalid_json`), with arrays refused where objects are expected.
+/// A JSON body: `Content-Type: application/json`, valid JSON (else 400 `bad_json`) with no
+/// key twice in one object (else 400 `duplicate_key`), and the expected shape (else 422
+/// `invalid_json`), with arrays refused where objects are expected.
 pub struct ApiJson<T>(pub T);
 
 impl<S: Send + Sync, T: DeserializeOwned> FromRequest<S> for ApiJson<T> {
@@ -39,10 +40,13 @@ impl<S: Send + Sync, T: DeserializeOwned> FromRequest<S> for ApiJson<T> {
             let code = if status == StatusCode::PAYLOAD_TOO_LARGE { "too_large" } else { "bad_request" };
             ApiError::BadRequest { code, message: rejection.body_text(), status }
         })?;
-        let value: serde_json::Value = serde_json::from_slice(&bytes).map_err(|e| ApiError::BadRequest {
-            code: "bad_json",
-            message: format!("the body is not valid JSON: {e}"),
-            status: StatusCode::BAD_REQUEST,
+        let value = strict::parse_unique(&bytes).map_err(|e| match e {
+            strict::JsonError::Syntax(e) => {
+                ApiError::bad_request("bad_json", format!("the body is not valid JSON: {e}"))
+            }
+            strict::JsonError::DuplicateKey { error, .. } => {
+                ApiError::bad_request("duplicate_key", format!("the body names a key twice: {error}"))
+            }
         })?;
         strict::from_value(value).map(ApiJson).map_err(|e| ApiError::BadRequest {
             code: "invalid_json",

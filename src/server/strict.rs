@@ -1,4 +1,4 @@
-//! A deserializer wrapper that reads structs from JSON objects only.
+//! Strict JSON bodies: structs read from JSON objects only, and no key twice in one object.
 //!
 //! serde's derived `Deserialize` accepts a struct written as an array of its fields in
 //! order (`[0.5, 0.5]` for `{"sigma0": 0.5, "gamma": 0.5}`), at any depth, and
@@ -6,12 +6,124 @@
 //! malformed body is silently read by position. [`Strict`] forwards everything to the inner
 //! deserializer, except that a struct is asked for as a map, so an array is refused with
 //! "invalid type: sequence, expected …", and it wraps every nested deserializer the same way.
+//!
+//! [`parse_unique`] reads the body into a [`serde_json::Value`] first and refuses an object
+//! that names a key twice, at any depth: `serde_json` keeps the last value of a repeated key,
+//! so `{"reward": 1, "reward": 50}` would be read as 50, and another JSON reader (a proxy, an
+//! audit log) may have read it as 1.
+
+use std::cell::Cell;
 
 use serde::de::{self, DeserializeSeed, Deserializer, EnumAccess, MapAccess, SeqAccess, VariantAccess, Visitor};
+use serde_json::{Map, Number, Value};
 
 /// Deserializes `T` from `value`, refusing arrays where structs are expected.
 pub fn from_value<T: de::DeserializeOwned>(value: serde_json::Value) -> Result<T, serde_json::Error> {
     T::deserialize(Strict(value))
+}
+
+/// Why a body is not JSON the API reads.
+#[derive(Debug, thiserror::Error)]
+pub enum JsonError {
+    /// Not JSON at all.
+    #[error("{0}")]
+    Syntax(serde_json::Error),
+    /// An object names the same key twice.
+    #[error("{error}")]
+    DuplicateKey {
+        /// The repeated key.
+        key: String,
+        /// Where (serde_json's message, with line and column).
+        error: serde_json::Error,
+    },
+}
+
+/// Parses `bytes` as one JSON value, refusing any object, at any depth, that has a key twice.
+pub fn parse_unique(bytes: &[u8]) -> Result<Value, JsonError> {
+    let duplicate = Cell::new(None);
+    let mut deserializer = serde_json::Deserializer::from_slice(bytes);
+    let parsed = UniqueValue { duplicate: &duplicate }.deserialize(&mut deserializer).and_then(|value| {
+        deserializer.end()?;
+        Ok(value)
+    });
+    parsed.map_err(|error| match duplicate.take() {
+        Some(key) => JsonError::DuplicateKey { key, error },
+        None => JsonError::Syntax(error),
+    })
+}
+
+/// Builds a [`Value`] like serde_json's own, but notes (in `duplicate`) and refuses a key
+/// repeated within one object.
+#[derive(Clone, Copy)]
+struct UniqueValue<'a> {
+    duplicate: &'a Cell<Option<String>>,
+}
+
+impl<'de> DeserializeSeed<'de> for UniqueValue<'_> {
+    type Value = Value;
+
+    fn deserialize<D: Deserializer<'de>>(self, deserializer: D) -> Result<Value, D::Error> {
+        deserializer.deserialize_any(self)
+    }
+}
+
+impl<'de> Visitor<'de> for UniqueValue<'_> {
+    type Value = Value;
+
+    fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("any JSON value")
+    }
+
+    fn visit_bool<E: de::Error>(self, v: bool) -> Result<Value, E> {
+        Ok(Value::Bool(v))
+    }
+
+    fn visit_i64<E: de::Error>(self, v: i64) -> Result<Value, E> {
+        Ok(Value::Number(v.into()))
+    }
+
+    fn visit_u64<E: de::Error>(self, v: u64) -> Result<Value, E> {
+        Ok(Value::Number(v.into()))
+    }
+
+    fn visit_f64<E: de::Error>(self, v: f64) -> Result<Value, E> {
+        // JSON text cannot spell a non-finite number, so this is never Null in practice.
+        Ok(Number::from_f64(v).map_or(Value::Null, Value::Number))
+    }
+
+    fn visit_str<E: de::Error>(self, v: &str) -> Result<Value, E> {
+        Ok(Value::String(v.to_owned()))
+    }
+
+    fn visit_string<E: de::Error>(self, v: String) -> Result<Value, E> {
+        Ok(Value::String(v))
+    }
+
+    fn visit_unit<E: de::Error>(self) -> Result<Value, E> {
+        Ok(Value::Null)
+    }
+
+    fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Value, A::Error> {
+        let mut items = Vec::new();
+        while let Some(item) = seq.next_element_seed(self)? {
+            items.push(item);
+        }
+        Ok(Value::Array(items))
+    }
+
+    fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Value, A::Error> {
+        let mut object = Map::new();
+        while let Some(key) = map.next_key::<String>()? {
+            if object.contains_key(&key) {
+                let error = de::Error::custom(format_args!("the key {key:?} appears twice in one object"));
+                self.duplicate.set(Some(key));
+                return Err(error);
+            }
+            let value = map.next_value_seed(self)?;
+            object.insert(key, value);
+        }
+        Ok(Value::Object(object))
+    }
 }
 
 /// The wrapped deserializer.
@@ -250,7 +362,7 @@ mod tests {
     use serde::Deserialize;
     use serde_json::json;
 
-    use super::from_value;
+    use super::{JsonError, from_value, parse_unique};
 
     #[derive(Debug, Deserialize, PartialEq)]
     #[serde(deny_unknown_fields)]
@@ -296,5 +408,23 @@ mod tests {
         // serde's plain derive would have accepted it.
         let lax: Result<Inner, _> = serde_json::from_value(json!([1, 2]));
         assert!(lax.is_ok());
+    }
+
+    #[test]
+    fn a_key_repeated_in_one_object_is_refused_at_any_depth() {
+        let same = parse_unique(br#"{"a": [{"k": 1}, {"k": 2}], "b": {"k": 3}, "k": 4.5}"#).expect("no key twice");
+        assert_eq!(same, json!({ "a": [{ "k": 1 }, { "k": 2 }], "b": { "k": 3 }, "k": 4.5 }));
+        for (body, key) in [
+            (r#"{"reward": 1, "reward": 50}"#, "reward"),
+            (r#"{"config": {"margin": 4, "margin": 5}}"#, "margin"),
+            (r#"[{"x": {"y": [{"z": 1, "z": 1}]}}]"#, "z"),
+        ] {
+            match parse_unique(body.as_bytes()) {
+                Err(JsonError::DuplicateKey { key: found, .. }) => assert_eq!(found, key, "{body}"),
+                other => panic!("{body}: {other:?}"),
+            }
+        }
+        assert!(matches!(parse_unique(b"{\"a\": 1} x"), Err(JsonError::Syntax(_))), "trailing characters");
+        assert!(matches!(parse_unique(b"{\"a\": }"), Err(JsonError::Syntax(_))));
     }
 }
