@@ -250,3 +250,59 @@ async fn a_key_given_twice_is_refused_at_any_depth() {
     assert_eq!(status, 201, "{body}");
     assert_eq!(c.get_ok("/v1/learners").await.as_array().map(Vec::len), Some(1), "no learner was created");
 }
+
+#[tokio::test]
+async fn numeric_settings_outside_their_documented_ranges_are_refused() {
+    let server = spawn(1).await;
+    let c = &server.client;
+    let refused = [
+        (json!({ "config": { "sigma0": 1e308 } }), "sigma0"),
+        (json!({ "config": { "sigma0": 1000.5 } }), "sigma0"),
+        (json!({ "config": { "margin": 1e308 } }), "margin"),
+        (json!({ "config": { "observed_weight_spread": 1e308 } }), "observed_weight_spread"),
+        (json!({ "config": { "observed_weight_spread": 10.5 } }), "observed_weight_spread"),
+        (json!({ "config": { "training_goal": 1e308 } }), "training_goal"),
+        (json!({ "config": { "sigma_every": 10_000_000_000u64 } }), "sigma_every"),
+        (json!({ "config": { "check_every": 1_000_000 } }), "check_every"),
+        (json!({ "config": { "patience": 1_000_000 } }), "patience"),
+        (json!({ "agent": { "actions": { "move": 1e308, "grab": 5, "drop": 5 } } }), "move"),
+        (json!({ "agent": { "actions": { "move": 6, "grab": 1000.5, "drop": 5 } } }), "grab"),
+    ];
+    for (body, name) in &refused {
+        let (status, answer) = c.post("/v1/learners", body).await;
+        assert_eq!(status, 422, "{body}: {answer}");
+        let message = answer["error"]["message"].as_str().unwrap_or_default();
+        assert!(message.contains(name) && message.contains("finite number in"), "{body}: {answer}");
+    }
+    assert_eq!(c.get_ok("/v1/learners").await.as_array().map(Vec::len), Some(0), "nothing was stored");
+
+    let mut cup: Value = serde_json::from_str(CUP_TASK).expect("json");
+    for (field, value) in [("per_state", 1e308), ("harm_penalty", 1e308), ("harm_penalty", -1.0)] {
+        let mut task = cup.clone();
+        match field {
+            "per_state" => task["reward"]["score"]["per_state"] = json!(value),
+            _ => task["reward"]["harm_penalty"] = json!(value),
+        }
+        let (status, answer) = c.post("/v1/tasks", &json!({ "task": task })).await;
+        assert_eq!(status, 422, "{field} = {value}: {answer}");
+        assert!(answer["error"]["message"].as_str().is_some_and(|m| m.contains(field)), "{answer}");
+    }
+
+    // At the upper bounds a learner is still usable: its exploratory episodes are planned.
+    let at_bounds = json!({
+        "agent": { "actions": { "move": 1000, "grab": 1000, "drop": 0 } },
+        "config": { "sigma0": 1000, "margin": 1000, "observed_weight_spread": 10, "training_goal": 1000,
+                    "sigma_every": 1_000_000, "check_every": 5000, "patience": 100 },
+    });
+    let learner = c.post_ok("/v1/learners", &at_bounds, 201).await["id"].as_i64().expect("id");
+    cup["reward"]["score"]["per_state"] = json!(1_000_000);
+    cup["reward"]["harm_penalty"] = json!(1_000_000);
+    let task = c.post_ok("/v1/tasks", &json!({ "task": cup }), 201).await["id"].as_i64().expect("id");
+    let episodes = format!("/v1/learners/{learner}/episodes");
+    let greedy = c.post_ok(&episodes, &json!({ "task_id": task, "mode": "exploit" }), 201).await;
+    c.post_ok(&format!("/v1/episodes/{}/reward", greedy["id"]), &json!({ "reward": 0 }), 200).await;
+    for _ in 0..5 {
+        let explored = c.post_ok(&episodes, &json!({ "task_id": task, "mode": "explore" }), 201).await;
+        assert!(explored["sigma"].as_f64().is_some_and(f64::is_finite), "{explored}");
+    }
+}

@@ -6,7 +6,10 @@
 
 use std::collections::BTreeSet;
 
+use imitate::learning::LearningConfig;
 use imitate::server::ROUTES;
+use imitate::service::Limits;
+use imitate::service::ranges::{self, Range};
 use serde_json::Value;
 
 const METHODS: [&str; 8] = ["get", "put", "post", "delete", "options", "head", "patch", "trace"];
@@ -229,4 +232,73 @@ fn the_learning_configuration_schemas_list_every_field_with_its_real_default() {
         };
         assert!(same, "LearningConfigInput.{name}: the document says {documented}, the default is {actual}");
     }
+}
+
+/// A bound and whether it is exclusive.
+type Bound = Option<(f64, bool)>;
+
+/// The bounds a JSON Schema property states: (minimum, maximum).
+fn bounds(property: &Value) -> (Bound, Bound) {
+    let bound = |inclusive: &str, exclusive: &str| match (property[inclusive].as_f64(), property[exclusive].as_f64()) {
+        (Some(v), None) => Some((v, false)),
+        (None, Some(v)) => Some((v, true)),
+        _ => None,
+    };
+    (bound("minimum", "exclusiveMinimum"), bound("maximum", "exclusiveMaximum"))
+}
+
+fn documents(property: &Value, range: &Range) -> bool {
+    bounds(property) == (Some((range.min, range.min_exclusive)), Some((range.max, range.max_exclusive)))
+}
+
+#[test]
+fn every_numeric_setting_documents_the_range_the_server_checks() {
+    let doc = document();
+    let schemas = &doc["components"]["schemas"];
+    let mut wrong = Vec::new();
+    let input = schemas["LearningConfigInput"]["properties"].as_object().expect("properties");
+    let settings = ranges::learning_settings(&LearningConfig::default(), &Limits::default());
+    for setting in &settings {
+        let property = &input[setting.name];
+        if !documents(property, &setting.range) {
+            wrong.push(format!(
+                "LearningConfigInput.{}: {:?}, the server checks {}",
+                setting.name,
+                bounds(property),
+                setting.range
+            ));
+        }
+    }
+    for (name, property) in input {
+        let numeric = property["type"] == "number" || property["type"] == "integer";
+        if numeric && !settings.iter().any(|s| s.name == name) {
+            wrong.push(format!("LearningConfigInput.{name} is numeric but the server checks no range for it"));
+        }
+    }
+    let actions = schemas["AgentSpec"]["properties"]["actions"]["properties"].as_object().expect("the action kinds");
+    for (kind, property) in actions {
+        if !documents(property, &ranges::ACTION_COST) {
+            wrong.push(format!(
+                "AgentSpec.actions.{kind}: {:?}, the server checks {}",
+                bounds(property),
+                ranges::ACTION_COST
+            ));
+        }
+    }
+    let rules = schemas["ScoreRule"]["oneOf"].as_array().expect("the rules");
+    for (rule, credit) in [(0, "per_state"), (1, "per_piece"), (2, "full")] {
+        let property = &rules[rule]["properties"][credit];
+        if !documents(property, &ranges::SCORE_CREDIT) {
+            wrong.push(format!(
+                "ScoreRule.{credit}: {:?}, the server checks {}",
+                bounds(property),
+                ranges::SCORE_CREDIT
+            ));
+        }
+    }
+    let harm = &schemas["RewardSpec"]["properties"]["harm_penalty"];
+    if !documents(harm, &ranges::HARM_PENALTY) {
+        wrong.push(format!("RewardSpec.harm_penalty: {:?}, the server checks {}", bounds(harm), ranges::HARM_PENALTY));
+    }
+    assert!(wrong.is_empty(), "ranges:\n  {}", wrong.join("\n  "));
 }

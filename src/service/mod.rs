@@ -7,11 +7,13 @@
 //! * [`episodes`]: planning an episode and accepting its reward.
 //! * [`jobs`]: the derivation, retraining and practice jobs.
 //! * [`worker`]: the pool of workers that claim jobs and keep their leases.
+//! * [`ranges`]: the range of every numeric setting a client gives.
 //! * [`views`]: the JSON shapes the API returns.
 
 pub mod episodes;
 pub mod jobs;
 pub mod progress;
+pub mod ranges;
 pub mod views;
 pub mod worker;
 
@@ -214,6 +216,7 @@ impl Service {
         let config = request.config.unwrap_or_default();
         self.check_config(&config)?;
         let agent = request.agent.unwrap_or_else(AgentSpec::imitator);
+        ranges::check_agent(&agent).map_err(|e| ServiceError::Invalid(e.to_string()))?;
         let seed = request.seed.unwrap_or(1);
         let name = request.name.unwrap_or_else(|| "learner".to_owned());
         if name.chars().count() > 200 {
@@ -236,6 +239,7 @@ impl Service {
     fn check_config(&self, config: &LearningConfig) -> Result<(), ServiceError> {
         config.validate().map_err(|e| ServiceError::Invalid(format!("invalid learning configuration: {e}")))?;
         let limits = self.limits();
+        ranges::check_learning_config(config, limits).map_err(|e| ServiceError::Invalid(e.to_string()))?;
         let check = |name: &str, value: u64, max: u64| {
             if value > max {
                 Err(ServiceError::Invalid(format!("config.{name} is {value}; this server allows at most {max}")))
@@ -243,11 +247,6 @@ impl Service {
                 Ok(())
             }
         };
-        check("node_budget", config.node_budget as u64, limits.max_node_budget as u64)?;
-        check("hidden_units", config.hidden_units as u64, limits.max_hidden_units as u64)?;
-        check("max_updates", config.max_updates, limits.max_updates)?;
-        check("max_derivations", config.max_derivations as u64, limits.max_derivations as u64)?;
-        check("max_objects", config.max_objects as u64, limits.max_objects as u64)?;
         // The vocabulary sets the network's input width: bound it, or one request could ask
         // for a network that does not fit in memory.
         let width = config.encoder().map_err(|e| ServiceError::Invalid(e.to_string()))?.width();
@@ -312,6 +311,7 @@ impl Service {
             return Err(ServiceError::Invalid("a task's id has at most 200 characters".to_owned()));
         }
         let task = spec.build().map_err(|e| ServiceError::Invalid(e.to_string()))?;
+        ranges::check_task_reward(&task).map_err(|e| ServiceError::Invalid(e.to_string()))?;
         if task.demonstration.len() > limits.max_demonstration {
             return Err(ServiceError::Invalid(format!(
                 "the demonstration has {} observed states; this server allows at most {}",
