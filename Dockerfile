@@ -3,6 +3,7 @@
 #
 #   docker build -t imitate .
 #   printf '%s' "$(openssl rand -hex 32)" > token
+#   chmod 600 token && sudo chown 10001 token    # the image's user, and nobody else
 #   docker run -p 8080:8080 -v imitate-data:/data \
 #       -v "$PWD/token:/run/secrets/imitate_token:ro" imitate
 #

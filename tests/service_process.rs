@@ -174,3 +174,75 @@ async fn a_slow_client_cannot_hold_shutdown_up() {
     eprintln!("exited {:.1?} after SIGTERM with a stalled request open", started.elapsed());
     drop(slow);
 }
+
+/// Starts `imitate serve` with this token file; returns its exit status and stderr if it
+/// exits within 30 s, or None (after killing it) if it started serving.
+fn serve_with_token_file(dir: &std::path::Path, token_file: &std::path::Path) -> Option<(i32, String)> {
+    use std::io::Read;
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_imitate"))
+        .args(["serve", "--bind", "127.0.0.1:0", "--workers", "1", "--db"])
+        .arg(dir.join("imitate.db"))
+        .arg("--token-file")
+        .arg(token_file)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("the binary starts");
+    let deadline = Instant::now() + Duration::from_secs(30);
+    while Instant::now() < deadline {
+        if let Some(status) = child.try_wait().expect("waitable") {
+            let mut stderr = String::new();
+            child.stderr.take().expect("piped").read_to_string(&mut stderr).expect("stderr");
+            return Some((status.code().unwrap_or(-1), stderr));
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    let _ = child.kill();
+    let _ = child.wait();
+    None
+}
+
+#[test]
+fn a_token_file_with_several_tokens_or_none_is_refused_at_start_up() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let token_file = dir.path().join("token");
+    let cases = [
+        ("first-token\nsecond-token\n", "more than one line"),
+        ("first-token\r\n\r\nsecond-token", "more than one line"),
+        ("", "empty"),
+        ("\n  \n\t\n", "empty"),
+        ("two words\n", "space"),
+    ];
+    for (content, message) in cases {
+        std::fs::write(&token_file, content).expect("token file");
+        let outcome = serve_with_token_file(dir.path(), &token_file);
+        let (code, stderr) = outcome.unwrap_or_else(|| panic!("started serving with the token file {content:?}"));
+        assert_eq!(code, 1, "{content:?}: {stderr}");
+        assert!(stderr.contains("error:") && stderr.contains(message), "{content:?}: expected {message:?} in {stderr}");
+        assert!(stderr.contains(&token_file.display().to_string()), "the error names the file: {stderr}");
+        assert!(!stderr.contains("panicked"), "{stderr}");
+    }
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_token_file_that_others_may_read_is_warned_about() {
+    use std::os::unix::fs::PermissionsExt;
+    let dir = tempfile::tempdir().expect("temp dir");
+    let token_file = dir.path().join("token");
+    // One token line, with blank lines and a Windows line end around it, is fine.
+    std::fs::write(&token_file, format!("\n{}\r\n\n", common::service::TOKEN)).expect("token file");
+    let db = dir.path().join("imitate.db");
+    for (mode, warned) in [(0o644, true), (0o640, true), (0o600, false), (0o400, false)] {
+        std::fs::set_permissions(&token_file, std::fs::Permissions::from_mode(mode)).expect("chmod");
+        let server = ServerProcess::start_with_token_file(&token_file, &db, &["--workers", "1"]);
+        let warning = server.startup_log.iter().find(|l| l.contains("WARN") && l.contains("token file"));
+        assert_eq!(warning.is_some(), warned, "mode {mode:o}: {:#?}", server.startup_log);
+        if let Some(warning) = warning {
+            assert!(warning.contains(&format!("{mode:o}")) && warning.contains("chmod 600"), "{warning}");
+        }
+        // The token on its line is the one writes need.
+        server.client().post_ok("/v1/learners", &json!({}), 201).await;
+        let status = server.terminate(Duration::from_secs(30));
+        assert!(status.success());
+    }
+}

@@ -1,7 +1,7 @@
 //! `imitate serve`: the HTTP service, until Ctrl-C or SIGTERM.
 
 use std::net::SocketAddr;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::Duration;
 
 use clap::Args;
@@ -22,7 +22,8 @@ pub struct ServeArgs {
     /// Workers running derivation, retraining and practice jobs [default: the number of cores].
     #[arg(long, env = "IMITATE_WORKERS")]
     workers: Option<usize>,
-    /// A file whose content (trimmed) is the bearer token every write must carry.
+    /// A file holding, on one line, the bearer token every write must carry; it should be
+    /// readable by its owner only.
     #[arg(long, env = "IMITATE_TOKEN_FILE")]
     token_file: Option<PathBuf>,
     /// Seconds a job stays a worker's without renewal; a dead worker's job is taken up again
@@ -43,15 +44,84 @@ fn seconds(name: &str, value: f64) -> Result<Duration, CliError> {
     }
 }
 
-pub fn run(args: ServeArgs) -> Result<(), CliError> {
-    let token = match &args.token_file {
-        Some(path) => {
-            let text = std::fs::read_to_string(path)
-                .map_err(|e| format!("cannot read the token file {}: {e}", path.display()))?;
-            Some(text.trim().to_owned())
+/// Why a token file is refused.
+#[derive(Debug, thiserror::Error)]
+pub enum TokenFileError {
+    /// It cannot be read.
+    #[error("cannot read the token file {path}: {source}")]
+    Read {
+        /// The file.
+        path: String,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// It holds no token.
+    #[error("the token file {path} is empty: write the token on one line")]
+    Empty {
+        /// The file.
+        path: String,
+    },
+    /// It holds more than one line of text: which is the token?
+    #[error(
+        "the token file {path} has more than one line with text (lines {first} and {second}): write the token alone on one line"
+    )]
+    SeveralLines {
+        /// The file.
+        path: String,
+        /// The first line with text (from 1).
+        first: usize,
+        /// The next one.
+        second: usize,
+    },
+    /// The token has a character an `Authorization` header cannot carry as it is.
+    #[error(
+        "the token in {path} has a space or a character other than visible ASCII; `Authorization: Bearer <token>` cannot carry it"
+    )]
+    BadCharacter {
+        /// The file.
+        path: String,
+    },
+}
+
+/// Reads the token: the one line of the file with text on it, without surrounding white
+/// space (blank lines and a final line end are fine). Warns when the file can be read by
+/// its group or by others.
+fn read_token_file(path: &Path) -> Result<String, TokenFileError> {
+    let shown = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|source| TokenFileError::Read { path: shown.clone(), source })?;
+    warn_if_shared(path);
+    let mut lines = text.lines().enumerate().filter(|(_, line)| !line.trim().is_empty());
+    let Some((first, token)) = lines.next() else { return Err(TokenFileError::Empty { path: shown }) };
+    if let Some((second, _)) = lines.next() {
+        return Err(TokenFileError::SeveralLines { path: shown, first: first + 1, second: second + 1 });
+    }
+    let token = token.trim();
+    if !token.chars().all(|c| c.is_ascii_graphic()) {
+        return Err(TokenFileError::BadCharacter { path: shown });
+    }
+    Ok(token.to_owned())
+}
+
+#[cfg(unix)]
+fn warn_if_shared(path: &Path) {
+    use std::os::unix::fs::PermissionsExt;
+    if let Ok(metadata) = std::fs::metadata(path) {
+        let mode = metadata.permissions().mode() & 0o777;
+        if mode & 0o044 != 0 {
+            tracing::warn!(
+                "the token file {} is readable by its group or by others (mode {mode:o}): `chmod 600 {}`",
+                path.display(),
+                path.display()
+            );
         }
-        None => None,
-    };
+    }
+}
+
+#[cfg(not(unix))]
+fn warn_if_shared(_path: &Path) {}
+
+pub fn run(args: ServeArgs) -> Result<(), CliError> {
+    let token = args.token_file.as_deref().map(read_token_file).transpose()?;
     let mut workers = WorkerConfig::default();
     if let Some(n) = args.workers {
         if n == 0 {

@@ -2,7 +2,7 @@
 //! `{"error": {"code", "message"}}` with a 4xx or 5xx status.
 
 use axum::Json;
-use axum::http::StatusCode;
+use axum::http::{HeaderValue, StatusCode, header};
 use axum::response::{IntoResponse, Response};
 use serde_json::json;
 
@@ -95,6 +95,13 @@ impl IntoResponse for ApiError {
             tracing::error!(%detail, "request failed");
         }
         let body = json!({ "error": { "code": self.code(), "message": self.to_string() } });
-        (self.status_code(), Json(body)).into_response()
+        let mut response = (self.status_code(), Json(body)).into_response();
+        if let ApiError::Unauthorized = self {
+            // RFC 7235: a 401 names the scheme it wants (RFC 6750 for bearer tokens).
+            response
+                .headers_mut()
+                .insert(header::WWW_AUTHENTICATE, HeaderValue::from_static("Bearer realm=\"imitate\""));
+        }
+        response
     }
 }

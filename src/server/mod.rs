@@ -5,6 +5,7 @@
 //! loopback port); [`Application::run_until`] serves until its shutdown future completes,
 //! then finishes requests in flight and stops the pool gracefully.
 
+mod body;
 mod dashboard;
 mod error;
 mod extract;
@@ -142,6 +143,7 @@ pub fn app(state: AppState, body_limit: usize) -> Router {
     routes::router()
         .layer(DefaultBodyLimit::max(body_limit))
         .layer(middleware::from_fn(time_limit))
+        .layer(middleware::from_fn(body::close_unless_read))
         .layer(middleware::from_fn_with_state(state.clone(), count_requests))
         .with_state(state)
 }

@@ -93,12 +93,8 @@ impl FromRequestParts<AppState> for WriteAccess {
 
     async fn from_request_parts(parts: &mut Parts, state: &AppState) -> Result<Self, Self::Rejection> {
         let Some(token) = state.token() else { return Ok(WriteAccess) };
-        let given = parts
-            .headers
-            .get(header::AUTHORIZATION)
-            .and_then(|v| v.to_str().ok())
-            .and_then(|v| v.strip_prefix("Bearer "))
-            .unwrap_or("");
+        let given =
+            parts.headers.get(header::AUTHORIZATION).and_then(|v| v.to_str().ok()).and_then(bearer).unwrap_or("");
         // Constant-time comparison: the time taken says nothing about how much matched.
         let (a, b) = (given.as_bytes(), token.as_bytes());
         let mut diff = a.len() ^ b.len();
@@ -107,6 +103,13 @@ impl FromRequestParts<AppState> for WriteAccess {
         }
         if diff == 0 { Ok(WriteAccess) } else { Err(ApiError::Unauthorized) }
     }
+}
+
+/// The token of `Authorization: Bearer <token>`. The scheme is matched whatever its case and
+/// may be followed by more than one space (RFC 7235: `auth-scheme 1*SP token68`).
+fn bearer(credentials: &str) -> Option<&str> {
+    let (scheme, token) = credentials.trim().split_once(' ')?;
+    scheme.eq_ignore_ascii_case("bearer").then(|| token.trim_start_matches(' '))
 }
 
 /// Pagination: items with ids after `after`, at most `limit` (1–1000, default 100).

@@ -8,7 +8,6 @@ use std::net::TcpStream;
 use std::time::{Duration, Instant};
 
 /// One response as read off the wire.
-#[derive(Debug)]
 pub struct Response {
     /// The status code.
     pub status: u16,
@@ -16,6 +15,16 @@ pub struct Response {
     pub headers: Vec<(String, String)>,
     /// The body (by `Content-Length`; the server sends no chunked responses to these requests).
     pub body: Vec<u8>,
+}
+
+impl std::fmt::Debug for Response {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Response")
+            .field("status", &self.status)
+            .field("headers", &self.headers)
+            .field("body", &String::from_utf8_lossy(&self.body))
+            .finish()
+    }
 }
 
 impl Response {

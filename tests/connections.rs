@@ -1,0 +1,100 @@
+//! The server at the level of HTTP connections, over real TCP on a random loopback port with
+//! requests written by hand: what a 401 says and does to the connection.
+
+mod common;
+
+use std::time::Duration;
+
+use common::raw::{Connection, Response};
+use common::service::{TOKEN, spawn};
+use serde_json::json;
+
+/// Runs blocking socket code beside the in-process server.
+async fn blocking<T: Send + 'static>(f: impl FnOnce() -> T + Send + 'static) -> T {
+    tokio::task::spawn_blocking(f).await.expect("the client code ran")
+}
+
+/// After a response, the connection either says `Connection: close` and closes, or stays
+/// usable: it answers the next request.
+fn keeps_its_word(c: &mut Connection, answer: &Response, addr: &str) {
+    if answer.says_close() {
+        assert!(c.closed_within(Duration::from_secs(10)), "said `Connection: close` but kept the connection open");
+    } else {
+        let next = c.request(&format!("GET /healthz HTTP/1.1\r\nHost: {addr}"), "");
+        assert_eq!(
+            next.map(|r| r.status),
+            Some(200),
+            "the connection was dropped after {answer:?}, which did not say `Connection: close`"
+        );
+    }
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_401_asks_for_a_bearer_token_and_keeps_its_word_about_the_connection() {
+    let server = spawn(1).await;
+    let addr = server.addr();
+    blocking(move || {
+        let cases = [
+            ("", "{}"),
+            ("", ""),
+            ("Authorization: Bearer wrong\r\n", "{\"name\": \"x\"}"),
+            ("Authorization: Basic dXNlcjpwYXNz\r\n", ""),
+            ("Authorization: Bearer\r\n", "{}"),
+        ];
+        for (auth, body) in cases {
+            let mut c = Connection::open(&addr);
+            let head = format!("POST /v1/learners HTTP/1.1\r\nHost: {addr}\r\n{auth}Content-Type: application/json");
+            let answer = c.request(head.trim_end(), body).expect("answered");
+            assert_eq!(answer.status, 401, "{auth:?} {body:?}: {answer:?}");
+            assert_eq!(answer.json()["error"]["code"], "unauthorized", "{answer:?}");
+            let challenge = answer.header("www-authenticate").unwrap_or_default();
+            assert!(challenge.starts_with("Bearer"), "{auth:?}: WWW-Authenticate is {challenge:?}");
+            keeps_its_word(&mut c, &answer, &addr);
+        }
+        // A body that follows its head a moment later, as a client streaming a large body
+        // sends it: the 401 is answered before the body arrives.
+        for length in [2, 200_000] {
+            let mut c = Connection::open(&addr);
+            let head = format!(
+                "POST /v1/learners HTTP/1.1\r\nHost: {addr}\r\nContent-Type: application/json\r\n\
+                 Content-Length: {length}\r\n\r\n"
+            );
+            assert!(c.send(head.as_bytes()));
+            let answer = c.response(Duration::from_secs(30)).expect("answered before the body is sent");
+            assert_eq!(answer.status, 401, "{answer:?}");
+            std::thread::sleep(Duration::from_millis(100));
+            let body = format!("\"{}\"", "x".repeat(length - 2));
+            let _ = c.send(body.as_bytes());
+            keeps_its_word(&mut c, &answer, &addr);
+        }
+    })
+    .await;
+}
+
+#[tokio::test]
+async fn the_bearer_scheme_is_matched_whatever_its_case() {
+    let server = spawn(1).await;
+    let c = &server.client;
+    for scheme in ["Bearer", "bearer", "BEARER", "bEaReR"] {
+        for separator in [" ", "  "] {
+            let response = c
+                .http()
+                .post(format!("{}/v1/learners", c.base))
+                .header("authorization", format!("{scheme}{separator}{TOKEN}"))
+                .json(&json!({}))
+                .send()
+                .await
+                .expect("answered");
+            assert_eq!(response.status(), 201, "`{scheme}{separator}<token>`");
+        }
+    }
+    let wrong = c
+        .http()
+        .post(format!("{}/v1/learners", c.base))
+        .header("authorization", format!("Token {TOKEN}"))
+        .json(&json!({}))
+        .send()
+        .await
+        .expect("answered");
+    assert_eq!(wrong.status(), 401, "another scheme with the right token");
+}
