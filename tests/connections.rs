@@ -1,12 +1,13 @@
 //! The server at the level of HTTP connections, over real TCP on a random loopback port with
-//! requests written by hand: what a 401 says and does to the connection.
+//! requests written by hand: what a 401 says and does to the connection, and the `Host`
+//! check of a server without a token.
 
 mod common;
 
 use std::time::Duration;
 
 use common::raw::{Connection, Response};
-use common::service::{TOKEN, spawn};
+use common::service::{TOKEN, spawn, spawn_with};
 use serde_json::json;
 
 /// Runs blocking socket code beside the in-process server.
@@ -97,4 +98,67 @@ async fn the_bearer_scheme_is_matched_whatever_its_case() {
         .await
         .expect("answered");
     assert_eq!(wrong.status(), 401, "another scheme with the right token");
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_tokenless_server_answers_only_requests_addressed_to_a_loopback_name() {
+    let open = spawn_with(1, |config| config.token = None).await;
+    let addr = open.addr();
+    let port = addr.rsplit(':').next().expect("a port").to_owned();
+    blocking(move || {
+        let refused = [
+            "attacker.example".to_owned(),
+            format!("attacker.example:{port}"),
+            format!("localhost.attacker.example:{port}"),
+            format!("127.0.0.1.attacker.example:{port}"),
+            format!("203.0.113.7:{port}"),
+            "".to_owned(),
+        ];
+        for host in &refused {
+            for (method, path, body) in [("GET", "/healthz", ""), ("POST", "/v1/learners", "{}")] {
+                let mut c = Connection::open(&addr);
+                let head = format!("{method} {path} HTTP/1.1\r\nHost: {host}\r\nContent-Type: application/json");
+                let answer = c.request(&head, body).expect("answered");
+                assert_eq!(answer.status, 421, "{method} {path} with Host {host:?}: {answer:?}");
+                let error = &answer.json()["error"];
+                assert_eq!(error["code"], "misdirected_request", "{answer:?}");
+                assert!(error["message"].as_str().is_some_and(|m| m.contains("loopback")), "{answer:?}");
+            }
+        }
+        let allowed = [
+            "localhost".to_owned(),
+            format!("localhost:{port}"),
+            format!("LocalHost:{port}"),
+            "127.0.0.1".to_owned(),
+            format!("127.0.0.1:{port}"),
+            "[::1]".to_owned(),
+            format!("[::1]:{port}"),
+        ];
+        for host in &allowed {
+            let mut c = Connection::open(&addr);
+            let answer = c.request(&format!("GET /healthz HTTP/1.1\r\nHost: {host}"), "").expect("answered");
+            assert_eq!(answer.status, 200, "Host {host:?}: {answer:?}");
+        }
+        let mut c = Connection::open(&addr);
+        let created = c
+            .request(
+                &format!("POST /v1/learners HTTP/1.1\r\nHost: localhost:{port}\r\nContent-Type: application/json"),
+                "{}",
+            )
+            .expect("answered");
+        assert_eq!(created.status, 201, "{created:?}");
+        let listed = c.request(&format!("GET /v1/learners HTTP/1.1\r\nHost: localhost:{port}"), "").expect("answered");
+        assert_eq!(listed.json().as_array().map(Vec::len), Some(1), "only the loopback-addressed write was stored");
+    })
+    .await;
+
+    // With a token, writes are guarded by it and any Host is served (a proxy's, a DNS name).
+    let guarded = spawn(1).await;
+    let addr = guarded.addr();
+    blocking(move || {
+        let mut c = Connection::open(&addr);
+        let answer = c.request("GET /healthz HTTP/1.1\r\nHost: imitate.lab.example", "").expect("answered");
+        assert_eq!(answer.status, 200, "{answer:?}");
+    })
+    .await;
 }

@@ -30,6 +30,10 @@ pub enum ApiError {
     /// No such route.
     #[error("no route for {0}")]
     NoRoute(String),
+    /// A server without a token was asked under a name that is not a loopback name (DNS
+    /// rebinding).
+    #[error("{0}")]
+    MisdirectedRequest(String),
     /// The method is not allowed on this route.
     #[error("method not allowed")]
     MethodNotAllowed,
@@ -51,6 +55,7 @@ impl ApiError {
             ApiError::Unauthorized => StatusCode::UNAUTHORIZED,
             ApiError::NotFound(_) | ApiError::NoRoute(_) => StatusCode::NOT_FOUND,
             ApiError::MethodNotAllowed => StatusCode::METHOD_NOT_ALLOWED,
+            ApiError::MisdirectedRequest(_) => StatusCode::MISDIRECTED_REQUEST,
             ApiError::Conflict(_) => StatusCode::CONFLICT,
             ApiError::Unprocessable(_) => StatusCode::UNPROCESSABLE_ENTITY,
             ApiError::Internal(_) => StatusCode::INTERNAL_SERVER_ERROR,
@@ -64,6 +69,7 @@ impl ApiError {
             ApiError::NotFound(_) => "not_found",
             ApiError::NoRoute(_) => "no_route",
             ApiError::MethodNotAllowed => "method_not_allowed",
+            ApiError::MisdirectedRequest(_) => "misdirected_request",
             ApiError::Conflict(_) => "conflict",
             ApiError::Unprocessable(_) => "invalid",
             ApiError::Internal(_) => "internal",

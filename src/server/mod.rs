@@ -9,6 +9,7 @@ mod body;
 mod dashboard;
 mod error;
 mod extract;
+mod host;
 mod routes;
 mod strict;
 
@@ -143,6 +144,7 @@ pub fn app(state: AppState, body_limit: usize) -> Router {
     routes::router()
         .layer(DefaultBodyLimit::max(body_limit))
         .layer(middleware::from_fn(time_limit))
+        .layer(middleware::from_fn_with_state(state.clone(), host::loopback_names_only))
         .layer(middleware::from_fn(body::close_unless_read))
         .layer(middleware::from_fn_with_state(state.clone(), count_requests))
         .with_state(state)
