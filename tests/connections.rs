@@ -1,18 +1,87 @@
 //! The server at the level of HTTP connections, over real TCP on a random loopback port with
-//! requests written by hand: what a 401 says and does to the connection, and the `Host`
-//! check of a server without a token.
+//! requests written by hand: timeouts on request heads and idle keep-alive connections, what
+//! a 401 says and does to the connection, and the `Host` check of a server without a token.
 
 mod common;
 
 use std::time::Duration;
 
 use common::raw::{Connection, Response};
-use common::service::{TOKEN, spawn, spawn_with};
+use common::service::{TOKEN, TestServer, spawn, spawn_with};
 use serde_json::json;
 
 /// Runs blocking socket code beside the in-process server.
 async fn blocking<T: Send + 'static>(f: impl FnOnce() -> T + Send + 'static) -> T {
     tokio::task::spawn_blocking(f).await.expect("the client code ran")
+}
+
+/// A server with these connection timeouts.
+async fn with_timeouts(header_read: Duration, idle: Duration) -> TestServer {
+    spawn_with(1, |config| {
+        config.header_read_timeout = header_read;
+        config.idle_timeout = idle;
+    })
+    .await
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_client_that_sends_its_request_head_slowly_is_disconnected() {
+    let server = with_timeouts(Duration::from_secs(1), Duration::from_secs(60)).await;
+    let addr = server.addr();
+    let (closed, sent) = blocking(move || {
+        let mut c = Connection::open(&addr);
+        assert!(c.send(format!("GET /healthz HTTP/1.1\r\nHost: {addr}\r\nX-Slow: ").as_bytes()));
+        // One byte every 200 ms: each arrives well within any read timeout, but the head
+        // never ends. 100 bytes take 20 s, far beyond the 1 s allowed for the whole head.
+        for sent in 0..100 {
+            std::thread::sleep(Duration::from_millis(200));
+            if !c.send(b"a") || c.is_closed() {
+                return (true, sent);
+            }
+        }
+        (false, 100)
+    })
+    .await;
+    assert!(closed, "the connection is still open after {sent} bytes of an unfinished request head");
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn an_idle_keep_alive_connection_is_closed() {
+    let server = with_timeouts(Duration::from_secs(30), Duration::from_secs(1)).await;
+    let addr = server.addr();
+    blocking(move || {
+        let mut c = Connection::open(&addr);
+        let answer = c.request(&format!("GET /healthz HTTP/1.1\r\nHost: {addr}"), "").expect("answered");
+        assert_eq!(answer.status, 200);
+        assert!(!answer.says_close(), "kept alive after the request: {answer:?}");
+        assert!(c.closed_within(Duration::from_secs(20)), "an idle connection is still open 20 s later");
+    })
+    .await;
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn neither_timeout_cuts_a_request_in_flight() {
+    let server = with_timeouts(Duration::from_secs(1), Duration::from_secs(1)).await;
+    let addr = server.addr();
+    blocking(move || {
+        let mut c = Connection::open(&addr);
+        let body = r#"{"name": "slowly sent"}"#;
+        let head = format!(
+            "POST /v1/learners HTTP/1.1\r\nHost: {addr}\r\nAuthorization: Bearer {TOKEN}\r\n\
+             Content-Type: application/json\r\nContent-Length: {}\r\n\r\n",
+            body.len()
+        );
+        assert!(c.send(head.as_bytes()));
+        // The body takes 2.4 s, beyond both timeouts: the request is in flight all along.
+        for chunk in body.as_bytes().chunks(2) {
+            std::thread::sleep(Duration::from_millis(200));
+            assert!(c.send(chunk), "the connection was closed while its body was arriving");
+        }
+        let answer = c.response(Duration::from_secs(30)).expect("answered");
+        assert_eq!(answer.status, 201, "{answer:?}");
+        assert_eq!(answer.json()["name"], "slowly sent");
+    })
+    .await;
 }
 
 /// After a response, the connection either says `Connection: close` and closes, or stays

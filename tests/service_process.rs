@@ -175,6 +175,30 @@ async fn a_slow_client_cannot_hold_shutdown_up() {
     drop(slow);
 }
 
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn idle_and_silent_connections_do_not_hold_shutdown_up() {
+    use common::raw::Connection;
+    let dir = tempfile::tempdir().expect("temp dir");
+    let server = ServerProcess::start(dir.path(), &dir.path().join("imitate.db"), &["--workers", "1"]);
+    let addr = server.base.trim_start_matches("http://").to_owned();
+    // A keep-alive connection after one request, one that never sent a byte, and one in the
+    // middle of a request head: none has a request the server owes an answer.
+    let mut idle = Connection::open(&addr);
+    let answer = idle.request(&format!("GET /healthz HTTP/1.1\r\nHost: {addr}"), "").expect("answered");
+    assert_eq!(answer.status, 200);
+    let mut silent = Connection::open(&addr);
+    let mut partial = Connection::open(&addr);
+    assert!(partial.send(format!("GET /healthz HTTP/1.1\r\nHost: {addr}\r\n").as_bytes()));
+    tokio::time::sleep(Duration::from_millis(300)).await;
+    let (status, log) = server.terminate_logged(Duration::from_secs(60));
+    assert!(status.success(), "{status:?}");
+    let held: Vec<&String> = log.iter().filter(|l| l.contains("drain limit")).collect();
+    assert!(held.is_empty(), "shutdown waited for connections with no request in flight: {held:?}");
+    for (name, c) in [("idle", &mut idle), ("silent", &mut silent), ("partial", &mut partial)] {
+        assert!(c.closed_within(Duration::from_secs(5)), "the {name} connection outlived the server");
+    }
+}
+
 /// Starts `imitate serve` with this token file; returns its exit status and stderr if it
 /// exits within 30 s, or None (after killing it) if it started serving.
 fn serve_with_token_file(dir: &std::path::Path, token_file: &std::path::Path) -> Option<(i32, String)> {

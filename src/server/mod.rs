@@ -6,6 +6,7 @@
 //! then finishes requests in flight and stops the pool gracefully.
 
 mod body;
+mod connection;
 mod dashboard;
 mod error;
 mod extract;
@@ -97,6 +98,12 @@ pub struct ServerConfig {
     pub body_limit: usize,
     /// Limits on what clients may ask for.
     pub limits: Limits,
+    /// How long a client has to send a whole request head, from its first byte; then the
+    /// connection is closed.
+    pub header_read_timeout: Duration,
+    /// How long a connection with no request in flight (a new one, or a keep-alive one after
+    /// its last response) is kept open for the next request.
+    pub idle_timeout: Duration,
 }
 
 impl Default for ServerConfig {
@@ -108,6 +115,8 @@ impl Default for ServerConfig {
             workers: WorkerConfig::default(),
             body_limit: 1 << 20,
             limits: Limits::default(),
+            header_read_timeout: HEADER_READ_TIMEOUT,
+            idle_timeout: IDLE_TIMEOUT,
         }
     }
 }
@@ -164,6 +173,7 @@ pub struct Application {
     pool: WorkerPool,
     db: Database,
     body_limit: usize,
+    timeouts: connection::Timeouts,
 }
 
 impl Application {
@@ -183,7 +193,8 @@ impl Application {
         let service = Service::new(db.clone(), config.limits);
         let pool = WorkerPool::start(service.clone(), config.workers.clone());
         let state = AppState::with_busy(service, config.token.clone(), pool.busy_gauge());
-        Ok(Self { listener, state, pool, db, body_limit: config.body_limit })
+        let timeouts = connection::Timeouts { header_read: config.header_read_timeout, idle: config.idle_timeout };
+        Ok(Self { listener, state, pool, db, body_limit: config.body_limit, timeouts })
     }
 
     /// The address actually bound (the port is chosen by the OS when 0 was asked for).
@@ -192,9 +203,13 @@ impl Application {
     }
 
     /// Serves until `shutdown` completes. Then, at once, the worker pool stops (running jobs
-    /// finish within the grace period or are handed back) while the requests in flight
-    /// finish; connections still open after [`DRAIN_LIMIT`] are dropped. Then the database is
-    /// closed.
+    /// finish within the grace period or are handed back), connections without a request in
+    /// flight are closed, and the requests in flight finish; connections still open after
+    /// [`DRAIN_LIMIT`] are dropped. Then the database is closed.
+    ///
+    /// A request head must arrive within [`ServerConfig::header_read_timeout`] of its first
+    /// byte, and a connection with no request in flight is closed after
+    /// [`ServerConfig::idle_timeout`].
     pub async fn run_until(self, shutdown: impl Future<Output = ()> + Send + 'static) -> std::io::Result<()> {
         let router = app(self.state, self.body_limit);
         let (signal, stopped) = tokio::sync::watch::channel(false);
@@ -210,7 +225,7 @@ impl Application {
             tracing::info!("shutting down: no new connections, stopping workers");
             let _ = signal.send(true);
         };
-        let serve = axum::serve(self.listener, router).with_graceful_shutdown(graceful).into_future();
+        let serve = connection::serve(self.listener, router, self.timeouts, graceful);
         let mut drain_signal = stopped;
         let drain_limit = async move {
             if drain_signal.wait_for(|s| *s).await.is_ok() {
@@ -238,6 +253,17 @@ impl Application {
 
 /// How long shutdown waits for open connections (a slow client cannot hold the server up).
 pub const DRAIN_LIMIT: Duration = Duration::from_secs(10);
+
+/// The default [`ServerConfig::header_read_timeout`]: a request head is a few hundred bytes,
+/// which any client on any network sends within a second; ten leave room for a stalled
+/// network and none for a client that sends a byte a second.
+pub const HEADER_READ_TIMEOUT: Duration = Duration::from_secs(10);
+
+/// The default [`ServerConfig::idle_timeout`]: far longer than the dashboard's 2 s poll or a
+/// trainer's pause between an episode and its reward, and longer than the 60 s idle timeout
+/// of the proxies and load balancers commonly put in front, so that they, not the server,
+/// close an idle connection first and never send a request on one the server just closed.
+pub const IDLE_TIMEOUT: Duration = Duration::from_secs(75);
 
 /// The longest a request may take, reading its body included: a client that sends its body
 /// a byte at a time gets a 408 instead of holding a connection and a task for ever.
