@@ -126,7 +126,9 @@ async fn a_kill_during_retraining_loses_no_reward_and_the_job_runs_again() {
     let c = restarted.client();
     let job_path = format!("/v1/jobs/{}", retraining["id"]);
     let finished = wait_for(&c, &job_path, Duration::from_secs(300), |j| j["status"] == "succeeded").await;
-    assert!(finished["attempts"].as_i64().is_some_and(|a| a >= 2), "the job ran again after the crash: {finished}");
+    // The crash is a takeover, not a failed attempt.
+    assert!(finished["takeovers"].as_i64().is_some_and(|t| t >= 1), "the job ran again after the crash: {finished}");
+    assert_eq!(finished["attempts"], 1, "{finished}");
     let stored = rewards(&snapshot(&c, learner).await);
     for (episode, reward) in &accepted {
         assert_eq!(stored.get(episode), Some(reward), "the accepted reward of episode {episode} is kept");

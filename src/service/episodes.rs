@@ -198,6 +198,37 @@ impl Service {
         Ok(out)
     }
 
+    /// Finishes the episodes practice job `job_id` planned and did not reward: a worker
+    /// killed between planning an episode and posting its reward leaves one behind. The
+    /// built-in simulator executes each one's policy, as the job would have, and its reward
+    /// is posted; a resumed job then plans its next episode as before. Returns how many were
+    /// finished. Posting is idempotent, so a worker that does this while a stale one does the
+    /// same does no harm.
+    pub(crate) async fn finish_unrewarded_practice_episodes(&self, job_id: i64) -> Result<usize, ServiceError> {
+        let orphans = {
+            let mut conn = self.db().pool().acquire().await?;
+            episodes::unrewarded_of_job(&mut conn, job_id, 100).await?
+        };
+        let mut finished = 0;
+        for episode in orphans {
+            let learner = self.learner(episode.planned.learner_id).await?;
+            let task = self.task(episode.planned.task_id).await?.learning_task();
+            let (agent, actions, id) = (learner.agent, episode.planned.actions, episode.id);
+            let execution = tokio::task::spawn_blocking(move || task.execute(&agent, &actions))
+                .await?
+                .map_err(|e| ServiceError::Invalid(format!("the simulator refused episode {id}: {e}")))?;
+            self.post_reward(id, PostReward { reward: execution.score.reward }).await?;
+            tracing::info!(
+                job = job_id,
+                episode = id,
+                reward = execution.score.reward,
+                "finished an episode left without its reward"
+            );
+            finished += 1;
+        }
+        Ok(finished)
+    }
+
     /// Accepts the reward of an episode, once: the same reward again is answered as before,
     /// a different one is a conflict. The reward is committed before this returns. An
     /// exploratory episode that beat the expected reward (and the task's best) queues a

@@ -1,6 +1,10 @@
 //! The worker pool: tokio tasks that claim jobs from the database, keep their leases alive
 //! while the work runs on blocking threads, and finish, retry or hand back each job.
 //!
+//! A job whose worker died is taken over once its lease runs out; that counts as a takeover,
+//! not as a failed attempt (see [`crate::storage::jobs::claim`]). A practice job's worker
+//! first finishes the episodes a dead predecessor planned and did not reward.
+//!
 //! Shutdown ([`WorkerPool::shutdown`]) stops claiming, lets running jobs finish within a
 //! grace period (a practice job stops between episodes and goes back to the queue with its
 //! progress), and hands back whatever is still running after that, so the next start takes
@@ -14,7 +18,7 @@ use tokio::task::JoinSet;
 
 use super::Service;
 use super::jobs::{self, JobContext, JobError};
-use crate::storage::jobs as job_store;
+use crate::storage::jobs::{self as job_store, JobKind};
 
 /// How the pool works.
 #[derive(Debug, Clone)]
@@ -153,7 +157,14 @@ impl Worker {
 
     async fn work(&self, job: job_store::JobRow, lease_ms: i64) {
         let (id, kind, attempts) = (job.id, job.kind, job.attempts);
-        tracing::info!(worker = %self.name, job = id, kind = kind.as_str(), attempt = attempts, "job started");
+        tracing::info!(
+            worker = %self.name,
+            job = id,
+            kind = kind.as_str(),
+            attempt = attempts,
+            takeovers = job.takeovers,
+            "job started"
+        );
         if let Ok(mut r) = self.running.lock() {
             r.push((self.name.clone(), id));
         }
@@ -163,7 +174,19 @@ impl Worker {
             worker: self.name.clone(),
             stopping: Arc::clone(&self.stopping),
         };
-        let mut handler = tokio::spawn(async move { jobs::run(&ctx).await });
+        let mut handler = tokio::spawn(async move {
+            if ctx.job.kind == JobKind::Practice {
+                // A worker killed between planning an episode and posting its reward left it
+                // without one; the episodes after it go on from the job's progress.
+                match ctx.service.finish_unrewarded_practice_episodes(ctx.job.id).await {
+                    Ok(_) => {}
+                    Err(error) => {
+                        tracing::warn!(job = ctx.job.id, %error, "cannot finish the episodes left without a reward")
+                    }
+                }
+            }
+            jobs::run(&ctx).await
+        });
         let mut renew = tokio::time::interval(self.config.lease / 3);
         renew.tick().await;
         let outcome = loop {

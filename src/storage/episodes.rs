@@ -148,6 +148,21 @@ pub async fn list(
     rows.iter().map(row).collect()
 }
 
+/// The episodes a (practice) job planned that have no reward, oldest first, at most `limit`:
+/// those its worker did not live to reward.
+pub async fn unrewarded_of_job(
+    conn: &mut SqliteConnection,
+    job_id: i64,
+    limit: i64,
+) -> Result<Vec<EpisodeRow>, StorageError> {
+    let rows = sqlx::query("SELECT * FROM episodes WHERE job_id = $1 AND reward IS NULL ORDER BY id LIMIT $2")
+        .bind(job_id)
+        .bind(limit)
+        .fetch_all(conn)
+        .await?;
+    rows.iter().map(row).collect()
+}
+
 /// Records the reward of an episode that has none yet; false if it already had one.
 pub async fn set_reward(conn: &mut SqliteConnection, id: i64, reward: f64) -> Result<bool, StorageError> {
     let done = sqlx::query("UPDATE episodes SET reward = $2, rewarded_at = $3 WHERE id = $1 AND reward IS NULL")

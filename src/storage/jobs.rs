@@ -3,9 +3,11 @@
 //! A worker claims a job by taking its lease (`lease_owner`, `lease_until`) and renews the
 //! lease while it works. Every later write of the job checks that the worker still owns an
 //! unexpired lease, so a stale worker whose lease ran out (whether or not the job was taken
-//! over yet) cannot overwrite anyone's work. Derivation and retraining jobs of one learner run one at a time, so
-//! its network versions form a line; practice jobs only plan episodes and post rewards, so
-//! they run beside them.
+//! over yet) cannot overwrite anyone's work. A job whose lease ran out (its worker died) is
+//! taken over by the next claim; takeovers are counted apart from attempts, which count the
+//! job's own failures, and have their own, higher limit ([`MAX_TAKEOVERS`]). Derivation and
+//! retraining jobs of one learner run one at a time, so its network versions form a line;
+//! practice jobs only plan episodes and post rewards, so they run beside them.
 
 use serde::Serialize;
 use sqlx::sqlite::SqliteRow;
@@ -96,10 +98,16 @@ pub struct JobRow {
     pub error: Option<String>,
     /// How far it got, while running.
     pub progress: Option<serde_json::Value>,
-    /// Attempts so far (a takeover after a lost lease counts).
+    /// Attempts so far: the running one and those that failed. A takeover after the lease
+    /// of a dead worker ran out continues the attempt it interrupted and does not count.
     pub attempts: i64,
     /// Attempts allowed.
     pub max_attempts: i64,
+    /// How often the job was taken over from a worker whose lease ran out.
+    pub takeovers: i64,
+    /// Takeovers allowed: after this many, the next worker whose lease runs out on it
+    /// fails the job.
+    pub max_takeovers: i64,
     /// Not to be claimed before (ms since the epoch): the retry backoff.
     pub run_after: i64,
     /// The worker holding the lease.
@@ -129,6 +137,8 @@ fn row(r: &SqliteRow) -> Result<JobRow, StorageError> {
         progress: progress.map(|t| from_json("job progress", &t)).transpose()?,
         attempts: r.try_get("attempts")?,
         max_attempts: r.try_get("max_attempts")?,
+        takeovers: r.try_get("takeovers")?,
+        max_takeovers: r.try_get("max_takeovers")?,
         run_after: r.try_get("run_after")?,
         lease_owner: r.try_get("lease_owner")?,
         lease_until: r.try_get("lease_until")?,
@@ -138,7 +148,13 @@ fn row(r: &SqliteRow) -> Result<JobRow, StorageError> {
     })
 }
 
-/// Queues a job; `subject` names what it is about (e.g. `task:12`).
+/// How many takeovers a job allows: more than its attempts (3 for every job the service
+/// queues), since a takeover means its worker died, not that it failed. A worker that dies
+/// on the same job this often is more likely its victim than a bystander.
+pub const MAX_TAKEOVERS: i64 = 10;
+
+/// Queues a job; `subject` names what it is about (e.g. `task:12`), `max_attempts` how often
+/// it may fail; it may be taken over [`MAX_TAKEOVERS`] times.
 pub async fn enqueue(
     conn: &mut SqliteConnection,
     learner_id: i64,
@@ -149,14 +165,16 @@ pub async fn enqueue(
 ) -> Result<JobRow, StorageError> {
     let now = now_ms();
     let r = sqlx::query(
-        "INSERT INTO jobs (learner_id, kind, subject, status, payload, attempts, max_attempts, run_after, created_at)
-         VALUES ($1, $2, $3, 'queued', $4, 0, $5, $6, $6) RETURNING *",
+        "INSERT INTO jobs (learner_id, kind, subject, status, payload, attempts, max_attempts, takeovers,
+                           max_takeovers, run_after, created_at)
+         VALUES ($1, $2, $3, 'queued', $4, 0, $5, 0, $6, $7, $7) RETURNING *",
     )
     .bind(learner_id)
     .bind(kind.as_str())
     .bind(subject)
     .bind(to_json(payload))
     .bind(max_attempts)
+    .bind(MAX_TAKEOVERS)
     .bind(now)
     .fetch_one(conn)
     .await?;
@@ -224,9 +242,10 @@ pub async fn list(
 }
 
 /// Claims the next job that may run now, taking its lease for `lease_ms`: a queued job
-/// whose retry time has come, or a running one whose lease expired (its worker died). A
-/// taken-over job that has used up its attempts is marked failed instead. Run it inside a
-/// `BEGIN IMMEDIATE` transaction.
+/// whose retry time has come (a new attempt), or a running one whose lease expired (a
+/// takeover: its worker died, which is no failure of the job's, so its attempts stay as
+/// they are). A job taken over `max_takeovers` times already is marked failed instead.
+/// Run it inside a `BEGIN IMMEDIATE` transaction.
 pub async fn claim(conn: &mut SqliteConnection, worker: &str, lease_ms: i64) -> Result<Option<JobRow>, StorageError> {
     loop {
         let now = now_ms();
@@ -245,30 +264,61 @@ pub async fn claim(conn: &mut SqliteConnection, worker: &str, lease_ms: i64) -> 
         let Some(candidate) = candidate.as_ref().map(row).transpose()? else {
             return Ok(None);
         };
-        if candidate.attempts >= candidate.max_attempts {
-            let error = candidate.error.clone().unwrap_or_else(|| "the worker running it stopped answering".to_owned());
+        let taken_over = candidate.status == JobStatus::Running;
+        let given_up = if taken_over {
+            (candidate.takeovers >= candidate.max_takeovers).then(|| {
+                let mut error = format!(
+                    "gave up: {} workers lost their lease on it (crashed, killed, or cut off from the database); \
+                     the job may be what brings them down",
+                    candidate.takeovers + 1
+                );
+                if let Some(last) = &candidate.error {
+                    error.push_str(&format!("; its last error: {last}"));
+                }
+                error
+            })
+        } else {
+            // `fail` marks a job failed at its last attempt, so a queued job never gets here
+            // unless its limit was lowered by hand.
+            (candidate.attempts >= candidate.max_attempts).then(|| {
+                let error = candidate.error.as_deref().unwrap_or("no error recorded");
+                format!("gave up after {} attempts: {error}", candidate.attempts)
+            })
+        };
+        if let Some(error) = given_up {
+            tracing::warn!(job = candidate.id, %error, "job failed");
             sqlx::query(
                 "UPDATE jobs SET status = 'failed', error = $2, lease_owner = NULL, lease_until = NULL,
                      finished_at = $3 WHERE id = $1",
             )
             .bind(candidate.id)
-            .bind(format!("gave up after {} attempts: {error}", candidate.attempts))
+            .bind(error)
             .bind(now)
             .execute(&mut *conn)
             .await?;
             continue;
         }
-        if candidate.status == JobStatus::Running {
-            tracing::warn!(job = candidate.id, owner = ?candidate.lease_owner, "lease expired: taking the job over");
+        if taken_over {
+            tracing::warn!(
+                job = candidate.id,
+                owner = ?candidate.lease_owner,
+                takeovers = candidate.takeovers + 1,
+                "lease expired: taking the job over (not counted as a failed attempt)"
+            );
         }
+        // A takeover continues the attempt its dead worker had begun: it counts as a
+        // takeover, not as an attempt.
         let r = sqlx::query(
-            "UPDATE jobs SET status = 'running', lease_owner = $2, lease_until = $3, attempts = attempts + 1,
+            "UPDATE jobs SET status = 'running', lease_owner = $2, lease_until = $3,
+                 attempts = attempts + CASE WHEN $5 THEN 0 ELSE 1 END,
+                 takeovers = takeovers + CASE WHEN $5 THEN 1 ELSE 0 END,
                  started_at = COALESCE(started_at, $4) WHERE id = $1 RETURNING *",
         )
         .bind(candidate.id)
         .bind(worker)
         .bind(now + lease_ms)
         .bind(now)
+        .bind(taken_over)
         .fetch_one(&mut *conn)
         .await?;
         return row(&r).map(Some);
@@ -415,7 +465,7 @@ mod tests {
         let a = claim(&mut conn, "A", -1).await.expect("claim").expect("a job");
         assert_eq!((a.id, a.attempts), (job.id, 1));
         let b = claim(&mut conn, "B", 60_000).await.expect("claim").expect("taken over");
-        assert_eq!((b.id, b.attempts, b.lease_owner.as_deref()), (job.id, 2, Some("B")));
+        assert_eq!((b.id, b.attempts, b.takeovers, b.lease_owner.as_deref()), (job.id, 1, 1, Some("B")));
         assert!(!renew(&mut conn, job.id, "A", 60_000).await.expect("renew"), "A lost its lease");
         assert!(!succeed(&mut conn, job.id, "A", &json!({ "by": "A" })).await.expect("write"), "A is refused");
         assert!(!fail(&mut conn, job.id, "A", "late", 0).await.expect("write"), "A is refused");

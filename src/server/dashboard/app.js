@@ -220,7 +220,9 @@ function renderProgress(p, learner, jobs) {
     const tr = document.createElement("tr");
     tr.className = j.status;
     const detail = j.error ? j.error : j.progress ? `${j.progress.done}/${j.progress.total} episodes` : j.result ? JSON.stringify(j.result) : "";
-    for (const v of [j.id, j.kind, j.status, j.attempts, detail]) {
+    // A takeover (its worker died) is no failed attempt: shown beside the attempts.
+    const attempts = j.takeovers ? `${j.attempts} (+${j.takeovers} taken over)` : j.attempts;
+    for (const v of [j.id, j.kind, j.status, attempts, detail]) {
       const td = document.createElement("td");
       td.textContent = String(v);
       tr.appendChild(td);
