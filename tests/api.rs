@@ -13,7 +13,8 @@ async fn healthz_and_the_catalog_answer() {
     let c = &server.client;
     assert_eq!(c.get_ok("/healthz").await["status"], "ok");
     let list = c.get_ok("/v1/catalog").await;
-    assert_eq!(list.as_array().map(Vec::len), Some(52));
+    // The report's 52 instances and our 7 feature-decided scenarios.
+    assert_eq!(list.as_array().map(Vec::len), Some(59));
     let toy = c.get_ok("/v1/catalog/toy-blue").await;
     assert_eq!(toy["kind"], "toy-collection");
     let (status, body) = c.get("/v1/catalog/nope").await;
@@ -115,12 +116,24 @@ async fn bad_input_gets_a_json_4xx() {
     let (status, _) = c.get("/v1/jobs?limit=0").await;
     assert_eq!(status, 400);
 
-    // A task with more objects than the learner's network has slots for.
-    let learner = create_learner(c, json!({ "max_objects": 1 })).await;
-    let task = create_catalog_task(c, "simple-00").await;
-    let (status, body) = c.post(&format!("/v1/learners/{learner}/episodes"), &json!({ "task_id": task })).await;
+    // An input option retired with encoding version 1 is refused by name.
+    let (status, body) = c.post("/v1/learners", &json!({ "config": { "per_slot": true } })).await;
     assert_eq!(status, 422, "{body}");
-    assert!(body["error"]["message"].as_str().is_some_and(|m| m.contains("max_objects")), "{body}");
+    assert!(body["error"]["message"].as_str().is_some_and(|m| m.contains("per_slot")), "{body}");
+    // A task with more objects than the server allows.
+    let objects: Vec<serde_json::Value> = (0..9)
+        .map(|i| json!({ "name": format!("O{i}"), "features": { "color": format!("C{i}") }, "mobility": "fixed" }))
+        .collect();
+    let task = json!({
+        "id": "crowded",
+        "demonstration": { "observed": { "objects": [{ "name": "O0", "features": { "color": "C0" } }],
+                                          "states": [{ "O0": "AWAY" }, { "O0": "NEXT" }] } },
+        "environment": { "objects": objects },
+        "reward": { "score": { "rule": "state-match", "per_state": 20 } },
+    });
+    let (status, body) = c.post("/v1/tasks", &json!({ "task": task })).await;
+    assert_eq!(status, 422, "{body}");
+    assert!(body["error"]["message"].as_str().is_some_and(|m| m.contains("at most 8")), "{body}");
 
     // A body beyond the limit.
     let huge = format!("{{\"name\": \"{}\"}}", "x".repeat(2 << 20));

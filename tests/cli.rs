@@ -10,11 +10,18 @@ use serde_json::Value;
 fn tasks_lists_every_set_with_the_documented_fields() {
     let all = json(&["tasks", "--json"]);
     let rows = all.as_array().expect("an array");
-    assert_eq!(rows.len(), 52);
+    assert_eq!(rows.len(), 59);
     let count = |set: &str| rows.iter().filter(|r| r["set"] == set).count();
     assert_eq!(
-        (count("simple"), count("complex"), count("eval-simple"), count("eval-complex"), count("eval-new")),
-        (27, 14, 3, 6, 2)
+        (
+            count("simple"),
+            count("complex"),
+            count("eval-simple"),
+            count("eval-complex"),
+            count("eval-new"),
+            count("eval-decided")
+        ),
+        (27, 14, 3, 6, 2, 7)
     );
     let toy = rows.iter().find(|r| r["id"] == "toy-blue").expect("listed");
     assert_eq!(toy["kind"], "toy-collection");
@@ -35,19 +42,34 @@ fn toy_collection_demonstrated_with_push_is_imitated_with_grab_move_drop() {
 }
 
 #[test]
-fn the_hand_coded_distance_earns_at_least_95_percent_of_the_best_reward_in_every_group() {
-    let report = json(&["evaluate", "--distance", "hand-coded", "--json"]);
+fn the_hand_coded_distance_earns_the_best_reward_whatever_the_names() {
+    let given = json(&["evaluate", "--distance", "hand-coded", "--names", "given", "--json"]);
     let random = json(&["evaluate", "--distance", "random", "--seed", "1", "--json"]);
-    for group in ["simple", "complex", "new"] {
-        let g = &report["groups"][group];
+    for group in ["simple", "complex", "new", "decided"] {
+        let g = &given["groups"][group];
         let (mean, best) = (g["mean"].as_f64().expect("mean"), g["best"].as_f64().expect("best"));
-        assert!(mean >= 0.95 * best, "{group}: {mean} < 95 % of {best}");
+        assert!(mean >= best - 1e-9, "{group}: {mean} < {best}");
         let r = random["groups"][group]["mean"].as_f64().expect("mean");
         assert!(r < 0.5 * best, "{group}: random {r} is not clearly below best {best}");
     }
-    assert_eq!(report["groups"]["simple"]["n"], 27);
-    assert_eq!(report["groups"]["complex"]["n"], 14);
-    assert_eq!(report["groups"]["new"]["n"], 7);
+    assert_eq!(given["groups"]["simple"]["n"], 27);
+    assert_eq!(given["groups"]["complex"]["n"], 14);
+    assert_eq!(given["groups"]["new"]["n"], 7);
+    assert_eq!(given["groups"]["decided"]["n"], 7);
+    // Under fresh names, only the three instances whose demonstration cannot say which of two
+    // look-alike objects it shows may miss their best, as A*'s tie-break falls.
+    for seed in ["1", "2", "3"] {
+        let fresh = json(&["evaluate", "--distance", "hand-coded", "--names-seed", seed, "--json"]);
+        for group in fresh["groups"].as_object().expect("groups").values() {
+            for instance in group["instances"].as_array().expect("instances") {
+                let id = instance["id"].as_str().expect("an id");
+                let (reward, best) = (instance["reward"].as_f64(), instance["best"].as_f64());
+                if !["simple-15", "simple-16", "simple-20"].contains(&id) {
+                    assert_eq!(reward, best, "names seed {seed}, {id}: {instance}");
+                }
+            }
+        }
+    }
 }
 
 #[test]

@@ -55,7 +55,7 @@ fn fit_then_predict_reports_the_same_error() {
     assert!(mse < 1e-3, "{fitted}");
 
     let saved: Value = serde_json::from_str(&std::fs::read_to_string(&net).expect("saved")).expect("JSON");
-    assert_eq!(saved["encoding_version"], 1);
+    assert_eq!(saved["encoding_version"], 2);
     assert_eq!(saved["model"]["kind"], "mlp");
     assert_eq!(saved["model"]["n_hidden"], 4);
 

@@ -77,14 +77,13 @@ async fn rewards_lead_to_a_better_network_version() {
 /// nothing, and a toy-collection step up costs it. The best the service stores for each task
 /// must be what the network's greedy policy now earns, lowered ones included.
 ///
-/// The learner explores as the report does and counts every relation pair and difference:
-/// with the default observed weights and summary the practice usually finds the push
-/// itself, and then no trade is needed (a run of this test saw none).
+/// The learner explores as the report does: with the default observed weights the practice
+/// usually finds the push itself, and then no trade is needed.
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn a_traded_best_is_stored_as_what_the_network_now_earns() {
     let server = spawn(2).await;
     let c = &server.client;
-    let before_weights = json!({ "observed_weight_spread": 0.0, "summary_matched": true, "summary_differences": true });
+    let before_weights = json!({ "observed_weight_spread": 0.0 });
     let learner = create_learner(c, before_weights).await;
     let ids = ["trash-metal", "toy-blue", "simple-05", "simple-12"];
     let mut tasks = Vec::new();
@@ -176,10 +175,15 @@ async fn practice_teaches_a_learner_to_bin_the_green_object_whatever_it_is_calle
         )
         .await;
     wait_for(c, &format!("/v1/jobs/{}", job["id"]), Duration::from_secs(240), |j| j["status"] == "succeeded").await;
-    wait_for(c, &format!("/v1/learners/{learner}/progress"), Duration::from_secs(240), |p| {
+    let progress = wait_for(c, &format!("/v1/learners/{learner}/progress"), Duration::from_secs(240), |p| {
         p["jobs"]["queued"] == 0 && p["jobs"]["running"] == 0
     })
     .await;
+    assert!(
+        progress["network_version"].as_i64().is_some_and(|v| v >= 1),
+        "the learner learned: {}",
+        progress["counters"]
+    );
     // A third world, named yet otherwise and with a texture never practised.
     let unseen =
         c.post_ok("/v1/tasks", &json!({ "task": renamed_trash_task("unseen", "X1", "X2", "X3", "VELVET") }), 201).await;
@@ -195,7 +199,8 @@ async fn practice_teaches_a_learner_to_bin_the_green_object_whatever_it_is_calle
             json!([{ "move": green }, { "grab": green }, { "move": bin }, "drop"]),
             "task {task}: the greedy policy bins the green object"
         );
-        assert_eq!(simulate_stored(c, task, &greedy).await, 58.0);
+        let reward = simulate_stored(c, task, &greedy).await;
+        assert!((reward - 58.0).abs() < 1e-9, "task {task}: {reward}");
     }
 }
 

@@ -603,7 +603,7 @@ mod tests {
     }
 
     fn ones(input: &DVector<f64>) -> Vec<usize> {
-        input.iter().enumerate().filter(|(_, v)| **v == 1.0).map(|(i, _)| i).collect()
+        input.iter().enumerate().filter(|(_, v)| **v > 0.5).map(|(i, _)| i).collect()
     }
 
     #[test]
