@@ -73,7 +73,7 @@ fn a_trade_lets_a_task_improve_at_the_expense_of_one_that_earned_nothing() {
 fn a_saturated_network_is_retrained_from_fresh_weights() {
     use imitate::distance::HandCodedDistance;
     use imitate::learning::derivation::policy_path;
-    use imitate::learning::{Counters, DerivationOutcome, LearnerMemory, RewardSource};
+    use imitate::learning::{Begun, Counters, LearnerMemory, RewardSource};
     use imitate::network::{Differentiable, DistanceNetwork, Mlp};
     use imitate::planner::{Imitation, PlannerConfig};
     use rand::SeedableRng;
@@ -111,15 +111,16 @@ fn a_saturated_network_is_retrained_from_fresh_weights() {
         .plan(&HandCodedDistance::new(), &PlannerConfig::default())
         .expect("plan");
     let reward = task.execute(&agent, &plan.actions).expect("execute").score.reward;
-    let DerivationOutcome::Derived { run, .. } =
-        learner.derive_improvement(&task, reward, policy_path(&plan.search)).expect("derive")
+    let Begun::Started(mut improvement) =
+        learner.begin_improvement(&task, reward, policy_path(&plan.search), true).expect("derive")
     else {
-        panic!("the saturated network yields nothing useful, so there is something to derive");
+        panic!("the saturated network yields nothing useful, so there is something to learn");
     };
-    let outcome = learner.retrain_improvement(run).expect("retrain");
+    let verified = learner.complete(&mut improvement).expect("retrain");
     assert!(learner.counters().restarts >= 1, "{:?}", learner.counters());
-    assert!(outcome.verified, "{outcome:?}");
-    assert!(outcome.updates > 0, "{outcome:?}");
+    assert!(verified, "{:?}", improvement.run());
+    assert!(improvement.retrained(), "{:?}", improvement.run());
+    learner.conclude(improvement, verified);
 }
 
 #[test]
@@ -129,8 +130,9 @@ fn weighing_the_observed_states_finds_and_keeps_the_push_that_per_pair_noise_mis
     let push_reward = |spread: f64| {
         let config = LearningConfig { observed_weight_spread: spread, ..LearningConfig::default() };
         let mut learner = Learner::new(AgentSpec::imitator(), config, 5).expect("valid configuration");
-        // 50 rounds of the 27 simple tasks. With the default input, over learner seeds 1–8
-        // the default weights found the push and kept it in all 8, per-pair noise alone in none.
+        // 50 rounds of the 27 simple tasks, learner seed 5. (The previous release's input
+        // measured it over seeds 1–8: the weights found the push and kept it in all 8,
+        // per-pair noise alone in none.)
         for step in 0..50 * tasks.len() {
             learner.step(&tasks[step % tasks.len()]).expect("step");
         }

@@ -8,20 +8,23 @@
 //!    action sequence already executed in an environment is never executed again);
 //! 2. plan with distances sampled around the network's (σ decays by γ, Eq. 4.6) and execute
 //!    that policy if it is new: one practical experience;
-//! 3. if it earned more than R̄ₖ: remember it as the task's best policy, then *improve*:
-//!    derive targets from it (§4.5), retrain on all targets so far for at most u SCG
-//!    epochs, and verify that A* with the retrained network yields the best policy of every
-//!    task learned so far; derive again from the tasks that fail, at most d rounds. If the
-//!    rounds run out, the network and targets go back to what they were, so an improvement
-//!    is never bought by forgetting, and the same policy is not tried again on the same
-//!    network version (it would fail the same way).
+//! 3. if it earned more than R̄ₖ: it becomes the task's best policy, and an [`Improvement`]
+//!    learns it: derive targets from it (§4.5), retrain on all targets so far for at most u
+//!    SCG epochs, and verify that A* with the retrained network yields the best policy of
+//!    every task learned so far; derive again from the tasks that fail, at most d rounds. If
+//!    the rounds run out, the network and targets go back to what they were, so an
+//!    improvement is never bought by forgetting, and the same policy is not tried again on
+//!    the same network version (it would fail the same way).
 //!
-//! The service runs the same improvement in two jobs, with rewards posted by trainers rather
-//! than computed by the simulator: [`Learner::restore`] rebuilds a learner from what storage
-//! keeps ([`LearnerMemory`]), [`Learner::derive_improvement`] is the derivation job (the
-//! first round of targets) and [`Learner::retrain_improvement`] the retraining job (fit,
-//! verify, derive again). With [`RewardSource::Known`] verification never executes a policy:
-//! a changed policy passes only if a reward posted for it earns as much.
+//! The service runs the same improvement, with rewards posted by trainers rather than
+//! computed by the simulator, across two jobs: [`Learner::restore`] rebuilds a learner from
+//! what storage keeps ([`LearnerMemory`]); the derivation job begins the improvement
+//! ([`Learner::begin_improvement`]) and runs its first stage ([`Learner::advance`]); the
+//! retraining job resumes it ([`Learner::resume_improvement`]) and runs it to its verdict
+//! ([`Learner::complete`]). Both end with [`Learner::conclude`], as the experiment's
+//! [`Learner::step`] does: one state machine, driven in one go or in two jobs. With
+//! [`RewardSource::Known`] verification never executes a policy: a changed policy passes
+//! only if a reward posted for it earns as much.
 
 use std::collections::{BTreeMap, HashMap, HashSet};
 
@@ -176,35 +179,65 @@ impl ImprovementRun {
     }
 }
 
-/// What [`Learner::derive_improvement`] found.
-#[derive(Debug, Clone, PartialEq)]
-pub enum DerivationOutcome {
+/// How an improvement begins: there is nothing to learn, or learning it already failed on
+/// this network version, or it has begun.
+#[derive(Debug)]
+pub enum Begun {
     /// The policy earns no more than the task's best: nothing to learn.
     NotBetter,
     /// Learning this policy already failed at this network version.
     KnownFailure,
-    /// The network already yields it (and every learned policy): it is now the task's best.
-    AlreadyYielded,
-    /// Verification gave up before any retraining (only with d = 0 or no patience).
-    GaveUp,
-    /// Targets were derived; retraining comes next.
-    Derived {
-        /// The improvement's state.
-        run: ImprovementRun,
-        /// The targets derived (new ones, and old ones whose value changed).
-        targets: Vec<StoredTarget>,
-    },
+    /// The policy is now the task's best, to be learned.
+    Started(Improvement),
 }
 
-/// What [`Learner::retrain_improvement`] did.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct RetrainOutcome {
-    /// Whether the network now yields every learned policy.
-    pub verified: bool,
-    /// Derivation rounds in all.
-    pub rounds: u64,
-    /// SCG epochs in all.
-    pub updates: u64,
+/// Which stage of an improvement comes next.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Stage {
+    /// Verify the network, and derive targets for the tasks it fails.
+    Derive,
+    /// Fit the network to every target.
+    Retrain,
+}
+
+/// What the learner had before an improvement began: what it goes back to if the improvement
+/// fails, so that an improvement is never bought by forgetting.
+#[derive(Debug, Clone)]
+struct Before {
+    network: DistanceNetwork,
+    targets: TargetSet,
+    version: u64,
+    best: Option<LearnedPolicy>,
+}
+
+/// One improvement between two of its stages (Fig. 4.2): derive, retrain, derive again…
+/// until verification passes or gives up. The experiment's learner drives it in one go; the
+/// service's derivation job drives its first stage and hands the [`ImprovementRun`] and the
+/// targets to a retraining job, which resumes it ([`Learner::resume_improvement`]). Both call
+/// [`Learner::advance`] until it gives a verdict, and [`Learner::conclude`] with it.
+#[derive(Debug)]
+pub struct Improvement {
+    run: ImprovementRun,
+    next: Stage,
+    actions: Vec<Action>,
+    before: Before,
+}
+
+impl Improvement {
+    /// The state carried between stages (and jobs).
+    pub fn run(&self) -> &ImprovementRun {
+        &self.run
+    }
+
+    /// The stage that comes next.
+    pub fn next(&self) -> Stage {
+        self.next
+    }
+
+    /// Whether the network was retrained since the improvement began.
+    pub fn retrained(&self) -> bool {
+        self.run.updates > 0
+    }
 }
 
 /// The learner's counters, in the terms of Table 4.1.
@@ -442,70 +475,114 @@ impl Learner {
         self.targets.dirty_targets()
     }
 
-    /// Adds targets handed on by a derivation job (they count as new).
-    pub fn add_targets(&mut self, targets: &[StoredTarget]) {
-        let width = self.network.encoder().width();
-        for target in targets {
-            self.targets.set_stored(width, target);
-        }
-    }
-
-    /// The derivation job: `path` (the pairs of a policy that earned `reward` on `task`) is to
-    /// become the task's best; derives the first round of targets, or finds there is nothing
-    /// to learn.
-    pub fn derive_improvement(
-        &mut self,
-        task: &Task,
-        reward: f64,
-        path: Vec<PathPair>,
-    ) -> Result<DerivationOutcome, LearningError> {
-        self.derive_counting(task, reward, path, true)
-    }
-
-    /// [`Learner::derive_improvement`] again for an improvement already counted: what a
-    /// retraining job does when the network moved on since its derivation job ran.
-    pub fn rederive_improvement(
-        &mut self,
-        task: &Task,
-        reward: f64,
-        path: Vec<PathPair>,
-    ) -> Result<DerivationOutcome, LearningError> {
-        self.derive_counting(task, reward, path, false)
-    }
-
-    fn derive_counting(
+    /// Begins learning a better policy: `path`, the pairs of a policy that earned `reward` on
+    /// `task`, becomes the task's best, unless it earns no more than the task's best already
+    /// or learning it failed on this network version. `count` says whether this is a better
+    /// policy found (counted as an improvement, or as a known failure) or one found before,
+    /// begun again on a newer network version.
+    pub fn begin_improvement(
         &mut self,
         task: &Task,
         reward: f64,
         path: Vec<PathPair>,
         count: bool,
-    ) -> Result<DerivationOutcome, LearningError> {
+    ) -> Result<Begun, LearningError> {
         let actions = super::derivation::path_actions(&path);
         if !self.beats_best(&task.id, reward) {
-            return Ok(DerivationOutcome::NotBetter);
+            return Ok(Begun::NotBetter);
         }
         if self.failed_attempts.contains(&(task.id.clone(), actions.clone(), self.version)) {
             if count {
                 self.counters.known_failures += 1;
             }
-            return Ok(DerivationOutcome::KnownFailure);
+            return Ok(Begun::KnownFailure);
         }
-        let mut run = self.improvement_run(&task.id, reward);
+        let run = self.improvement_run(&task.id, reward);
+        let before = self.before(&task.id);
         self.adopt_candidate(task, reward, path);
         if count {
             self.counters.improvements += 1;
         }
-        match self.derivation_round(&mut run)? {
-            Some(true) => {
-                self.counters.verified += 1;
-                Ok(DerivationOutcome::AlreadyYielded)
-            }
-            Some(false) => {
-                self.finish_improvement(&run, false);
-                Ok(DerivationOutcome::GaveUp)
-            }
-            None => Ok(DerivationOutcome::Derived { run, targets: self.targets.dirty_targets() }),
+        Ok(Begun::Started(Improvement { run, next: Stage::Derive, actions, before }))
+    }
+
+    /// Resumes an improvement that a derivation job began on this network version, with the
+    /// targets it derived: the next stage is retraining. `None` if the task's best already
+    /// earns as much (an exploit reward may have raised it since).
+    pub fn resume_improvement(
+        &mut self,
+        task: &Task,
+        reward: f64,
+        path: Vec<PathPair>,
+        run: ImprovementRun,
+        targets: &[StoredTarget],
+    ) -> Option<Improvement> {
+        let actions = super::derivation::path_actions(&path);
+        let before = self.before(&task.id);
+        if !self.adopt_candidate(task, reward, path) {
+            return None;
         }
+        let width = self.network.encoder().width();
+        for target in targets {
+            self.targets.set_stored(width, target);
+        }
+        Some(Improvement { run, next: Stage::Retrain, actions, before })
+    }
+
+    fn before(&self, task_id: &str) -> Before {
+        Before {
+            network: self.network.clone(),
+            targets: self.targets.clone(),
+            version: self.version,
+            best: self.learned.get(task_id).cloned(),
+        }
+    }
+
+    /// Runs the improvement's next stage: a verdict (whether the network yields every
+    /// learned policy) once verification passes or gives up, `None` while it goes on.
+    pub fn advance(&mut self, improvement: &mut Improvement) -> Result<Option<bool>, LearningError> {
+        match improvement.next {
+            Stage::Derive => {
+                let verdict = self.derivation_round(&mut improvement.run)?;
+                improvement.next = Stage::Retrain;
+                Ok(verdict)
+            }
+            Stage::Retrain => {
+                self.retraining_round(&mut improvement.run)?;
+                improvement.next = Stage::Derive;
+                Ok(None)
+            }
+        }
+    }
+
+    /// Runs the improvement's stages until the verdict.
+    pub fn complete(&mut self, improvement: &mut Improvement) -> Result<bool, LearningError> {
+        loop {
+            if let Some(verified) = self.advance(improvement)? {
+                return Ok(verified);
+            }
+        }
+    }
+
+    /// Ends an improvement with its verdict: counts it; on failure, the network, targets and
+    /// the task's best go back to what they were, and the same policy is not tried again on
+    /// this network version (it would fail the same way).
+    pub fn conclude(&mut self, improvement: Improvement, verified: bool) {
+        self.finish_improvement(&improvement.run, verified);
+        if verified {
+            return;
+        }
+        let Improvement { run, actions, before, .. } = improvement;
+        self.network = before.network;
+        self.targets = before.targets;
+        self.version = before.version;
+        // The restored network's cached policies are those of its own version again.
+        self.greedy.retain(|_, (version, _)| *version <= self.version);
+        match before.best {
+            Some(best) => self.learned.insert(run.task_id.clone(), best),
+            None => self.learned.remove(&run.task_id),
+        };
+        self.failed_attempts.insert((run.task_id, actions, self.version));
     }
 
     /// Whether `reward` beats the task's best learned policy (or it has none).
@@ -513,11 +590,9 @@ impl Learner {
         self.learned.get(task_id).is_none_or(|best| reward > best.reward + 1e-9)
     }
 
-    /// Makes a better policy the task's best without deriving anything: what the retraining
-    /// job does with the policy its derivation job handed on, before it adds the targets.
-    /// False, and nothing changed, if the task's best already earns as much (an exploit
-    /// reward may have raised it since the derivation).
-    pub fn adopt_candidate(&mut self, task: &Task, reward: f64, path: Vec<PathPair>) -> bool {
+    /// Makes a better policy the task's best without deriving anything. False, and nothing
+    /// changed, if the task's best already earns as much.
+    fn adopt_candidate(&mut self, task: &Task, reward: f64, path: Vec<PathPair>) -> bool {
         if !self.beats_best(&task.id, reward) {
             return false;
         }
@@ -525,20 +600,6 @@ impl Learner {
         self.rewards.insert((task.id.clone(), actions.clone()), reward);
         self.learned.insert(task.id.clone(), LearnedPolicy { task: task.clone(), reward, actions, path });
         true
-    }
-
-    /// The retraining job: fits the network to every target, verifies, and derives again
-    /// until verification passes or the rounds run out. The caller keeps the result only if
-    /// it is verified (and records a failed attempt otherwise).
-    pub fn retrain_improvement(&mut self, mut run: ImprovementRun) -> Result<RetrainOutcome, LearningError> {
-        let verified = loop {
-            self.retraining_round(&mut run)?;
-            if let Some(verified) = self.derivation_round(&mut run)? {
-                break verified;
-            }
-        };
-        self.finish_improvement(&run, verified);
-        Ok(RetrainOutcome { verified, rounds: run.rounds, updates: run.updates })
     }
 
     /// The reward a changed policy earns, for verification: executed by the simulator, or
@@ -635,32 +696,22 @@ impl Learner {
             verified: false,
             sigma,
         };
-        let attempt = (task.id.clone(), explored.actions.clone(), self.version);
-        if explored_reward > expected_reward + 1e-9 && self.failed_attempts.contains(&attempt) {
-            outcome.known_failure = true;
-            self.counters.known_failures += 1;
-        } else if explored_reward > expected_reward + 1e-9 {
-            outcome.improved = true;
-            self.counters.improvements += 1;
-            let previous = self.learned.get(&task.id).cloned();
-            let run = self.improvement_run(&task.id, explored_reward);
-            self.remember(task, explored_reward, &explored);
-            outcome.verified = self.improve(run)?;
-            tracing::debug!(
-                task = %task.id,
-                expected_reward,
-                explored_reward,
-                verified = outcome.verified,
-                "better policy found"
-            );
-            if !outcome.verified {
-                match previous {
-                    Some(p) => self.learned.insert(task.id.clone(), p),
-                    None => self.learned.remove(&task.id),
-                };
-                // The network is back at the version it had: the same attempt would fail the
-                // same way, so it is not repeated until the network changes.
-                self.failed_attempts.insert(attempt);
+        if explored_reward > expected_reward + 1e-9 {
+            match self.begin_improvement(task, explored_reward, policy_path(&explored.search), true)? {
+                Begun::NotBetter => {}
+                Begun::KnownFailure => outcome.known_failure = true,
+                Begun::Started(mut improvement) => {
+                    outcome.improved = true;
+                    outcome.verified = self.complete(&mut improvement)?;
+                    self.conclude(improvement, outcome.verified);
+                    tracing::debug!(
+                        task = %task.id,
+                        expected_reward,
+                        explored_reward,
+                        verified = outcome.verified,
+                        "better policy found"
+                    );
+                }
             }
         }
         Ok(outcome)
@@ -729,25 +780,6 @@ impl Learner {
             }
         }
         Ok(true)
-    }
-
-    /// Derive, retrain and verify until the network yields every learned best policy, at
-    /// most d rounds; on failure the network and targets are restored.
-    fn improve(&mut self, mut run: ImprovementRun) -> Result<bool, LearningError> {
-        let snapshot = (self.network.clone(), self.targets.clone(), self.version);
-        let verified = loop {
-            if let Some(verified) = self.derivation_round(&mut run)? {
-                break verified;
-            }
-            self.retraining_round(&mut run)?;
-        };
-        self.finish_improvement(&run, verified);
-        if !verified {
-            (self.network, self.targets, self.version) = snapshot;
-            // The restored network's cached policies are those of its own version again.
-            self.greedy.retain(|_, (version, _)| *version <= self.version);
-        }
-        Ok(verified)
     }
 
     /// One verification and derivation round: `Some(verified)` when the improvement is over

@@ -15,6 +15,6 @@ pub mod report;
 
 pub use config::{ConfigError, LearningConfig};
 pub use learner::{
-    Counters, DerivationOutcome, FailedAttempt, ImprovementRun, KnownReward, LearnedPolicy, Learner, LearnerMemory,
-    LearningError, RetrainOutcome, RewardSource, StepOutcome, StoredTarget,
+    Begun, Counters, FailedAttempt, Improvement, ImprovementRun, KnownReward, LearnedPolicy, Learner, LearnerMemory,
+    LearningError, RewardSource, Stage, StepOutcome, StoredTarget,
 };

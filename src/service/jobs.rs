@@ -16,9 +16,7 @@ use serde_json::{Value, json};
 use super::episodes::{CreateEpisode, PostReward, RequestedMode};
 use super::{Service, ServiceError};
 use crate::learning::derivation::PathPair;
-use crate::learning::{
-    DerivationOutcome, ImprovementRun, LearnedPolicy, Learner, LearnerMemory, RewardSource, StoredTarget,
-};
+use crate::learning::{Begun, ImprovementRun, LearnedPolicy, Learner, LearnerMemory, RewardSource, StoredTarget};
 use crate::storage::jobs::{self, JobKind, JobRow, JobStatus};
 use crate::storage::learners::LearnerRow;
 use crate::storage::tasks::TaskRow;
@@ -101,6 +99,29 @@ struct RetrainingPayload {
     base_version: i64,
     run: ImprovementRun,
     targets: Vec<StoredTarget>,
+}
+
+/// What a derivation job found.
+enum Derivation {
+    /// The policy earns no more than the task's best.
+    NotBetter,
+    /// Learning it already failed at this network version.
+    KnownFailure,
+    /// The network already yields it (and every learned policy).
+    AlreadyYielded,
+    /// Verification gave up before any retraining.
+    GaveUp,
+    /// Targets were derived; a retraining job resumes the improvement.
+    Derived { run: ImprovementRun, targets: Vec<StoredTarget> },
+}
+
+/// What a retraining job's improvement came to.
+#[derive(Debug, Clone, Copy)]
+struct Retrained {
+    verified: bool,
+    retrained: bool,
+    rounds: u64,
+    updates: u64,
 }
 
 /// What a worker hands a job.
@@ -221,21 +242,32 @@ async fn derivation(ctx: &JobContext) -> Result<(), JobError> {
     let (task, reward, path) = (loaded.task.learning_task(), loaded.reward, loaded.path.clone());
     let (outcome, learner) = tokio::task::spawn_blocking(move || {
         let mut learner = restore(parts, memory)?;
-        let outcome = learner.derive_improvement(&task, reward, path)?;
+        // The improvement's first stage; a retraining job resumes it where it needs more.
+        let outcome = match learner.begin_improvement(&task, reward, path, true)? {
+            Begun::NotBetter => Derivation::NotBetter,
+            Begun::KnownFailure => Derivation::KnownFailure,
+            Begun::Started(mut improvement) => match learner.advance(&mut improvement)? {
+                Some(verified) => {
+                    learner.conclude(improvement, verified);
+                    if verified { Derivation::AlreadyYielded } else { Derivation::GaveUp }
+                }
+                None => Derivation::Derived { run: improvement.run().clone(), targets: learner.new_targets() },
+            },
+        };
         Ok::<_, JobError>((outcome, learner))
     })
     .await??;
     let version = loaded.learner.network_version;
     let mut tx = ctx.service.db().write().await?;
     let result = match outcome {
-        DerivationOutcome::NotBetter => json!({ "outcome": "not_better" }),
-        DerivationOutcome::KnownFailure => json!({ "outcome": "known_failure" }),
-        DerivationOutcome::GaveUp => json!({ "outcome": "gave_up" }),
-        DerivationOutcome::AlreadyYielded => {
+        Derivation::NotBetter => json!({ "outcome": "not_better" }),
+        Derivation::KnownFailure => json!({ "outcome": "known_failure" }),
+        Derivation::GaveUp => json!({ "outcome": "gave_up" }),
+        Derivation::AlreadyYielded => {
             write_learned(&mut tx, &learner, loaded.learner.id, version).await?;
             json!({ "outcome": "already_yielded" })
         }
-        DerivationOutcome::Derived { run, targets } => {
+        Derivation::Derived { run, targets } => {
             let payload =
                 RetrainingPayload { episode_id, derivation_job_id: ctx.job.id, base_version: version, run, targets };
             let n = payload.targets.len();
@@ -266,20 +298,27 @@ async fn retraining(ctx: &JobContext) -> Result<(), JobError> {
     let rebase = base_version != payload.base_version;
     let work = tokio::task::spawn_blocking(move || {
         let mut learner = restore(parts, memory)?;
-        let run = if rebase {
-            // Another improvement landed since the derivation: derive again on the new version.
-            match learner.rederive_improvement(&task, reward, path)? {
-                DerivationOutcome::Derived { run, .. } => Some(run),
-                _ => None,
+        let improvement = if rebase {
+            // Another improvement landed since the derivation: begin again on the new version.
+            match learner.begin_improvement(&task, reward, path, false)? {
+                Begun::Started(improvement) => Some(improvement),
+                Begun::NotBetter | Begun::KnownFailure => None,
             }
-        } else if learner.adopt_candidate(&task, reward, path) {
-            learner.add_targets(&payload.targets);
-            Some(payload.run.clone())
         } else {
-            None
+            learner.resume_improvement(&task, reward, path, payload.run.clone(), &payload.targets)
         };
-        let outcome = match run {
-            Some(run) => Some(learner.retrain_improvement(run)?),
+        let outcome = match improvement {
+            Some(mut improvement) => {
+                let verified = learner.complete(&mut improvement)?;
+                let outcome = Retrained {
+                    verified,
+                    retrained: improvement.retrained(),
+                    rounds: improvement.run().rounds,
+                    updates: improvement.run().updates,
+                };
+                learner.conclude(improvement, verified);
+                Some(outcome)
+            }
             None => None,
         };
         Ok::<_, JobError>((outcome, learner))
@@ -288,7 +327,8 @@ async fn retraining(ctx: &JobContext) -> Result<(), JobError> {
     let id = loaded.learner.id;
     let mut tx = ctx.service.db().write().await?;
     let result = match outcome {
-        None => {
+        // Nothing to learn, or the network already yields it: no new version.
+        None | Some(Retrained { verified: true, retrained: false, .. }) => {
             write_learned(&mut tx, &learner, id, base_version).await?;
             json!({ "outcome": "nothing_to_learn", "rebased": rebase })
         }
