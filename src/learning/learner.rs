@@ -188,7 +188,7 @@ pub enum Begun {
     /// Learning this policy already failed at this network version.
     KnownFailure,
     /// The policy is now the task's best, to be learned.
-    Started(Improvement),
+    Started(Box<Improvement>),
 }
 
 /// Which stage of an improvement comes next.
@@ -503,7 +503,7 @@ impl Learner {
         if count {
             self.counters.improvements += 1;
         }
-        Ok(Begun::Started(Improvement { run, next: Stage::Derive, actions, before }))
+        Ok(Begun::Started(Box::new(Improvement { run, next: Stage::Derive, actions, before })))
     }
 
     /// Resumes an improvement that a derivation job began on this network version, with the
@@ -516,7 +516,7 @@ impl Learner {
         path: Vec<PathPair>,
         run: ImprovementRun,
         targets: &[StoredTarget],
-    ) -> Option<Improvement> {
+    ) -> Option<Box<Improvement>> {
         let actions = super::derivation::path_actions(&path);
         let before = self.before(&task.id);
         if !self.adopt_candidate(task, reward, path) {
@@ -526,7 +526,7 @@ impl Learner {
         for target in targets {
             self.targets.set_stored(width, target);
         }
-        Some(Improvement { run, next: Stage::Retrain, actions, before })
+        Some(Box::new(Improvement { run, next: Stage::Retrain, actions, before }))
     }
 
     fn before(&self, task_id: &str) -> Before {
@@ -567,12 +567,12 @@ impl Learner {
     /// Ends an improvement with its verdict: counts it; on failure, the network, targets and
     /// the task's best go back to what they were, and the same policy is not tried again on
     /// this network version (it would fail the same way).
-    pub fn conclude(&mut self, improvement: Improvement, verified: bool) {
+    pub fn conclude(&mut self, improvement: Box<Improvement>, verified: bool) {
         self.finish_improvement(&improvement.run, verified);
         if verified {
             return;
         }
-        let Improvement { run, actions, before, .. } = improvement;
+        let Improvement { run, actions, before, .. } = *improvement;
         self.network = before.network;
         self.targets = before.targets;
         self.version = before.version;
