@@ -14,6 +14,7 @@ enum SetChoice {
     EvalSimple,
     EvalComplex,
     EvalNew,
+    EvalDecided,
     All,
 }
 
@@ -35,6 +36,7 @@ pub fn run(args: &TasksArgs) -> Result<(), CliError> {
         SetChoice::EvalSimple => Some(TaskSet::EvalSimple),
         SetChoice::EvalComplex => Some(TaskSet::EvalComplex),
         SetChoice::EvalNew => Some(TaskSet::EvalNew),
+        SetChoice::EvalDecided => Some(TaskSet::EvalDecided),
         SetChoice::All => None,
     };
     let tasks: Vec<&Task> = catalog.tasks().iter().filter(|t| wanted.is_none_or(|s| t.set == s)).collect();
@@ -42,12 +44,12 @@ pub fn run(args: &TasksArgs) -> Result<(), CliError> {
         let rows: Vec<TaskSummary> = tasks.iter().map(|t| TaskSummary::from(*t)).collect();
         return print_json(&rows);
     }
-    say!("{:<20} {:<13} {:<22} {:>6}  objects (imitator's features)", "id", "set", "kind", "states");
+    say!("{:<28} {:<13} {:<22} {:>6}  objects (imitator's features)", "id", "set", "kind", "states");
     for t in &tasks {
         let objects: Vec<String> =
             t.environment.objects().iter().map(|o| format!("{} {}", o.name, o.features)).collect();
         say!(
-            "{:<20} {:<13} {:<22} {:>6}  {}",
+            "{:<28} {:<13} {:<22} {:>6}  {}",
             t.id,
             t.set.name(),
             t.kind.name(),

@@ -23,10 +23,26 @@ use crate::evaluate::{EvaluateError, Group, Names, evaluate_tasks, evaluation_gr
 use crate::network::DistanceNetwork;
 use crate::task::catalog::Catalog;
 use crate::task::{Task, TaskSet};
-use crate::world::{AgentSpec, Features};
+use crate::world::{AgentSpec, Environment, EnvironmentSpec, Features, Mobility, ObjectSpec};
+
+/// An object added to every scenario of a family: a copy of one of the base task's objects
+/// (as the scenario has it) that differs in some attributes, so that it shares the others
+/// with the part it is not (a red object of the trash's texture).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Distractor {
+    /// The object copied.
+    pub like: String,
+    /// The attributes in which it differs, with its values.
+    pub differs: Features,
+    /// How it may be handled; by default as the object copied.
+    #[serde(default)]
+    pub mobility: Option<Mobility>,
+}
 
 /// One varied feature of a complex task family: which values are trained on and which are
-/// held out for testing (a row of Table 5.1 or 5.2).
+/// held out for testing (a row of Table 5.1 or 5.2). The attributes that do not vary are
+/// those that identify the family's parts.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Variation {
@@ -42,6 +58,9 @@ pub struct Variation {
     pub train: Vec<String>,
     /// The values held out for the `new` group.
     pub test: Vec<String>,
+    /// Objects added to every scenario, trained and held out.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub distractors: Vec<Distractor>,
 }
 
 /// One case: its variations.
@@ -81,6 +100,7 @@ fn variation(base: &str, family: &str, objects: &[&str], attribute: &str, train:
         attribute: attribute.into(),
         train: strings(train),
         test: strings(test),
+        distractors: Vec::new(),
     }
 }
 
@@ -251,7 +271,31 @@ fn vary(
         base: v.base.clone(),
         object: v.objects.iter().find(|o| base.environment.index_of(o).is_none()).cloned().unwrap_or_default(),
     })?;
-    Ok(Task { id, set, case: Some(case), environment, ..base.clone() })
+    let mut spec = EnvironmentSpec::from(environment);
+    for (n, distractor) in v.distractors.iter().enumerate() {
+        let unknown = || ExperimentError::UnknownObject { case, base: v.base.clone(), object: distractor.like.clone() };
+        let like = spec.objects.iter().find(|o| o.name == distractor.like).ok_or_else(unknown)?;
+        let mut features = like.features.clone();
+        for (attribute, value) in distractor.differs.iter() {
+            features.set(attribute, value);
+        }
+        let mobility = distractor.mobility.unwrap_or(like.mobility);
+        spec.objects.push(ObjectSpec { name: format!("Distractor{}", n + 1), features, mobility });
+    }
+    let task = Task { id, set, case: Some(case), ..base.clone() };
+    Ok(Task::new(
+        task.id,
+        task.set,
+        task.kind,
+        task.case,
+        task.demonstration,
+        Environment::new(spec).map_err(|source| crate::task::TaskError::Environment {
+            task: v.family.clone(),
+            which: "imitator",
+            source,
+        })?,
+        task.reward,
+    )?)
 }
 
 /// Builds the tasks of one case from the catalog.
@@ -597,6 +641,26 @@ mod tests {
             let trained: usize = tasks.training.iter().map(Vec::len).sum();
             assert!(trained >= 12, "case {}: {trained}", case.id);
         }
+    }
+
+    #[test]
+    fn a_family_may_add_a_distractor_that_shares_the_varied_attribute() {
+        let catalog = Catalog::builtin();
+        let mut case = ExperimentConfig::report().cases[0].clone();
+        case.variations[0].distractors =
+            vec![Distractor { like: "ObjA".into(), differs: Features::new([("color", "RED")]), mobility: None }];
+        let tasks = case_tasks(catalog, &case).expect("builds");
+        let metal = tasks.training[0].iter().find(|t| t.id == "trash-metal").expect("a scenario");
+        let distractor = metal.environment.objects().iter().find(|o| o.name == "Distractor1").expect("added");
+        assert_eq!(distractor.features, Features::new([("color", "RED"), ("texture", "METAL")]));
+        assert_eq!(distractor.mobility, Mobility::Carriable);
+        // Binning it is harm: it plays no demonstrated part.
+        let agent = AgentSpec::imitator();
+        let d = metal.environment.index_of("Distractor1").expect("an object");
+        let bin = metal.environment.index_of("Trashcan").expect("an object");
+        use crate::world::Action;
+        let binned = [Action::Move(d), Action::Grab(d), Action::Move(bin), Action::Drop];
+        assert!(metal.execute(&agent, &binned).expect("executes").score.harm > 0.0);
     }
 
     #[test]
