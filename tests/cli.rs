@@ -125,3 +125,45 @@ fn a_search_past_its_node_budget_is_a_clear_error() {
         "budget of 3 nodes",
     );
 }
+
+#[test]
+fn a_task_too_large_for_the_best_reward_search_is_still_planned() {
+    // Six pieces of GREEN trash, an obstacle and a bin: more than 100,000 reachable states.
+    let textures = ["PAPER", "METAL", "GLASS", "STONE", "WOOD", "COTTON"];
+    let mut objects = vec![
+        serde_json::json!({"name": "Bin", "features": {"color": "BLACK", "texture": "PLASTIC"}, "mobility": "disposal"}),
+        serde_json::json!({"name": "Rock", "features": {"color": "RED", "texture": "WOOD"}, "mobility": "fixed"}),
+    ];
+    let mut actions = Vec::new();
+    let mut trash = Vec::new();
+    for (i, texture) in textures.iter().enumerate() {
+        let name = format!("T{i}");
+        objects.push(
+            serde_json::json!({"name": name, "features": {"color": "GREEN", "texture": texture}, "mobility": "carriable"}),
+        );
+        actions.extend([
+            serde_json::json!({"move": name}),
+            serde_json::json!({"grab": name}),
+            serde_json::json!({"move": "Bin"}),
+            serde_json::json!("drop"),
+        ]);
+        trash.push(name);
+    }
+    let task = serde_json::json!({
+        "id": "six-pieces",
+        "demonstration": {"scripted": {"environment": {"objects": objects}, "actions": actions}},
+        "environment": {"objects": objects},
+        "reward": {"score": {"rule": "trash-cleaning", "trash": trash, "bin": "Bin", "per_piece": 80}},
+    });
+    let dir = tempfile::tempdir().expect("temp dir");
+    let file = dir.path().join("six.json");
+    std::fs::write(&file, task.to_string()).expect("written");
+    let path = file.to_str().expect("utf-8");
+    let plan = json(&["plan", "--task-file", path, "--distance", "hand-coded", "--json"]);
+    assert_eq!(plan["best"], Value::Null, "{plan}");
+    assert_eq!(plan["actions"].as_array().map(Vec::len), Some(24), "{plan}");
+    assert_eq!(plan["score"]["task_score"], 480.0, "every piece in the bin");
+    let text = imitate(&["plan", "--task-file", path, "--distance", "hand-coded"]);
+    assert!(text.status.success());
+    assert!(String::from_utf8_lossy(&text.stdout).contains("best unknown"));
+}
