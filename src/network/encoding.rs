@@ -221,6 +221,40 @@ pub enum InputKind {
     Assigned,
 }
 
+/// Which settled pairs (an assigned pair in the same relation on both sides) the assigned
+/// input counts.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SettledPairs {
+    /// Every settled pair.
+    #[default]
+    All,
+    /// Only those that do not agree on every attribute or did not start alike: a pair that
+    /// matches fully, where it started and where it is, says nothing about the distance, and
+    /// counting it makes a world without that object (the trash already in the bin, no
+    /// obstacle) read unlike one with it.
+    Partial,
+    /// Only those that did not start alike: a pair where it started, whatever it agrees on.
+    Unalike,
+}
+
+/// Which pairs of objects within one side the assigned input counts.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum WithinPairs {
+    /// Two objects alike in every attribute, by their relations.
+    #[default]
+    Twins,
+    /// Every two objects that agree on something, by their relations and agreement.
+    All,
+    /// None.
+    None,
+}
+
+fn is_default<T: Default + PartialEq>(value: &T) -> bool {
+    *value == T::default()
+}
+
 /// The network input of a learner: what it compares and how far it counts.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -229,11 +263,38 @@ pub struct InputConfig {
     pub kind: InputKind,
     /// How far each bin's count is told apart.
     pub cap: usize,
+    /// Assigned input: which settled pairs are counted.
+    #[serde(skip_serializing_if = "is_default")]
+    pub settled: SettledPairs,
+    /// Assigned input: an unsettled pair that started alike is binned by the relation it
+    /// started in (NEXT, AWAY, HELD), not only by having started alike.
+    #[serde(skip_serializing_if = "is_default")]
+    pub initial: bool,
+    /// Assigned input: which pairs within a side are counted.
+    #[serde(skip_serializing_if = "is_default")]
+    pub within: WithinPairs,
+    /// Assigned input: also count every agreeing cross pair the assignment did not choose,
+    /// by the two relations and the agreement.
+    #[serde(skip_serializing_if = "is_default")]
+    pub unassigned: bool,
+    /// Assigned input: bin assigned pairs by their relations (and start) alone, and count
+    /// their agreements in a block of their own, so that what is learned of an unsettled
+    /// pair carries over between agreements.
+    #[serde(skip_serializing_if = "is_default")]
+    pub split: bool,
 }
 
 impl Default for InputConfig {
     fn default() -> Self {
-        Self { kind: InputKind::default(), cap: DEFAULT_CAP }
+        Self {
+            kind: InputKind::default(),
+            cap: DEFAULT_CAP,
+            settled: SettledPairs::default(),
+            initial: false,
+            within: WithinPairs::default(),
+            unassigned: false,
+            split: false,
+        }
     }
 }
 
@@ -253,19 +314,48 @@ struct PairEncoderFile {
     #[serde(default)]
     kind: InputKind,
     cap: usize,
+    #[serde(default, skip_serializing_if = "is_default")]
+    settled: SettledPairs,
+    #[serde(default, skip_serializing_if = "is_default")]
+    initial: bool,
+    #[serde(default, skip_serializing_if = "is_default")]
+    within: WithinPairs,
+    #[serde(default, skip_serializing_if = "is_default")]
+    unassigned: bool,
+    #[serde(default, skip_serializing_if = "is_default")]
+    split: bool,
 }
 
 impl TryFrom<PairEncoderFile> for PairEncoder {
     type Error = EncodingError;
 
     fn try_from(file: PairEncoderFile) -> Result<Self, Self::Error> {
-        Self::with_attributes(file.attributes, InputConfig { kind: file.kind, cap: file.cap })
+        let input = InputConfig {
+            kind: file.kind,
+            cap: file.cap,
+            settled: file.settled,
+            initial: file.initial,
+            within: file.within,
+            unassigned: file.unassigned,
+            split: file.split,
+        };
+        Self::with_attributes(file.attributes, input)
     }
 }
 
 impl From<PairEncoder> for PairEncoderFile {
     fn from(encoder: PairEncoder) -> Self {
-        Self { attributes: encoder.attributes, kind: encoder.input.kind, cap: encoder.input.cap }
+        let input = encoder.input;
+        Self {
+            attributes: encoder.attributes,
+            kind: input.kind,
+            cap: input.cap,
+            settled: input.settled,
+            initial: input.initial,
+            within: input.within,
+            unassigned: input.unassigned,
+            split: input.split,
+        }
     }
 }
 
@@ -344,7 +434,7 @@ impl PairEncoder {
         match self.input.kind {
             InputKind::Pooled => self.within_base() + 2 * RELATION_PAIRS * self.agreements(),
             InputKind::Factored => 30 * self.attributes.len() + 2 * RELATIONS,
-            InputKind::Assigned => self.twins_base() + 2 * RELATION_PAIRS,
+            InputKind::Assigned => self.agreement_base() + if self.input.split { 2 * self.agreements() } else { 0 },
         }
     }
 
@@ -353,32 +443,104 @@ impl PairEncoder {
         self.n_bins() * self.input.cap
     }
 
-    /// Assigned input: the bin of an assigned pair whose relations differ.
-    pub fn unsettled_bin(&self, observed: Relation, internal: Relation, p: usize, started_alike: bool) -> usize {
+    /// Assigned input: how many ways an unsettled pair's start is told apart: started alike
+    /// or not, or (with [`InputConfig::initial`]) started alike in NEXT, AWAY or HELD, or not.
+    fn starts(&self) -> usize {
+        if self.input.initial { 1 + RELATIONS } else { 2 }
+    }
+
+    /// Assigned input: the bin of an assigned pair whose relations differ; `start` is 0 when
+    /// the two did not start alike, 1 when they did, or with [`InputConfig::initial`]
+    /// 1 + the index of the relation they both started in.
+    pub fn unsettled_bin(&self, observed: Relation, internal: Relation, p: usize, start: usize) -> usize {
         let (o, i) = (relation_index(observed), relation_index(internal));
         // The six ordered pairs of different relations: NA NH AN AH HN HA.
         let pair = 2 * o + if i > o { i - 1 } else { i };
-        2 * (pair * self.agreements() + p - 1) + usize::from(started_alike)
+        (pair * self.pair_patterns() + self.pattern_index(p)) * self.starts() + start
+    }
+
+    /// Assigned input: how many agreements the bins of assigned pairs tell apart: every one,
+    /// or with [`InputConfig::split`] none (the agreement is counted in a block of its own).
+    fn pair_patterns(&self) -> usize {
+        if self.input.split { 1 } else { self.agreements() }
+    }
+
+    fn pattern_index(&self, p: usize) -> usize {
+        if self.input.split { 0 } else { p - 1 }
+    }
+
+    /// Assigned input: the start index of an unsettled pair (see [`PairEncoder::unsettled_bin`]).
+    fn start_index(&self, o: &SceneObject, i: &SceneObject) -> usize {
+        match (o.initial, i.initial) {
+            (Some(a), Some(b)) if a == b => {
+                if self.input.initial {
+                    1 + relation_index(a)
+                } else {
+                    1
+                }
+            }
+            _ => 0,
+        }
+    }
+
+    fn settled_base(&self) -> usize {
+        6 * self.pair_patterns() * self.starts()
     }
 
     /// Assigned input: the bin of an assigned pair in the same relation.
     pub fn settled_bin(&self, relation: Relation, p: usize, started_alike: bool) -> usize {
-        let base = 12 * self.agreements();
-        base + 2 * (relation_index(relation) * self.agreements() + p - 1) + usize::from(started_alike)
+        self.settled_base()
+            + 2 * (relation_index(relation) * self.pair_patterns() + self.pattern_index(p))
+            + usize::from(started_alike)
     }
 
     /// Assigned input: the bin of a side's objects in `relation` left without a partner.
     pub fn left_over_bin(&self, side: usize, relation: Relation) -> usize {
-        18 * self.agreements() + RELATIONS * side + relation_index(relation)
+        self.settled_base() + 2 * RELATIONS * self.pair_patterns() + RELATIONS * side + relation_index(relation)
     }
 
     fn twins_base(&self) -> usize {
-        18 * self.agreements() + 2 * RELATIONS
+        self.settled_base() + 2 * RELATIONS * self.pair_patterns() + 2 * RELATIONS
     }
 
-    /// Assigned input: the bin of two objects of one side alike in every attribute.
+    fn unassigned_base(&self) -> usize {
+        self.twins_base()
+            + match self.input.within {
+                WithinPairs::Twins => 2 * RELATION_PAIRS,
+                WithinPairs::All => 2 * RELATION_PAIRS * self.agreements(),
+                WithinPairs::None => 0,
+            }
+    }
+
+    fn agreement_base(&self) -> usize {
+        self.unassigned_base() + if self.input.unassigned { 9 * self.agreements() } else { 0 }
+    }
+
+    /// Assigned input with [`InputConfig::split`]: the bin of a counted assigned pair's
+    /// agreement, settled pairs and unsettled ones apart.
+    pub fn agreement_bin(&self, settled: bool, p: usize) -> usize {
+        self.agreement_base() + usize::from(!settled) * self.agreements() + p - 1
+    }
+
+    /// Assigned input: the bin of two objects of one side alike in every attribute
+    /// ([`WithinPairs::Twins`]).
     pub fn twins_bin(&self, side: usize, a: Relation, b: Relation) -> usize {
         self.twins_base() + RELATION_PAIRS * side + relation_pair(a, b)
+    }
+
+    /// Assigned input: the bin of two objects of one side that agree on `p` (≠ 0)
+    /// ([`WithinPairs::All`]).
+    pub fn assigned_within_bin(&self, side: usize, a: Relation, b: Relation, p: usize) -> usize {
+        self.twins_base() + (RELATION_PAIRS * side + relation_pair(a, b)) * self.agreements() + p - 1
+    }
+
+    /// Assigned input: the bin of an agreeing cross pair the assignment did not choose
+    /// ([`InputConfig::unassigned`]).
+    pub fn unassigned_bin(&self, observed: Relation, internal: Relation, p: usize) -> usize {
+        self.unassigned_base()
+            + (RELATIONS * relation_index(observed) + relation_index(internal)) * self.agreements()
+            + p
+            - 1
     }
 
     /// The bin of an observed and an internal object that agree on `p` (≠ 0) and started
@@ -494,6 +656,7 @@ impl PairEncoder {
             None
         }
         .unwrap_or_else(|| vec![None; os.len()]);
+        let all = (1 << self.attributes.len()) - 1;
         let mut taken = vec![false; is.len()];
         for (o, partner) in os.iter().zip(&partners) {
             match partner {
@@ -501,12 +664,21 @@ impl PairEncoder {
                     taken[*j] = true;
                     let i = &is[*j];
                     let p = self.agreement(o, i);
-                    let bin = if o.relation == i.relation {
-                        self.settled_bin(o.relation, p, started_alike(o, i))
+                    let alike = started_alike(o, i);
+                    let settled = o.relation == i.relation;
+                    if settled {
+                        match self.input.settled {
+                            SettledPairs::Partial if p == all && alike => continue,
+                            SettledPairs::Unalike if alike => continue,
+                            _ => {}
+                        }
+                        counts[self.settled_bin(o.relation, p, alike)] += 1;
                     } else {
-                        self.unsettled_bin(o.relation, i.relation, p, started_alike(o, i))
-                    };
-                    counts[bin] += 1;
+                        counts[self.unsettled_bin(o.relation, i.relation, p, self.start_index(o, i))] += 1;
+                    }
+                    if self.input.split {
+                        counts[self.agreement_bin(settled, p)] += 1;
+                    }
                 }
                 None => counts[self.left_over_bin(0, o.relation)] += 1,
             }
@@ -516,12 +688,26 @@ impl PairEncoder {
                 counts[self.left_over_bin(1, i.relation)] += 1;
             }
         }
-        let all = (1 << self.attributes.len()) - 1;
         for (side, objects) in [os, is].into_iter().enumerate() {
             for (x, a) in objects.iter().enumerate() {
                 for b in &objects[x + 1..] {
-                    if self.agreement(a, b) == all {
-                        counts[self.twins_bin(side, a.relation, b.relation)] += 1;
+                    let p = self.agreement(a, b);
+                    match self.input.within {
+                        WithinPairs::Twins if p == all => counts[self.twins_bin(side, a.relation, b.relation)] += 1,
+                        WithinPairs::All if p != 0 => {
+                            counts[self.assigned_within_bin(side, a.relation, b.relation, p)] += 1
+                        }
+                        _ => {}
+                    }
+                }
+            }
+        }
+        if self.input.unassigned {
+            for (x, o) in os.iter().enumerate() {
+                for (j, i) in is.iter().enumerate() {
+                    let p = self.agreement(o, i);
+                    if p != 0 && partners[x] != Some(j) {
+                        counts[self.unassigned_bin(o.relation, i.relation, p)] += 1;
                     }
                 }
             }
@@ -735,6 +921,125 @@ mod tests {
         assert_eq!(PairEncoder::new(&values_optional).expect("valid").width(), 3 * (30 * 3 + 6));
     }
 
+    fn assigned(input: InputConfig) -> PairEncoder {
+        PairEncoder::with_attributes(
+            vec!["color".into(), "texture".into()],
+            InputConfig { kind: InputKind::Assigned, ..input },
+        )
+        .expect("valid")
+    }
+
+    fn started(relation: Relation, initial: Relation, color: &str, texture: &str) -> SceneObject {
+        SceneObject { initial: Some(initial), ..object(color, texture, relation) }
+    }
+
+    #[test]
+    fn assigned_bins_are_at_the_documented_indices() {
+        // P = 3: unsettled 6·3·2 = 36 bins, settled 18, left over 6, twins 12.
+        let encoder = assigned(InputConfig::default());
+        assert_eq!(encoder.n_bins(), 72);
+        assert_eq!(encoder.unsettled_bin(Next, Away, 1, 0), 0);
+        assert_eq!(encoder.unsettled_bin(Held, Away, 3, 1), 35);
+        assert_eq!(encoder.settled_bin(Next, 1, false), 36);
+        assert_eq!(encoder.settled_bin(Held, 3, true), 53);
+        assert_eq!(encoder.left_over_bin(0, Next), 54);
+        assert_eq!(encoder.left_over_bin(1, Held), 59);
+        assert_eq!(encoder.twins_bin(0, Next, Next), 60);
+        assert_eq!(encoder.twins_bin(1, Held, Held), 71);
+
+        // With every option: unsettled 6·3·4 = 72, settled 18, left over 6, within 36,
+        // unassigned 27.
+        let input = InputConfig {
+            settled: SettledPairs::Partial,
+            initial: true,
+            within: WithinPairs::All,
+            unassigned: true,
+            ..InputConfig::default()
+        };
+        let encoder = assigned(input);
+        assert_eq!(encoder.n_bins(), 159);
+        assert_eq!(encoder.unsettled_bin(Next, Away, 1, 0), 0);
+        assert_eq!(encoder.unsettled_bin(Next, Away, 1, 3), 3);
+        assert_eq!(encoder.unsettled_bin(Held, Away, 3, 3), 71);
+        assert_eq!(encoder.settled_bin(Next, 1, false), 72);
+        assert_eq!(encoder.left_over_bin(1, Held), 95);
+        assert_eq!(encoder.assigned_within_bin(0, Next, Next, 1), 96);
+        assert_eq!(encoder.assigned_within_bin(1, Held, Held, 3), 131);
+        assert_eq!(encoder.unassigned_bin(Next, Next, 1), 132);
+        assert_eq!(encoder.unassigned_bin(Held, Held, 3), 158);
+        assert_eq!(encoder.width(), 3 * 159);
+    }
+
+    #[test]
+    fn fully_matching_settled_pairs_can_be_left_uncounted() {
+        // The trash world with its obstacle, and one without it: with partial settled
+        // pairs the obstacle, matched where it started and where it is, is not counted.
+        let obstacle = started(Away, Away, "RED", "WOOD");
+        let observed = |with_obstacle: bool| {
+            let mut objects = vec![started(Held, Next, "GREEN", "PAPER"), started(Away, Away, "BLACK", "PLASTIC")];
+            objects.extend(with_obstacle.then(|| obstacle.clone()));
+            Scene::new(objects)
+        };
+        let internal = |with_obstacle: bool| {
+            let mut objects = vec![started(Next, Next, "GREEN", "METAL"), started(Away, Away, "BLACK", "PLASTIC")];
+            objects.extend(with_obstacle.then(|| obstacle.clone()));
+            Scene::new(objects)
+        };
+        let all = assigned(InputConfig::default());
+        assert_ne!(all.encode(&observed(true), &internal(true)), all.encode(&observed(false), &internal(false)));
+        let partial = assigned(InputConfig { settled: SettledPairs::Partial, ..InputConfig::default() });
+        let counts = partial.counts(&observed(true), &internal(true));
+        assert_eq!(counts, partial.counts(&observed(false), &internal(false)));
+        let mut expected = vec![0; partial.n_bins()];
+        expected[partial.unsettled_bin(Held, Next, 1, 1)] = 1; // the trash, by colour
+        assert_eq!(counts, expected);
+        // A settled pair that agrees on one attribute only is still counted.
+        let held = Scene::new(vec![started(Held, Next, "GREEN", "METAL")]);
+        let counts = partial.counts(&Scene::new(vec![started(Held, Next, "GREEN", "PAPER")]), &held);
+        assert_eq!(counts[partial.settled_bin(Held, 1, true)], 1);
+    }
+
+    #[test]
+    fn unsettled_pairs_can_tell_where_they_started() {
+        // simple-14: the toy pushed into the corner with the distractor beside it. Matching
+        // the first observed state with the toy carried to the corner, and the last with the
+        // toy just grabbed, swap the distractor's and the corner's unsettled pairs.
+        let toy = |relation| started(relation, Next, "BLUE", "PLASTIC");
+        let distractor = |relation| started(relation, Next, "GREEN", "PLASTIC");
+        let corner = |relation| started(relation, Away, "BROWN", "WOOD");
+        let first = Scene::new(vec![toy(Next), distractor(Next), corner(Away)]);
+        let last = Scene::new(vec![toy(Next), distractor(Away), corner(Next)]);
+        let carried = Scene::new(vec![toy(Held), distractor(Away), corner(Next)]);
+        let grabbed = Scene::new(vec![toy(Held), distractor(Next), corner(Away)]);
+        let alike = assigned(InputConfig::default());
+        assert_eq!(alike.encode(&first, &carried), alike.encode(&last, &grabbed));
+        let encoder = assigned(InputConfig { initial: true, ..InputConfig::default() });
+        assert_ne!(encoder.encode(&first, &carried), encoder.encode(&last, &grabbed));
+        let counts = encoder.counts(&first, &carried);
+        let (next, away) = (1 + relation_index(Next), 1 + relation_index(Away));
+        assert_eq!(counts[encoder.unsettled_bin(Next, Held, 3, next)], 1); // the toy
+        assert_eq!(counts[encoder.unsettled_bin(Next, Away, 3, next)], 1); // the distractor
+        assert_eq!(counts[encoder.unsettled_bin(Away, Next, 3, away)], 1); // the corner
+        assert_eq!(counts.iter().sum::<usize>(), 3);
+    }
+
+    #[test]
+    fn pairs_the_assignment_leaves_can_be_counted() {
+        // The trash and the bin share PLASTIC: the assignment pairs the trash with the trash
+        // and the bin with the bin; the two spurious cross pairs are counted apart.
+        let input = InputConfig { unassigned: true, within: WithinPairs::All, ..InputConfig::default() };
+        let encoder = assigned(input);
+        let observed = Scene::new(vec![object("GREEN", "PAPER", Held), object("BLACK", "PLASTIC", Next)]);
+        let internal = Scene::new(vec![object("GREEN", "PLASTIC", Held), object("BLACK", "PLASTIC", Next)]);
+        let counts = encoder.counts(&observed, &internal);
+        let mut expected = vec![0; encoder.n_bins()];
+        expected[encoder.settled_bin(Held, 1, false)] = 1;
+        expected[encoder.settled_bin(Next, 3, false)] = 1;
+        expected[encoder.unassigned_bin(Next, Held, 2)] = 1; // the bin and the plastic trash
+        expected[encoder.assigned_within_bin(1, Held, Next, 2)] = 1;
+        assert_eq!(counts, expected);
+    }
+
     #[test]
     fn encoder_round_trips_through_json() {
         let input = InputConfig { cap: 2, ..InputConfig::default() };
@@ -743,5 +1048,21 @@ mod tests {
         assert_eq!(json, r#"{"attributes":["texture","color"],"kind":"pooled","cap":2}"#);
         assert_eq!(serde_json::from_str::<PairEncoder>(&json).expect("parse"), encoder);
         assert!(serde_json::from_str::<PairEncoder>(r#"{"attributes":[],"cap":2}"#).is_err());
+        let options = InputConfig {
+            kind: InputKind::Assigned,
+            cap: 2,
+            settled: SettledPairs::Partial,
+            initial: true,
+            within: WithinPairs::None,
+            unassigned: false,
+            split: false,
+        };
+        let encoder = PairEncoder::with_attributes(vec!["color".into()], options).expect("valid");
+        let json = serde_json::to_string(&encoder).expect("serialise");
+        assert_eq!(
+            json,
+            r#"{"attributes":["color"],"kind":"assigned","cap":2,"settled":"partial","initial":true,"within":"none"}"#
+        );
+        assert_eq!(serde_json::from_str::<PairEncoder>(&json).expect("parse"), encoder);
     }
 }
