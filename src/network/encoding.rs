@@ -35,6 +35,37 @@
 //! with the report's two attributes and a cap of 3, `3 · 96 = 288`. A count above the cap
 //! reads as the cap, which is how any number of objects fits the same input.
 //!
+//! ## The assigned input ([`InputKind::Assigned`])
+//!
+//! Instead of every agreeing pair, the assigned input counts the pairs of one *assignment*:
+//! each observed object paired with at most one internal object, the assignment that agrees
+//! best as a whole (most attributes agreed on, then pairs that started alike, then fewest
+//! relations that differ; [`crate::distance::assignment`]). With `P` agreements and `S`
+//! ways of telling starts apart (2: started alike or not; 4 with [`InputConfig::initial`]:
+//! not alike, or alike in NEXT, AWAY or HELD), the bins are, in order:
+//!
+//! 1. **unsettled pairs** (relations differ): `6·P·S` bins, bin `(pair·P + p − 1)·S + start`,
+//!    the six ordered relation pairs NA NH AN AH HN HA indexed 0 to 5;
+//! 2. **settled pairs** (the same relation): `6·P`, bin `6·P·S + 2·(r·P + p − 1) + alike`.
+//!    [`SettledPairs`] picks which are counted: all, all but those that agree fully and
+//!    started alike (`partial`), or only those that did not start alike (`unalike`);
+//! 3. **left over**: per side and relation, the objects without a partner: 6 bins;
+//! 4. **within a side** ([`WithinPairs`]): twins (two objects alike in every attribute), 12
+//!    bins by side and unordered relation pair; or every agreeing pair, `12·P` bins; or none;
+//! 5. with [`InputConfig::unassigned`], every agreeing cross pair the assignment did not
+//!    choose, `9·P` bins by (observed relation, internal relation, agreement);
+//! 6. with [`InputConfig::split`], the pair bins of 1 and 2 drop the agreement (`P` → 1
+//!    there) and each counted pair's agreement goes to `2·P` bins of its own, settled first.
+//!
+//! The options default to the layout of the first assigned input (all settled pairs, two
+//! starts, twins, nothing else): `18·P + 18` bins, 216 entries with the report's vocabulary.
+//! Measured on the report's protocol, `{"kind": "assigned", "settled": "unalike",
+//! "initial": true}` does best (see [`crate::learning::LearningConfig`]): a world in which an
+//! object stands where it started and where the demonstrator's stood then reads exactly as
+//! one without that object, so a world that has disposed of one piece of trash, or never
+//! had the obstacle, reads like the ones practised; and the distractor beside the toy, which
+//! started next to the agent, is told from the corner, which started away.
+//!
 //! Any change to this layout must bump [`ENCODING_VERSION`]: saved networks record the
 //! version they were trained with and refuse to load under another. Version 1 tied objects
 //! across the two sides by name (object slots in name order, and a summary of each named
@@ -1021,6 +1052,59 @@ mod tests {
         assert_eq!(counts[encoder.unsettled_bin(Next, Away, 3, next)], 1); // the distractor
         assert_eq!(counts[encoder.unsettled_bin(Away, Next, 3, away)], 1); // the corner
         assert_eq!(counts.iter().sum::<usize>(), 3);
+    }
+
+    #[test]
+    fn the_unalike_initial_input_counts_what_differs_from_where_things_started() {
+        // {"kind": "assigned", "settled": "unalike", "initial": true}: P = 3, S = 4, so 72
+        // unsettled bins, 18 settled, 6 left over, 12 twins; 108 bins, 324 entries.
+        let input = InputConfig { settled: SettledPairs::Unalike, initial: true, ..InputConfig::default() };
+        let encoder = assigned(input);
+        assert_eq!(encoder.n_bins(), 108);
+        assert_eq!(encoder.width(), 324);
+        assert_eq!(encoder.unsettled_bin(Next, Away, 1, 0), 0);
+        assert_eq!(encoder.unsettled_bin(Next, Held, 3, 1 + relation_index(Next)), 4 * (3 + 2) + 1);
+        assert_eq!(encoder.unsettled_bin(Held, Away, 3, 3), 71);
+        assert_eq!(encoder.settled_bin(Next, 1, false), 72);
+        assert_eq!(encoder.settled_bin(Held, 3, true), 89);
+        assert_eq!(encoder.left_over_bin(0, Next), 90);
+        assert_eq!(encoder.left_over_bin(1, Held), 95);
+        assert_eq!(encoder.twins_bin(0, Next, Next), 96);
+        assert_eq!(encoder.twins_bin(1, Held, Held), 107);
+
+        // The trash held on both sides, of another texture: settled where it started, so
+        // not counted; the obstacle likewise; the bin reached by the demonstrator only is.
+        let observed = Scene::new(vec![
+            started(Held, Away, "GREEN", "PAPER"),
+            started(Next, Away, "BLACK", "PLASTIC"),
+            started(Away, Away, "RED", "WOOD"),
+        ]);
+        let internal = Scene::new(vec![
+            started(Held, Away, "GREEN", "METAL"),
+            started(Away, Away, "BLACK", "PLASTIC"),
+            started(Away, Away, "RED", "WOOD"),
+        ]);
+        let counts = encoder.counts(&observed, &internal);
+        let mut expected = vec![0; 108];
+        expected[encoder.unsettled_bin(Next, Away, 3, 1 + relation_index(Away))] = 1;
+        assert_eq!(counts, expected);
+        // Without the obstacle on either side, the pair reads the same.
+        let without = |scene: &Scene| {
+            Scene::new(scene.objects().iter().filter(|o| o.features.get("texture") != Some("WOOD")).cloned().collect())
+        };
+        assert_eq!(encoder.counts(&without(&observed), &without(&internal)), expected);
+        // Two white objects whose places differ between the sides (the demonstrator next to
+        // the futon, the imitator next to the sofa): each is paired with the one that started
+        // where it did, so both pairs are unsettled, though relations alone would match.
+        let white = |relation, initial| started(relation, initial, "WHITE", "COTTON");
+        let observed = Scene::new(vec![white(Next, Away), white(Away, Next)]);
+        let at_sofa = Scene::new(vec![white(Next, Next), white(Away, Away)]);
+        let counts = encoder.counts(&observed, &at_sofa);
+        assert_eq!(counts[encoder.unsettled_bin(Next, Away, 3, 1 + relation_index(Away))], 1);
+        assert_eq!(counts[encoder.unsettled_bin(Away, Next, 3, 1 + relation_index(Next))], 1);
+        assert_eq!(counts[encoder.twins_bin(0, Next, Away)], 1);
+        assert_eq!(counts[encoder.twins_bin(1, Next, Away)], 1);
+        assert_eq!(counts.iter().sum::<usize>(), 4);
     }
 
     #[test]

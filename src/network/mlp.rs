@@ -144,24 +144,32 @@ impl Mlp {
         let hidden_bias_gradient = hidden_delta.row_sum();
 
         let gradient = self.pack_gradient(
-            input_weight_gradient.iter(),
-            hidden_bias_gradient.iter(),
-            output_weight_gradient.iter(),
+            input_weight_gradient.as_slice(),
+            hidden_bias_gradient.as_slice(),
+            output_weight_gradient.as_slice(),
             output_bias_gradient,
         );
         (loss, gradient)
     }
 
     /// A gradient in parameter order: input weights, hidden biases, output weights, output bias.
-    fn pack_gradient<'a>(
+    ///
+    /// Slices copied one after the other: a chain of iterators collected element by element
+    /// cost a tenth of all training time.
+    fn pack_gradient(
         &self,
-        input_weights: impl Iterator<Item = &'a f64>,
-        hidden_biases: impl Iterator<Item = &'a f64>,
-        output_weights: impl Iterator<Item = &'a f64>,
+        input_weights: &[f64],
+        hidden_biases: &[f64],
+        output_weights: &[f64],
         output_bias: f64,
     ) -> DVector<f64> {
-        let all = input_weights.chain(hidden_biases).chain(output_weights).copied().chain(std::iter::once(output_bias));
-        DVector::from_iterator(self.n_parameters(), all)
+        let mut all = Vec::with_capacity(self.n_parameters());
+        all.extend_from_slice(input_weights);
+        all.extend_from_slice(hidden_biases);
+        all.extend_from_slice(output_weights);
+        all.push(output_bias);
+        assert_eq!(all.len(), self.n_parameters(), "a gradient of every parameter");
+        DVector::from_vec(all)
     }
 
     /// E(w) and ∂E/∂w visiting only the non-zero inputs.
@@ -208,9 +216,9 @@ impl Mlp {
         let input_weight_gradient = sparse_per_row_products(&hidden_delta, inputs.by_column()).transpose();
 
         let gradient = self.pack_gradient(
-            input_weight_gradient.iter(),
-            hidden_bias_gradient.iter(),
-            output_weight_gradient.iter(),
+            input_weight_gradient.as_slice(),
+            &hidden_bias_gradient,
+            &output_weight_gradient,
             output_bias_gradient,
         );
         (loss, gradient)
