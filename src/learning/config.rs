@@ -47,6 +47,43 @@ pub struct LearningConfig {
     /// of these attributes (at most four), whatever their values.
     pub vocabulary: FeatureVocabulary,
     /// What the network's input counts of those comparisons.
+    ///
+    /// Name-free protocol (fresh names and order everywhere), full protocol (60 runs);
+    /// 2nd-step simple / complex / new, feature-decided (scenario, run) pairs at 0.95 of
+    /// Hand-coded, simple-14 learned, runs within 0.05 of Hand-coded in all three groups,
+    /// practical experiences a run, CPU seconds (2-core machine shared with other work):
+    ///
+    /// | input | seed | simple | complex | new | decided | simple-14 | runs | exp. | CPU |
+    /// | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |
+    /// | pooled | 1 | 0.92 | 0.86 | 0.70 | 262/420 | 40 | – | – | – |
+    /// | factored | 1 | 0.90 | 0.89 | 0.68 | 257/420 | 17 | – | – | – |
+    /// | assigned | 1 | 0.88 | 0.96 | 0.84 | 286/420 | 0 | – | – | – |
+    /// | assigned, unalike, initial | 1 | 0.93 | 0.97 | 0.96 | 349/420 | 58 | 42 | 359 | 458 s |
+    /// | assigned, unalike, initial | 2 | 0.93 | 0.99 | 0.97 | 365/420 | 59 | 45 | 364 | 480 s |
+    /// | … and u = 150 | 1 | 0.93 | 0.97 | 0.95 | 343/420 | 59 | 34 | 366 | 215 s |
+    /// | … and u = 150 | 2 | 0.93 | 0.94 | 0.96 | 340/420 | 58 | 29 | 356 | 221 s |
+    /// | … and u = 100 | 1 | 0.93 | 0.95 | 0.96 | 349/420 | 59 | 38 | 375 | 184 s |
+    /// | … and u = 100 | 2 | 0.93 | 0.95 | 0.95 | 332/420 | 58 | 30 | 355 | 179 s |
+    ///
+    /// Hand-coded: 0.94 / 1.00 / 1.00. `{"kind": "assigned", "settled": "unalike", "initial":
+    /// true}` is the best input measured: settled pairs that started alike are not counted
+    /// (a world without the obstacle, or with one piece of trash disposed of, then reads like
+    /// the ones practised: new-double-trash fails in 5 of 120 runs, against 14 of 18 with the
+    /// first assigned input), and
+    /// unsettled pairs carry the relation they started in (simple-14's two pairs differ).
+    /// What it still fails: decided-trash-distractor (a red object sharing the trash's
+    /// texture, 85 of 120 runs: colour-only and texture-only agreements are both correct
+    /// somewhere in practice, the trash's and the toy's, so nothing practised tells the two
+    /// candidates apart, and the assignment ties), and in 5–10 runs of 60 each the toy's,
+    /// futon's or two-sofas' variants whose objects agree with the demonstration's on one
+    /// attribute only (they are learned apart from the variant that agrees fully). Counting
+    /// pairs within a side by every agreement, or cross pairs the assignment left, brings back
+    /// trash-plastic (the trash shares the bin's texture); no within-side pairs at all
+    /// (not even twins) lost every group (simple 0.77 on 18 runs); fewer hidden units (12)
+    /// lost the new group, more (30) changed nothing. A smaller u (the most epochs of one
+    /// retraining) is the one large saving: failed improvements spend most epochs (five
+    /// rounds of u each), and u = 100 cuts the epochs from ~35,000 to ~8,000 a run for a
+    /// few more failing runs; a smaller patience (3) saved nothing.
     pub input: InputConfig,
     /// Whether an improvement whose verification makes no progress may be accepted when the
     /// only policies it costs are ones that earned nothing (a best of at most 0), and they
