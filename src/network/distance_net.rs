@@ -457,7 +457,7 @@ mod tests {
         .expect("valid");
         assert!(matches!(
             DistanceNetwork::new(PairEncoder::default(), rbf.clone().into()),
-            Err(NetworkError::Width { encoder: 288, model: 3 })
+            Err(NetworkError::Width { encoder: 297, model: 3 })
         ));
         let raw = SavedNetwork::new(None, rbf.into(), None).expect("no encoder to disagree with");
         let json = raw.to_json();

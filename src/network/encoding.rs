@@ -27,7 +27,7 @@
 //! The input describes one *assignment* of the observed objects to the internal ones: each
 //! object paired with at most one of the other side, the assignment that agrees best as a
 //! whole (most attributes agreed on, then pairs that started alike, then fewest relations
-//! that differ; [`crate::distance::assignment`]). No rule says which attribute matters: the
+//! that differ; the search of `distance::assignment`). No rule says which attribute matters: the
 //! network learns that from which pairs it is shown. In order, the bins are:
 //!
 //! 1. **unsettled pairs**, whose relations differ: by (ordered relation pair, agreement,
