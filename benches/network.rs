@@ -1,9 +1,9 @@
 //! The distance network at the size the household tasks need: forward passes per second
 //! (one state pair, and a successor set of 64 as A* asks for it) and SCG epochs per second on
-//! 5,000 examples, for an MLP (288 inputs: the comparison bins of two attributes, 20 hidden
+//! 5,000 examples, for an MLP (297 inputs: the assigned comparison bins of two attributes, 20 hidden
 //! units) and an RBF network with 20 centres; the MLP also on 1,000 examples, the size of an
 //! early curriculum step. The examples are real pair encodings of random three-object scenes
-//! (a few dozen ones in 288), the sparsity that MLP training exploits, and the targets are
+//! (a dozen or so ones in 297), the sparsity that MLP training exploits, and the targets are
 //! the hand-coded distance of each pair.
 //!
 //! `cargo bench --bench network`. Criterion's "thrpt" line is state pairs per second for the
@@ -70,12 +70,14 @@ fn training_data(encoder: &PairEncoder, n_examples: usize, rng: &mut impl Rng) -
 fn networks(c: &mut Criterion) {
     let mut rng = ChaCha8Rng::seed_from_u64(1);
     let encoder = PairEncoder::default();
-    assert_eq!(encoder.width(), 288);
+    assert_eq!(encoder.width(), 297);
     let data = training_data(&encoder, N_EXAMPLES, &mut rng);
     let mlp = Mlp::new(encoder.width(), N_HIDDEN, &mut rng).expect("valid sizes");
     let rbf_config = RbfConfig { n_centres: N_HIDDEN, ..RbfConfig::default() };
     let rbf = Rbf::from_inputs(data.inputs(), &rbf_config, &mut rng).expect("valid sizes");
-    let models: [(&str, Model); 2] = [("mlp 288-20", mlp.into()), ("rbf 288-20", rbf.into())];
+    let (mlp_name, rbf_name) =
+        (format!("mlp {}-{N_HIDDEN}", encoder.width()), format!("rbf {}-{N_HIDDEN}", encoder.width()));
+    let models: [(&str, Model); 2] = [(&mlp_name, mlp.into()), (&rbf_name, rbf.into())];
 
     let observed = random_scene(&mut rng);
     let successors: Vec<Scene> = (0..BATCH).map(|_| random_scene(&mut rng)).collect();

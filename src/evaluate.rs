@@ -35,7 +35,7 @@ impl Group {
     pub const ALL: [Group; 4] = [Group::Simple, Group::Complex, Group::New, Group::Decided];
 
     /// The group's name.
-    pub fn name(self) -> &'static str {
+    pub const fn name(self) -> &'static str {
         match self {
             Group::Simple => "simple",
             Group::Complex => "complex",

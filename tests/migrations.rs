@@ -49,3 +49,30 @@ async fn a_configuration_stored_before_an_option_existed_keeps_the_earlier_behav
     let current_after = learners::get(&mut conn, current.id).await.expect("read").expect("stored");
     assert_eq!(current_after.config, LearningConfig::default(), "a full configuration is left as it is");
 }
+
+#[tokio::test]
+async fn a_network_of_the_name_tied_encoding_is_refused_with_its_version() {
+    use imitate::network::DistanceNetwork;
+    use imitate::storage::{StorageError, networks};
+    let dir = tempfile::tempdir().expect("temp dir");
+    let db = Database::open(dir.path().join("imitate.db").to_str().expect("utf-8 path")).await.expect("open");
+    let mut tx = db.write().await.expect("begin");
+    let config = LearningConfig::default();
+    let learner = learners::insert(&mut tx, "old", &AgentSpec::imitator(), &config, 1).await.expect("insert");
+    let network = DistanceNetwork::mlp(config.encoder().expect("valid"), 4, 1).expect("a network");
+    networks::insert_version(&mut tx, learner.id, 0, None, None, &network, &serde_json::json!({}))
+        .await
+        .expect("insert");
+    // What a network stored by the previous release says of itself.
+    sqlx::query(
+        "UPDATE network_versions SET weights = json_set(weights, '$.encoding_version', 1) WHERE learner_id = $1",
+    )
+    .bind(learner.id)
+    .execute(&mut *tx)
+    .await
+    .expect("update");
+    tx.commit().await.expect("commit");
+    let mut conn = db.pool().acquire().await.expect("connection");
+    let read = networks::network(&mut conn, learner.id, 0).await;
+    assert!(matches!(read, Err(StorageError::OtherEncoding { found: 1, expected: 2 })), "{read:?}");
+}

@@ -77,14 +77,16 @@ async fn rewards_lead_to_a_better_network_version() {
 /// nothing, and a toy-collection step up costs it. The best the service stores for each task
 /// must be what the network's greedy policy now earns, lowered ones included.
 ///
-/// The learner explores as the report does: with the default observed weights the practice
-/// usually finds the push itself, and then no trade is needed.
+/// The learner explores as the report does (no observed weights) and sees the pooled input,
+/// with which this practice trades.
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn a_traded_best_is_stored_as_what_the_network_now_earns() {
     let server = spawn(2).await;
     let c = &server.client;
-    let before_weights = json!({ "observed_weight_spread": 0.0 });
-    let learner = create_learner(c, before_weights).await;
+    // With the default input this practice made no trade in a run of scripts/test; with the
+    // pooled one (look-alike pairs count too) it traded in each of three runs.
+    let trading = json!({ "observed_weight_spread": 0.0, "input": { "kind": "pooled" } });
+    let learner = create_learner(c, trading).await;
     let ids = ["trash-metal", "toy-blue", "simple-05", "simple-12"];
     let mut tasks = Vec::new();
     for id in ids {

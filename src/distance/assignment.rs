@@ -42,6 +42,11 @@ pub(crate) struct PairScore {
 /// The most objects the second side may have: the search is over its subsets.
 pub(crate) const MAX_OBJECTS: usize = 16;
 
+/// One level of feature match in a pair's rank, for scores that rank features first and
+/// break ties by a small bit (whether two objects started alike): more than all the pairs'
+/// bits together, so that summed over an assignment the levels decide first.
+pub(crate) const MATCH_LEVEL: u32 = 2 * (MAX_OBJECTS as u32 + 1);
+
 /// The best assignment of `m` first-side objects to `n` second-side ones (`n` ≤
 /// [`MAX_OBJECTS`]): `pair(i, j)` scores pairing them (`None`: they may not be paired), and
 /// every object left without a partner scores `left_over`. With `require_mark`, only

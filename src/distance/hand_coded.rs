@@ -31,7 +31,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::DistanceFunction;
-use super::assignment::{PairScore, Value, best_assignment};
+use super::assignment::{MATCH_LEVEL as LEVEL, PairScore, Value, best_assignment};
 use crate::world::{FeatureMatch, Relation, Scene, SceneObject};
 
 /// "When an object like `when_present` is around, objects like `subject` match whatever
@@ -122,15 +122,15 @@ struct Quality {
     rank: u32,
 }
 
-const LEFT_OVER_RANK: u32 = 4;
+const LEFT_OVER_RANK: u32 = 2 * LEVEL;
 
 impl Quality {
     fn of(features: Match, o: &SceneObject, i: &SceneObject) -> Self {
         let started_apart = matches!((o.initial, i.initial), (Some(a), Some(b)) if a != b);
         let level = match features {
             Match::Exact => 0,
-            Match::Partial => 2,
-            Match::None => 6,
+            Match::Partial => LEVEL,
+            Match::None => 3 * LEVEL,
         };
         Self { features, rank: level + u32::from(started_apart) }
     }

@@ -58,8 +58,8 @@ pub struct LearningConfig {
     /// | input | seed | simple | complex | new | decided | simple-14 | runs | exp. | wall |
     /// | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |
     /// | pooled (every agreeing pair) | 1 | 0.92 | 0.86 | 0.70 | 262/420 | 40 | – | 367 | (377 s) |
-    /// | one bin per attribute agreed on | 1 | 0.90 | 0.89 | 0.68 | 257/420 | 17 | – | 364 | (228 s) |
-    /// | assigned, every pair | 1 | 0.88 | 0.96 | 0.84 | 286/420 | 0 | – | 354 | (388 s) |
+    /// | one bin per attribute agreed on (retired) | 1 | 0.90 | 0.89 | 0.68 | 257/420 | 17 | – | 364 | (228 s) |
+    /// | assigned, every settled pair (retired) | 1 | 0.88 | 0.96 | 0.84 | 286/420 | 0 | – | 354 | (388 s) |
     /// | assigned (the default) | 1 | 0.92 | 0.97 | 0.97 | 347/420 | 58 | 36 | 363 | 187 s |
     /// | assigned (the default) | 2 | 0.93 | 0.97 | 0.96 | 348/420 | 58 | 33 | 356 | 208 s |
     ///

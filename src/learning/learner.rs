@@ -42,7 +42,7 @@ use crate::network::{
 use crate::planner::household::ObservedDistance;
 use crate::planner::{Imitation, ImitationError, Plan};
 use crate::task::{ExecuteError, Task};
-use crate::world::{Action, AgentSpec, WorldState};
+use crate::world::{Action, AgentSpec, Observation, WorldState};
 
 /// Why learning stopped with an error.
 #[derive(Debug, thiserror::Error)]
@@ -207,7 +207,10 @@ struct Before {
     network: DistanceNetwork,
     targets: TargetSet,
     version: u64,
-    best: Option<LearnedPolicy>,
+    /// Every task's best: verification may raise some, and trades lower some, for a network
+    /// that a failed improvement does not keep.
+    learned: BTreeMap<String, LearnedPolicy>,
+    lowered: BTreeMap<String, f64>,
 }
 
 /// One improvement between two of its stages (Fig. 4.2): derive, retrain, derive again…
@@ -219,6 +222,7 @@ struct Before {
 pub struct Improvement {
     run: ImprovementRun,
     next: Stage,
+    retrained: bool,
     actions: Vec<Action>,
     before: Before,
 }
@@ -229,14 +233,10 @@ impl Improvement {
         &self.run
     }
 
-    /// The stage that comes next.
-    pub fn next(&self) -> Stage {
-        self.next
-    }
-
-    /// Whether the network was retrained since the improvement began.
+    /// Whether a retraining stage ran since the improvement began or resumed (its
+    /// verdict then concerns a new network, even where SCG needed no epoch).
     pub fn retrained(&self) -> bool {
-        self.run.updates > 0
+        self.retrained
     }
 }
 
@@ -498,12 +498,12 @@ impl Learner {
             return Ok(Begun::KnownFailure);
         }
         let run = self.improvement_run(&task.id, reward);
-        let before = self.before(&task.id);
+        let before = self.before();
         self.adopt_candidate(task, reward, path);
         if count {
             self.counters.improvements += 1;
         }
-        Ok(Begun::Started(Box::new(Improvement { run, next: Stage::Derive, actions, before })))
+        Ok(Begun::Started(Box::new(Improvement { run, next: Stage::Derive, retrained: false, actions, before })))
     }
 
     /// Resumes an improvement that a derivation job began on this network version, with the
@@ -517,8 +517,12 @@ impl Learner {
         run: ImprovementRun,
         targets: &[StoredTarget],
     ) -> Option<Box<Improvement>> {
+        if run.task_id != task.id {
+            tracing::warn!(task = %task.id, run = %run.task_id, "an improvement handed on for another task");
+            return None;
+        }
         let actions = super::derivation::path_actions(&path);
-        let before = self.before(&task.id);
+        let before = self.before();
         if !self.adopt_candidate(task, reward, path) {
             return None;
         }
@@ -526,15 +530,16 @@ impl Learner {
         for target in targets {
             self.targets.set_stored(width, target);
         }
-        Some(Box::new(Improvement { run, next: Stage::Retrain, actions, before }))
+        Some(Box::new(Improvement { run, next: Stage::Retrain, retrained: false, actions, before }))
     }
 
-    fn before(&self, task_id: &str) -> Before {
+    fn before(&self) -> Before {
         Before {
             network: self.network.clone(),
             targets: self.targets.clone(),
             version: self.version,
-            best: self.learned.get(task_id).cloned(),
+            learned: self.learned.clone(),
+            lowered: self.lowered.clone(),
         }
     }
 
@@ -550,6 +555,7 @@ impl Learner {
             Stage::Retrain => {
                 self.retraining_round(&mut improvement.run)?;
                 improvement.next = Stage::Derive;
+                improvement.retrained = true;
                 Ok(None)
             }
         }
@@ -565,7 +571,7 @@ impl Learner {
     }
 
     /// Ends an improvement with its verdict: counts it; on failure, the network, targets and
-    /// the task's best go back to what they were, and the same policy is not tried again on
+    /// every task's best go back to what they were, and the same policy is not tried again on
     /// this network version (it would fail the same way).
     pub fn conclude(&mut self, improvement: Box<Improvement>, verified: bool) {
         self.finish_improvement(&improvement.run, verified);
@@ -576,12 +582,10 @@ impl Learner {
         self.network = before.network;
         self.targets = before.targets;
         self.version = before.version;
+        self.learned = before.learned;
+        self.lowered = before.lowered;
         // The restored network's cached policies are those of its own version again.
         self.greedy.retain(|_, (version, _)| *version <= self.version);
-        match before.best {
-            Some(best) => self.learned.insert(run.task_id.clone(), best),
-            None => self.learned.remove(&run.task_id),
-        };
         self.failed_attempts.insert((run.task_id, actions, self.version));
     }
 
@@ -823,8 +827,9 @@ impl Learner {
                 derive(&imitation.space(), &mut pairs, &[&current.search], &learned.path, &derivation_config)
                     .map_err(|source| ImitationError::Plan { task: id.clone(), source })?;
             let demo = learned.task.demonstration.scenes();
+            let start = learned.task.start_observation();
             for target in &derivation.targets {
-                let internal = learned.task.internal_scene(&target.pair.0);
+                let internal = Observation::of(&learned.task.environment, &target.pair.0).scene(&start);
                 let input = encoder.encode(&demo[target.pair.1], &internal);
                 self.targets.set(input.as_slice(), target.value, target.changed);
             }

@@ -5,10 +5,20 @@
 use std::fmt::Write as _;
 
 use super::experiment::{Aggregate, ExperimentReport};
+use crate::evaluate::Group;
 
 const DISTANCES: [(&str, &str); 4] =
     [("random", "Random"), ("1st", "1st"), ("2nd", "2nd"), ("hand-coded", "Hand-coded")];
-const GROUPS: [&str; 4] = ["simple", "complex", "new", "decided"];
+/// The groups' names, in [`Group::ALL`]'s order.
+const GROUPS: [&str; Group::ALL.len()] = {
+    let mut names = [""; Group::ALL.len()];
+    let mut i = 0;
+    while i < names.len() {
+        names[i] = Group::ALL[i].name();
+        i += 1;
+    }
+    names
+};
 
 fn cell(aggregate: &Aggregate, distance: &str, group: &str) -> String {
     match aggregate.scores.get(distance).and_then(|g| g.get(group)) {

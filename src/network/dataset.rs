@@ -58,7 +58,7 @@ pub struct Dataset {
 /// The non-zero inputs of a data set twice over: by example for the forward pass, and by
 /// input for the input-weight gradient, which sums over the examples in which an input is on.
 ///
-/// One-hot state-pair encodings have a dozen or so ones in 138 inputs, so a network that
+/// State-pair encodings have a dozen or so ones in about 300 inputs, so a network that
 /// visits only these does a tenth of the multiplications of a dense matrix product.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct SparseInputs {

@@ -9,8 +9,8 @@
 //! ```json
 //! {
 //!   "encoding_version": 2,
-//!   "encoder": { "attributes": ["color", "texture"], "cap": 3 },
-//!   "model": { "kind": "mlp", "n_inputs": 207, "n_hidden": 20, "input_weights": [[…]], "…": "…" },
+//!   "encoder": { "attributes": ["color", "texture"], "kind": "assigned", "cap": 3 },
+//!   "model": { "kind": "mlp", "n_inputs": 297, "n_hidden": 20, "input_weights": [[…]], "…": "…" },
 //!   "stats": { "n_examples": 5000, "epochs": 500, "initial_error": 0.9, "final_error": 0.01, "stop_reason": "max_epochs" }
 //! }
 //! ```

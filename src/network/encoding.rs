@@ -37,9 +37,10 @@
 //!    started next to the agent, from the corner, which started away);
 //! 2. **settled pairs that did not start alike**, in the same relation on both sides: by
 //!    (relation, agreement), `3·P` bins from `24·P`, bin `24·P + r·P + p − 1`. A settled
-//!    pair that started alike stands where it started on both sides and says nothing: a world
-//!    that has disposed of one piece of trash, or never had the obstacle, then reads like
-//!    the worlds practised;
+//!    pair that started alike is in the same relation on both sides, having started in the
+//!    same one, and is not counted at all, whatever it agrees on: a world that has disposed
+//!    of one piece of trash, or never had the obstacle, then reads like the worlds practised
+//!    (the price: which attribute such a pair agrees on is not seen either);
 //! 3. **left over**: per side (observed 0, internal 1) and relation, the objects without a
 //!    partner: 6 bins from `27·P`, bin `27·P + 3·side + r`;
 //! 4. **twins within a side**: two objects of one side alike in every attribute (the futon
@@ -71,7 +72,7 @@ use std::collections::BTreeSet;
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 
-use crate::distance::assignment::{MAX_OBJECTS, PairScore, best_assignment};
+use crate::distance::assignment::{MATCH_LEVEL, MAX_OBJECTS, PairScore, best_assignment};
 use crate::world::{Relation, Scene, SceneObject};
 
 /// The version of the layout described in this module, stored in every saved network.
@@ -439,7 +440,7 @@ impl PairEncoder {
         let pair = |a: usize, b: usize| {
             let p = self.agreement(&os[a], &is[b]);
             (p != 0).then(|| PairScore {
-                rank: 2 * (k - p.count_ones()) + u32::from(started_alike(&os[a], &is[b]).is_none()),
+                rank: MATCH_LEVEL * (k - p.count_ones()) + u32::from(started_alike(&os[a], &is[b]).is_none()),
                 cost: f64::from(u8::from(os[a].relation != is[b].relation)),
                 marked: false,
             })
@@ -447,7 +448,7 @@ impl PairEncoder {
         // Beyond the exact search's size (the service allows 8 objects, the search 16),
         // every object reads as left over.
         let partners = (is.len() <= MAX_OBJECTS)
-            .then(|| best_assignment(os.len(), is.len(), pair, (2 * k + 2, 1.0), false))
+            .then(|| best_assignment(os.len(), is.len(), pair, (MATCH_LEVEL * (k + 1), 1.0), false))
             .flatten()
             .map_or_else(|| vec![None; os.len()], |(_, partners)| partners);
         let mut taken = vec![false; is.len()];

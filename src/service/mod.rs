@@ -310,22 +310,23 @@ impl Service {
         if spec.id.chars().count() > 200 {
             return Err(ServiceError::Invalid("a task's id has at most 200 characters".to_owned()));
         }
-        let task = spec.build().map_err(|e| ServiceError::Invalid(e.to_string()))?;
-        ranges::check_task_reward(&task).map_err(|e| ServiceError::Invalid(e.to_string()))?;
-        if task.demonstration.len() > limits.max_demonstration {
+        // Checked as written, before the demonstrator runs its script: a body of 1 MiB can
+        // describe thousands of objects and actions.
+        let (objects, states) = spec.written_size();
+        if states > limits.max_demonstration {
             return Err(ServiceError::Invalid(format!(
-                "the demonstration has {} observed states; this server allows at most {}",
-                task.demonstration.len(),
+                "the demonstration has {states} observed states; this server allows at most {}",
                 limits.max_demonstration
             )));
         }
-        if task.n_objects() > limits.max_objects {
+        if objects > limits.max_objects {
             return Err(ServiceError::Invalid(format!(
-                "the task has {} objects; this server allows at most {}",
-                task.n_objects(),
+                "the task has {objects} objects; this server allows at most {}",
                 limits.max_objects
             )));
         }
+        let task = spec.build().map_err(|e| ServiceError::Invalid(e.to_string()))?;
+        ranges::check_task_reward(&task).map_err(|e| ServiceError::Invalid(e.to_string()))?;
         Ok(task)
     }
 
@@ -351,9 +352,17 @@ impl Service {
             }
         }
         let mut conn = self.db().pool().acquire().await?;
-        let network = networks::network(&mut conn, learner_id, version)
-            .await?
-            .ok_or_else(|| ServiceError::NotFound(format!("learner {learner_id} has no network version {version}")))?;
+        let network = match networks::network(&mut conn, learner_id, version).await {
+            Err(StorageError::OtherEncoding { found, expected }) => {
+                return Err(ServiceError::Conflict(format!(
+                    "learner {learner_id}'s network (version {version}) was trained on state-pair encoding version \
+                     {found}; this release reads version {expected} only (version 1 tied objects across the two \
+                     sides by name): create a new learner"
+                )));
+            }
+            other => other?,
+        }
+        .ok_or_else(|| ServiceError::NotFound(format!("learner {learner_id} has no network version {version}")))?;
         let network = Arc::new(network);
         if let Ok(mut cache) = self.inner.networks.lock() {
             let newer = cache.get(&learner_id).is_some_and(|(v, _)| *v > version);

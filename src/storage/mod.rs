@@ -51,6 +51,15 @@ pub enum StorageError {
         /// Why.
         source: serde_json::Error,
     },
+    /// A stored network was trained on a state-pair encoding this release does not build
+    /// (version 1 tied objects across the two sides by name).
+    #[error("stored network was trained on state-pair encoding version {found}; this release reads version {expected}")]
+    OtherEncoding {
+        /// The network's encoding version.
+        found: u64,
+        /// The version this release encodes.
+        expected: u32,
+    },
 }
 
 /// The service's database.

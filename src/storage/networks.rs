@@ -8,7 +8,7 @@ use sqlx::{Row, SqliteConnection};
 use super::{StorageError, from_json, now_ms, to_json};
 use crate::learning::derivation::PathPair;
 use crate::learning::{FailedAttempt, StoredTarget};
-use crate::network::DistanceNetwork;
+use crate::network::{DistanceNetwork, NetworkError};
 use crate::world::Action;
 
 /// A network version without its weights.
@@ -113,7 +113,13 @@ pub async fn network(
     learner_id: i64,
     version: i64,
 ) -> Result<Option<DistanceNetwork>, StorageError> {
-    weights_json(conn, learner_id, version).await?.map(|w| from_json("network weights", &w)).transpose()
+    let Some(weights) = weights_json(conn, learner_id, version).await? else { return Ok(None) };
+    match DistanceNetwork::from_json(&weights) {
+        Ok(network) => Ok(Some(network)),
+        Err(NetworkError::EncodingVersion { found, expected }) => Err(StorageError::OtherEncoding { found, expected }),
+        // Anything else is what a malformed document would give: say so the same way.
+        Err(_) => from_json("network weights", &weights).map(Some),
+    }
 }
 
 /// Every accepted target of a learner.

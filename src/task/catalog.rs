@@ -83,6 +83,14 @@ pub enum CatalogError {
     /// Two instances share an id.
     #[error("two catalog instances are named {0}")]
     DuplicateId(String),
+    /// A variant changes the features of an object the imitator's world does not have.
+    #[error("instance {instance} changes the features of {object:?}, which its imitator's world does not have")]
+    UnknownObject {
+        /// The instance id.
+        instance: String,
+        /// The object's name.
+        object: String,
+    },
 }
 
 /// The task catalog.
@@ -124,10 +132,11 @@ impl Catalog {
                     .clone()
                     .unwrap_or_else(|| EnvironmentSpec { objects: objects.clone(), start: entry.start.clone() });
                 for (name, changes) in &variant.features {
-                    if let Some(object) = imitator.objects.iter_mut().find(|o| &o.name == name) {
-                        for (attribute, value) in changes.iter() {
-                            object.features.set(attribute, value);
-                        }
+                    let object = imitator.objects.iter_mut().find(|o| &o.name == name).ok_or_else(|| {
+                        CatalogError::UnknownObject { instance: variant.id.clone(), object: name.clone() }
+                    })?;
+                    for (attribute, value) in changes.iter() {
+                        object.features.set(attribute, value);
                     }
                 }
                 let spec = TaskSpec {
@@ -208,6 +217,14 @@ mod tests {
         for case in 1..=3 {
             assert_eq!(catalog.new_group(case).len(), 7, "case {case}");
         }
+    }
+
+    #[test]
+    fn a_variant_of_an_unknown_object_is_refused() {
+        let json = r#"{"worlds": {"w": [{"name": "A", "features": {"color": "RED"}, "mobility": "fixed"}]},
+            "instances": [{"id": "x", "set": "simple", "kind": "move", "world": "w", "start": {}, "script": [],
+                           "variants": [{"id": "x-blue", "features": {"B": {"color": "BLUE"}}}]}]}"#;
+        assert!(matches!(Catalog::parse(json), Err(CatalogError::UnknownObject { .. })));
     }
 
     #[test]

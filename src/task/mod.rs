@@ -388,7 +388,8 @@ impl Task {
         Observation::of(&self.environment, self.environment.start())
     }
 
-    /// An internal state as a distance function sees it.
+    /// An internal state as a distance function sees it. (Callers that turn many states
+    /// into scenes keep [`Task::start_observation`] and call [`Observation::scene`].)
     pub fn internal_scene(&self, state: &crate::world::WorldState) -> Scene {
         Observation::of(&self.environment, state).scene(&self.start_observation())
     }
@@ -401,7 +402,7 @@ impl Task {
         // parts it has.
         let parts = self.reward.parts(&demonstrated, &imitator).unwrap_or_else(|e| {
             tracing::warn!(task = %self.id, error = %e, "scoring with the objects of equal names only");
-            demonstrated.iter().filter(|d| imitator.contains(d)).map(|d| ((*d).to_owned(), (*d).to_owned())).collect()
+            reward::equal_name_parts(&demonstrated, &imitator)
         });
         Scorer::new(&self.reward, self.demonstration.states(), parts, &imitator)
     }

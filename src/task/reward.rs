@@ -132,13 +132,9 @@ impl RewardSpec {
     /// Which imitator object plays each demonstrated object, checked: every demonstrated
     /// object is played, by an object of the imitator's world, and no object plays two parts.
     pub fn parts(&self, demonstrated: &[&str], imitator: &[&str]) -> Result<BTreeMap<String, String>, PartsError> {
-        let parts: BTreeMap<String, String> = match &self.correspondence {
+        let parts = match &self.correspondence {
             Some(map) => map.clone(),
-            None => demonstrated
-                .iter()
-                .filter(|d| imitator.contains(d))
-                .map(|d| ((*d).to_owned(), (*d).to_owned()))
-                .collect(),
+            None => equal_name_parts(demonstrated, imitator),
         };
         let mut played = BTreeSet::new();
         for (demo, imitated) in &parts {
@@ -188,6 +184,12 @@ impl RewardSpec {
             ScoreRule::ToyCollection { full, .. } => *full,
         }
     }
+}
+
+/// The parts played by names: each demonstrated object that the imitator's world has an
+/// object of the same name for, played by that object.
+pub fn equal_name_parts(demonstrated: &[&str], imitator: &[&str]) -> BTreeMap<String, String> {
+    demonstrated.iter().filter(|d| imitator.contains(d)).map(|d| ((*d).to_owned(), (*d).to_owned())).collect()
 }
 
 /// A task's reward function bound to its demonstration and the parts its imitator objects

@@ -75,6 +75,17 @@ pub struct ScriptedDemonstration {
 }
 
 impl TaskSpec {
+    /// How big the task is as written, before anything is built: the most objects either
+    /// side lists, and how many observed states the demonstration has (or will have: one
+    /// per scripted action, and the start). A server checks these against its limits first.
+    pub fn written_size(&self) -> (usize, usize) {
+        let (demonstrated, states) = match &self.demonstration {
+            DemonstrationSpec::Observed { objects, states } => (objects.len(), states.len()),
+            DemonstrationSpec::Scripted(script) => (script.environment.objects.len(), script.actions.len() + 1),
+        };
+        (demonstrated.max(self.environment.objects.len()), states)
+    }
+
     /// Validates the task and produces its demonstration.
     pub fn build(self) -> Result<Task, TaskError> {
         let id = self.id;
