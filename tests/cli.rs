@@ -167,3 +167,12 @@ fn a_task_too_large_for_the_best_reward_search_is_still_planned() {
     assert!(text.status.success());
     assert!(String::from_utf8_lossy(&text.stdout).contains("best unknown"));
 }
+
+#[test]
+fn zero_threads_is_a_usage_error() {
+    let out = imitate(&["experiment", "--quick", "--threads", "0"]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("--threads"), "{stderr}");
+    assert!(out.stdout.is_empty(), "no experiment ran");
+}

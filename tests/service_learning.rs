@@ -236,3 +236,91 @@ async fn a_task_that_cannot_establish_correspondence_is_refused_and_nothing_is_s
     assert_eq!(after, before, "nothing is stored");
     c.post_ok("/v1/tasks", &json!({ "task": good }), 201).await;
 }
+
+/// Everything a practice job led to that a reader compares: its counters, its network
+/// version and every network file up to it.
+async fn practised(c: &common::service::Client, learner: i64) -> (serde_json::Value, i64, Vec<String>) {
+    let progress = c.get_ok(&format!("/v1/learners/{learner}/progress")).await;
+    let version = progress["network_version"].as_i64().expect("a version");
+    let mut files = Vec::new();
+    for v in 0..=version {
+        let url = format!("{}/v1/learners/{learner}/networks/{v}/export", c.base);
+        let exported = c.http().get(url).send().await.expect("answered");
+        assert_eq!(exported.status(), 200, "version {v}");
+        files.push(exported.text().await.expect("text"));
+    }
+    (progress["counters"].clone(), version, files)
+}
+
+/// A practice job with a seed ends the same on two fresh servers, one of which is busy with
+/// other learners' practice and a trainer's episodes meanwhile: its derivations and
+/// retrainings run in order, before its next episode, so every episode is planned on the
+/// same network version on both.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn practice_with_a_seed_ends_the_same_on_a_quiet_and_a_busy_server() {
+    let ids = ["trash-metal", "toy-blue", "simple-05"];
+    let (quiet, busy) = (spawn(2).await, spawn(2).await);
+    let mut measured = Vec::new();
+    for server in [&quiet, &busy] {
+        let c = &server.client;
+        let learner = create_learner(c, json!({})).await;
+        let mut tasks = Vec::new();
+        for id in ids {
+            tasks.push(create_catalog_task(c, id).await);
+        }
+        measured.push((learner, tasks));
+    }
+    // The busy server's other work: two learners practising the simple instances, and a
+    // trainer exploring with a third, all started before the measured practice.
+    let c = &busy.client;
+    let mut others = Vec::new();
+    for seed in [11, 12] {
+        let learner = create_learner(c, json!({})).await;
+        let job = c
+            .post_ok(&format!("/v1/learners/{learner}/practice"), &json!({ "episodes": 400, "seed": seed }), 202)
+            .await;
+        others.push(job["id"].as_i64().expect("a job id"));
+    }
+    let trainer = {
+        let c = c.clone();
+        let learner = create_learner(&c, json!({})).await;
+        let task = create_catalog_task(&c, "trash-metal").await;
+        tokio::spawn(async move {
+            for _ in 0..150 {
+                let episode =
+                    c.post_ok(&format!("/v1/learners/{learner}/episodes"), &json!({ "task_id": task }), 201).await;
+                let reward = simulate("trash-metal", &episode);
+                c.post_ok(&format!("/v1/episodes/{}/reward", episode["id"]), &json!({ "reward": reward }), 200).await;
+            }
+        })
+    };
+    let mut outcomes = Vec::new();
+    for (server, (learner, tasks)) in [&quiet, &busy].into_iter().zip(&measured) {
+        let c = &server.client;
+        let practice = json!({ "episodes": 250, "task_ids": tasks, "seed": 5 });
+        let job = c.post_ok(&format!("/v1/learners/{learner}/practice"), &practice, 202).await;
+        outcomes.push((c, *learner, job["id"].as_i64().expect("a job id")));
+    }
+    let mut ends = Vec::new();
+    for (c, learner, job) in outcomes {
+        wait_for(c, &format!("/v1/jobs/{job}"), Duration::from_secs(300), |j| j["status"] == "succeeded").await;
+        wait_for(c, &format!("/v1/learners/{learner}/progress"), Duration::from_secs(300), |p| {
+            p["jobs"]["queued"] == 0 && p["jobs"]["running"] == 0
+        })
+        .await;
+        ends.push(practised(c, learner).await);
+    }
+    // The load was real: the other work ran beside the measured practice.
+    trainer.await.expect("the trainer's episodes");
+    for job in others {
+        let other = c.get_ok(&format!("/v1/jobs/{job}")).await;
+        assert!(other["progress"]["done"].as_u64().is_some_and(|d| d > 0), "{other}");
+    }
+    let (quiet_end, busy_end) = (&ends[0], &ends[1]);
+    assert!(quiet_end.1 >= 1, "the practice improved the network: {}", quiet_end.0);
+    assert_eq!(quiet_end.0, busy_end.0, "the same counters");
+    assert_eq!(quiet_end.1, busy_end.1, "the same network version");
+    for (v, (a, b)) in quiet_end.2.iter().zip(&busy_end.2).enumerate() {
+        assert!(a == b, "network version {v} differs between the two servers");
+    }
+}

@@ -36,8 +36,8 @@ pub struct ExperimentArgs {
     /// shuffled order in every scenario and instance).
     #[arg(long, value_enum)]
     names: Option<NamesChoice>,
-    /// Threads (default: every core); results do not depend on it.
-    #[arg(long)]
+    /// Threads, at least 1 (default: every core); results do not depend on it.
+    #[arg(long, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..))]
     threads: Option<usize>,
     /// Print the report as JSON instead of the table.
     #[arg(long)]

@@ -65,7 +65,7 @@ pub fn text(report: &ExperimentReport) -> String {
     let _ = writeln!(out, "\nstable runs: {stable} of {n} (no better policy found in the last stability_window steps)");
     let _ = writeln!(out, "Table 4.1: {}", table41(&report.all));
     out.push_str(&learned_lines(report));
-    let _ = writeln!(out, "wall time {:.1} s on {} threads", report.seconds, report.threads);
+    let _ = writeln!(out, "wall time {:.1} s on {}", report.seconds, threads(report.threads));
     out
 }
 
@@ -99,16 +99,21 @@ fn markdown_table(aggregate: &Aggregate) -> String {
     out
 }
 
+/// "1 thread", "2 threads".
+fn threads(n: usize) -> String {
+    if n == 1 { "1 thread".to_owned() } else { format!("{n} threads") }
+}
+
 /// The report as Markdown: overall and per case, all runs and stable runs.
 pub fn markdown(report: &ExperimentReport) -> String {
     let mut out = String::from("# Experiment report\n\n");
     let _ = writeln!(
         out,
-        "Seed {}, {} runs, wall time {:.1} s on {} threads. Cells: reward / best reward, mean ± standard deviation.\n",
+        "Seed {}, {} runs, wall time {:.1} s on {}. Cells: reward / best reward, mean ± standard deviation.\n",
         report.seed,
         report.runs.len(),
         report.seconds,
-        report.threads
+        threads(report.threads)
     );
     let stable = report.runs.iter().filter(|r| r.stable).count();
     let _ = writeln!(out, "## Overall ({} runs)\n\n{}", report.all.n_runs, markdown_table(&report.all));

@@ -65,7 +65,7 @@ pub enum JsonlError {
         line: usize,
     },
     /// A line's input has another width than the reference.
-    #[error("line {line}: the input has {found} numbers, but {reference} has {expected}")]
+    #[error("line {line}: the input has {found} number{}, but {reference} has {expected}", if *found == 1 { "" } else { "s" })]
     WrongWidth {
         /// 1-based line number.
         line: usize,

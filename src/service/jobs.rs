@@ -9,12 +9,13 @@
 use std::collections::HashMap;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Duration;
 
 use serde::{Deserialize, Serialize};
 use serde_json::{Value, json};
 
 use super::episodes::{CreateEpisode, PostReward, RequestedMode};
-use super::{Service, ServiceError};
+use super::{Service, ServiceError, worker};
 use crate::learning::derivation::PathPair;
 use crate::learning::{Begun, ImprovementRun, LearnedPolicy, Learner, LearnerMemory, RewardSource, StoredTarget};
 use crate::storage::jobs::{self, JobKind, JobRow, JobStatus};
@@ -130,6 +131,8 @@ pub(crate) struct JobContext {
     pub job: JobRow,
     pub worker: String,
     pub stopping: Arc<AtomicBool>,
+    /// How long a lease lasts without renewal.
+    pub lease: Duration,
 }
 
 impl JobContext {
@@ -394,6 +397,10 @@ async fn practice(ctx: &JobContext) -> Result<(), JobError> {
     let learner = service.learner(ctx.job.learner_id).await?;
     let start = ctx.job.progress.as_ref().and_then(|p| p["done"].as_u64()).unwrap_or(0);
     let mut total_reward = ctx.job.progress.as_ref().and_then(|p| p["total_reward"].as_f64()).unwrap_or(0.0);
+    if let Some(chain) = ctx.job.progress.as_ref().and_then(|p| p["chain_job_id"].as_i64()) {
+        // Interrupted while its last reward's derivation ran: that comes first.
+        follow_chain(ctx, chain).await?;
+    }
     for i in start..payload.episodes {
         if ctx.stopping.load(Ordering::Relaxed) {
             return Err(JobError::Interrupted);
@@ -413,10 +420,11 @@ async fn practice(ctx: &JobContext) -> Result<(), JobError> {
             .await?
             .map_err(|e| JobError::Failed(format!("the simulator refused episode {}: {e}", episode.id)))?;
         let reward = execution.score.reward;
-        service.post_reward(episode.id, PostReward { reward }).await?;
+        let outcome = service.post_reward(episode.id, PostReward { reward }).await?;
+        let chain = outcome.job.map(|job| job.id);
         total_reward += reward;
         let progress = json!({ "done": i + 1, "total": payload.episodes, "total_reward": total_reward,
-                               "last_episode_id": episode.id });
+                               "last_episode_id": episode.id, "chain_job_id": chain });
         // The progress write checks the lease (the worker renews it): a worker that lost it
         // plans no further episode. (A crash between an episode's reward and this write runs
         // that episode again on resume: practice episodes are at least once; each reward is
@@ -427,11 +435,77 @@ async fn practice(ctx: &JobContext) -> Result<(), JobError> {
             return Err(JobError::LostLease);
         }
         tx.commit().await?;
+        if let Some(chain) = chain {
+            follow_chain(ctx, chain).await?;
+        }
     }
     let tx = service.db().write().await?;
     let mean = if payload.episodes > 0 { total_reward / payload.episodes as f64 } else { 0.0 };
     let result = json!({ "episodes": payload.episodes, "mean_reward": mean });
     ctx.succeed(tx, &result).await
+}
+
+/// How often a practice job looks again at a chain job another worker runs.
+const CHAIN_POLL: Duration = Duration::from_millis(50);
+
+/// Runs the derivation that a practice episode's reward queued (job `first`), and the
+/// retraining it queues in turn, before the practice plans its next episode. This is what
+/// makes practice reproducible: every episode is planned on the network that all earlier
+/// episodes led to, whatever else the server is doing, instead of on whichever version the
+/// pool had finished by then. The practice job's worker claims each job of the chain itself
+/// where it is still queued (so one worker is enough), or waits while another worker (or a
+/// chain a trainer set off for the same learner) holds it. A chain job that fails is recorded
+/// as any job's failure and retried by the pool; the practice goes on without waiting.
+async fn follow_chain(ctx: &JobContext, first: i64) -> Result<(), JobError> {
+    let service = &ctx.service;
+    let mut next = Some(first);
+    while let Some(id) = next {
+        if ctx.stopping.load(Ordering::Relaxed) {
+            return Err(JobError::Interrupted);
+        }
+        let claimed = {
+            let mut tx = service.db().write().await?;
+            let claimed = jobs::claim_queued(&mut tx, id, &ctx.worker, ctx.lease.as_millis() as i64).await?;
+            tx.commit().await?;
+            claimed
+        };
+        if let Some(job) = claimed {
+            tracing::info!(worker = %ctx.worker, job = id, kind = job.kind.as_str(), practice = ctx.job.id,
+                           "chain job started by its practice job");
+            let attempts = job.attempts;
+            let chained = JobContext {
+                service: service.clone(),
+                job,
+                worker: ctx.worker.clone(),
+                stopping: Arc::clone(&ctx.stopping),
+                lease: ctx.lease,
+            };
+            let work = async {
+                match chained.job.kind {
+                    JobKind::Derivation => derivation(&chained).await,
+                    JobKind::Retraining => retraining(&chained).await,
+                    JobKind::Practice => Err(JobError::Failed("a practice job is no chain job".to_owned())),
+                }
+            };
+            worker::run_leased(service, &ctx.worker, ctx.lease, id, attempts, work).await;
+            continue;
+        }
+        let job = service.job(id).await?;
+        match job.status {
+            JobStatus::Succeeded => next = job.result.as_ref().and_then(|r| r["retraining_job_id"].as_i64()),
+            JobStatus::Failed => {
+                tracing::warn!(job = id, practice = ctx.job.id, "a chain job failed; practice goes on");
+                next = None;
+            }
+            JobStatus::Queued if job.attempts > 0 => {
+                // It failed once and waits for its retry: the pool takes it from here.
+                tracing::warn!(job = id, practice = ctx.job.id, "a chain job waits for a retry; practice goes on");
+                next = None;
+            }
+            JobStatus::Queued | JobStatus::Running => tokio::time::sleep(CHAIN_POLL).await,
+        }
+    }
+    Ok(())
 }
 
 impl Service {

@@ -132,7 +132,7 @@ impl Worker {
         let lease_ms = self.config.lease.as_millis() as i64;
         while !self.stopping.load(Ordering::SeqCst) {
             match self.claim(lease_ms).await {
-                Ok(Some(job)) => self.work(job, lease_ms).await,
+                Ok(Some(job)) => self.work(job).await,
                 Ok(None) => {
                     tokio::select! {
                         () = self.service.job_queued() => {}
@@ -155,7 +155,7 @@ impl Worker {
         Ok(job)
     }
 
-    async fn work(&self, job: job_store::JobRow, lease_ms: i64) {
+    async fn work(&self, job: job_store::JobRow) {
         let (id, kind, attempts) = (job.id, job.kind, job.attempts);
         tracing::info!(
             worker = %self.name,
@@ -173,8 +173,9 @@ impl Worker {
             job,
             worker: self.name.clone(),
             stopping: Arc::clone(&self.stopping),
+            lease: self.config.lease,
         };
-        let mut handler = tokio::spawn(async move {
+        let handler = tokio::spawn(async move {
             if ctx.job.kind == JobKind::Practice {
                 // A worker killed between planning an episode and posting its reward left it
                 // without one; the episodes after it go on from the job's progress.
@@ -187,70 +188,80 @@ impl Worker {
             }
             jobs::run(&ctx).await
         });
-        let mut renew = tokio::time::interval(self.config.lease / 3);
-        renew.tick().await;
-        let outcome = loop {
-            tokio::select! {
-                done = &mut handler => break done,
-                _ = renew.tick() => {
-                    if !self.renew(id, lease_ms).await {
-                        tracing::warn!(worker = %self.name, job = id, "lease lost: the job's result will be discarded");
-                    }
-                }
-            }
-        };
-        let outcome = outcome.unwrap_or_else(|e| Err(JobError::Failed(format!("the job panicked: {e}"))));
-        match outcome {
-            Ok(()) => tracing::info!(worker = %self.name, job = id, "job succeeded"),
-            Err(JobError::LostLease) => {
-                tracing::warn!(worker = %self.name, job = id, "job taken over by another worker")
-            }
-            Err(JobError::Interrupted) => self.finish(id, None).await,
-            Err(JobError::Failed(error)) => {
-                tracing::warn!(worker = %self.name, job = id, %error, "job failed");
-                self.finish(id, Some((error, attempts))).await;
-            }
-        }
+        let work = async { handler.await.unwrap_or_else(|e| Err(JobError::Failed(format!("the job panicked: {e}")))) };
+        run_leased(&self.service, &self.name, self.config.lease, id, attempts, work).await;
         if let Ok(mut r) = self.running.lock() {
             r.retain(|(_, j)| *j != id);
         }
     }
+}
 
-    /// Renews the lease; false only when the lease is known to be lost. A database error is
-    /// logged and retried at the next tick: if the lease runs out meanwhile, the job's final
-    /// write is refused, so nothing stale is committed.
-    async fn renew(&self, id: i64, lease_ms: i64) -> bool {
-        let renewed = async {
-            let mut tx = self.service.db().write().await?;
-            let renewed = job_store::renew(&mut tx, id, &self.name, lease_ms).await?;
-            tx.commit().await?;
-            Ok::<_, crate::storage::StorageError>(renewed)
-        };
-        match renewed.await {
-            Ok(renewed) => renewed,
-            Err(error) => {
-                tracing::warn!(worker = %self.name, job = id, %error, "cannot renew the lease; retrying");
-                true
+/// Runs `work`, the job `id` a worker claimed (at attempt `attempts`), renewing its lease
+/// every third of `lease` while it runs, and records how it ended: succeeded (the job wrote
+/// that itself), handed back (shutdown), or failed with a backoff while attempts remain.
+pub(crate) async fn run_leased<F>(service: &Service, worker: &str, lease: Duration, id: i64, attempts: i64, work: F)
+where
+    F: std::future::Future<Output = Result<(), JobError>>,
+{
+    let lease_ms = lease.as_millis() as i64;
+    tokio::pin!(work);
+    let mut renew = tokio::time::interval(lease / 3);
+    renew.tick().await;
+    let outcome = loop {
+        tokio::select! {
+            done = &mut work => break done,
+            _ = renew.tick() => {
+                if !renew_lease(service, worker, id, lease_ms).await {
+                    tracing::warn!(worker, job = id, "lease lost: the job's result will be discarded");
+                }
             }
         }
-    }
-
-    /// Hands a job back (no error) or records a failure with exponential backoff.
-    async fn finish(&self, id: i64, failure: Option<(String, i64)>) {
-        let result = async {
-            let mut tx = self.service.db().write().await?;
-            match &failure {
-                None => job_store::release(&mut tx, id, &self.name).await?,
-                Some((error, attempts)) => {
-                    let backoff = 1000i64 << (*attempts).clamp(0, 10);
-                    job_store::fail(&mut tx, id, &self.name, error, backoff).await?
-                }
-            };
-            tx.commit().await?;
-            Ok::<_, crate::storage::StorageError>(())
-        };
-        if let Err(error) = result.await {
-            tracing::error!(job = id, %error, "cannot record the job's end");
+    };
+    match outcome {
+        Ok(()) => tracing::info!(worker, job = id, "job succeeded"),
+        Err(JobError::LostLease) => tracing::warn!(worker, job = id, "job taken over by another worker"),
+        Err(JobError::Interrupted) => record_end(service, worker, id, None).await,
+        Err(JobError::Failed(error)) => {
+            tracing::warn!(worker, job = id, %error, "job failed");
+            record_end(service, worker, id, Some((error, attempts))).await;
         }
+    }
+}
+
+/// Renews the lease; false only when the lease is known to be lost. A database error is
+/// logged and retried at the next tick: if the lease runs out meanwhile, the job's final
+/// write is refused, so nothing stale is committed.
+async fn renew_lease(service: &Service, worker: &str, id: i64, lease_ms: i64) -> bool {
+    let renewed = async {
+        let mut tx = service.db().write().await?;
+        let renewed = job_store::renew(&mut tx, id, worker, lease_ms).await?;
+        tx.commit().await?;
+        Ok::<_, crate::storage::StorageError>(renewed)
+    };
+    match renewed.await {
+        Ok(renewed) => renewed,
+        Err(error) => {
+            tracing::warn!(worker, job = id, %error, "cannot renew the lease; retrying");
+            true
+        }
+    }
+}
+
+/// Hands a job back (no error) or records a failure with exponential backoff.
+async fn record_end(service: &Service, worker: &str, id: i64, failure: Option<(String, i64)>) {
+    let result = async {
+        let mut tx = service.db().write().await?;
+        match &failure {
+            None => job_store::release(&mut tx, id, worker).await?,
+            Some((error, attempts)) => {
+                let backoff = 1000i64 << (*attempts).clamp(0, 10);
+                job_store::fail(&mut tx, id, worker, error, backoff).await?
+            }
+        };
+        tx.commit().await?;
+        Ok::<_, crate::storage::StorageError>(())
+    };
+    if let Err(error) = result.await {
+        tracing::error!(job = id, %error, "cannot record the job's end");
     }
 }

@@ -325,6 +325,35 @@ pub async fn claim(conn: &mut SqliteConnection, worker: &str, lease_ms: i64) -> 
     }
 }
 
+/// Claims job `id` itself, if it is queued, its retry time has come, and no other
+/// derivation or retraining job of its learner holds a live lease: what a practice job does
+/// to run the chain its own reward set off, in order. `None` if it may not be claimed now.
+/// Run it inside a `BEGIN IMMEDIATE` transaction.
+pub async fn claim_queued(
+    conn: &mut SqliteConnection,
+    id: i64,
+    worker: &str,
+    lease_ms: i64,
+) -> Result<Option<JobRow>, StorageError> {
+    let now = now_ms();
+    let claimed = sqlx::query(
+        "UPDATE jobs SET status = 'running', lease_owner = $2, lease_until = $3, attempts = attempts + 1,
+             started_at = COALESCE(started_at, $4)
+         WHERE id = $1 AND status = 'queued' AND run_after <= $4 AND attempts < max_attempts
+           AND NOT EXISTS (
+               SELECT 1 FROM jobs o WHERE o.learner_id = jobs.learner_id AND o.id <> jobs.id
+                   AND o.kind <> 'practice' AND o.status = 'running' AND o.lease_until >= $4)
+         RETURNING *",
+    )
+    .bind(id)
+    .bind(worker)
+    .bind(now + lease_ms)
+    .bind(now)
+    .fetch_optional(conn)
+    .await?;
+    claimed.as_ref().map(row).transpose()
+}
+
 /// Extends the lease; false if the worker no longer owns it.
 pub async fn renew(conn: &mut SqliteConnection, id: i64, worker: &str, lease_ms: i64) -> Result<bool, StorageError> {
     let now = now_ms();
