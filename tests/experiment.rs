@@ -63,6 +63,33 @@ fn out_writes_the_report_the_charts_and_the_networks() {
         let svg = std::fs::read_to_string(out.join(chart)).expect(chart);
         assert!(svg.starts_with("<svg") && svg.contains("reward / best"), "{chart}");
     }
+    // The learning curve: measured from the first experience to the last, the phase boundary
+    // among the points, and averaged onto one axis in the CSV beside the SVG.
+    let run = &report["runs"][0];
+    let curve = &run["curve"];
+    let points = curve["points"].as_array().expect("curve points");
+    let experiences: Vec<u64> = points.iter().map(|p| p["experiences"].as_u64().expect("experiences")).collect();
+    assert_eq!(experiences.first(), Some(&0));
+    assert_eq!(experiences.last(), run["counters"]["practical_experiences"].as_u64().as_ref());
+    assert!(experiences.windows(2).all(|w| w[0] <= w[1]), "{experiences:?}");
+    let boundary = curve["phase2_from"].as_u64().expect("phase2_from");
+    assert!(experiences.contains(&boundary), "the boundary {boundary} is measured: {experiences:?}");
+    for p in points {
+        for set in ["simple", "complex"] {
+            assert!(p[set].as_f64().is_some_and(|v| (-0.2..=1.2).contains(&v)), "{p}");
+        }
+    }
+    let csv = std::fs::read_to_string(out.join("case-2-curve.csv")).expect("case-2-curve.csv");
+    let mut rows = csv.lines();
+    assert_eq!(rows.next(), Some("experiences,simple_mean,simple_sd,complex_mean,complex_sd,runs_practising"));
+    let rows: Vec<&str> = rows.collect();
+    assert_eq!(rows.len(), 101, "an even axis of 100 steps");
+    assert!(rows[0].starts_with("0,"));
+    assert!(rows[100].starts_with(&format!("{},", experiences.last().expect("a point"))));
+    let svg = std::fs::read_to_string(out.join("case-2-curve.svg")).expect("case-2-curve.svg");
+    for label in ["practical experiences", "phase 2 begins", "simple instances", "complex families"] {
+        assert!(svg.contains(label), "{label} missing from the curve");
+    }
     let network = out.join("networks/case-2-run-0.json");
     let evaluated = imitate(&["evaluate", "--network", network.to_str().expect("utf-8"), "--json"]);
     assert!(evaluated.status.success(), "{}", String::from_utf8_lossy(&evaluated.stderr));

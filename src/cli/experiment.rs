@@ -6,6 +6,7 @@ use std::sync::Mutex;
 
 use clap::Args;
 
+use imitate::learning::curve::{LearningCurve, mean_curve};
 use imitate::learning::experiment::{ExperimentConfig, Progress, run_experiment};
 use imitate::learning::report;
 use imitate::task::catalog::Catalog;
@@ -29,7 +30,8 @@ pub struct ExperimentArgs {
     /// The reduced protocol for smoke tests: both phases and every group, 2 runs a case.
     #[arg(long)]
     quick: bool,
-    /// Write report.json, report.md, SVG charts and every run's final network here.
+    /// Write report.json, report.md, SVG charts, each case's learning curve (SVG and CSV) and
+    /// every run's final network here.
     #[arg(long)]
     out: Option<PathBuf>,
     /// How the imitator's objects are named (default: the configuration's, fresh names and a
@@ -99,7 +101,9 @@ pub fn run(args: &ExperimentArgs) -> Result<(), CliError> {
             );
         }
     };
-    let result = run_experiment(Catalog::builtin(), &config, args.seed, threads, &progress);
+    // Learning curves cost a measurement at every network change; only `--out` writes them.
+    let curves = args.out.is_some();
+    let result = run_experiment(Catalog::builtin(), &config, args.seed, threads, curves, &progress);
     if terminal {
         eprintln!();
     }
@@ -122,6 +126,12 @@ pub fn run(args: &ExperimentArgs) -> Result<(), CliError> {
             }
         }
         for (case, (all, stable)) in &report.per_case {
+            let runs: Vec<&LearningCurve> =
+                report.runs.iter().filter(|r| r.case == *case).filter_map(|r| r.curve.as_ref()).collect();
+            let curve = mean_curve(&runs, 100);
+            let title = format!("Case {case}: what the greedy policies earn while they learn ({} runs)", curve.runs);
+            write(&format!("case-{case}-curve.svg"), &report::svg_curve(&title, &curve))?;
+            write(&format!("case-{case}-curve.csv"), &report::curve_csv(&curve))?;
             write(&format!("case-{case}.svg"), &report::svg_chart(&format!("Case {case}, all runs"), all))?;
             write(
                 &format!("case-{case}-stable.svg"),

@@ -37,13 +37,13 @@ pub struct PhaseOutcome {
 
 /// Runs one phase. Each step takes the next family in turn and, within it, a scenario drawn
 /// at random (§5.2.2: "different scenarios are chosen randomly during each training step").
-/// `on_step` sees every step's outcome.
+/// `on_step` sees every step's outcome and the learner after it.
 pub fn run_phase<R: Rng>(
     learner: &mut Learner,
     families: &[Vec<Task>],
     config: &PhaseConfig,
     rng: &mut R,
-    mut on_step: impl FnMut(&StepOutcome),
+    mut on_step: impl FnMut(&StepOutcome, &Learner),
 ) -> Result<PhaseOutcome, LearningError> {
     let mut outcome = PhaseOutcome { steps: 0, stable: false, improvements: 0, known_failures: 0, longest_stretch: 0 };
     let families: Vec<&Vec<Task>> = families.iter().filter(|f| !f.is_empty()).collect();
@@ -56,7 +56,7 @@ pub fn run_phase<R: Rng>(
         let family = families[(outcome.steps % families.len() as u64) as usize];
         let task = &family[rng.random_range(0..family.len())];
         let step = learner.step(task)?;
-        on_step(&step);
+        on_step(&step, learner);
         outcome.steps += 1;
         outcome.improvements += u64::from(step.improved);
         outcome.known_failures += u64::from(step.known_failure);

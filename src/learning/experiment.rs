@@ -17,6 +17,7 @@ use serde::{Deserialize, Serialize};
 
 use super::config::{ConfigError, LearningConfig};
 use super::curriculum::{PhaseConfig, PhaseOutcome, run_phase};
+use super::curve::{CurveError, CurvePoint, CurveProbe, LearningCurve};
 use super::learner::{Counters, Learner, LearningError};
 use crate::distance::{DistanceFunction, HandCodedDistance, RandomDistance};
 use crate::evaluate::{EvaluateError, Group, Names, evaluate_tasks, evaluation_groups, mean_std};
@@ -244,6 +245,9 @@ pub enum ExperimentError {
     /// A task could not be presented under fresh names (a defect in the catalog or a family).
     #[error(transparent)]
     Task(#[from] crate::task::TaskError),
+    /// A learning curve could not be measured.
+    #[error(transparent)]
+    Curve(#[from] CurveError),
 }
 
 /// The tasks of one case: the second phase's training families and the `new` group.
@@ -358,6 +362,9 @@ pub struct RunResult {
     /// The network after the second phase (written by `--out`, not part of the JSON report).
     #[serde(skip)]
     pub network: Option<DistanceNetwork>,
+    /// The learning curve, where it was asked for.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub curve: Option<LearningCurve>,
 }
 
 /// What the protocol reports while it runs.
@@ -416,6 +423,7 @@ pub fn run_once(
     case: &CaseConfig,
     run: usize,
     seed: u64,
+    curves: bool,
     progress: &(dyn Fn(Progress) + Sync),
 ) -> Result<RunResult, ExperimentError> {
     let started = Instant::now();
@@ -434,22 +442,61 @@ pub fn run_once(
     record("random", group_scores(&groups, &RandomDistance::new(seed), &agent, &config.learning)?);
     record("hand-coded", group_scores(&groups, &HandCodedDistance::new(), &agent, &config.learning)?);
 
-    progress(Progress::Phase { case: case.id, run, phase: 1 });
     let simple: Vec<Vec<Task>> = catalog
         .set(TaskSet::Simple)
         .into_iter()
         .map(|t| config.names.present(t, &mut naming).map(|t| vec![t]))
         .collect::<Result<_, _>>()?;
-    let phase1 = run_phase(&mut learner, &simple, &config.phase1, &mut rng, |_| {})?;
-    record("1st", group_scores(&groups, learner.network(), &agent, &config.learning)?);
-
-    progress(Progress::Phase { case: case.id, run, phase: 2 });
     let training: Vec<Vec<Task>> = tasks
         .training
         .iter()
         .map(|family| family.iter().map(|t| config.names.present(t, &mut naming)).collect())
         .collect::<Result<_, _>>()?;
-    let phase2 = run_phase(&mut learner, &training, &config.phase2, &mut rng, |_| {})?;
+    let probe =
+        if curves { Some(CurveProbe::new(&simple, &training, &agent, config.learning.planner())?) } else { None };
+    let mut curve = LearningCurve { phase2_from: 0, points: Vec::new() };
+    let mut curve_error = None;
+    let mut measure = |learner: &Learner, phase: u8, curve: &mut LearningCurve| {
+        let Some(probe) = &probe else { return };
+        match probe.measure(learner.network()) {
+            Ok((simple, complex)) => {
+                let experiences = learner.counters().practical_experiences;
+                curve.points.push(CurvePoint { experiences, phase, simple, complex });
+            }
+            Err(error) => {
+                curve_error.get_or_insert(error);
+            }
+        }
+    };
+    // The greedy policies change only with the network, so that is when a curve is measured.
+    let mut measured_version = learner.version();
+    measure(&learner, 1, &mut curve);
+
+    progress(Progress::Phase { case: case.id, run, phase: 1 });
+    let phase1 = run_phase(&mut learner, &simple, &config.phase1, &mut rng, |_, learner| {
+        if learner.version() != measured_version {
+            measured_version = learner.version();
+            measure(learner, 1, &mut curve);
+        }
+    })?;
+    record("1st", group_scores(&groups, learner.network(), &agent, &config.learning)?);
+
+    progress(Progress::Phase { case: case.id, run, phase: 2 });
+    curve.phase2_from = learner.counters().practical_experiences;
+    measure(&learner, 2, &mut curve);
+    let phase2 = run_phase(&mut learner, &training, &config.phase2, &mut rng, |_, learner| {
+        if learner.version() != measured_version {
+            measured_version = learner.version();
+            measure(learner, 2, &mut curve);
+        }
+    })?;
+    if curves && curve.points.last().is_none_or(|p| p.experiences < learner.counters().practical_experiences) {
+        // The run's end, so that its curve reaches its last experience.
+        measure(&learner, 2, &mut curve);
+    }
+    if let Some(error) = curve_error {
+        return Err(error.into());
+    }
     record("2nd", group_scores(&groups, learner.network(), &agent, &config.learning)?);
 
     Ok(RunResult {
@@ -465,6 +512,7 @@ pub fn run_once(
         n_targets: learner.n_targets(),
         seconds: started.elapsed().as_secs_f64(),
         network: Some(learner.network().clone()),
+        curve: curves.then_some(curve),
     })
 }
 
@@ -554,6 +602,7 @@ pub fn run_experiment(
     config: &ExperimentConfig,
     seed: u64,
     threads: usize,
+    curves: bool,
     progress: &(dyn Fn(Progress) + Sync),
 ) -> Result<ExperimentReport, ExperimentError> {
     config.validate(catalog)?;
@@ -571,7 +620,7 @@ pub fn run_experiment(
                 loop {
                     let i = next.fetch_add(1, Ordering::SeqCst);
                     let Some(&(case, run)) = jobs.get(i) else { break };
-                    let result = run_once(catalog, config, case, run, run_seed(seed, case.id, run), progress);
+                    let result = run_once(catalog, config, case, run, run_seed(seed, case.id, run), curves, progress);
                     let failed = result.is_err();
                     if let Ok(mut slots) = results.lock() {
                         slots[i] = Some(result);

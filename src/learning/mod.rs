@@ -4,9 +4,12 @@
 //! * [`derivation`]: the least distance changes that make A* choose a better policy (§4.5).
 //! * [`learner`]: one imitator's training step, improvement and verification (Fig. 4.2).
 //! * [`config`]: the hyper-parameters.
+//! * [`curriculum`], [`experiment`], [`curve`], [`report`]: the report's protocol, its
+//!   learning curves and its tables.
 
 pub mod config;
 pub mod curriculum;
+pub mod curve;
 pub mod derivation;
 pub mod experiment;
 pub mod exploration;

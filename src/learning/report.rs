@@ -1,9 +1,10 @@
 //! The experiment's tables and charts, rendered to text: the table of Figure 5.8 (as plain
-//! text and Markdown) and SVG bar charts in the style of Figures 5.5–5.8. Nothing here
-//! writes files; the command line does.
+//! text and Markdown), SVG bar charts in the style of Figures 5.5–5.8, and a case's learning
+//! curve as SVG and CSV. Nothing here writes files; the command line does.
 
 use std::fmt::Write as _;
 
+use super::curve::{MeanCurve, MeanPoint};
 use super::experiment::{Aggregate, ExperimentReport};
 use crate::evaluate::Group;
 
@@ -204,6 +205,153 @@ pub fn svg_chart(title: &str, aggregate: &Aggregate) -> String {
         let _ = writeln!(svg, r#"<rect x="{lx}" y="{}" width="12" height="12" fill="{}"/>"#, ly - 10.0, colours[g]);
         let _ = writeln!(svg, r#"<text x="{}" y="{ly}">{group} tasks</text>"#, lx + 16.0);
     }
+    svg.push_str("</svg>\n");
+    svg
+}
+
+/// A case's learning curve as CSV: one row per point of experiences.
+pub fn curve_csv(curve: &MeanCurve) -> String {
+    let mut out = String::from("experiences,simple_mean,simple_sd,complex_mean,complex_sd,runs_practising\n");
+    for p in &curve.points {
+        let _ = writeln!(
+            out,
+            "{},{:.4},{:.4},{:.4},{:.4},{}",
+            p.experiences, p.simple.0, p.simple.1, p.complex.0, p.complex.1, p.running
+        );
+    }
+    out
+}
+
+/// 1, 2 or 5 times a power of ten, about a fifth of `span`.
+fn tick_step(span: f64) -> f64 {
+    let raw = (span / 5.0).max(1.0);
+    let power = 10f64.powf(raw.log10().floor());
+    [1.0, 2.0, 5.0, 10.0].into_iter().map(|m| m * power).find(|&step| step >= raw).unwrap_or(10.0 * power)
+}
+
+/// One set's (mean, standard deviation) at a point of a mean curve.
+type MeanOf = fn(&MeanPoint) -> (f64, f64);
+
+/// A case's learning curve: the mean reward/best of the greedy policies on the two sets of
+/// training tasks against practical experiences, a band of one standard deviation over runs
+/// around each, and the (mean) start of the second phase.
+pub fn svg_curve(title: &str, curve: &MeanCurve) -> String {
+    let (width, height) = (720.0, 440.0);
+    let (left, right, top, bottom) = (64.0, 24.0, 44.0, 56.0);
+    let (plot_w, plot_h) = (width - left - right, height - top - bottom);
+    let last = curve.points.last().map_or(1.0, |p| p.experiences.max(1) as f64);
+    let (y_min, y_max) = (-0.2, 1.2);
+    let x = |e: f64| left + plot_w * e / last;
+    let y = |v: f64| top + plot_h * (y_max - v.clamp(y_min, y_max)) / (y_max - y_min);
+    let mut svg = String::new();
+    let _ = writeln!(
+        svg,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" viewBox="0 0 {width} {height}" font-family="sans-serif" font-size="12">"#
+    );
+    let _ = writeln!(svg, r#"<rect width="100%" height="100%" fill="white"/>"#);
+    let _ = writeln!(
+        svg,
+        r#"<text x="{}" y="24" text-anchor="middle" font-size="14">{}</text>"#,
+        width / 2.0,
+        escape(title)
+    );
+    for (i, tick) in [-0.2, 0.0, 0.2, 0.4, 0.6, 0.8, 1.0, 1.2].into_iter().enumerate() {
+        let ty = y(tick);
+        // Nothing earned and the best: the two lines a reader measures against.
+        let colour = if i == 1 || i == 6 { "#999" } else { "#e4e4e4" };
+        let _ =
+            writeln!(svg, r#"<line x1="{left}" x2="{}" y1="{ty:.1}" y2="{ty:.1}" stroke="{colour}"/>"#, width - right);
+        let _ = writeln!(svg, r#"<text x="{}" y="{:.1}" text-anchor="end">{tick:.1}</text>"#, left - 6.0, ty + 4.0);
+    }
+    let step = tick_step(last);
+    let mut tick = 0.0;
+    while tick <= last + 1e-9 {
+        let tx = x(tick);
+        let _ = writeln!(
+            svg,
+            r##"<line x1="{tx:.1}" x2="{tx:.1}" y1="{}" y2="{}" stroke="#999"/>"##,
+            top + plot_h,
+            top + plot_h + 5.0
+        );
+        let _ = writeln!(svg, r#"<text x="{tx:.1}" y="{}" text-anchor="middle">{tick}</text>"#, top + plot_h + 18.0);
+        tick += step;
+    }
+    let _ = writeln!(
+        svg,
+        r#"<text x="{}" y="{}" text-anchor="middle">practical experiences (executions of a policy)</text>"#,
+        left + plot_w / 2.0,
+        height - 12.0
+    );
+    let _ = writeln!(
+        svg,
+        r#"<text x="18" y="{0:.1}" transform="rotate(-90 18 {0:.1})" text-anchor="middle">reward / best reward of the greedy policies</text>"#,
+        top + plot_h / 2.0
+    );
+    let boundary = x(curve.phase2_from);
+    let _ = writeln!(
+        svg,
+        r##"<line x1="{boundary:.1}" x2="{boundary:.1}" y1="{top}" y2="{}" stroke="#444" stroke-dasharray="5 4"/>"##,
+        top + plot_h
+    );
+    let _ = writeln!(
+        svg,
+        r##"<text x="{:.1}" y="{}" fill="#444">phase 2 begins (mean over runs)</text>"##,
+        boundary + 5.0,
+        top + 14.0
+    );
+    let series: [(&str, &str, MeanOf); 2] = [
+        ("#4c72b0", "simple instances (phase 1's training tasks)", |p| p.simple),
+        ("#dd8452", "complex families' training scenarios (phase 2's)", |p| p.complex),
+    ];
+    for (colour, _, value) in &series {
+        let upper: Vec<String> = curve
+            .points
+            .iter()
+            .map(|p| format!("{:.1},{:.1}", x(p.experiences as f64), y(value(p).0 + value(p).1)))
+            .collect();
+        let lower: Vec<String> = curve
+            .points
+            .iter()
+            .rev()
+            .map(|p| format!("{:.1},{:.1}", x(p.experiences as f64), y(value(p).0 - value(p).1)))
+            .collect();
+        let _ = writeln!(
+            svg,
+            r#"<polygon points="{} {}" fill="{colour}" fill-opacity="0.18" stroke="none"/>"#,
+            upper.join(" "),
+            lower.join(" ")
+        );
+        let line: Vec<String> =
+            curve.points.iter().map(|p| format!("{:.1},{:.1}", x(p.experiences as f64), y(value(p).0))).collect();
+        let _ = writeln!(
+            svg,
+            r#"<polyline points="{}" fill="none" stroke="{colour}" stroke-width="2.5"/>"#,
+            line.join(" ")
+        );
+    }
+    // The key sits in the lower right, where both curves have risen by the end.
+    let (kx, ky) = (left + plot_w - 330.0, top + plot_h - 70.0);
+    let _ = writeln!(
+        svg,
+        r##"<rect x="{kx}" y="{ky}" width="322" height="62" fill="white" fill-opacity="0.9" stroke="#ccc"/>"##
+    );
+    for (i, (colour, label, _)) in series.iter().enumerate() {
+        let ly = ky + 18.0 + 18.0 * i as f64;
+        let _ = writeln!(
+            svg,
+            r#"<line x1="{}" x2="{}" y1="{ly}" y2="{ly}" stroke="{colour}" stroke-width="2.5"/>"#,
+            kx + 8.0,
+            kx + 30.0
+        );
+        let _ = writeln!(svg, r#"<text x="{}" y="{}">{}</text>"#, kx + 36.0, ly + 4.0, escape(label));
+    }
+    let _ = writeln!(
+        svg,
+        r##"<text x="{}" y="{}" fill="#555">shaded: ± one standard deviation over {} runs</text>"##,
+        kx + 8.0,
+        ky + 56.0,
+        curve.runs
+    );
     svg.push_str("</svg>\n");
     svg
 }

@@ -53,6 +53,9 @@ pub struct TaskView {
     pub name: String,
     /// The best reward learned (the policy verification insists on).
     pub best_reward: Option<f64>,
+    /// The most the task allows this learner to earn (the exhaustive search's; unknown for a
+    /// task too large to search): what the dashboard divides rewards by.
+    pub best_possible: Option<f64>,
 }
 
 /// Jobs by status.
@@ -93,9 +96,11 @@ impl Service {
         let learned = networks::learned(&mut conn, learner_id).await?;
         let mut tasks = Vec::new();
         for p in episodes::task_progress(&mut conn, learner_id).await? {
-            let name = crate::storage::tasks::get(&mut conn, p.task_id).await?.map(|t| t.name).unwrap_or_default();
+            let Some(task) = crate::storage::tasks::get(&mut conn, p.task_id).await? else { continue };
             let best_reward = learned.iter().find(|l| l.task_id == p.task_id).map(|l| l.reward);
-            tasks.push(TaskView { progress: p, name, best_reward });
+            // Cached since the task's first episode; searched once after a restart.
+            let best_possible = self.checked_best(&learner, &task).await?;
+            tasks.push(TaskView { progress: p, name: task.name, best_reward, best_possible });
         }
         let sigma = learner.config.exploration(learner.explorations as u64).sigma;
         let mut counters = learner.counters;

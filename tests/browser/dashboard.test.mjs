@@ -97,7 +97,19 @@ try {
     return v >= 1 && v;
   }, 90_000);
   if (await page.isVisible("[data-testid=empty-learner]")) fail("the empty-learner explanation is still shown");
+  // Rewards relative to each task's best lie on the report's axis; the raw ones do not.
+  const yLabel = () => page.getAttribute("[data-testid=chart-rewards] svg", "aria-label");
+  if (!(await yLabel()).startsWith("reward / task's best")) fail(`the reward chart is not relative: ${await yLabel()}`);
+  const highest = async () => Math.max(...(await page.locator("[data-testid=chart-rewards] svg text[text-anchor=end]").allTextContents())
+    .map(Number).filter((v) => Number.isFinite(v)));
+  const relativeTop = await highest();
   await page.screenshot({ path: join(out, "dashboard.png"), fullPage: true });
+  await page.check("[data-testid=raw-rewards]");
+  await waitFor("the raw rewards", async () => (await yLabel()).startsWith("reward by"), 5_000);
+  const rawTop = await highest();
+  if (!(rawTop > relativeTop)) fail(`raw rewards (axis up to ${rawTop}) should exceed the relative ones (${relativeTop})`);
+  await page.screenshot({ path: join(out, "dashboard-raw.png"), fullPage: true });
+  await page.uncheck("[data-testid=raw-rewards]");
   await page.setViewportSize({ width: 390, height: 844 });
   await page.waitForTimeout(2500); // the next poll redraws the charts at the new width
   await page.screenshot({ path: join(out, "dashboard-phone.png"), fullPage: true });

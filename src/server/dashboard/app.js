@@ -5,7 +5,7 @@
 
 const POLL_MS = 2000;
 const MOVING_AVERAGE = 20;
-const state = { learnerId: null, token: null, lastOk: null };
+const state = { learnerId: null, token: null, lastOk: null, lastRender: null };
 
 const $ = (id) => document.getElementById(id);
 const SVG = "http://www.w3.org/2000/svg";
@@ -161,7 +161,19 @@ function renderProgress(p, learner, jobs) {
 
   const history = p.reward_history;
   const offset = Math.max(0, p.practical_experiences - history.length);
-  const pts = history.map((h, i) => ({ x: offset + i + 1, y: h.reward, mode: h.mode, sigma: h.sigma }));
+  // Tasks' rewards differ in scale (4 against 58), so each reward is shown relative to the
+  // most its task allows (or, where that is unknown, to its best learned reward); the raw
+  // reward stays one click away.
+  const raw = $("raw-rewards").checked;
+  const scale = new Map(p.tasks.map((t) => [t.task_id, t.best_possible ?? t.best_reward]));
+  const shown = (h) => {
+    if (raw) return h.reward;
+    const best = scale.get(h.task_id);
+    return best > 0 ? h.reward / best : null;
+  };
+  const pts = history
+    .map((h, i) => ({ x: offset + i + 1, y: shown(h), mode: h.mode, sigma: h.sigma }))
+    .filter((q) => q.y !== null);
   const byMode = (m) => pts.filter((q) => q.mode === m).map((q) => [q.x, q.y]);
   chart($("chart-rewards"), {
     series: [
@@ -169,7 +181,7 @@ function renderProgress(p, learner, jobs) {
       { points: byMode("explore"), kind: "dots", cls: "explore" },
       { points: movingAverage(pts.map((q) => [q.x, q.y]), MOVING_AVERAGE), kind: "line", cls: "avg" },
     ],
-    xLabel: "rewarded episode (practical experience)", yLabel: "reward", height: 260,
+    xLabel: "rewarded episode (practical experience)", yLabel: raw ? "reward" : "reward / task's best", height: 260,
     empty: "no rewarded episode yet",
   });
   if (!$("chart-rewards").nextElementSibling) {
@@ -178,8 +190,9 @@ function renderProgress(p, learner, jobs) {
     legend.innerHTML = '<span class="l-exploit">exploit</span><span class="l-explore">explore</span><span class="l-avg">moving average</span>';
     $("chart-rewards").after(legend);
   }
+  const explored = history.map((h, i) => ({ x: offset + i + 1, mode: h.mode, sigma: h.sigma }));
   chart($("chart-sigma"), {
-    series: [{ points: pts.filter((q) => q.mode === "explore").map((q) => [q.x, q.sigma]), kind: "line", cls: "sigma" }],
+    series: [{ points: explored.filter((q) => q.mode === "explore").map((q) => [q.x, q.sigma]), kind: "line", cls: "sigma" }],
     xLabel: "rewarded episode", yLabel: "σ", empty: "no exploratory episode yet",
   });
   barChart($("chart-tasks"), p.tasks);
@@ -258,7 +271,8 @@ async function refresh() {
         getJson(`/v1/jobs?learner_id=${learner.id}&status=running`),
         getJson(`/v1/jobs?learner_id=${learner.id}&status=failed`),
       ]);
-      renderProgress(p, learner, [...running, ...queued.slice(0, 10), ...failed.slice(-10)]);
+      state.lastRender = [p, learner, [...running, ...queued.slice(0, 10), ...failed.slice(-10)]];
+      renderProgress(...state.lastRender);
     }
     setConnection(true);
   } catch (error) {
@@ -305,6 +319,7 @@ function start() {
   const m = /learner=(\d+)/.exec(location.hash);
   if (m) state.learnerId = Number(m[1]);
   $("practice").addEventListener("submit", startPractice);
+  $("raw-rewards").addEventListener("change", () => { if (state.lastRender) renderProgress(...state.lastRender); });
   refresh();
   setInterval(refresh, POLL_MS);
 }
