@@ -194,8 +194,17 @@ fn write_routes_take_a_closed_json_body() {
         if body["required"] != true {
             wrong.push(format!("{label}: the request body must be `required: true`"));
         }
-        if schema["type"] != "object" || schema["additionalProperties"] != false {
-            wrong.push(format!("{label}: the JSON body schema must be an object with `additionalProperties: false`"));
+        // A body of several shapes (a catalog task or a task of one's own) is a `oneOf`,
+        // each of whose variants is closed.
+        let variants: Vec<&Value> = match schema["oneOf"].as_array() {
+            Some(variants) => variants.iter().map(|v| resolve(&doc, v)).collect(),
+            None => vec![schema],
+        };
+        if variants.iter().any(|v| v["type"] != "object" || v["additionalProperties"] != false) {
+            wrong.push(format!(
+                "{label}: the JSON body schema must be an object with `additionalProperties: false` \
+                 (or a `oneOf` of such objects)"
+            ));
         }
     }
     assert!(wrong.is_empty(), "request bodies:\n  {}", wrong.join("\n  "));

@@ -1,0 +1,50 @@
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import TYPE_CHECKING, Any, TypeVar
+
+from attrs import define as _attrs_define
+
+if TYPE_CHECKING:
+    from ..models.agent_spec_actions import AgentSpecActions
+
+
+T = TypeVar("T", bound="AgentSpec")
+
+
+@_attrs_define
+class AgentSpec:
+    """An agent's actions and their costs, e.g. `{"actions": {"move": 6, "grab": 5, "drop": 5}}`.
+
+    Attributes:
+        actions (AgentSpecActions): Each action kind the agent has, with its cost: a finite number from 0 to 1000 (the
+            report's imitator pays 5 and 6).
+    """
+
+    actions: AgentSpecActions
+
+    def to_dict(self) -> dict[str, Any]:
+        actions = self.actions.to_dict()
+
+        field_dict: dict[str, Any] = {}
+
+        field_dict.update(
+            {
+                "actions": actions,
+            }
+        )
+
+        return field_dict
+
+    @classmethod
+    def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
+        from ..models.agent_spec_actions import AgentSpecActions  # noqa: PLC0415
+
+        d = dict(src_dict)
+        actions = AgentSpecActions.from_dict(d.pop("actions"))
+
+        agent_spec = cls(
+            actions=actions,
+        )
+
+        return agent_spec

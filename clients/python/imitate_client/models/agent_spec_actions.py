@@ -1,0 +1,70 @@
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any, TypeVar
+
+from attrs import define as _attrs_define
+
+from ..types import UNSET, Unset
+
+T = TypeVar("T", bound="AgentSpecActions")
+
+
+@_attrs_define
+class AgentSpecActions:
+    """Each action kind the agent has, with its cost: a finite number from 0 to 1000 (the report's imitator pays 5 and 6).
+
+    Attributes:
+        move (float | Unset):
+        grab (float | Unset):
+        drop (float | Unset):
+        push (float | Unset):
+    """
+
+    move: float | Unset = UNSET
+    grab: float | Unset = UNSET
+    drop: float | Unset = UNSET
+    push: float | Unset = UNSET
+
+    def to_dict(self) -> dict[str, Any]:
+        move = self.move
+
+        grab = self.grab
+
+        drop = self.drop
+
+        push = self.push
+
+        field_dict: dict[str, Any] = {}
+
+        field_dict.update({})
+        if move is not UNSET:
+            field_dict["move"] = move
+        if grab is not UNSET:
+            field_dict["grab"] = grab
+        if drop is not UNSET:
+            field_dict["drop"] = drop
+        if push is not UNSET:
+            field_dict["push"] = push
+
+        return field_dict
+
+    @classmethod
+    def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
+        d = dict(src_dict)
+        move = d.pop("move", UNSET)
+
+        grab = d.pop("grab", UNSET)
+
+        drop = d.pop("drop", UNSET)
+
+        push = d.pop("push", UNSET)
+
+        agent_spec_actions = cls(
+            move=move,
+            grab=grab,
+            drop=drop,
+            push=push,
+        )
+
+        return agent_spec_actions

@@ -1,0 +1,9 @@
+from enum import StrEnum
+
+
+class DashboardAssetAsset(StrEnum):
+    APP_JS = "app.js"
+    STYLE_CSS = "style.css"
+
+    def __str__(self) -> str:
+        return str(self.value)

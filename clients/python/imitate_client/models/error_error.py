@@ -1,0 +1,54 @@
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any, TypeVar
+
+from attrs import define as _attrs_define
+
+T = TypeVar("T", bound="ErrorError")
+
+
+@_attrs_define
+class ErrorError:
+    """
+    Attributes:
+        code (str): A stable, machine-readable code: `bad_request`, `bad_json` (JSON syntax), `duplicate_key` (an object
+            names a key twice), `invalid_json` (JSON of the wrong shape: a missing, unknown or mistyped field), `bad_path`,
+            `bad_query`, `unsupported_media_type`, `too_large`, `unauthorized`, `not_found`, `no_route`,
+            `method_not_allowed`, `misdirected_request` (a server without a token asked under a non-loopback `Host`),
+            `conflict`, `invalid` (well-formed but refused content), `internal`.
+        message (str): What went wrong, for people.
+    """
+
+    code: str
+    message: str
+
+    def to_dict(self) -> dict[str, Any]:
+        code = self.code
+
+        message = self.message
+
+        field_dict: dict[str, Any] = {}
+
+        field_dict.update(
+            {
+                "code": code,
+                "message": message,
+            }
+        )
+
+        return field_dict
+
+    @classmethod
+    def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
+        d = dict(src_dict)
+        code = d.pop("code")
+
+        message = d.pop("message")
+
+        error_error = cls(
+            code=code,
+            message=message,
+        )
+
+        return error_error

@@ -1,0 +1,9 @@
+from enum import StrEnum
+
+
+class LearningConfigEncodingKind(StrEnum):
+    ASSIGNED = "assigned"
+    POOLED = "pooled"
+
+    def __str__(self) -> str:
+        return str(self.value)

@@ -1,0 +1,74 @@
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import TYPE_CHECKING, Any, TypeVar
+
+from attrs import define as _attrs_define
+
+if TYPE_CHECKING:
+    from ..models.demonstrated_object import DemonstratedObject
+    from ..models.observed_demonstration_states_item import ObservedDemonstrationStatesItem
+
+
+T = TypeVar("T", bound="ObservedDemonstration")
+
+
+@_attrs_define
+class ObservedDemonstration:
+    """
+    Attributes:
+        objects (list[DemonstratedObject]):
+        states (list[ObservedDemonstrationStatesItem]): Each observed state: present object → relation.
+    """
+
+    objects: list[DemonstratedObject]
+    states: list[ObservedDemonstrationStatesItem]
+
+    def to_dict(self) -> dict[str, Any]:
+        objects = []
+        for objects_item_data in self.objects:
+            objects_item = objects_item_data.to_dict()
+            objects.append(objects_item)
+
+        states = []
+        for states_item_data in self.states:
+            states_item = states_item_data.to_dict()
+            states.append(states_item)
+
+        field_dict: dict[str, Any] = {}
+
+        field_dict.update(
+            {
+                "objects": objects,
+                "states": states,
+            }
+        )
+
+        return field_dict
+
+    @classmethod
+    def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
+        from ..models.demonstrated_object import DemonstratedObject  # noqa: PLC0415
+        from ..models.observed_demonstration_states_item import ObservedDemonstrationStatesItem  # noqa: PLC0415
+
+        d = dict(src_dict)
+        objects = []
+        _objects = d.pop("objects")
+        for objects_item_data in _objects:
+            objects_item = DemonstratedObject.from_dict(objects_item_data)
+
+            objects.append(objects_item)
+
+        states = []
+        _states = d.pop("states")
+        for states_item_data in _states:
+            states_item = ObservedDemonstrationStatesItem.from_dict(states_item_data)
+
+            states.append(states_item)
+
+        observed_demonstration = cls(
+            objects=objects,
+            states=states,
+        )
+
+        return observed_demonstration

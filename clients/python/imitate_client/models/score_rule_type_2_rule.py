@@ -1,0 +1,8 @@
+from enum import StrEnum
+
+
+class ScoreRuleType2Rule(StrEnum):
+    TOY_COLLECTION = "toy-collection"
+
+    def __str__(self) -> str:
+        return str(self.value)

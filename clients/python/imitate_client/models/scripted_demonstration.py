@@ -1,0 +1,116 @@
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import TYPE_CHECKING, Any, TypeVar
+
+from attrs import define as _attrs_define
+
+from ..models.drop_action import DropAction
+
+if TYPE_CHECKING:
+    from ..models.environment import Environment
+    from ..models.grab_action import GrabAction
+    from ..models.move_action import MoveAction
+    from ..models.push_action import PushAction
+
+
+T = TypeVar("T", bound="ScriptedDemonstration")
+
+
+@_attrs_define
+class ScriptedDemonstration:
+    """
+    Attributes:
+        environment (Environment): An environment: its objects and its start.
+        actions (list[DropAction | GrabAction | MoveAction | PushAction]): The demonstrator's actions (PUSH allowed).
+    """
+
+    environment: Environment
+    actions: list[DropAction | GrabAction | MoveAction | PushAction]
+
+    def to_dict(self) -> dict[str, Any]:
+        from ..models.grab_action import GrabAction  # noqa: PLC0415
+        from ..models.move_action import MoveAction  # noqa: PLC0415
+
+        environment = self.environment.to_dict()
+
+        actions = []
+        for actions_item_data in self.actions:
+            actions_item: dict[str, Any] | str
+            if isinstance(actions_item_data, MoveAction):
+                actions_item = actions_item_data.to_dict()
+            elif isinstance(actions_item_data, GrabAction):
+                actions_item = actions_item_data.to_dict()
+            elif isinstance(actions_item_data, DropAction):
+                actions_item = actions_item_data.value
+            else:
+                actions_item = actions_item_data.to_dict()
+
+            actions.append(actions_item)
+
+        field_dict: dict[str, Any] = {}
+
+        field_dict.update(
+            {
+                "environment": environment,
+                "actions": actions,
+            }
+        )
+
+        return field_dict
+
+    @classmethod
+    def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
+        from ..models.environment import Environment  # noqa: PLC0415
+        from ..models.grab_action import GrabAction  # noqa: PLC0415
+        from ..models.move_action import MoveAction  # noqa: PLC0415
+        from ..models.push_action import PushAction  # noqa: PLC0415
+
+        d = dict(src_dict)
+        environment = Environment.from_dict(d.pop("environment"))
+
+        actions = []
+        _actions = d.pop("actions")
+        for actions_item_data in _actions:
+
+            def _parse_actions_item(data: object) -> DropAction | GrabAction | MoveAction | PushAction:
+                try:
+                    if not isinstance(data, dict):
+                        raise TypeError()
+                    componentsschemas_named_action_type_0 = MoveAction.from_dict(data)
+
+                    return componentsschemas_named_action_type_0
+                except (TypeError, ValueError, AttributeError, KeyError):
+                    pass
+                try:
+                    if not isinstance(data, dict):
+                        raise TypeError()
+                    componentsschemas_named_action_type_1 = GrabAction.from_dict(data)
+
+                    return componentsschemas_named_action_type_1
+                except (TypeError, ValueError, AttributeError, KeyError):
+                    pass
+                try:
+                    if not isinstance(data, str):
+                        raise TypeError()
+                    componentsschemas_named_action_type_2 = DropAction(data)
+
+                    return componentsschemas_named_action_type_2
+                except (TypeError, ValueError, AttributeError, KeyError):
+                    pass
+                if not isinstance(data, dict):
+                    raise TypeError()
+                componentsschemas_named_action_type_3 = PushAction.from_dict(data)
+
+                return componentsschemas_named_action_type_3
+
+            actions_item = _parse_actions_item(actions_item_data)
+
+            actions.append(actions_item)
+
+        scripted_demonstration = cls(
+            environment=environment,
+            actions=actions,
+        )
+
+        return scripted_demonstration
