@@ -136,7 +136,7 @@ fn predict_checks_the_network_and_the_width() {
     std::fs::write(&narrow, "{\"input\": [1], \"target\": 1}\n").expect("writable");
     fails_with(
         &["net", "predict", "--net", path_str(&net), "--data", path_str(&narrow)],
-        "line 1: the input has 1 numbers, but the network has 2",
+        "line 1: the input has 1 number, but the network has 2",
     );
 
     let mut saved: Value = serde_json::from_str(&std::fs::read_to_string(&net).expect("saved")).expect("JSON");

@@ -60,10 +60,12 @@ pub struct LearningConfig {
     /// | pooled (every agreeing pair) | 1 | 0.92 | 0.86 | 0.70 | 262/420 | 40 | – | 367 | (377 s) |
     /// | one bin per attribute agreed on (retired) | 1 | 0.90 | 0.89 | 0.68 | 257/420 | 17 | – | 364 | (228 s) |
     /// | assigned, every settled pair (retired) | 1 | 0.88 | 0.96 | 0.84 | 286/420 | 0 | – | 354 | (388 s) |
-    /// | assigned (the default) | 1 | 0.92 | 0.97 | 0.97 | 347/420 | 58 | 36 | 363 | 187 s |
-    /// | assigned (the default) | 2 | 0.93 | 0.97 | 0.96 | 348/420 | 58 | 33 | 356 | 208 s |
+    /// | assigned (the default) | 1 | 0.93 | 0.97 | 0.96 | 348/420 | 60 | 32 | 360 | 263 s |
+    /// | assigned (the default) | 2 | 0.92 | 0.96 | 0.96 | 346/420 | 60 | 35 | 351 | 354 s |
     ///
-    /// Hand-coded: 0.94 / 1.00 / 1.00 (seed 1), 0.93 / 1.00 / 1.00 (seed 2). The assigned
+    /// The default's rows are of 2026-12-17, on a machine slower than the one the other rows
+    /// (and the same input, before the last review's fixes: 0.92 / 0.97 / 0.97, 187 s) were
+    /// measured on. Hand-coded: 0.94 / 1.00 / 1.00 (seed 1), 0.93 / 1.00 / 1.00 (seed 2). The assigned
     /// input, as it is now, came out of screens of 18 runs (the commits that merged them
     /// carry the tables): settled pairs that started alike are not counted, so a world without
     /// the obstacle, or with one piece of trash disposed of, reads like the ones practised
@@ -101,8 +103,9 @@ impl Default for LearningConfig {
     /// exploration weighs each observed state's distances (λ₀ 4) and draws each search's σ
     /// from [0, σₜ]; and trades are on.
     ///
-    /// u: with 100 instead of 500, the full protocol runs in 79 s instead of 187 s (seed 1)
-    /// and 87 s instead of 208 s (seed 2): failed improvements spend most epochs, five rounds
+    /// u (measured on 2026-12-15, before the last review's fixes): with 100 instead of 500,
+    /// the full protocol ran in 79 s instead of 187 s (seed 1) and 87 s instead of 208 s
+    /// (seed 2): failed improvements spend most epochs, five rounds
     /// of u each. It costs quality that varies with the seed: 2nd step 0.93 / 0.97 / 0.96
     /// and 30 runs within 5 % of Hand-coded (seed 1, against 36), but 0.92 / 0.90 / 0.93 and
     /// 27 runs (seed 2, against 33), with 341 and 325 decided pairs at 0.95 of Hand-coded
