@@ -1,9 +1,7 @@
 //! `imitate experiment` as a user runs it, on a small protocol that still runs both phases
 //! and every evaluation group.
 
-mod common;
-
-use common::imitate;
+use crate::common::imitate;
 
 use std::path::Path;
 use std::process::Output;

@@ -3,11 +3,9 @@
 //! out) is taken over without that counting as a failed attempt; a practice episode its
 //! dead worker left without a reward is finished by the worker that takes the job over.
 
-mod common;
-
 use std::time::Duration;
 
-use common::service::{create_catalog_task, create_learner, simulate, spawn, wait_for};
+use crate::common::service::{create_catalog_task, create_learner, simulate, spawn, wait_for};
 use imitate::learning::LearningConfig;
 use imitate::storage::jobs::{self, JobKind, JobStatus};
 use imitate::storage::{Database, learners};
@@ -175,7 +173,7 @@ async fn a_practice_episode_left_without_its_reward_is_finished_by_the_takeover(
     let done = wait_for(c, &path, Duration::from_secs(60), |j| j["status"] == "succeeded").await;
     let finished = c.get_ok(&format!("/v1/episodes/{orphan_id}")).await;
     assert_eq!(finished["reward"], json!(simulate("simple-05", &orphan)), "{finished}");
-    for episode in common::service::all_episodes(c, learner).await {
+    for episode in crate::common::service::all_episodes(c, learner).await {
         assert!(episode["reward"].is_number(), "every episode of the learner has its reward: {episode}");
     }
     assert_eq!((done["attempts"].as_i64(), done["takeovers"].as_i64()), (Some(1), Some(1)), "{done}");

@@ -1,9 +1,7 @@
 //! The HTTP API over real HTTP on a random loopback port, against a fresh SQLite file:
 //! resources, errors, authentication and the once-only reward.
 
-mod common;
-
-use common::service::{Client, TOKEN, create_catalog_task, create_learner, simulate, spawn};
+use crate::common::service::{Client, TOKEN, create_catalog_task, create_learner, simulate, spawn};
 use imitate::server::{Application, ServerConfig};
 use serde_json::{Value, json};
 

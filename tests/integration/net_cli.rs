@@ -1,9 +1,7 @@
 //! `imitate net fit` and `imitate net predict` as a user runs them: the real binary, its
 //! output, the file it writes and its exit code.
 
-mod common;
-
-use common::{fails_with, imitate, json};
+use crate::common::{fails_with, imitate, json};
 
 use std::path::{Path, PathBuf};
 

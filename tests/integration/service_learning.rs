@@ -2,11 +2,9 @@
 //! test (as a trainer would), rewards posted back, until a derivation and a retraining job
 //! have run and a new network version's greedy policy earns more than the first one did.
 
-mod common;
-
 use std::time::Duration;
 
-use common::service::{create_catalog_task, create_learner, simulate, spawn, wait_for};
+use crate::common::service::{create_catalog_task, create_learner, simulate, spawn, wait_for};
 use serde_json::json;
 
 const TASK: &str = "trash-metal";
@@ -146,7 +144,7 @@ fn renamed_trash_task(id: &str, green: &str, red: &str, bin: &str, texture: &str
 }
 
 /// The reward the simulator gives an episode of a stored task.
-async fn simulate_stored(c: &common::service::Client, task_id: i64, episode: &serde_json::Value) -> f64 {
+async fn simulate_stored(c: &crate::common::service::Client, task_id: i64, episode: &serde_json::Value) -> f64 {
     let stored = c.get_ok(&format!("/v1/tasks/{task_id}")).await;
     let task: imitate::task::Task = serde_json::from_value(stored["task"].clone()).expect("a stored task");
     let named: Vec<imitate::world::NamedAction> = serde_json::from_value(episode["policy"].clone()).expect("a policy");
@@ -239,7 +237,7 @@ async fn a_task_that_cannot_establish_correspondence_is_refused_and_nothing_is_s
 
 /// Everything a practice job led to that a reader compares: its counters, its network
 /// version and every network file up to it.
-async fn practised(c: &common::service::Client, learner: i64) -> (serde_json::Value, i64, Vec<String>) {
+async fn practised(c: &crate::common::service::Client, learner: i64) -> (serde_json::Value, i64, Vec<String>) {
     let progress = c.get_ok(&format!("/v1/learners/{learner}/progress")).await;
     let version = progress["network_version"].as_i64().expect("a version");
     let mut files = Vec::new();

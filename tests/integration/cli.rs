@@ -1,8 +1,6 @@
 //! The command line as a user runs it: the real binary, its output and its exit code.
 
-mod common;
-
-use common::{fails_with, imitate, json};
+use crate::common::{fails_with, imitate, json};
 
 use serde_json::Value;
 
