@@ -138,18 +138,7 @@ pub fn svg_chart(title: &str, aggregate: &Aggregate) -> String {
     let (y_min, y_max) = (-0.2, 1.2);
     let y = |v: f64| top + plot_h * (y_max - v.clamp(y_min, y_max)) / (y_max - y_min);
     let colours = ["#4c72b0", "#dd8452", "#55a868", "#8172b3"];
-    let mut svg = String::new();
-    let _ = writeln!(
-        svg,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" viewBox="0 0 {width} {height}" font-family="sans-serif" font-size="12">"#
-    );
-    let _ = writeln!(svg, r#"<rect width="100%" height="100%" fill="white"/>"#);
-    let _ = writeln!(
-        svg,
-        r#"<text x="{}" y="22" text-anchor="middle" font-size="14">{}</text>"#,
-        width / 2.0,
-        escape(title)
-    );
+    let mut svg = svg_open(width, height, title, 22.0);
     for tick in [-0.2, 0.0, 0.2, 0.4, 0.6, 0.8, 1.0, 1.2] {
         let ty = y(tick);
         let _ =
@@ -243,18 +232,7 @@ pub fn svg_curve(title: &str, curve: &MeanCurve) -> String {
     let (y_min, y_max) = (-0.2, 1.2);
     let x = |e: f64| left + plot_w * e / last;
     let y = |v: f64| top + plot_h * (y_max - v.clamp(y_min, y_max)) / (y_max - y_min);
-    let mut svg = String::new();
-    let _ = writeln!(
-        svg,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" viewBox="0 0 {width} {height}" font-family="sans-serif" font-size="12">"#
-    );
-    let _ = writeln!(svg, r#"<rect width="100%" height="100%" fill="white"/>"#);
-    let _ = writeln!(
-        svg,
-        r#"<text x="{}" y="24" text-anchor="middle" font-size="14">{}</text>"#,
-        width / 2.0,
-        escape(title)
-    );
+    let mut svg = svg_open(width, height, title, 24.0);
     for (i, tick) in [-0.2, 0.0, 0.2, 0.4, 0.6, 0.8, 1.0, 1.2].into_iter().enumerate() {
         let ty = y(tick);
         // Nothing earned and the best: the two lines a reader measures against.
@@ -353,6 +331,24 @@ pub fn svg_curve(title: &str, curve: &MeanCurve) -> String {
         curve.runs
     );
     svg.push_str("</svg>\n");
+    svg
+}
+
+/// An SVG document's opening: its size, a white background and the title centred at
+/// `title_y`. The caller closes it with `</svg>`.
+fn svg_open(width: f64, height: f64, title: &str, title_y: f64) -> String {
+    let mut svg = String::new();
+    let _ = writeln!(
+        svg,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" viewBox="0 0 {width} {height}" font-family="sans-serif" font-size="12">"#
+    );
+    let _ = writeln!(svg, r#"<rect width="100%" height="100%" fill="white"/>"#);
+    let _ = writeln!(
+        svg,
+        r#"<text x="{}" y="{title_y}" text-anchor="middle" font-size="14">{}</text>"#,
+        width / 2.0,
+        escape(title)
+    );
     svg
 }
 
