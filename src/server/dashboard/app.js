@@ -169,7 +169,9 @@ function renderProgress(p, learner, jobs) {
   const shown = (h) => {
     if (raw) return h.reward;
     const best = scale.get(h.task_id);
-    return best > 0 ? h.reward / best : null;
+    // Clipped to the report's axis, as its figures are: a small best (4) would otherwise
+    // stretch the chart to −3 for one bad episode.
+    return best > 0 ? Math.min(1.2, Math.max(-0.2, h.reward / best)) : null;
   };
   const pts = history
     .map((h, i) => ({ x: offset + i + 1, y: shown(h), mode: h.mode, sigma: h.sigma }))
