@@ -129,7 +129,8 @@ pub fn run(args: &ExperimentArgs) -> Result<(), CliError> {
             let runs: Vec<&LearningCurve> =
                 report.runs.iter().filter(|r| r.case == *case).filter_map(|r| r.curve.as_ref()).collect();
             let curve = mean_curve(&runs, 100);
-            let title = format!("Case {case}: what the greedy policies earn while they learn ({} runs)", curve.runs);
+            let runs = report::counted(curve.runs, "run");
+            let title = format!("Case {case}: what the greedy policies earn while they learn ({runs})");
             write(&format!("case-{case}-curve.svg"), &report::svg_curve(&title, &curve))?;
             write(&format!("case-{case}-curve.csv"), &report::curve_csv(&curve))?;
             write(&format!("case-{case}.svg"), &report::svg_chart(&format!("Case {case}, all runs"), all))?;

@@ -57,6 +57,6 @@ pub fn run(args: &TasksArgs) -> Result<(), CliError> {
             objects.join(", ")
         );
     }
-    say!("{} tasks", tasks.len());
+    say!("{}", imitate::learning::report::counted(tasks.len(), "task"));
     Ok(())
 }

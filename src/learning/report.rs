@@ -31,7 +31,7 @@ fn cell(aggregate: &Aggregate, distance: &str, group: &str) -> String {
 /// The table of Figure 5.8 for one aggregate, as aligned plain text.
 pub fn text_table(title: &str, aggregate: &Aggregate) -> String {
     let mut out = String::new();
-    let _ = writeln!(out, "{title} ({} runs)", aggregate.n_runs);
+    let _ = writeln!(out, "{title} ({})", counted(aggregate.n_runs, "run"));
     let _ = write!(out, "{:<11}", "");
     for group in GROUPS {
         let _ = write!(out, " {group:>13}");
@@ -66,7 +66,7 @@ pub fn text(report: &ExperimentReport) -> String {
     let _ = writeln!(out, "\nstable runs: {stable} of {n} (no better policy found in the last stability_window steps)");
     let _ = writeln!(out, "Table 4.1: {}", table41(&report.all));
     out.push_str(&learned_lines(report));
-    let _ = writeln!(out, "wall time {:.1} s on {}", report.seconds, threads(report.threads));
+    let _ = writeln!(out, "wall time {:.1} s on {}", report.seconds, counted(report.threads, "thread"));
     out
 }
 
@@ -100,9 +100,9 @@ fn markdown_table(aggregate: &Aggregate) -> String {
     out
 }
 
-/// "1 thread", "2 threads".
-fn threads(n: usize) -> String {
-    if n == 1 { "1 thread".to_owned() } else { format!("{n} threads") }
+/// `n` and the noun, singular for one: "1 run", "20 runs".
+pub fn counted(n: usize, noun: &str) -> String {
+    if n == 1 { format!("1 {noun}") } else { format!("{n} {noun}s") }
 }
 
 /// The report as Markdown: overall and per case, all runs and stable runs.
@@ -110,19 +110,19 @@ pub fn markdown(report: &ExperimentReport) -> String {
     let mut out = String::from("# Experiment report\n\n");
     let _ = writeln!(
         out,
-        "Seed {}, {} runs, wall time {:.1} s on {}. Cells: reward / best reward, mean ± standard deviation.\n",
+        "Seed {}, {}, wall time {:.1} s on {}. Cells: reward / best reward, mean ± standard deviation.\n",
         report.seed,
-        report.runs.len(),
+        counted(report.runs.len(), "run"),
         report.seconds,
-        threads(report.threads)
+        counted(report.threads, "thread")
     );
     let stable = report.runs.iter().filter(|r| r.stable).count();
-    let _ = writeln!(out, "## Overall ({} runs)\n\n{}", report.all.n_runs, markdown_table(&report.all));
+    let _ = writeln!(out, "## Overall ({})\n\n{}", counted(report.all.n_runs, "run"), markdown_table(&report.all));
     let _ = writeln!(out, "## Overall, stable runs ({stable})\n\n{}", markdown_table(&report.stable));
     let _ = writeln!(out, "Table 4.1: {}.\n", table41(&report.all));
     let _ = writeln!(out, "{}", learned_lines(report));
     for (case, (all, stable)) in &report.per_case {
-        let _ = writeln!(out, "## Case {case} ({} runs)\n\n{}", all.n_runs, markdown_table(all));
+        let _ = writeln!(out, "## Case {case} ({})\n\n{}", counted(all.n_runs, "run"), markdown_table(all));
         let _ = writeln!(out, "### Case {case}, stable runs ({})\n\n{}", stable.n_runs, markdown_table(stable));
     }
     out
@@ -325,10 +325,10 @@ pub fn svg_curve(title: &str, curve: &MeanCurve) -> String {
     }
     let _ = writeln!(
         svg,
-        r##"<text x="{}" y="{}" fill="#555">shaded: ± one standard deviation over {} runs</text>"##,
+        r##"<text x="{}" y="{}" fill="#555">shaded: ± one standard deviation over {}</text>"##,
         kx + 8.0,
         ky + 56.0,
-        curve.runs
+        counted(curve.runs, "run")
     );
     svg.push_str("</svg>\n");
     svg

@@ -29,6 +29,9 @@ function setConnection(ok, detail) {
   c.textContent = ok ? "live · updated " + new Date().toLocaleTimeString() : "cannot reach the server — retrying (" + detail + ")";
 }
 
+// "1 round", "5 rounds".
+const counted = (n, noun) => `${n} ${noun}${n === 1 ? "" : "s"}`;
+
 // Round tick steps: 1, 2 or 5 times a power of ten.
 function ticks(min, max, count) {
   if (!(max > min)) { max = min + 1; }
@@ -205,7 +208,7 @@ function renderProgress(p, learner, jobs) {
   for (const v of p.versions) {
     const s = v.stats || {};
     const detail = v.version === 0 ? "initial network" :
-      `retrained on task #${s.task_id}: ${s.derivation_rounds} derivation round(s), ${s.epochs} epochs, ${s.new_targets} new targets`;
+      `retrained on task #${s.task_id}: ${counted(s.derivation_rounds, "derivation round")}, ${counted(s.epochs, "epoch")}, ${counted(s.new_targets, "new target")}`;
     items.push({ at: v.created_at, cls: "version", text: `version ${v.version} — ${detail}` });
   }
   for (const e of p.events) {
@@ -213,7 +216,7 @@ function renderProgress(p, learner, jobs) {
     if (e.kind === "derivation") {
       items.push({ at: e.at, cls: "", text: `derivation for task #${e.data.task_id} (reward ${e.data.reward}): ${r.outcome}` });
     } else if (e.kind === "retraining" && r.outcome !== "verified") {
-      items.push({ at: e.at, cls: "failed", text: `retraining for task #${e.data.task_id}: ${r.outcome} after ${r.derivation_rounds ?? 0} round(s)` });
+      items.push({ at: e.at, cls: "failed", text: `retraining for task #${e.data.task_id}: ${r.outcome} after ${counted(r.derivation_rounds ?? 0, "round")}` });
     }
   }
   items.sort((a, b) => b.at - a.at);
