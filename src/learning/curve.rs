@@ -118,7 +118,8 @@ pub struct MeanPoint {
     pub simple: (f64, f64),
     /// Complex training scenarios: mean and standard deviation over runs.
     pub complex: (f64, f64),
-    /// How many runs were still practising (the others hold their last value).
+    /// How many runs practised beyond this point (the others hold their last value; at the
+    /// last point, none).
     pub running: usize,
 }
 

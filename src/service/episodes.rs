@@ -72,7 +72,7 @@ fn search_seed(learner_seed: u64, n: i64) -> u64 {
 impl Service {
     /// The best reward of a task for a learner (unknown for a task too large to search
     /// exhaustively), checking once that it can finish the task.
-    pub(super) async fn checked_best(&self, learner: &LearnerRow, task: &TaskRow) -> Result<Option<f64>, ServiceError> {
+    async fn checked_best(&self, learner: &LearnerRow, task: &TaskRow) -> Result<Option<f64>, ServiceError> {
         if let Some(best) = self.cached_best_reward(learner.id, task.id) {
             return Ok(best);
         }

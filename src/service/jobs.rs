@@ -437,6 +437,13 @@ async fn practice(ctx: &JobContext) -> Result<(), JobError> {
         tx.commit().await?;
         if let Some(chain) = chain {
             follow_chain(ctx, chain).await?;
+            // A long chain must not hide a lost lease until after the next episode.
+            let mut tx = service.db().write().await?;
+            let still_ours = jobs::renew(&mut tx, ctx.job.id, &ctx.worker, ctx.lease.as_millis() as i64).await?;
+            tx.commit().await?;
+            if !still_ours {
+                return Err(JobError::LostLease);
+            }
         }
     }
     let tx = service.db().write().await?;
@@ -453,8 +460,9 @@ const CHAIN_POLL: Duration = Duration::from_millis(50);
 /// makes practice reproducible: every episode is planned on the network that all earlier
 /// episodes led to, whatever else the server is doing, instead of on whichever version the
 /// pool had finished by then. The practice job's worker claims each job of the chain itself
-/// where it is still queued (so one worker is enough), or waits while another worker (or a
-/// chain a trainer set off for the same learner) holds it. A chain job that fails is recorded
+/// where it is still queued, or where its lease expired (a takeover: so one worker is enough,
+/// also after a crash in the middle of a chain), or waits while another worker (or a chain a
+/// trainer set off for the same learner) holds it. A chain job that fails is recorded
 /// as any job's failure and retried by the pool; the practice goes on without waiting.
 async fn follow_chain(ctx: &JobContext, first: i64) -> Result<(), JobError> {
     let service = &ctx.service;
@@ -497,7 +505,7 @@ async fn follow_chain(ctx: &JobContext, first: i64) -> Result<(), JobError> {
                 tracing::warn!(job = id, practice = ctx.job.id, "a chain job failed; practice goes on");
                 next = None;
             }
-            JobStatus::Queued if job.attempts > 0 => {
+            JobStatus::Queued if job.attempts > 0 && job.run_after > crate::storage::now_ms() => {
                 // It failed once and waits for its retry: the pool takes it from here.
                 tracing::warn!(job = id, practice = ctx.job.id, "a chain job waits for a retry; practice goes on");
                 next = None;

@@ -53,8 +53,9 @@ pub struct TaskView {
     pub name: String,
     /// The best reward learned (the policy verification insists on).
     pub best_reward: Option<f64>,
-    /// The most the task allows this learner to earn (the exhaustive search's; unknown for a
-    /// task too large to search): what the dashboard divides rewards by.
+    /// The most the task allows this learner to earn (the exhaustive search's): what the
+    /// dashboard divides rewards by. Null for a task too large to search, and, after a
+    /// restart, until the server plans an episode of the task again.
     pub best_possible: Option<f64>,
 }
 
@@ -98,8 +99,9 @@ impl Service {
         for p in episodes::task_progress(&mut conn, learner_id).await? {
             let Some(task) = crate::storage::tasks::get(&mut conn, p.task_id).await? else { continue };
             let best_reward = learned.iter().find(|l| l.task_id == p.task_id).map(|l| l.reward);
-            // Cached since the task's first episode; searched once after a restart.
-            let best_possible = self.checked_best(&learner, &task).await?;
+            // Known once this process planned an episode of the task; a poll never searches
+            // (after a restart the dashboard falls back to the best learned until then).
+            let best_possible = self.cached_best_reward(learner.id, task.id).flatten();
             tasks.push(TaskView { progress: p, name: task.name, best_reward, best_possible });
         }
         let sigma = learner.config.exploration(learner.explorations as u64).sigma;

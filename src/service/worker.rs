@@ -101,12 +101,15 @@ impl WorkerPool {
         let all_done = async { while self.tasks.join_next().await.is_some() {} };
         if tokio::time::timeout(self.grace, all_done).await.is_err() {
             let running: Vec<(String, i64)> = self.running.lock().map(|r| r.clone()).unwrap_or_default();
+            // By worker, not by job: a practice job's worker also holds the chain job it runs.
             for (worker, job) in running {
                 match self.service.db().write().await {
                     Ok(mut tx) => {
-                        let released = job_store::release(&mut tx, job, &worker).await.unwrap_or(false);
-                        if tx.commit().await.is_ok() && released {
-                            tracing::warn!(job, "handed back unfinished at shutdown");
+                        let released = job_store::release_all_of(&mut tx, &worker).await.unwrap_or_default();
+                        if tx.commit().await.is_ok() {
+                            for job in released {
+                                tracing::warn!(job, "handed back unfinished at shutdown");
+                            }
                         }
                     }
                     Err(error) => tracing::error!(job, %error, "cannot hand the job back"),

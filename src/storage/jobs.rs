@@ -325,10 +325,12 @@ pub async fn claim(conn: &mut SqliteConnection, worker: &str, lease_ms: i64) -> 
     }
 }
 
-/// Claims job `id` itself, if it is queued, its retry time has come, and no other
-/// derivation or retraining job of its learner holds a live lease: what a practice job does
-/// to run the chain its own reward set off, in order. `None` if it may not be claimed now.
-/// Run it inside a `BEGIN IMMEDIATE` transaction.
+/// Claims job `id` itself, if it may run now and no other derivation or retraining job of
+/// its learner holds a live lease: what a practice job does to run the chain its own reward
+/// set off, in order. A queued job whose retry time has come is a new attempt; a running
+/// one whose lease expired (its worker died, or it was this worker's, lost in a stall) is a
+/// takeover, counted as [`claim`] counts it, within [`MAX_TAKEOVERS`]. `None` if it may not
+/// be claimed now. Run it inside a `BEGIN IMMEDIATE` transaction.
 pub async fn claim_queued(
     conn: &mut SqliteConnection,
     id: i64,
@@ -337,9 +339,13 @@ pub async fn claim_queued(
 ) -> Result<Option<JobRow>, StorageError> {
     let now = now_ms();
     let claimed = sqlx::query(
-        "UPDATE jobs SET status = 'running', lease_owner = $2, lease_until = $3, attempts = attempts + 1,
+        "UPDATE jobs SET status = 'running', lease_owner = $2, lease_until = $3,
+             attempts = attempts + CASE WHEN status = 'running' THEN 0 ELSE 1 END,
+             takeovers = takeovers + CASE WHEN status = 'running' THEN 1 ELSE 0 END,
              started_at = COALESCE(started_at, $4)
-         WHERE id = $1 AND status = 'queued' AND run_after <= $4 AND attempts < max_attempts
+         WHERE id = $1
+           AND ((status = 'queued' AND run_after <= $4 AND attempts < max_attempts)
+                OR (status = 'running' AND lease_until < $4 AND takeovers < max_takeovers))
            AND NOT EXISTS (
                SELECT 1 FROM jobs o WHERE o.learner_id = jobs.learner_id AND o.id <> jobs.id
                    AND o.kind <> 'practice' AND o.status = 'running' AND o.lease_until >= $4)
@@ -435,6 +441,20 @@ pub async fn fail(
     .execute(conn)
     .await?;
     Ok(done.rows_affected() == 1)
+}
+
+/// Hands back every job `worker` holds (shutdown): a practice job and the chain job it runs
+/// under the same name. Returns their ids.
+pub async fn release_all_of(conn: &mut SqliteConnection, worker: &str) -> Result<Vec<i64>, StorageError> {
+    let rows = sqlx::query(
+        "UPDATE jobs SET status = 'queued', attempts = attempts - 1, lease_owner = NULL, lease_until = NULL
+         WHERE lease_owner = $1 AND status = 'running' AND lease_until >= $2 RETURNING id",
+    )
+    .bind(worker)
+    .bind(now_ms())
+    .fetch_all(conn)
+    .await?;
+    rows.iter().map(|r| Ok(r.try_get("id")?)).collect()
 }
 
 /// Hands a job back to the queue unfinished (shutdown): the attempt does not count.

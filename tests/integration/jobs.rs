@@ -136,6 +136,35 @@ async fn a_job_that_keeps_killing_its_workers_fails_after_its_takeovers() {
     assert!(error.contains(&format!("{} workers", limit + 1)) && error.contains("lease"), "{error}");
 }
 
+/// What a practice job's worker does to run its chain job `id` itself.
+async fn claim_chain_job(db: &Database, id: i64, worker: &str) -> Option<jobs::JobRow> {
+    let mut tx = db.write().await.expect("tx");
+    let job = jobs::claim_queued(&mut tx, id, worker, 60_000).await.expect("claim");
+    tx.commit().await.expect("commit");
+    job
+}
+
+/// A practice job resumed after a crash in the middle of its chain finds the chain job
+/// running under a dead worker's lease: it must take it over itself, since with one worker
+/// nobody else will (it waited for ever before).
+#[tokio::test]
+async fn a_practice_job_takes_over_its_chain_job_from_a_dead_worker() {
+    let (_dir, db, learner) = database_with_learner().await;
+    let mut tx = db.write().await.expect("tx");
+    let chain = jobs::enqueue(&mut tx, learner, JobKind::Derivation, None, &json!({}), 3).await.expect("queued");
+    tx.commit().await.expect("commit");
+    claim_live(&db, "alive").await.expect("claimed");
+    assert!(claim_chain_job(&db, chain.id, "practice").await.is_none(), "a live lease is respected");
+    let mut tx = db.write().await.expect("tx");
+    assert!(jobs::release(&mut tx, chain.id, "alive").await.expect("release"));
+    tx.commit().await.expect("commit");
+    claim_and_die(&db, "killed").await.expect("claimed, then its worker died");
+    let taken = claim_chain_job(&db, chain.id, "practice").await.expect("taken over");
+    assert_eq!((taken.status, taken.attempts, taken.takeovers), (JobStatus::Running, 1, 1), "{taken:?}");
+    assert_eq!(taken.lease_owner.as_deref(), Some("practice"));
+    assert!(claim_chain_job(&db, chain.id, "other").await.is_none(), "claimed once");
+}
+
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn a_practice_episode_left_without_its_reward_is_finished_by_the_takeover() {
     let server = spawn(1).await;
