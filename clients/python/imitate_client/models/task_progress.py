@@ -21,7 +21,7 @@ class TaskProgress:
         name (str): The task's name.
         best_reward (float | None): The best reward learned.
         best_possible (float | None): The most the task allows the learner to earn (its exhaustive search's); null for a
-            task too large to search.
+            task too large to search, and, after a restart, until the server plans an episode of the task again.
     """
 
     task_id: int
