@@ -5,12 +5,14 @@
 //! first phase, the complex families' scenarios of the second) with their best rewards,
 //! searched once. It is measured whenever the network changes (the greedy policies cannot
 //! change otherwise) and at the phase boundary; measuring plans and executes each task on
-//! the simulator without counting a practical experience, as the evaluation does.
+//! the simulator without counting a practical experience, as the evaluation does; a
+//! [`CurveRecorder`] decides when, as a run learns.
 //! [`mean_curve`] puts a case's runs on one axis of experiences (a run holds its last value
 //! after it ended) and gives the mean and standard deviation over runs at each point.
 
 use serde::Serialize;
 
+use super::learner::Learner;
 use crate::distance::DistanceFunction;
 use crate::evaluate::{mean_std, normalize};
 use crate::planner::{Imitation, ImitationError, PlannerConfig};
@@ -106,6 +108,69 @@ impl<'a> CurveProbe<'a> {
             Ok(mean_std(&scores).0)
         };
         Ok((mean(&self.sets[0])?, mean(&self.sets[1])?))
+    }
+}
+
+/// What a run records of its curve while it learns: a measurement whenever the network
+/// changed since the last one, at the phase boundary and at the end. Without a probe (no
+/// curve asked for) it records nothing and measures nothing.
+pub struct CurveRecorder<'a> {
+    probe: Option<CurveProbe<'a>>,
+    curve: LearningCurve,
+    /// The network version last measured.
+    measured: Option<u64>,
+    /// The first measurement that failed; the run fails with it at the end.
+    error: Option<CurveError>,
+}
+
+impl<'a> CurveRecorder<'a> {
+    /// A recorder measuring with `probe`, or none.
+    pub fn new(probe: Option<CurveProbe<'a>>) -> Self {
+        Self { probe, curve: LearningCurve { phase2_from: 0, points: Vec::new() }, measured: None, error: None }
+    }
+
+    /// Measures if the learner's network changed since the last measurement (the greedy
+    /// policies change only with it), or if there was none yet.
+    pub fn observe(&mut self, learner: &Learner, phase: u8) {
+        if self.measured != Some(learner.version()) {
+            self.measure(learner, phase);
+        }
+    }
+
+    /// The second phase begins at the learner's experiences so far; measured there.
+    pub fn begin_phase2(&mut self, learner: &Learner) {
+        self.curve.phase2_from = learner.counters().practical_experiences;
+        self.measure(learner, 2);
+    }
+
+    /// The curve, measured once more at the run's last experience if it does not reach it,
+    /// or the first measurement's error; `None` without a probe.
+    pub fn finish(mut self, learner: &Learner) -> Result<Option<LearningCurve>, CurveError> {
+        if self.probe.is_none() {
+            return Ok(None);
+        }
+        let end = learner.counters().practical_experiences;
+        if self.curve.points.last().is_none_or(|p| p.experiences < end) {
+            self.measure(learner, 2);
+        }
+        match self.error {
+            Some(error) => Err(error),
+            None => Ok(Some(self.curve)),
+        }
+    }
+
+    fn measure(&mut self, learner: &Learner, phase: u8) {
+        let Some(probe) = &self.probe else { return };
+        self.measured = Some(learner.version());
+        match probe.measure(learner.network()) {
+            Ok((simple, complex)) => {
+                let experiences = learner.counters().practical_experiences;
+                self.curve.points.push(CurvePoint { experiences, phase, simple, complex });
+            }
+            Err(error) => {
+                self.error.get_or_insert(error);
+            }
+        }
     }
 }
 

@@ -17,7 +17,7 @@ use serde::{Deserialize, Serialize};
 
 use super::config::{ConfigError, LearningConfig};
 use super::curriculum::{PhaseConfig, PhaseOutcome, run_phase};
-use super::curve::{CurveError, CurvePoint, CurveProbe, LearningCurve};
+use super::curve::{CurveError, CurveProbe, CurveRecorder, LearningCurve};
 use super::learner::{Counters, Learner, LearningError};
 use crate::distance::{DistanceFunction, HandCodedDistance, RandomDistance};
 use crate::evaluate::{EvaluateError, Group, Names, evaluate_tasks, evaluation_groups, mean_std};
@@ -454,49 +454,17 @@ pub fn run_once(
         .collect::<Result<_, _>>()?;
     let probe =
         if curves { Some(CurveProbe::new(&simple, &training, &agent, config.learning.planner())?) } else { None };
-    let mut curve = LearningCurve { phase2_from: 0, points: Vec::new() };
-    let mut curve_error = None;
-    let mut measure = |learner: &Learner, phase: u8, curve: &mut LearningCurve| {
-        let Some(probe) = &probe else { return };
-        match probe.measure(learner.network()) {
-            Ok((simple, complex)) => {
-                let experiences = learner.counters().practical_experiences;
-                curve.points.push(CurvePoint { experiences, phase, simple, complex });
-            }
-            Err(error) => {
-                curve_error.get_or_insert(error);
-            }
-        }
-    };
-    // The greedy policies change only with the network, so that is when a curve is measured.
-    let mut measured_version = learner.version();
-    measure(&learner, 1, &mut curve);
+    let mut recorder = CurveRecorder::new(probe);
+    recorder.observe(&learner, 1);
 
     progress(Progress::Phase { case: case.id, run, phase: 1 });
-    let phase1 = run_phase(&mut learner, &simple, &config.phase1, &mut rng, |_, learner| {
-        if learner.version() != measured_version {
-            measured_version = learner.version();
-            measure(learner, 1, &mut curve);
-        }
-    })?;
+    let phase1 = run_phase(&mut learner, &simple, &config.phase1, &mut rng, |_, l| recorder.observe(l, 1))?;
     record("1st", group_scores(&groups, learner.network(), &agent, &config.learning)?);
 
     progress(Progress::Phase { case: case.id, run, phase: 2 });
-    curve.phase2_from = learner.counters().practical_experiences;
-    measure(&learner, 2, &mut curve);
-    let phase2 = run_phase(&mut learner, &training, &config.phase2, &mut rng, |_, learner| {
-        if learner.version() != measured_version {
-            measured_version = learner.version();
-            measure(learner, 2, &mut curve);
-        }
-    })?;
-    if curves && curve.points.last().is_none_or(|p| p.experiences < learner.counters().practical_experiences) {
-        // The run's end, so that its curve reaches its last experience.
-        measure(&learner, 2, &mut curve);
-    }
-    if let Some(error) = curve_error {
-        return Err(error.into());
-    }
+    recorder.begin_phase2(&learner);
+    let phase2 = run_phase(&mut learner, &training, &config.phase2, &mut rng, |_, l| recorder.observe(l, 2))?;
+    let curve = recorder.finish(&learner)?;
     record("2nd", group_scores(&groups, learner.network(), &agent, &config.learning)?);
 
     Ok(RunResult {
@@ -512,7 +480,7 @@ pub fn run_once(
         n_targets: learner.n_targets(),
         seconds: started.elapsed().as_secs_f64(),
         network: Some(learner.network().clone()),
-        curve: curves.then_some(curve),
+        curve,
     })
 }
 

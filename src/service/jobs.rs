@@ -136,6 +136,11 @@ pub(crate) struct JobContext {
 }
 
 impl JobContext {
+    /// The lease in milliseconds, as storage takes it.
+    fn lease_ms(&self) -> i64 {
+        self.lease.as_millis() as i64
+    }
+
     /// Marks the job succeeded inside `tx` and commits, or rolls back if the lease is lost.
     async fn succeed(&self, mut tx: WriteTx, result: &Value) -> Result<(), JobError> {
         if !jobs::succeed(&mut tx, self.job.id, &self.worker, result).await? {
@@ -439,7 +444,7 @@ async fn practice(ctx: &JobContext) -> Result<(), JobError> {
             follow_chain(ctx, chain).await?;
             // A long chain must not hide a lost lease until after the next episode.
             let mut tx = service.db().write().await?;
-            let still_ours = jobs::renew(&mut tx, ctx.job.id, &ctx.worker, ctx.lease.as_millis() as i64).await?;
+            let still_ours = jobs::renew(&mut tx, ctx.job.id, &ctx.worker, ctx.lease_ms()).await?;
             tx.commit().await?;
             if !still_ours {
                 return Err(JobError::LostLease);
@@ -473,7 +478,7 @@ async fn follow_chain(ctx: &JobContext, first: i64) -> Result<(), JobError> {
         }
         let claimed = {
             let mut tx = service.db().write().await?;
-            let claimed = jobs::claim_queued(&mut tx, id, &ctx.worker, ctx.lease.as_millis() as i64).await?;
+            let claimed = jobs::claim_queued(&mut tx, id, &ctx.worker, ctx.lease_ms()).await?;
             tx.commit().await?;
             claimed
         };

@@ -97,12 +97,12 @@ impl Service {
         let learned = networks::learned(&mut conn, learner_id).await?;
         let mut tasks = Vec::new();
         for p in episodes::task_progress(&mut conn, learner_id).await? {
-            let Some(task) = crate::storage::tasks::get(&mut conn, p.task_id).await? else { continue };
+            let name = crate::storage::tasks::get(&mut conn, p.task_id).await?.map(|t| t.name).unwrap_or_default();
             let best_reward = learned.iter().find(|l| l.task_id == p.task_id).map(|l| l.reward);
             // Known once this process planned an episode of the task; a poll never searches
             // (after a restart the dashboard falls back to the best learned until then).
-            let best_possible = self.cached_best_reward(learner.id, task.id).flatten();
-            tasks.push(TaskView { progress: p, name: task.name, best_reward, best_possible });
+            let best_possible = self.cached_best_reward(learner.id, p.task_id).flatten();
+            tasks.push(TaskView { progress: p, name, best_reward, best_possible });
         }
         let sigma = learner.config.exploration(learner.explorations as u64).sigma;
         let mut counters = learner.counters;
