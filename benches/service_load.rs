@@ -18,7 +18,7 @@ fn main() {
     let runtime = tokio::runtime::Builder::new_multi_thread().worker_threads(2).enable_all().build().expect("runtime");
     runtime.block_on(async {
         let dir = tempfile::tempdir().expect("temp dir");
-        let server = ServerProcess::start(dir.path(), &dir.path().join("imitate.db"), &["--workers", "2"]);
+        let server = ServerProcess::start(dir.path(), dir.path().join("imitate.db"), &["--workers", "2"]);
         let c = server.client();
         let learner =
             create_learner(&c, json!({ "hidden_units": 200, "check_every": 500, "training_goal": 0.0 })).await;

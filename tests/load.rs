@@ -12,7 +12,7 @@ use serde_json::json;
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn fifty_concurrent_trainers_lose_no_reward() {
     let dir = tempfile::tempdir().expect("temp dir");
-    let server = ServerProcess::start(dir.path(), &dir.path().join("imitate.db"), &["--workers", "2"]);
+    let server = ServerProcess::start(dir.path(), dir.path().join("imitate.db"), &["--workers", "2"]);
     let c = server.client();
     let learner = create_learner(&c, json!({ "hidden_units": 200, "check_every": 500, "training_goal": 0.0 })).await;
     let mut tasks = Vec::new();

@@ -1,13 +1,18 @@
-//! The `imitate serve` binary over a SQLite file that outlives it: a clean stop and restart
-//! keeps everything and runs what was queued; a kill -9 during a retraining job loses no
-//! accepted reward, and the job runs again to completion after the restart.
+//! The `imitate serve` binary over a database that outlives it (a SQLite file, or a
+//! PostgreSQL database where the suite runs on one): a clean stop and restart keeps
+//! everything and runs what was queued; a kill -9 during a retraining job loses no accepted
+//! reward, and the job runs again to completion after the restart. On PostgreSQL, three
+//! servers share one database, and one of them is killed during a retraining.
 
 mod common;
 
 use std::collections::BTreeMap;
 use std::time::{Duration, Instant};
 
-use common::service::{Client, ServerProcess, all_episodes, create_catalog_task, create_learner, simulate, wait_for};
+use common::service::{
+    Client, ServerProcess, all_episodes, create_catalog_task, create_learner, fresh_database, postgres_server,
+    simulate, wait_for,
+};
 use serde_json::{Value, json};
 
 /// Everything the API lists about a learner, for before/after comparisons.
@@ -34,7 +39,7 @@ fn rewards(snapshot: &Value) -> BTreeMap<i64, f64> {
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn a_clean_restart_keeps_everything_and_runs_queued_jobs() {
     let dir = tempfile::tempdir().expect("temp dir");
-    let db = dir.path().join("imitate.db");
+    let db = fresh_database(dir.path());
     let server = ServerProcess::start(dir.path(), &db, &["--workers", "1", "--grace-secs", "1"]);
     let c = server.client();
     let learner = create_learner(&c, json!({})).await;
@@ -116,7 +121,7 @@ async fn drive_until_retraining_runs(c: &Client) -> (i64, Value, BTreeMap<i64, f
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn a_kill_during_retraining_loses_no_reward_and_the_job_runs_again() {
     let dir = tempfile::tempdir().expect("temp dir");
-    let db = dir.path().join("imitate.db");
+    let db = fresh_database(dir.path());
     let lease = ["--workers", "1", "--lease-secs", "2"];
     let server = ServerProcess::start(dir.path(), &db, &lease);
     let (learner, retraining, accepted) = drive_until_retraining_runs(&server.client()).await;
@@ -138,7 +143,7 @@ async fn a_kill_during_retraining_loses_no_reward_and_the_job_runs_again() {
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn sigterm_during_retraining_hands_the_job_back_and_exits() {
     let dir = tempfile::tempdir().expect("temp dir");
-    let db = dir.path().join("imitate.db");
+    let db = fresh_database(dir.path());
     let server = ServerProcess::start(dir.path(), &db, &["--workers", "1", "--grace-secs", "1"]);
     let (_, retraining, _) = drive_until_retraining_runs(&server.client()).await;
     let status = server.terminate(Duration::from_secs(15));
@@ -157,7 +162,7 @@ async fn sigterm_during_retraining_hands_the_job_back_and_exits() {
 async fn a_slow_client_cannot_hold_shutdown_up() {
     use std::io::Write;
     let dir = tempfile::tempdir().expect("temp dir");
-    let server = ServerProcess::start(dir.path(), &dir.path().join("imitate.db"), &["--workers", "1"]);
+    let server = ServerProcess::start(dir.path(), fresh_database(dir.path()), &["--workers", "1"]);
     let addr = server.base.trim_start_matches("http://").to_owned();
     // Headers, then 1 of the 100 promised body bytes, and silence.
     let mut slow = std::net::TcpStream::connect(&addr).expect("connects");
@@ -181,7 +186,7 @@ async fn a_slow_client_cannot_hold_shutdown_up() {
 async fn idle_and_silent_connections_do_not_hold_shutdown_up() {
     use common::raw::Connection;
     let dir = tempfile::tempdir().expect("temp dir");
-    let server = ServerProcess::start(dir.path(), &dir.path().join("imitate.db"), &["--workers", "1"]);
+    let server = ServerProcess::start(dir.path(), fresh_database(dir.path()), &["--workers", "1"]);
     let addr = server.base.trim_start_matches("http://").to_owned();
     // A keep-alive connection after one request, one that never sent a byte, and one in the
     // middle of a request head: none has a request the server owes an answer.
@@ -257,7 +262,7 @@ async fn a_token_file_that_others_may_read_is_warned_about() {
     let token_file = dir.path().join("token");
     // One token line, with blank lines and a Windows line end around it, is fine.
     std::fs::write(&token_file, format!("\n{}\r\n\n", common::service::TOKEN)).expect("token file");
-    let db = dir.path().join("imitate.db");
+    let db = fresh_database(dir.path());
     for (mode, warned) in [(0o644, true), (0o640, true), (0o600, false), (0o400, false)] {
         std::fs::set_permissions(&token_file, std::fs::Permissions::from_mode(mode)).expect("chmod");
         let server = ServerProcess::start_with_token_file(&token_file, &db, &["--workers", "1"]);
@@ -270,5 +275,94 @@ async fn a_token_file_that_others_may_read_is_warned_about() {
         server.client().post_ok("/v1/learners", &json!({}), 201).await;
         let status = server.terminate(Duration::from_secs(30));
         assert!(status.success());
+    }
+}
+
+/// Three servers with a worker each on one PostgreSQL database; trainers spread over them
+/// (each episode planned by one server, its reward posted to the next); the server whose
+/// worker runs a retraining is killed with SIGKILL. Every acknowledged reward is stored
+/// once, the job is taken over by another server's worker and succeeds, no job fails, and
+/// the learner's versions still form a line.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+#[ignore = "needs PostgreSQL: scripts/test runs it on a throwaway cluster (IMITATE_TEST_POSTGRES)"]
+async fn three_servers_on_one_postgres_database_survive_a_kill_9_during_retraining() {
+    assert!(postgres_server().is_some(), "IMITATE_TEST_POSTGRES must name a PostgreSQL server");
+    let dir = tempfile::tempdir().expect("temp dir");
+    let db = fresh_database(dir.path());
+    let lease = ["--workers", "1", "--lease-secs", "2"];
+    let mut servers: Vec<Option<ServerProcess>> =
+        (0..3).map(|_| Some(ServerProcess::start(dir.path(), &db, &lease))).collect();
+    let clients: Vec<Client> = servers.iter().flatten().map(ServerProcess::client).collect();
+    let heavy = json!({ "hidden_units": 1000, "max_updates": 5000, "check_every": 5000, "training_goal": 0.0 });
+    let learner = create_learner(&clients[0], heavy).await;
+    let task = create_catalog_task(&clients[1], "trash-metal").await;
+
+    let mut accepted = BTreeMap::new();
+    let mut planned = 0;
+    let mut round = async |alive: &[usize], accepted: &mut BTreeMap<i64, f64>| {
+        for (i, &k) in alive.iter().enumerate() {
+            let next = alive[(i + 1) % alive.len()];
+            let e =
+                clients[k].post_ok(&format!("/v1/learners/{learner}/episodes"), &json!({ "task_id": task }), 201).await;
+            let reward = simulate("trash-metal", &e);
+            clients[next].post_ok(&format!("/v1/episodes/{}/reward", e["id"]), &json!({ "reward": reward }), 200).await;
+            accepted.insert(e["id"].as_i64().expect("id"), reward);
+            planned += 1;
+        }
+    };
+    let deadline = Instant::now() + Duration::from_secs(120);
+    let retraining = loop {
+        assert!(Instant::now() < deadline, "no retraining job started");
+        round(&[0, 1, 2], &mut accepted).await;
+        let running = clients[2].get_ok(&format!("/v1/jobs?learner_id={learner}&status=running")).await;
+        if let Some(job) = running.as_array().and_then(|r| r.iter().find(|j| j["kind"] == "retraining")) {
+            break job.clone();
+        }
+    };
+    // Worker names carry their process id: `worker-HOST-PID-START-N`.
+    let owner = retraining["lease_owner"].as_str().expect("a running job has a lease owner").to_owned();
+    let victim = (0..3)
+        .find(|&k| servers[k].as_ref().is_some_and(|s| owner.contains(&format!("-{}-", s.pid()))))
+        .expect("the retraining runs on one of the three servers");
+    servers[victim].take().expect("alive").kill_9();
+    let alive: Vec<usize> = (0..3).filter(|&k| k != victim).collect();
+    // Training goes on over the two others while the job waits for its lease to run out.
+    for _ in 0..5 {
+        round(&alive, &mut accepted).await;
+    }
+
+    let c = &clients[alive[0]];
+    let job_path = format!("/v1/jobs/{}", retraining["id"]);
+    let finished = wait_for(c, &job_path, Duration::from_secs(300), |j| j["status"] == "succeeded").await;
+    assert!(finished["takeovers"].as_i64().is_some_and(|t| t >= 1), "taken over after the kill: {finished}");
+    assert_eq!(finished["attempts"], 1, "the kill is no failed attempt: {finished}");
+    assert_ne!(finished["lease_owner"], json!(owner));
+
+    // Every acknowledged reward, once, seen by both survivors alike.
+    let seen: Vec<BTreeMap<i64, f64>> = {
+        let mut seen = Vec::new();
+        for &k in &alive {
+            seen.push(rewards(&snapshot(&clients[k], learner).await));
+        }
+        seen
+    };
+    assert_eq!(seen[0], seen[1], "both servers read the same rewards");
+    assert_eq!(all_episodes(c, learner).await.len(), planned, "every episode stored once");
+    for (episode, reward) in &accepted {
+        assert_eq!(seen[0].get(episode), Some(reward), "the acknowledged reward of episode {episode} is kept");
+    }
+    let failed = c.get_ok(&format!("/v1/jobs?learner_id={learner}&status=failed")).await;
+    assert_eq!(failed, json!([]), "no job failed");
+    let networks = c.get_ok(&format!("/v1/learners/{learner}/networks")).await;
+    let versions = networks.as_array().expect("versions");
+    for (i, v) in versions.iter().enumerate() {
+        assert_eq!(v["version"], json!(i), "versions 0, 1, 2, … without gaps: {networks}");
+        if i > 0 {
+            assert_eq!(v["parent_version"], json!(i - 1), "each version retrained from the one before: {networks}");
+        }
+    }
+    assert!(versions.len() >= 2, "the retraining wrote a version: {networks}");
+    for server in servers.into_iter().flatten() {
+        server.terminate(Duration::from_secs(30));
     }
 }

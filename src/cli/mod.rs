@@ -50,6 +50,8 @@ enum Command {
     Net(net::NetCommand),
     /// Run the HTTP service.
     Serve(serve::ServeArgs),
+    /// Run jobs of a shared database without serving requests.
+    Work(serve::WorkArgs),
 }
 
 /// Which distance function to plan with.
@@ -122,6 +124,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Experiment(args) => experiment::run(&args),
         Command::Net(command) => net::run(command),
         Command::Serve(args) => serve::run(args),
+        Command::Work(args) => serve::run_work(args),
     }
 }
 

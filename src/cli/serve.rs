@@ -6,7 +6,8 @@ use std::time::Duration;
 
 use clap::Args;
 
-use imitate::server::{Application, ServerConfig};
+use imitate::server::{Application, ServerConfig, WorkerProcess};
+use imitate::service::Limits;
 use imitate::service::worker::WorkerConfig;
 
 use super::CliError;
@@ -16,10 +17,13 @@ pub struct ServeArgs {
     /// Address to listen on; beyond loopback only with a token.
     #[arg(long, env = "IMITATE_BIND", default_value = "127.0.0.1:8080")]
     bind: SocketAddr,
-    /// The database: a file path or a `sqlite:` URL; created if missing.
+    /// The database: a SQLite file (a path or a `sqlite:` URL; created if missing), or a
+    /// `postgres://user:password@host/db` URL that several processes may share.
     #[arg(long, env = "IMITATE_DB", default_value = "imitate.db")]
     db: String,
-    /// Workers running derivation, retraining and practice jobs [default: the number of cores].
+    /// Workers running derivation, retraining and practice jobs [default: the number of
+    /// cores]; 0 serves requests only, leaving the jobs to other processes on the same
+    /// PostgreSQL database (`imitate work`, or other servers).
     #[arg(long, env = "IMITATE_WORKERS")]
     workers: Option<usize>,
     /// A file holding, on one line, the bearer token every write must carry; it should be
@@ -120,24 +124,33 @@ fn warn_if_shared(path: &Path) {
 #[cfg(not(unix))]
 fn warn_if_shared(_path: &Path) {}
 
+/// The most workers one process runs: far beyond what pays on any machine (each runs one
+/// job on its own thread), low enough that a typo cannot start a million tasks.
+const MAX_WORKERS: usize = 1024;
+
+fn worker_config(workers: Option<usize>, lease_secs: f64, grace_secs: f64) -> Result<WorkerConfig, CliError> {
+    let mut config = WorkerConfig::default();
+    if let Some(n) = workers {
+        if n > MAX_WORKERS {
+            return Err(format!("--workers must be at most {MAX_WORKERS}, not {n}").into());
+        }
+        config.workers = n;
+    }
+    config.lease = seconds("lease-secs", lease_secs)?;
+    config.grace = seconds("grace-secs", grace_secs)?;
+    Ok(config)
+}
+
 pub fn run(args: ServeArgs) -> Result<(), CliError> {
     let token = args.token_file.as_deref().map(read_token_file).transpose()?;
-    let mut workers = WorkerConfig::default();
-    if let Some(n) = args.workers {
-        if n == 0 {
-            return Err("--workers must be at least 1".into());
-        }
-        workers.workers = n;
-    }
-    workers.lease = seconds("lease-secs", args.lease_secs)?;
-    workers.grace = seconds("grace-secs", args.grace_secs)?;
+    let workers = worker_config(args.workers, args.lease_secs, args.grace_secs)?;
     let config = ServerConfig { bind: args.bind, db: args.db, token, workers, ..ServerConfig::default() };
     let runtime = tokio::runtime::Builder::new_multi_thread().enable_all().build()?;
     let served = runtime.block_on(async {
         let app = Application::build(config.clone()).await?;
         tracing::info!(
             addr = %app.local_addr()?,
-            db = %config.db,
+            db = %imitate::server::redacted(&config.db),
             workers = config.workers.workers,
             auth = config.token.is_some(),
             "listening"
@@ -150,6 +163,41 @@ pub fn run(args: ServeArgs) -> Result<(), CliError> {
     runtime.shutdown_timeout(Duration::from_secs(1));
     tracing::info!("stopped");
     served
+}
+
+#[derive(Debug, Args)]
+pub struct WorkArgs {
+    /// The database whose jobs to run: the `postgres://` URL the servers use (a SQLite file
+    /// works too, beside a server with `--workers 0` on the same machine).
+    #[arg(long, env = "IMITATE_DB")]
+    db: String,
+    /// Workers [default: the number of cores].
+    #[arg(long, env = "IMITATE_WORKERS")]
+    workers: Option<usize>,
+    /// Seconds a job stays a worker's without renewal.
+    #[arg(long, env = "IMITATE_LEASE_SECS", default_value_t = 30.0)]
+    lease_secs: f64,
+    /// Seconds shutdown waits for running jobs before handing them back.
+    #[arg(long, env = "IMITATE_GRACE_SECS", default_value_t = 20.0)]
+    grace_secs: f64,
+}
+
+/// `imitate work`: workers without a listener, until Ctrl-C or SIGTERM.
+pub fn run_work(args: WorkArgs) -> Result<(), CliError> {
+    let workers = worker_config(args.workers, args.lease_secs, args.grace_secs)?;
+    if workers.workers == 0 {
+        return Err("--workers must be at least 1 for `imitate work`".into());
+    }
+    let runtime = tokio::runtime::Builder::new_multi_thread().enable_all().build()?;
+    let worked = runtime.block_on(async {
+        let process = WorkerProcess::start(&args.db, workers.clone(), Limits::default()).await?;
+        tracing::info!(db = %imitate::server::redacted(&args.db), workers = workers.workers, "working");
+        process.run_until(shutdown_signal()).await;
+        Ok::<_, CliError>(())
+    });
+    runtime.shutdown_timeout(Duration::from_secs(1));
+    tracing::info!("stopped");
+    worked
 }
 
 async fn shutdown_signal() {

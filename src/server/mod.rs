@@ -88,11 +88,11 @@ impl AppState {
 pub struct ServerConfig {
     /// Where to listen.
     pub bind: SocketAddr,
-    /// The database: a `sqlite:` URL or a file path.
+    /// The database: a `postgres://` URL, or a SQLite file (a path or a `sqlite:` URL).
     pub db: String,
     /// The bearer token that guards writes; required to listen beyond loopback.
     pub token: Option<String>,
-    /// The worker pool.
+    /// The worker pool (no workers: the process only serves requests).
     pub workers: WorkerConfig,
     /// The largest request body accepted, in bytes.
     pub body_limit: usize,
@@ -187,7 +187,7 @@ impl Application {
         }
         let db = Database::open(&config.db)
             .await
-            .map_err(|source| StartError::Database { db: config.db.clone(), source })?;
+            .map_err(|source| StartError::Database { db: redacted(&config.db), source })?;
         let listener =
             TcpListener::bind(config.bind).await.map_err(|source| StartError::Bind { addr: config.bind, source })?;
         let service = Service::new(db.clone(), config.limits);
@@ -248,6 +248,44 @@ impl Application {
         tokio::time::sleep(Duration::from_millis(10)).await;
         self.db.close().await;
         served
+    }
+}
+
+/// Workers without a listener: `imitate work`, which runs jobs of a shared (PostgreSQL)
+/// database on a machine that serves no requests.
+pub struct WorkerProcess {
+    pool: WorkerPool,
+    db: Database,
+}
+
+impl WorkerProcess {
+    /// Opens the database (applying its migrations, as a server does) and starts the workers.
+    pub async fn start(db: &str, workers: WorkerConfig, limits: Limits) -> Result<Self, StartError> {
+        let database = Database::open(db).await.map_err(|source| StartError::Database { db: redacted(db), source })?;
+        let pool = WorkerPool::start(Service::new(database.clone(), limits), workers);
+        Ok(Self { pool, db: database })
+    }
+
+    /// Runs jobs until `shutdown` completes, then stops as a server's pool does (running
+    /// jobs finish within the grace period or are handed back) and closes the database.
+    pub async fn run_until(self, shutdown: impl Future<Output = ()>) {
+        shutdown.await;
+        tracing::info!("shutting down: stopping workers");
+        self.pool.shutdown().await;
+        self.db.close().await;
+    }
+}
+
+/// A database address fit for logs: a URL's password replaced by `***`.
+pub fn redacted(address: &str) -> String {
+    let Some((scheme, rest)) = address.split_once("://") else { return address.to_owned() };
+    let (authority, path) = rest.split_once('/').map_or((rest, None), |(a, p)| (a, Some(p)));
+    let Some((credentials, host)) = authority.rsplit_once('@') else { return address.to_owned() };
+    let user = credentials.split_once(':').map_or(credentials, |(user, _)| user);
+    let shown = if credentials.contains(':') { format!("{user}:***") } else { user.to_owned() };
+    match path {
+        Some(path) => format!("{scheme}://{shown}@{host}/{path}"),
+        None => format!("{scheme}://{shown}@{host}"),
     }
 }
 

@@ -14,7 +14,7 @@ use crate::storage::episodes::{self, EpisodeMode, NewEpisode};
 use crate::storage::jobs::{self, JobKind, JobRow};
 use crate::storage::learners::LearnerRow;
 use crate::storage::tasks::TaskRow;
-use crate::storage::{learners, networks, tasks};
+use crate::storage::{Lock, learners, networks, tasks};
 
 /// How to plan an episode.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -232,7 +232,15 @@ impl Service {
                 "a reward must be a finite number of at most 1e12, not {reward}"
             )));
         }
-        let mut tx = self.db().write().await?;
+        // The learner's lock (PostgreSQL): two rewards of one learner, posted to two
+        // processes at once, would each find no queued derivation of the task and queue one.
+        let learner_id = {
+            let mut conn = self.db().pool().acquire().await?;
+            episodes::learner_of(&mut conn, episode_id)
+                .await?
+                .ok_or_else(|| ServiceError::NotFound(format!("no episode {episode_id}")))?
+        };
+        let mut tx = self.db().write_for(Lock::Learner(learner_id)).await?;
         let row = episodes::get(&mut tx, episode_id)
             .await?
             .ok_or_else(|| ServiceError::NotFound(format!("no episode {episode_id}")))?;
@@ -255,7 +263,7 @@ impl Service {
             )));
         }
         if !episodes::set_reward(&mut tx, episode_id, reward).await? {
-            // Cannot happen under BEGIN IMMEDIATE; on a database without it, the other post won.
+            // Cannot happen under the learner's lock; kept for a database written by hand.
             return Err(ServiceError::Conflict(format!(
                 "episode {episode_id}'s reward was posted concurrently; read it"
             )));

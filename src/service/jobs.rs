@@ -21,7 +21,7 @@ use crate::learning::{Begun, ImprovementRun, LearnedPolicy, Learner, LearnerMemo
 use crate::storage::jobs::{self, JobKind, JobRow, JobStatus};
 use crate::storage::learners::LearnerRow;
 use crate::storage::tasks::TaskRow;
-use crate::storage::{WriteTx, episodes, learners, networks, tasks};
+use crate::storage::{Lock, WriteTx, episodes, learners, networks, tasks};
 
 /// Why a job did not finish.
 #[derive(Debug, thiserror::Error)]
@@ -266,7 +266,7 @@ async fn derivation(ctx: &JobContext) -> Result<(), JobError> {
     })
     .await??;
     let version = loaded.learner.network_version;
-    let mut tx = ctx.service.db().write().await?;
+    let mut tx = ctx.service.db().write_for(Lock::Learner(loaded.learner.id)).await?;
     let result = match outcome {
         Derivation::NotBetter => json!({ "outcome": "not_better" }),
         Derivation::KnownFailure => json!({ "outcome": "known_failure" }),
@@ -333,7 +333,7 @@ async fn retraining(ctx: &JobContext) -> Result<(), JobError> {
     });
     let (outcome, learner) = work.await??;
     let id = loaded.learner.id;
-    let mut tx = ctx.service.db().write().await?;
+    let mut tx = ctx.service.db().write_for(Lock::Learner(id)).await?;
     let result = match outcome {
         // Nothing to learn, or the network already yields it: no new version.
         None | Some(Retrained { verified: true, retrained: false, .. }) => {
@@ -477,7 +477,7 @@ async fn follow_chain(ctx: &JobContext, first: i64) -> Result<(), JobError> {
             return Err(JobError::Interrupted);
         }
         let claimed = {
-            let mut tx = service.db().write().await?;
+            let mut tx = service.db().write_for(Lock::Learner(ctx.job.learner_id)).await?;
             let claimed = jobs::claim_queued(&mut tx, id, &ctx.worker, ctx.lease_ms()).await?;
             tx.commit().await?;
             claimed
@@ -546,7 +546,7 @@ impl Service {
         } else {
             request.catalog_ids
         };
-        let mut tx = self.db().write().await?;
+        let mut tx = self.db().write_for(Lock::Catalog).await?;
         for id in &catalog_ids {
             let task =
                 self.catalog().get(id).ok_or_else(|| ServiceError::Invalid(format!("no catalog task {id:?}")))?;

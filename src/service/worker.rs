@@ -62,10 +62,14 @@ impl WorkerPool {
         let wake = Arc::new(tokio::sync::Notify::new());
         let running = Arc::new(Mutex::new(Vec::new()));
         let mut tasks = JoinSet::new();
-        // Names unique to this process start: a restarted server must not take its
-        // predecessor's leases for its own.
-        let prefix = format!("{}-{}", std::process::id(), crate::storage::now_ms());
-        for n in 0..config.workers.max(1) {
+        // Names unique to this process start, on this host: a restarted server must not take
+        // its predecessor's leases for its own, nor one process another's (on one database).
+        let host = std::fs::read_to_string("/proc/sys/kernel/hostname").unwrap_or_default();
+        let host = host.trim();
+        let host = if host.is_empty() { "host" } else { host };
+        let prefix = format!("{host}-{}-{}", std::process::id(), crate::storage::now_ms());
+        // No workers: a process that only serves requests, beside others that run the jobs.
+        for n in 0..config.workers {
             let worker = Worker {
                 name: format!("worker-{prefix}-{n}"),
                 service: service.clone(),
@@ -76,11 +80,7 @@ impl WorkerPool {
             };
             tasks.spawn(worker.run());
         }
-        tracing::info!(
-            workers = config.workers.max(1),
-            lease_ms = config.lease.as_millis() as u64,
-            "worker pool started"
-        );
+        tracing::info!(workers = config.workers, lease_ms = config.lease.as_millis() as u64, "worker pool started");
         Self { stopping, wake, tasks, running, service, grace: config.grace }
     }
 

@@ -1,8 +1,8 @@
 //! The `episodes` table: the policies handed out and the rewards posted for them.
 
 use serde::Serialize;
-use sqlx::sqlite::SqliteRow;
-use sqlx::{Row, SqliteConnection};
+use sqlx::any::AnyRow;
+use sqlx::{AnyConnection, Row};
 
 use super::{StorageError, from_json, now_ms, to_json};
 use crate::learning::KnownReward;
@@ -78,7 +78,7 @@ pub struct EpisodeRow {
     pub created_at: i64,
 }
 
-fn row(row: &SqliteRow) -> Result<EpisodeRow, StorageError> {
+fn row(row: &AnyRow) -> Result<EpisodeRow, StorageError> {
     Ok(EpisodeRow {
         id: row.try_get("id")?,
         planned: NewEpisode {
@@ -102,7 +102,7 @@ fn row(row: &SqliteRow) -> Result<EpisodeRow, StorageError> {
 }
 
 /// Stores a planned episode.
-pub async fn insert(conn: &mut SqliteConnection, e: &NewEpisode) -> Result<EpisodeRow, StorageError> {
+pub async fn insert(conn: &mut AnyConnection, e: &NewEpisode) -> Result<EpisodeRow, StorageError> {
     let r = sqlx::query(
         "INSERT INTO episodes (learner_id, task_id, mode, network_version, sigma, search_seed, actions, path,
                                greedy_actions, total_cost, nodes_expanded, job_id, created_at)
@@ -127,14 +127,14 @@ pub async fn insert(conn: &mut SqliteConnection, e: &NewEpisode) -> Result<Episo
 }
 
 /// One episode.
-pub async fn get(conn: &mut SqliteConnection, id: i64) -> Result<Option<EpisodeRow>, StorageError> {
+pub async fn get(conn: &mut AnyConnection, id: i64) -> Result<Option<EpisodeRow>, StorageError> {
     let r = sqlx::query("SELECT * FROM episodes WHERE id = $1").bind(id).fetch_optional(conn).await?;
     r.as_ref().map(row).transpose()
 }
 
 /// A page of a learner's episodes, by id.
 pub async fn list(
-    conn: &mut SqliteConnection,
+    conn: &mut AnyConnection,
     learner_id: i64,
     after: i64,
     limit: i64,
@@ -148,10 +148,15 @@ pub async fn list(
     rows.iter().map(row).collect()
 }
 
+/// The learner an episode belongs to.
+pub async fn learner_of(conn: &mut AnyConnection, id: i64) -> Result<Option<i64>, StorageError> {
+    Ok(sqlx::query_scalar("SELECT learner_id FROM episodes WHERE id = $1").bind(id).fetch_optional(conn).await?)
+}
+
 /// The episodes a (practice) job planned that have no reward, oldest first, at most `limit`:
 /// those its worker did not live to reward.
 pub async fn unrewarded_of_job(
-    conn: &mut SqliteConnection,
+    conn: &mut AnyConnection,
     job_id: i64,
     limit: i64,
 ) -> Result<Vec<EpisodeRow>, StorageError> {
@@ -164,7 +169,7 @@ pub async fn unrewarded_of_job(
 }
 
 /// Records the reward of an episode that has none yet; false if it already had one.
-pub async fn set_reward(conn: &mut SqliteConnection, id: i64, reward: f64) -> Result<bool, StorageError> {
+pub async fn set_reward(conn: &mut AnyConnection, id: i64, reward: f64) -> Result<bool, StorageError> {
     let done = sqlx::query("UPDATE episodes SET reward = $2, rewarded_at = $3 WHERE id = $1 AND reward IS NULL")
         .bind(id)
         .bind(reward)
@@ -176,7 +181,7 @@ pub async fn set_reward(conn: &mut SqliteConnection, id: i64, reward: f64) -> Re
 
 /// The best known reward of one policy on one task, if it was ever rewarded.
 pub async fn known_reward(
-    conn: &mut SqliteConnection,
+    conn: &mut AnyConnection,
     learner_id: i64,
     task_id: i64,
     actions: &[Action],
@@ -193,7 +198,7 @@ pub async fn known_reward(
 }
 
 /// Every rewarded policy of a learner (the best reward of each), for verification.
-pub async fn known_rewards(conn: &mut SqliteConnection, learner_id: i64) -> Result<Vec<KnownReward>, StorageError> {
+pub async fn known_rewards(conn: &mut AnyConnection, learner_id: i64) -> Result<Vec<KnownReward>, StorageError> {
     let rows = sqlx::query(
         "SELECT task_id, actions, MAX(reward) AS reward FROM episodes
          WHERE learner_id = $1 AND reward IS NOT NULL GROUP BY task_id, actions",
@@ -201,19 +206,26 @@ pub async fn known_rewards(conn: &mut SqliteConnection, learner_id: i64) -> Resu
     .bind(learner_id)
     .fetch_all(conn)
     .await?;
-    rows.iter()
+    // By task and actions as bytes: SQLite's group order, which PostgreSQL's hash grouping
+    // does not keep, and verification must see the same list on both.
+    let mut keyed = rows
+        .iter()
         .map(|r| {
-            Ok(KnownReward {
-                task_id: r.try_get::<i64, _>("task_id")?.to_string(),
-                actions: from_json("episode actions", r.try_get("actions")?)?,
-                reward: r.try_get("reward")?,
-            })
+            let actions: String = r.try_get("actions")?;
+            Ok((r.try_get::<i64, _>("task_id")?, actions, r.try_get::<f64, _>("reward")?))
+        })
+        .collect::<Result<Vec<_>, StorageError>>()?;
+    keyed.sort_unstable_by(|a, b| (a.0, a.1.as_bytes()).cmp(&(b.0, b.1.as_bytes())));
+    keyed
+        .into_iter()
+        .map(|(task_id, actions, reward)| {
+            Ok(KnownReward { task_id: task_id.to_string(), actions: from_json("episode actions", &actions)?, reward })
         })
         .collect()
 }
 
 /// Counts of a learner's episodes: (handed out, rewarded).
-pub async fn counts(conn: &mut SqliteConnection, learner_id: i64) -> Result<(i64, i64), StorageError> {
+pub async fn counts(conn: &mut AnyConnection, learner_id: i64) -> Result<(i64, i64), StorageError> {
     let r = sqlx::query("SELECT COUNT(*) AS n, COUNT(reward) AS rewarded FROM episodes WHERE learner_id = $1")
         .bind(learner_id)
         .fetch_one(conn)
@@ -224,7 +236,7 @@ pub async fn counts(conn: &mut SqliteConnection, learner_id: i64) -> Result<(i64
 /// [`counts`] of every learner with an id in `first..=last`, in one query; learners
 /// without episodes are absent.
 pub async fn counts_by_learner(
-    conn: &mut SqliteConnection,
+    conn: &mut AnyConnection,
     first: i64,
     last: i64,
 ) -> Result<std::collections::HashMap<i64, (i64, i64)>, StorageError> {
@@ -260,7 +272,7 @@ pub struct RewardPoint {
 
 /// The latest `limit` rewarded episodes of a learner, oldest first.
 pub async fn reward_history(
-    conn: &mut SqliteConnection,
+    conn: &mut AnyConnection,
     learner_id: i64,
     limit: i64,
 ) -> Result<Vec<RewardPoint>, StorageError> {
@@ -303,7 +315,7 @@ pub struct TaskProgress {
 }
 
 /// [`TaskProgress`] of every task a learner has had episodes of.
-pub async fn task_progress(conn: &mut SqliteConnection, learner_id: i64) -> Result<Vec<TaskProgress>, StorageError> {
+pub async fn task_progress(conn: &mut AnyConnection, learner_id: i64) -> Result<Vec<TaskProgress>, StorageError> {
     let rows = sqlx::query(
         "SELECT t.task_id, t.n, last.network_version AS version,
                 (SELECT MAX(e.reward) FROM episodes e WHERE e.learner_id = $1 AND e.task_id = t.task_id
@@ -329,7 +341,7 @@ pub async fn task_progress(conn: &mut SqliteConnection, learner_id: i64) -> Resu
 }
 
 /// How many episodes and rewards the whole service holds: (episodes, rewarded).
-pub async fn totals(conn: &mut SqliteConnection) -> Result<(i64, i64), StorageError> {
+pub async fn totals(conn: &mut AnyConnection) -> Result<(i64, i64), StorageError> {
     let r = sqlx::query("SELECT COUNT(*) AS n, COUNT(reward) AS rewarded FROM episodes").fetch_one(conn).await?;
     Ok((r.try_get("n")?, r.try_get("rewarded")?))
 }

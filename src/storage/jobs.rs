@@ -10,10 +10,10 @@
 //! practice jobs only plan episodes and post rewards, so they run beside them.
 
 use serde::Serialize;
-use sqlx::sqlite::SqliteRow;
-use sqlx::{Row, SqliteConnection};
+use sqlx::any::AnyRow;
+use sqlx::{AnyConnection, Row};
 
-use super::{StorageError, from_json, now_ms, to_json};
+use super::{Backend, Lock, StorageError, dialect, from_json, now_ms, to_json};
 
 /// What a job does.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
@@ -122,7 +122,7 @@ pub struct JobRow {
     pub finished_at: Option<i64>,
 }
 
-fn row(r: &SqliteRow) -> Result<JobRow, StorageError> {
+fn row(r: &AnyRow) -> Result<JobRow, StorageError> {
     let result: Option<String> = r.try_get("result")?;
     let progress: Option<String> = r.try_get("progress")?;
     Ok(JobRow {
@@ -148,6 +148,11 @@ fn row(r: &SqliteRow) -> Result<JobRow, StorageError> {
     })
 }
 
+/// Whether another derivation or retraining job of job `j`'s learner holds a live lease
+/// (at time `$1`): one such job runs per learner at a time, so that its versions form a line.
+const LEARNING_JOB_RUNS: &str = "SELECT 1 FROM jobs o WHERE o.learner_id = j.learner_id AND o.id <> j.id
+    AND o.kind <> 'practice' AND o.status = 'running' AND o.lease_until >= $1";
+
 /// How many takeovers a job allows: more than its attempts (3 for every job the service
 /// queues), since a takeover means its worker died, not that it failed. A worker that dies
 /// on the same job this often is more likely its victim than a bystander.
@@ -156,7 +161,7 @@ pub const MAX_TAKEOVERS: i64 = 10;
 /// Queues a job; `subject` names what it is about (e.g. `task:12`), `max_attempts` how often
 /// it may fail; it may be taken over [`MAX_TAKEOVERS`] times.
 pub async fn enqueue(
-    conn: &mut SqliteConnection,
+    conn: &mut AnyConnection,
     learner_id: i64,
     kind: JobKind,
     subject: Option<&str>,
@@ -183,7 +188,7 @@ pub async fn enqueue(
 
 /// The queued job of this kind and subject, if any (the oldest).
 pub async fn find_queued(
-    conn: &mut SqliteConnection,
+    conn: &mut AnyConnection,
     learner_id: i64,
     kind: JobKind,
     subject: &str,
@@ -202,7 +207,7 @@ pub async fn find_queued(
 
 /// Replaces a queued job's payload (a better episode for the same derivation).
 pub async fn replace_queued_payload(
-    conn: &mut SqliteConnection,
+    conn: &mut AnyConnection,
     id: i64,
     payload: &serde_json::Value,
 ) -> Result<Option<JobRow>, StorageError> {
@@ -215,14 +220,14 @@ pub async fn replace_queued_payload(
 }
 
 /// One job.
-pub async fn get(conn: &mut SqliteConnection, id: i64) -> Result<Option<JobRow>, StorageError> {
+pub async fn get(conn: &mut AnyConnection, id: i64) -> Result<Option<JobRow>, StorageError> {
     let r = sqlx::query("SELECT * FROM jobs WHERE id = $1").bind(id).fetch_optional(conn).await?;
     r.as_ref().map(row).transpose()
 }
 
 /// A page of jobs, by id, optionally of one learner and one status.
 pub async fn list(
-    conn: &mut SqliteConnection,
+    conn: &mut AnyConnection,
     learner_id: Option<i64>,
     status: Option<JobStatus>,
     after: i64,
@@ -245,25 +250,40 @@ pub async fn list(
 /// whose retry time has come (a new attempt), or a running one whose lease expired (a
 /// takeover: its worker died, which is no failure of the job's, so its attempts stay as
 /// they are). A job taken over `max_takeovers` times already is marked failed instead.
-/// Run it inside a `BEGIN IMMEDIATE` transaction.
-pub async fn claim(conn: &mut SqliteConnection, worker: &str, lease_ms: i64) -> Result<Option<JobRow>, StorageError> {
+/// Run it inside a [`super::Database::write`] transaction.
+pub async fn claim(conn: &mut AnyConnection, worker: &str, lease_ms: i64) -> Result<Option<JobRow>, StorageError> {
+    let query = format!(
+        "SELECT * FROM jobs j
+         WHERE ((j.status = 'queued' AND j.run_after <= $1) OR (j.status = 'running' AND j.lease_until < $1))
+           AND (j.kind = 'practice' OR NOT EXISTS ({LEARNING_JOB_RUNS}))
+         ORDER BY CASE WHEN j.kind = 'retraining' THEN 0 ELSE 1 END, j.id
+         LIMIT 1{}",
+        dialect::claim_row_lock(conn)
+    );
     loop {
         let now = now_ms();
-        let candidate = sqlx::query(
-            "SELECT * FROM jobs j
-             WHERE ((j.status = 'queued' AND j.run_after <= $1) OR (j.status = 'running' AND j.lease_until < $1))
-               AND (j.kind = 'practice' OR NOT EXISTS (
-                   SELECT 1 FROM jobs o WHERE o.learner_id = j.learner_id AND o.id <> j.id
-                       AND o.kind <> 'practice' AND o.status = 'running' AND o.lease_until >= $1))
-             ORDER BY CASE WHEN j.kind = 'retraining' THEN 0 ELSE 1 END, j.id
-             LIMIT 1",
-        )
-        .bind(now)
-        .fetch_optional(&mut *conn)
-        .await?;
+        let candidate = sqlx::query(&query).bind(now).fetch_optional(&mut *conn).await?;
         let Some(candidate) = candidate.as_ref().map(row).transpose()? else {
             return Ok(None);
         };
+        // Where several processes claim at once (PostgreSQL), two may each see no learning
+        // job of a learner running and take two of its jobs: whoever claims a derivation or
+        // retraining holds the learner's lock and looks again under it. One that finds the
+        // lock taken leaves the job to the holder and claims nothing this time.
+        if candidate.kind != JobKind::Practice && Backend::of(conn) == Backend::Postgres {
+            let exclusive = dialect::try_lock(conn, Lock::Learner(candidate.learner_id)).await?
+                && sqlx::query_scalar::<_, i64>(&format!(
+                    "SELECT COUNT(*) FROM jobs j WHERE j.id = $2 AND EXISTS ({LEARNING_JOB_RUNS})"
+                ))
+                .bind(now)
+                .bind(candidate.id)
+                .fetch_one(&mut *conn)
+                .await?
+                    == 0;
+            if !exclusive {
+                return Ok(None);
+            }
+        }
         let taken_over = candidate.status == JobStatus::Running;
         let given_up = if taken_over {
             (candidate.takeovers >= candidate.max_takeovers).then(|| {
@@ -330,9 +350,10 @@ pub async fn claim(conn: &mut SqliteConnection, worker: &str, lease_ms: i64) -> 
 /// set off, in order. A queued job whose retry time has come is a new attempt; a running
 /// one whose lease expired (its worker died, or it was this worker's, lost in a stall) is a
 /// takeover, counted as [`claim`] counts it, within [`MAX_TAKEOVERS`]. `None` if it may not
-/// be claimed now. Run it inside a `BEGIN IMMEDIATE` transaction.
+/// be claimed now. Run it inside a [`super::Database::write_for`] transaction that holds the
+/// learner's lock.
 pub async fn claim_queued(
-    conn: &mut SqliteConnection,
+    conn: &mut AnyConnection,
     id: i64,
     worker: &str,
     lease_ms: i64,
@@ -361,7 +382,7 @@ pub async fn claim_queued(
 }
 
 /// Extends the lease; false if the worker no longer owns it.
-pub async fn renew(conn: &mut SqliteConnection, id: i64, worker: &str, lease_ms: i64) -> Result<bool, StorageError> {
+pub async fn renew(conn: &mut AnyConnection, id: i64, worker: &str, lease_ms: i64) -> Result<bool, StorageError> {
     let now = now_ms();
     let done = sqlx::query(
         "UPDATE jobs SET lease_until = $3 WHERE id = $1 AND lease_owner = $2 AND status = 'running' AND lease_until >= $4",
@@ -377,7 +398,7 @@ pub async fn renew(conn: &mut SqliteConnection, id: i64, worker: &str, lease_ms:
 
 /// Records how far a job got; false if the worker no longer owns it.
 pub async fn set_progress(
-    conn: &mut SqliteConnection,
+    conn: &mut AnyConnection,
     id: i64,
     worker: &str,
     progress: &serde_json::Value,
@@ -397,7 +418,7 @@ pub async fn set_progress(
 /// Marks a job succeeded; false if the worker no longer owns it (then roll back whatever
 /// else the transaction wrote).
 pub async fn succeed(
-    conn: &mut SqliteConnection,
+    conn: &mut AnyConnection,
     id: i64,
     worker: &str,
     result: &serde_json::Value,
@@ -418,7 +439,7 @@ pub async fn succeed(
 /// Records a failed attempt: queued again after `backoff_ms` while attempts remain, failed
 /// otherwise. False if the worker no longer owns the lease.
 pub async fn fail(
-    conn: &mut SqliteConnection,
+    conn: &mut AnyConnection,
     id: i64,
     worker: &str,
     error: &str,
@@ -445,7 +466,7 @@ pub async fn fail(
 
 /// Hands back every job `worker` holds (shutdown): a practice job and the chain job it runs
 /// under the same name. Returns their ids.
-pub async fn release_all_of(conn: &mut SqliteConnection, worker: &str) -> Result<Vec<i64>, StorageError> {
+pub async fn release_all_of(conn: &mut AnyConnection, worker: &str) -> Result<Vec<i64>, StorageError> {
     let rows = sqlx::query(
         "UPDATE jobs SET status = 'queued', attempts = attempts - 1, lease_owner = NULL, lease_until = NULL
          WHERE lease_owner = $1 AND status = 'running' AND lease_until >= $2 RETURNING id",
@@ -458,7 +479,7 @@ pub async fn release_all_of(conn: &mut SqliteConnection, worker: &str) -> Result
 }
 
 /// Hands a job back to the queue unfinished (shutdown): the attempt does not count.
-pub async fn release(conn: &mut SqliteConnection, id: i64, worker: &str) -> Result<bool, StorageError> {
+pub async fn release(conn: &mut AnyConnection, id: i64, worker: &str) -> Result<bool, StorageError> {
     let done = sqlx::query(
         "UPDATE jobs SET status = 'queued', attempts = attempts - 1, lease_owner = NULL, lease_until = NULL
          WHERE id = $1 AND lease_owner = $2 AND status = 'running' AND lease_until >= $3",
@@ -472,10 +493,7 @@ pub async fn release(conn: &mut SqliteConnection, id: i64, worker: &str) -> Resu
 }
 
 /// How many jobs there are in each status, of one learner or of all.
-pub async fn counts(
-    conn: &mut SqliteConnection,
-    learner_id: Option<i64>,
-) -> Result<Vec<(JobStatus, i64)>, StorageError> {
+pub async fn counts(conn: &mut AnyConnection, learner_id: Option<i64>) -> Result<Vec<(JobStatus, i64)>, StorageError> {
     let rows = sqlx::query(
         "SELECT status, COUNT(*) AS n FROM jobs WHERE ($1 IS NULL OR learner_id = $1) GROUP BY status ORDER BY status",
     )
@@ -496,7 +514,7 @@ mod tests {
 
     async fn db_with_learner() -> (tempfile::TempDir, Database, i64) {
         let dir = tempfile::tempdir().expect("temp dir");
-        let db = Database::open(&dir.path().join("t.db").display().to_string()).await.expect("opens");
+        let db = crate::storage::test_database(dir.path()).await;
         let mut tx = db.write().await.expect("tx");
         let learner = learners::insert(&mut tx, "l", &AgentSpec::imitator(), &LearningConfig::default(), 1)
             .await

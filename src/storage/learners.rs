@@ -1,8 +1,8 @@
 //! The `learners` table.
 
 use serde::Serialize;
-use sqlx::sqlite::SqliteRow;
-use sqlx::{Row, SqliteConnection};
+use sqlx::any::AnyRow;
+use sqlx::{AnyConnection, Row};
 
 use super::{StorageError, from_json, now_ms, to_json};
 use crate::learning::{Counters, LearningConfig};
@@ -31,7 +31,7 @@ pub struct LearnerRow {
     pub created_at: i64,
 }
 
-fn row(row: &SqliteRow) -> Result<LearnerRow, StorageError> {
+fn row(row: &AnyRow) -> Result<LearnerRow, StorageError> {
     Ok(LearnerRow {
         id: row.try_get("id")?,
         name: row.try_get("name")?,
@@ -47,7 +47,7 @@ fn row(row: &SqliteRow) -> Result<LearnerRow, StorageError> {
 
 /// Inserts a learner at network version 0.
 pub async fn insert(
-    conn: &mut SqliteConnection,
+    conn: &mut AnyConnection,
     name: &str,
     agent: &AgentSpec,
     config: &LearningConfig,
@@ -69,13 +69,13 @@ pub async fn insert(
 }
 
 /// One learner.
-pub async fn get(conn: &mut SqliteConnection, id: i64) -> Result<Option<LearnerRow>, StorageError> {
+pub async fn get(conn: &mut AnyConnection, id: i64) -> Result<Option<LearnerRow>, StorageError> {
     let r = sqlx::query("SELECT * FROM learners WHERE id = $1").bind(id).fetch_optional(conn).await?;
     r.as_ref().map(row).transpose()
 }
 
 /// A page of learners, by id.
-pub async fn list(conn: &mut SqliteConnection, after: i64, limit: i64) -> Result<Vec<LearnerRow>, StorageError> {
+pub async fn list(conn: &mut AnyConnection, after: i64, limit: i64) -> Result<Vec<LearnerRow>, StorageError> {
     let rows = sqlx::query("SELECT * FROM learners WHERE id > $1 ORDER BY id LIMIT $2")
         .bind(after)
         .bind(limit)
@@ -85,7 +85,7 @@ pub async fn list(conn: &mut SqliteConnection, after: i64, limit: i64) -> Result
 }
 
 /// Counts one more exploratory episode; returns how many there were before.
-pub async fn count_exploration(conn: &mut SqliteConnection, id: i64) -> Result<i64, StorageError> {
+pub async fn count_exploration(conn: &mut AnyConnection, id: i64) -> Result<i64, StorageError> {
     let before: i64 = sqlx::query_scalar(
         "UPDATE learners SET explorations = explorations + 1 WHERE id = $1 RETURNING explorations - 1",
     )
@@ -96,7 +96,7 @@ pub async fn count_exploration(conn: &mut SqliteConnection, id: i64) -> Result<i
 }
 
 /// Sets the counters (a job that writes no version).
-pub async fn set_counters(conn: &mut SqliteConnection, id: i64, counters: &Counters) -> Result<(), StorageError> {
+pub async fn set_counters(conn: &mut AnyConnection, id: i64, counters: &Counters) -> Result<(), StorageError> {
     sqlx::query("UPDATE learners SET counters = $2 WHERE id = $1")
         .bind(id)
         .bind(to_json(counters))
@@ -108,7 +108,7 @@ pub async fn set_counters(conn: &mut SqliteConnection, id: i64, counters: &Count
 /// Moves the learner from version `base` to `version`, with its counters; false (and
 /// nothing written) if its version is no longer `base`: someone else moved it on.
 pub async fn advance_version(
-    conn: &mut SqliteConnection,
+    conn: &mut AnyConnection,
     id: i64,
     base: i64,
     version: i64,

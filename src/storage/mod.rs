@@ -1,37 +1,46 @@
 //! Persistence: learners, tasks, episodes, network versions, training targets, jobs and the
-//! progress history, in SQLite through sqlx.
+//! progress history, in SQLite (the embedded default) or PostgreSQL, through sqlx.
 //!
-//! The database is opened in WAL mode (readers never wait for the writer), with a busy
-//! timeout, foreign keys on and `synchronous = FULL`: the service promises that a reward it
-//! has answered is never lost, and under WAL, `NORMAL` can lose the last commits on power
-//! loss (not on a process crash). FULL costs one fsync per commit; the README's load
-//! figures (`cargo bench --bench service_load`) are measured with it.
+//! Both backends run the same queries through sqlx's `Any` driver: they are written in the
+//! SQL the two share (`$n` parameters, `ON CONFLICT` upserts, `RETURNING`, millisecond
+//! BIGINT timestamps, JSON in TEXT). What differs lives in [`dialect`]: how a write
+//! transaction begins and what it locks, and how a worker claims a job. Each backend has its
+//! own migrations folder (`migrations/sqlite`, `migrations/postgres`).
 //!
-//! Every transaction that reads and then writes starts with `BEGIN IMMEDIATE`
-//! ([`Database::write`]): a deferred transaction that read first cannot upgrade to a writer
-//! when another connection committed in between, and SQLite answers "database is locked"
-//! however long the busy timeout. Plain reads use the pool directly.
+//! SQLite is opened in WAL mode (readers never wait for the writer), with a busy timeout,
+//! foreign keys on and `synchronous = FULL`: the service promises that a reward it has
+//! answered is never lost, and under WAL, `NORMAL` can lose the last commits on power loss
+//! (not on a process crash). FULL costs one fsync per commit; the README's load figures
+//! (`cargo bench --bench service_load`) are measured with it. Every transaction that reads
+//! and then writes starts with `BEGIN IMMEDIATE` ([`Database::write`]): a deferred
+//! transaction that read first cannot upgrade to a writer when another connection committed
+//! in between. SQLite's one writer serialises them all.
 //!
-//! The queries are written in the SQL that SQLite and PostgreSQL share (`$n` parameters,
-//! `ON CONFLICT` upserts, `RETURNING`). A PostgreSQL backend would add its own migration,
-//! row locks in place of `BEGIN IMMEDIATE` (the job claim relies on SQLite's single writer),
-//! casts on the optional filters, and functions generic over the connection type; the
-//! schema and the queries themselves stay.
+//! PostgreSQL has no single writer, and several server processes may share one database.
+//! A read-then-write step therefore names what it must have to itself
+//! ([`Database::write_for`] with a [`Lock`]): the learner (a reward post that merges queued
+//! derivations, a job's final write, a chain claim) or the catalog (find-or-insert of a
+//! catalog task). The lock is a transaction-level advisory lock, released at commit or
+//! rollback, also when the process dies; the job claim takes its row with `FOR UPDATE SKIP
+//! LOCKED`. On SQLite the lock is the write transaction itself.
 
+pub mod dialect;
 pub mod episodes;
 pub mod jobs;
 pub mod learners;
 pub mod networks;
 pub mod tasks;
 
-use std::str::FromStr;
 use std::time::{Duration, SystemTime, UNIX_EPOCH};
 
-use sqlx::sqlite::{SqliteConnectOptions, SqliteJournalMode, SqlitePoolOptions, SqliteSynchronous};
-use sqlx::{Sqlite, SqlitePool, Transaction};
+use sqlx::any::{AnyPoolOptions, install_default_drivers};
+use sqlx::{Any, AnyPool, Transaction};
 
-/// A write transaction, begun with `BEGIN IMMEDIATE`.
-pub type WriteTx = Transaction<'static, Sqlite>;
+pub use dialect::{Backend, Lock};
+
+/// A write transaction: begun with `BEGIN IMMEDIATE` on SQLite, with its lock taken on
+/// PostgreSQL.
+pub type WriteTx = Transaction<'static, Any>;
 
 /// Why a storage operation failed.
 #[derive(Debug, thiserror::Error)]
@@ -42,6 +51,9 @@ pub enum StorageError {
     /// The migrations could not be applied.
     #[error("cannot migrate the database: {0}")]
     Migrate(#[from] sqlx::migrate::MigrateError),
+    /// The database address names no backend this release speaks.
+    #[error("{0}")]
+    Address(String),
     /// A stored JSON document does not parse (the database was edited by hand, or by a newer
     /// version of the service).
     #[error("stored {what} is malformed: {source}")]
@@ -65,42 +77,64 @@ pub enum StorageError {
 /// The service's database.
 #[derive(Debug, Clone)]
 pub struct Database {
-    pool: SqlitePool,
+    pool: AnyPool,
+    backend: Backend,
 }
 
 impl Database {
-    /// Opens (creating if missing) the database at `url` and applies the migrations.
-    ///
-    /// `url` is a `sqlite:` URL or a plain file path.
-    pub async fn open(url: &str) -> Result<Self, StorageError> {
-        let options = if url.starts_with("sqlite:") {
-            SqliteConnectOptions::from_str(url)?
-        } else {
-            SqliteConnectOptions::new().filename(url)
+    /// Opens the database at `address` and applies its backend's migrations: a
+    /// `postgres://` (or `postgresql://`) URL, or else a SQLite file (a plain path or a
+    /// `sqlite:` URL), created if missing.
+    pub async fn open(address: &str) -> Result<Self, StorageError> {
+        Self::open_with(address, 8).await
+    }
+
+    /// [`Database::open`] with at most `max_connections` connections (PostgreSQL counts
+    /// them per server: several processes share its `max_connections`).
+    pub async fn open_with(address: &str, max_connections: u32) -> Result<Self, StorageError> {
+        install_default_drivers();
+        let backend = Backend::of_address(address);
+        let url = match backend {
+            Backend::Sqlite => dialect::sqlite_url(address)?,
+            Backend::Postgres => address.to_owned(),
         };
-        let options = options
-            .create_if_missing(true)
-            .journal_mode(SqliteJournalMode::Wal)
-            .synchronous(SqliteSynchronous::Full)
-            .busy_timeout(Duration::from_secs(10))
-            .foreign_keys(true);
-        let pool = SqlitePoolOptions::new()
-            .max_connections(8)
+        let pool = AnyPoolOptions::new()
+            .max_connections(max_connections)
             .acquire_timeout(Duration::from_secs(30))
-            .connect_with(options)
+            .after_connect(move |conn, _| Box::pin(async move { dialect::configure(conn, backend).await }))
+            .connect(&url)
             .await?;
-        sqlx::migrate!("./migrations").run(&pool).await?;
-        Ok(Self { pool })
+        match backend {
+            Backend::Sqlite => sqlx::migrate!("./migrations/sqlite").run(&pool).await?,
+            Backend::Postgres => sqlx::migrate!("./migrations/postgres").run(&pool).await?,
+        }
+        Ok(Self { pool, backend })
+    }
+
+    /// Which backend this is.
+    pub fn backend(&self) -> Backend {
+        self.backend
     }
 
     /// The pool, for reads.
-    pub fn pool(&self) -> &SqlitePool {
+    pub fn pool(&self) -> &AnyPool {
         &self.pool
     }
 
-    /// Begins a read-then-write transaction with `BEGIN IMMEDIATE`.
+    /// Begins a transaction that reads and then writes, where nothing it reads can be
+    /// changed by another writer in a way that matters (each of its writes checks what it
+    /// relies on, as a lease or a version does): `BEGIN IMMEDIATE` on SQLite, `BEGIN` on
+    /// PostgreSQL.
     pub async fn write(&self) -> Result<WriteTx, StorageError> {
-        Ok(self.pool.begin_with("BEGIN IMMEDIATE").await?)
+        Ok(self.pool.begin_with(dialect::begin_statement(self.backend)).await?)
+    }
+
+    /// Begins a write transaction that has `lock` to itself until it ends, across every
+    /// process on this database.
+    pub async fn write_for(&self, lock: Lock) -> Result<WriteTx, StorageError> {
+        let mut tx = self.write().await?;
+        dialect::lock(&mut tx, self.backend, lock).await?;
+        Ok(tx)
     }
 
     /// Closes every connection.
@@ -123,4 +157,27 @@ pub(crate) fn to_json<T: serde::Serialize>(value: &T) -> String {
 /// Parses a TEXT column.
 pub(crate) fn from_json<T: serde::de::DeserializeOwned>(what: &'static str, text: &str) -> Result<T, StorageError> {
     serde_json::from_str(text).map_err(|source| StorageError::Corrupt { what, source })
+}
+
+/// A fresh database for a unit test: a SQLite file in `dir`, or, where
+/// `IMITATE_TEST_POSTGRES` names a PostgreSQL server (as in `scripts/test`), a new database
+/// on it.
+#[cfg(test)]
+pub(crate) async fn test_database(dir: &std::path::Path) -> Database {
+    use sqlx::Connection;
+    static NEXT: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let address = match std::env::var("IMITATE_TEST_POSTGRES").ok().filter(|url| !url.is_empty()) {
+        None => dir.join("test.db").display().to_string(),
+        Some(server) => {
+            install_default_drivers();
+            let n = NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+            let name = format!("imitate_unit_{}_{n}", std::process::id());
+            let mut admin = sqlx::AnyConnection::connect(&server).await.expect("the PostgreSQL server answers");
+            sqlx::raw_sql(&format!("CREATE DATABASE {name}")).execute(&mut admin).await.expect("CREATE DATABASE");
+            admin.close().await.expect("closed");
+            let (base, _) = server.rsplit_once('/').expect("the URL names a database");
+            format!("{base}/{name}")
+        }
+    };
+    Database::open(&address).await.expect("opens")
 }

@@ -2,8 +2,8 @@
 //! attempts, and the progress events that record how it got there.
 
 use serde::Serialize;
-use sqlx::sqlite::SqliteRow;
-use sqlx::{Row, SqliteConnection};
+use sqlx::any::AnyRow;
+use sqlx::{AnyConnection, Row};
 
 use super::{StorageError, from_json, now_ms, to_json};
 use crate::learning::derivation::PathPair;
@@ -26,7 +26,7 @@ pub struct NetworkVersionRow {
     pub created_at: i64,
 }
 
-fn version_row(row: &SqliteRow) -> Result<NetworkVersionRow, StorageError> {
+fn version_row(row: &AnyRow) -> Result<NetworkVersionRow, StorageError> {
     Ok(NetworkVersionRow {
         version: row.try_get("version")?,
         parent_version: row.try_get("parent_version")?,
@@ -38,7 +38,7 @@ fn version_row(row: &SqliteRow) -> Result<NetworkVersionRow, StorageError> {
 
 /// Stores a network version.
 pub async fn insert_version(
-    conn: &mut SqliteConnection,
+    conn: &mut AnyConnection,
     learner_id: i64,
     version: i64,
     parent_version: Option<i64>,
@@ -63,10 +63,7 @@ pub async fn insert_version(
 }
 
 /// A learner's versions, oldest first.
-pub async fn list_versions(
-    conn: &mut SqliteConnection,
-    learner_id: i64,
-) -> Result<Vec<NetworkVersionRow>, StorageError> {
+pub async fn list_versions(conn: &mut AnyConnection, learner_id: i64) -> Result<Vec<NetworkVersionRow>, StorageError> {
     let rows = sqlx::query(
         "SELECT version, parent_version, job_id, stats, created_at FROM network_versions
          WHERE learner_id = $1 ORDER BY version",
@@ -79,7 +76,7 @@ pub async fn list_versions(
 
 /// One version's metadata.
 pub async fn get_version(
-    conn: &mut SqliteConnection,
+    conn: &mut AnyConnection,
     learner_id: i64,
     version: i64,
 ) -> Result<Option<NetworkVersionRow>, StorageError> {
@@ -96,7 +93,7 @@ pub async fn get_version(
 
 /// One version's weights, as stored JSON (what export hands out).
 pub async fn weights_json(
-    conn: &mut SqliteConnection,
+    conn: &mut AnyConnection,
     learner_id: i64,
     version: i64,
 ) -> Result<Option<String>, StorageError> {
@@ -109,7 +106,7 @@ pub async fn weights_json(
 
 /// One version's network.
 pub async fn network(
-    conn: &mut SqliteConnection,
+    conn: &mut AnyConnection,
     learner_id: i64,
     version: i64,
 ) -> Result<Option<DistanceNetwork>, StorageError> {
@@ -122,23 +119,30 @@ pub async fn network(
     }
 }
 
-/// Every accepted target of a learner.
-pub async fn targets(conn: &mut SqliteConnection, learner_id: i64) -> Result<Vec<StoredTarget>, StorageError> {
-    let rows = sqlx::query("SELECT input_key, target FROM training_targets WHERE learner_id = $1 ORDER BY input_key")
+/// Every accepted target of a learner, by input key as bytes: the order a retraining fits
+/// them in, and so part of what makes it reproducible. Sorted here, not by the database,
+/// whose text order is its collation's (PostgreSQL's need not be SQLite's byte order).
+pub async fn targets(conn: &mut AnyConnection, learner_id: i64) -> Result<Vec<StoredTarget>, StorageError> {
+    let rows = sqlx::query("SELECT input_key, target FROM training_targets WHERE learner_id = $1")
         .bind(learner_id)
         .fetch_all(conn)
         .await?;
-    rows.iter()
-        .map(|r| {
-            let key: String = r.try_get("input_key")?;
+    let mut keyed = rows
+        .iter()
+        .map(|r| Ok((r.try_get::<String, _>("input_key")?, r.try_get::<f64, _>("target")?)))
+        .collect::<Result<Vec<_>, StorageError>>()?;
+    keyed.sort_unstable_by(|a, b| a.0.as_bytes().cmp(b.0.as_bytes()));
+    Ok(keyed
+        .into_iter()
+        .map(|(key, value)| {
             let active = key.split(',').filter(|s| !s.is_empty()).filter_map(|s| s.parse().ok()).collect();
-            Ok(StoredTarget { active, value: r.try_get("target")? })
+            StoredTarget { active, value }
         })
-        .collect()
+        .collect())
 }
 
 /// How many targets a learner has.
-pub async fn count_targets(conn: &mut SqliteConnection, learner_id: i64) -> Result<i64, StorageError> {
+pub async fn count_targets(conn: &mut AnyConnection, learner_id: i64) -> Result<i64, StorageError> {
     Ok(sqlx::query_scalar("SELECT COUNT(*) FROM training_targets WHERE learner_id = $1")
         .bind(learner_id)
         .fetch_one(conn)
@@ -147,7 +151,7 @@ pub async fn count_targets(conn: &mut SqliteConnection, learner_id: i64) -> Resu
 
 /// Adds or overwrites targets, accepted by `version`.
 pub async fn upsert_targets(
-    conn: &mut SqliteConnection,
+    conn: &mut AnyConnection,
     learner_id: i64,
     version: i64,
     targets: &[StoredTarget],
@@ -186,7 +190,7 @@ pub struct LearnedRow {
 }
 
 /// Every learned policy of a learner.
-pub async fn learned(conn: &mut SqliteConnection, learner_id: i64) -> Result<Vec<LearnedRow>, StorageError> {
+pub async fn learned(conn: &mut AnyConnection, learner_id: i64) -> Result<Vec<LearnedRow>, StorageError> {
     let rows = sqlx::query("SELECT * FROM learned_policies WHERE learner_id = $1 ORDER BY task_id")
         .bind(learner_id)
         .fetch_all(conn)
@@ -206,7 +210,7 @@ pub async fn learned(conn: &mut SqliteConnection, learner_id: i64) -> Result<Vec
 
 /// The reward of one task's learned policy, if it has one.
 pub async fn learned_reward(
-    conn: &mut SqliteConnection,
+    conn: &mut AnyConnection,
     learner_id: i64,
     task_id: i64,
 ) -> Result<Option<f64>, StorageError> {
@@ -222,43 +226,58 @@ pub async fn learned_reward(
 /// `lowered_from` (the best a trade gave up). False, and nothing changed, when the stored
 /// policy stays.
 pub async fn upsert_learned(
-    conn: &mut SqliteConnection,
+    conn: &mut AnyConnection,
     learner_id: i64,
     policy: &LearnedRow,
     lowered_from: Option<f64>,
 ) -> Result<bool, StorageError> {
-    // `reward = NULL` is never true, so without `lowered_from` only a rise replaces.
-    let done = sqlx::query(
-        "INSERT INTO learned_policies (learner_id, task_id, reward, actions, path, network_version)
+    // Without `lowered_from` only a rise replaces. Two statements rather than one binding an
+    // optional float: sqlx's `Any` driver sends a missing f64 to PostgreSQL as a float4, and
+    // a statement first prepared that way then refuses an f64 ("incorrect binary data
+    // format").
+    const UPSERT: &str = "INSERT INTO learned_policies (learner_id, task_id, reward, actions, path, network_version)
          VALUES ($1, $2, $3, $4, $5, $6)
          ON CONFLICT (learner_id, task_id) DO UPDATE SET reward = excluded.reward, actions = excluded.actions,
              path = excluded.path, network_version = excluded.network_version
-         WHERE excluded.reward >= learned_policies.reward OR learned_policies.reward = $7",
-    )
-    .bind(learner_id)
-    .bind(policy.task_id)
-    .bind(policy.reward)
-    .bind(to_json(&policy.actions))
-    .bind(to_json(&policy.path))
-    .bind(policy.network_version)
-    .bind(lowered_from)
-    .execute(conn)
-    .await?;
+         WHERE excluded.reward >= learned_policies.reward";
+    let lowering = lowered_from.map(|_| format!("{UPSERT} OR learned_policies.reward = $7"));
+    let query = sqlx::query(lowering.as_deref().unwrap_or(UPSERT))
+        .bind(learner_id)
+        .bind(policy.task_id)
+        .bind(policy.reward)
+        .bind(to_json(&policy.actions))
+        .bind(to_json(&policy.path))
+        .bind(policy.network_version);
+    let query = match lowered_from {
+        Some(from) => query.bind(from),
+        None => query,
+    };
+    let done = query.execute(conn).await?;
     Ok(done.rows_affected() == 1)
 }
 
 /// Every failed attempt of a learner.
-pub async fn failed_attempts(conn: &mut SqliteConnection, learner_id: i64) -> Result<Vec<FailedAttempt>, StorageError> {
+pub async fn failed_attempts(conn: &mut AnyConnection, learner_id: i64) -> Result<Vec<FailedAttempt>, StorageError> {
     let rows = sqlx::query("SELECT task_id, actions, network_version FROM failed_attempts WHERE learner_id = $1")
         .bind(learner_id)
         .fetch_all(conn)
         .await?;
-    rows.iter()
+    // In the order of the primary key as bytes, whatever the database's collation.
+    let mut keyed = rows
+        .iter()
         .map(|r| {
+            let actions: String = r.try_get("actions")?;
+            Ok((r.try_get::<i64, _>("task_id")?, actions, r.try_get::<i64, _>("network_version")?))
+        })
+        .collect::<Result<Vec<_>, StorageError>>()?;
+    keyed.sort_unstable_by(|a, b| (a.0, a.1.as_bytes(), a.2).cmp(&(b.0, b.1.as_bytes(), b.2)));
+    keyed
+        .into_iter()
+        .map(|(task_id, actions, version)| {
             Ok(FailedAttempt {
-                task_id: r.try_get::<i64, _>("task_id")?.to_string(),
-                actions: from_json("failed actions", r.try_get("actions")?)?,
-                version: r.try_get::<i64, _>("network_version")? as u64,
+                task_id: task_id.to_string(),
+                actions: from_json("failed actions", &actions)?,
+                version: version as u64,
             })
         })
         .collect()
@@ -266,7 +285,7 @@ pub async fn failed_attempts(conn: &mut SqliteConnection, learner_id: i64) -> Re
 
 /// Records a failed attempt (once).
 pub async fn insert_failed_attempt(
-    conn: &mut SqliteConnection,
+    conn: &mut AnyConnection,
     learner_id: i64,
     task_id: i64,
     actions: &[Action],
@@ -298,7 +317,7 @@ pub struct ProgressEvent {
 
 /// Records a progress event.
 pub async fn insert_event(
-    conn: &mut SqliteConnection,
+    conn: &mut AnyConnection,
     learner_id: i64,
     kind: &str,
     data: &serde_json::Value,
@@ -314,11 +333,7 @@ pub async fn insert_event(
 }
 
 /// The latest `limit` progress events of a learner, oldest first.
-pub async fn events(
-    conn: &mut SqliteConnection,
-    learner_id: i64,
-    limit: i64,
-) -> Result<Vec<ProgressEvent>, StorageError> {
+pub async fn events(conn: &mut AnyConnection, learner_id: i64, limit: i64) -> Result<Vec<ProgressEvent>, StorageError> {
     let rows = sqlx::query(
         "SELECT * FROM (SELECT * FROM progress_events WHERE learner_id = $1 ORDER BY id DESC LIMIT $2) latest ORDER BY id",
     )

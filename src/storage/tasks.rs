@@ -1,8 +1,8 @@
 //! The `tasks` table.
 
 use serde::Serialize;
-use sqlx::sqlite::SqliteRow;
-use sqlx::{Row, SqliteConnection};
+use sqlx::any::AnyRow;
+use sqlx::{AnyConnection, Row};
 
 use super::{StorageError, from_json, now_ms, to_json};
 use crate::task::Task;
@@ -32,7 +32,7 @@ impl TaskRow {
     }
 }
 
-fn row(row: &SqliteRow) -> Result<TaskRow, StorageError> {
+fn row(row: &AnyRow) -> Result<TaskRow, StorageError> {
     Ok(TaskRow {
         id: row.try_get("id")?,
         name: row.try_get("name")?,
@@ -43,11 +43,7 @@ fn row(row: &SqliteRow) -> Result<TaskRow, StorageError> {
 }
 
 /// Inserts a task.
-pub async fn insert(
-    conn: &mut SqliteConnection,
-    task: &Task,
-    catalog_id: Option<&str>,
-) -> Result<TaskRow, StorageError> {
+pub async fn insert(conn: &mut AnyConnection, task: &Task, catalog_id: Option<&str>) -> Result<TaskRow, StorageError> {
     let r = sqlx::query("INSERT INTO tasks (name, catalog_id, spec, created_at) VALUES ($1, $2, $3, $4) RETURNING *")
         .bind(&task.id)
         .bind(catalog_id)
@@ -59,13 +55,13 @@ pub async fn insert(
 }
 
 /// One task.
-pub async fn get(conn: &mut SqliteConnection, id: i64) -> Result<Option<TaskRow>, StorageError> {
+pub async fn get(conn: &mut AnyConnection, id: i64) -> Result<Option<TaskRow>, StorageError> {
     let r = sqlx::query("SELECT * FROM tasks WHERE id = $1").bind(id).fetch_optional(conn).await?;
     r.as_ref().map(row).transpose()
 }
 
 /// A page of tasks, by id.
-pub async fn list(conn: &mut SqliteConnection, after: i64, limit: i64) -> Result<Vec<TaskRow>, StorageError> {
+pub async fn list(conn: &mut AnyConnection, after: i64, limit: i64) -> Result<Vec<TaskRow>, StorageError> {
     let rows = sqlx::query("SELECT * FROM tasks WHERE id > $1 ORDER BY id LIMIT $2")
         .bind(after)
         .bind(limit)
@@ -75,7 +71,7 @@ pub async fn list(conn: &mut SqliteConnection, after: i64, limit: i64) -> Result
 }
 
 /// The first stored task made from a catalog instance.
-pub async fn find_catalog(conn: &mut SqliteConnection, catalog_id: &str) -> Result<Option<TaskRow>, StorageError> {
+pub async fn find_catalog(conn: &mut AnyConnection, catalog_id: &str) -> Result<Option<TaskRow>, StorageError> {
     let r = sqlx::query("SELECT * FROM tasks WHERE catalog_id = $1 ORDER BY id LIMIT 1")
         .bind(catalog_id)
         .fetch_optional(conn)

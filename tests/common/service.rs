@@ -1,6 +1,7 @@
 //! Starting the real service for tests: in-process on a random loopback port, or as the
-//! `imitate serve` binary (for restart and crash tests), always on a fresh SQLite file in a
-//! temp dir.
+//! `imitate serve` binary (for restart and crash tests), always on a fresh database: a
+//! SQLite file in a temp dir, or, where `IMITATE_TEST_POSTGRES` names a PostgreSQL server
+//! (`scripts/test` starts a throwaway one and runs the suite again), a new database on it.
 
 use std::io::{BufRead, BufReader};
 use std::path::{Path, PathBuf};
@@ -69,12 +70,36 @@ impl Client {
     }
 }
 
+/// The PostgreSQL server the tests run on instead of SQLite, if any: a URL of a database
+/// on it (any one, to connect to) as a user who may create databases.
+pub fn postgres_server() -> Option<String> {
+    std::env::var("IMITATE_TEST_POSTGRES").ok().filter(|url| !url.is_empty())
+}
+
+/// A fresh, empty database for one test: `dir/imitate.db`, or a new database on the
+/// PostgreSQL server of [`postgres_server`].
+pub fn fresh_database(dir: &Path) -> String {
+    let Some(server) = postgres_server() else { return dir.join("imitate.db").display().to_string() };
+    static NEXT: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let n = NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let name = format!("imitate_test_{}_{n}", std::process::id());
+    let created = Command::new("psql")
+        .args(["-X", "-q", "-v", "ON_ERROR_STOP=1", "-d", &server, "-c", &format!("CREATE DATABASE {name}")])
+        .status()
+        .expect("psql runs");
+    assert!(created.success(), "CREATE DATABASE {name} on {server}");
+    let (base, _) = server.rsplit_once('/').expect("the URL names a database");
+    format!("{base}/{name}")
+}
+
 /// A server running inside the test process.
 pub struct TestServer {
     /// A client with the token.
     pub client: Client,
-    /// The temp dir holding the database.
+    /// The temp dir holding the SQLite database, or nothing (PostgreSQL).
     pub dir: tempfile::TempDir,
+    /// The database address the server runs on.
+    pub db: String,
 }
 
 /// Starts the service in-process on 127.0.0.1:0 over a fresh database, with a token.
@@ -88,17 +113,18 @@ pub async fn spawn_with(workers: usize, adjust: impl FnOnce(&mut ServerConfig)) 
     let dir = tempfile::tempdir().expect("a temp dir");
     let mut config = ServerConfig {
         bind: "127.0.0.1:0".parse().expect("address"),
-        db: dir.path().join("imitate.db").display().to_string(),
+        db: fresh_database(dir.path()),
         token: Some(TOKEN.to_owned()),
         workers: WorkerConfig { workers, lease: Duration::from_secs(10), ..WorkerConfig::default() },
         ..ServerConfig::default()
     };
     adjust(&mut config);
     let token = config.token.clone();
+    let db = config.db.clone();
     let app = Application::build(config).await.expect("the server starts");
     let addr = app.local_addr().expect("bound");
     tokio::spawn(app.run_until(std::future::pending()));
-    TestServer { client: Client::new(format!("http://{addr}"), token.as_deref()), dir }
+    TestServer { client: Client::new(format!("http://{addr}"), token.as_deref()), dir, db }
 }
 
 impl TestServer {
@@ -122,7 +148,7 @@ pub struct ServerProcess {
 impl ServerProcess {
     /// Starts the binary on 127.0.0.1:0 over `db`, with the token in `dir/token`, and waits
     /// until it logs the address it listens on.
-    pub fn start(dir: &Path, db: &Path, extra: &[&str]) -> Self {
+    pub fn start(dir: &Path, db: impl AsRef<std::ffi::OsStr>, extra: &[&str]) -> Self {
         let token_file: PathBuf = dir.join("token");
         std::fs::write(&token_file, format!("{TOKEN}\n")).expect("token file");
         Self::start_with_token_file(&token_file, db, extra)
@@ -130,7 +156,7 @@ impl ServerProcess {
 
     /// Starts the binary as [`ServerProcess::start`] does, with the token in `token_file` as
     /// it is.
-    pub fn start_with_token_file(token_file: &Path, db: &Path, extra: &[&str]) -> Self {
+    pub fn start_with_token_file(token_file: &Path, db: impl AsRef<std::ffi::OsStr>, extra: &[&str]) -> Self {
         let mut child = Command::new(env!("CARGO_BIN_EXE_imitate"))
             .args(["serve", "--bind", "127.0.0.1:0", "--db"])
             .arg(db)
@@ -175,6 +201,11 @@ impl ServerProcess {
     /// A client with the token.
     pub fn client(&self) -> Client {
         Client::new(self.base.clone(), Some(TOKEN))
+    }
+
+    /// Its process id.
+    pub fn pid(&self) -> u32 {
+        self.child.id()
     }
 
     /// Kills it with SIGKILL: no shutdown at all.

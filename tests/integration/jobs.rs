@@ -1,11 +1,11 @@
-//! Jobs on a real SQLite file: a job that cannot succeed is retried after a backoff and then
+//! Jobs on a real database (SQLite, or PostgreSQL where the suite runs on it): a job that cannot succeed is retried after a backoff and then
 //! marked failed with its error, which the API shows; a job whose worker died (its lease ran
 //! out) is taken over without that counting as a failed attempt; a practice episode its
 //! dead worker left without a reward is finished by the worker that takes the job over.
 
 use std::time::Duration;
 
-use crate::common::service::{create_catalog_task, create_learner, simulate, spawn, wait_for};
+use crate::common::service::{create_catalog_task, create_learner, fresh_database, simulate, spawn, wait_for};
 use imitate::learning::LearningConfig;
 use imitate::storage::jobs::{self, JobKind, JobStatus};
 use imitate::storage::{Database, learners};
@@ -18,7 +18,7 @@ async fn a_failing_job_is_retried_then_marked_failed_with_its_error() {
     let c = &server.client;
     let learner = create_learner(c, json!({})).await;
     // A second connection to the same file, as a second service process would have.
-    let db = Database::open(&server.dir.path().join("imitate.db").display().to_string()).await.expect("opens");
+    let db = Database::open(&server.db).await.expect("opens");
     let mut tx = db.write().await.expect("tx");
     let job = jobs::enqueue(&mut tx, learner, JobKind::Derivation, None, &json!({ "episode_id": 4242 }), 2)
         .await
@@ -35,7 +35,7 @@ async fn a_failing_job_is_retried_then_marked_failed_with_its_error() {
 /// A fresh database file with one learner.
 async fn database_with_learner() -> (tempfile::TempDir, Database, i64) {
     let dir = tempfile::tempdir().expect("temp dir");
-    let db = Database::open(&dir.path().join("jobs.db").display().to_string()).await.expect("opens");
+    let db = Database::open(&fresh_database(dir.path())).await.expect("opens");
     let mut tx = db.write().await.expect("tx");
     let learner =
         learners::insert(&mut tx, "l", &AgentSpec::imitator(), &LearningConfig::default(), 1).await.expect("learner");
@@ -176,7 +176,7 @@ async fn a_practice_episode_left_without_its_reward_is_finished_by_the_takeover(
         .post_ok(&format!("/v1/learners/{learner}/episodes"), &json!({ "task_id": task, "mode": "exploit" }), 201)
         .await;
     let orphan_id = orphan["id"].as_i64().expect("id");
-    let db = Database::open(&server.dir.path().join("imitate.db").display().to_string()).await.expect("opens");
+    let db = Database::open(&server.db).await.expect("opens");
     let mut tx = db.write().await.expect("tx");
     let payload = json!({ "task_ids": [task], "episodes": 2, "seed": 1 });
     let practice = jobs::enqueue(&mut tx, learner, JobKind::Practice, None, &payload, 3).await.expect("queued");

@@ -6,8 +6,8 @@ use imitate::learning::LearningConfig;
 use imitate::storage::{Database, learners};
 use imitate::world::AgentSpec;
 
-const FIELDS_MIGRATION: &str = include_str!("../../migrations/0002_learning_config_fields.sql");
-const RETIRED_MIGRATION: &str = include_str!("../../migrations/0003_name_free_input.sql");
+const FIELDS_MIGRATION: &str = include_str!("../../migrations/sqlite/0002_learning_config_fields.sql");
+const RETIRED_MIGRATION: &str = include_str!("../../migrations/sqlite/0003_name_free_input.sql");
 
 #[tokio::test]
 async fn a_configuration_stored_before_an_option_existed_keeps_the_earlier_behaviour() {

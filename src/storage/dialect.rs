@@ -1,0 +1,141 @@
+//! Where SQLite and PostgreSQL differ, in one place: how a connection is set up, how a write
+//! transaction begins and what it locks, and the row lock of the job claim. Every other
+//! query of the storage layer is the same text on both.
+
+use std::path::Path;
+
+use sqlx::{AnyConnection, Executor};
+
+use super::StorageError;
+
+/// A database backend.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Backend {
+    /// An embedded SQLite file: one process, one writer at a time.
+    Sqlite,
+    /// A PostgreSQL server: any number of processes.
+    Postgres,
+}
+
+impl Backend {
+    /// The backend an address names: `postgres://` and `postgresql://` URLs are
+    /// PostgreSQL, everything else a SQLite file.
+    pub fn of_address(address: &str) -> Self {
+        if address.starts_with("postgres://") || address.starts_with("postgresql://") {
+            Backend::Postgres
+        } else {
+            Backend::Sqlite
+        }
+    }
+
+    /// The backend of an open connection.
+    pub fn of(conn: &AnyConnection) -> Self {
+        if conn.backend_name().eq_ignore_ascii_case("postgresql") { Backend::Postgres } else { Backend::Sqlite }
+    }
+
+    /// Its name, for logs and `/health`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Backend::Sqlite => "sqlite",
+            Backend::Postgres => "postgres",
+        }
+    }
+}
+
+/// What a PostgreSQL write transaction has to itself ([`super::Database::write_for`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Lock {
+    /// One learner: its episodes' rewards, its job queue, its network line.
+    Learner(i64),
+    /// The tasks made from catalog instances (found or inserted once).
+    Catalog,
+}
+
+impl Lock {
+    /// The advisory lock key: learners have positive ids, so the catalog takes a negative
+    /// key no learner can have.
+    fn key(self) -> i64 {
+        match self {
+            Lock::Learner(id) => id,
+            Lock::Catalog => -1,
+        }
+    }
+}
+
+/// The `sqlite:` URL of a database address (a path or a URL), for the `Any` driver, which
+/// takes URLs only: absolute, so that the URL parser cannot read a relative path's first
+/// component as a host, with `?`, `#`, `%` and spaces percent-encoded, and `mode=rwc`
+/// (create if missing).
+pub(crate) fn sqlite_url(address: &str) -> Result<String, StorageError> {
+    if address.starts_with("sqlite:") {
+        return Ok(address.to_owned());
+    }
+    let path = std::path::absolute(Path::new(address))
+        .map_err(|e| StorageError::Address(format!("cannot resolve the database path {address:?}: {e}")))?;
+    let text =
+        path.to_str().ok_or_else(|| StorageError::Address(format!("the database path {address:?} is not UTF-8")))?;
+    let mut encoded = String::with_capacity(text.len());
+    for c in text.chars() {
+        match c {
+            '%' => encoded.push_str("%25"),
+            '?' => encoded.push_str("%3F"),
+            '#' => encoded.push_str("%23"),
+            ' ' => encoded.push_str("%20"),
+            c => encoded.push(c),
+        }
+    }
+    Ok(format!("sqlite://{encoded}?mode=rwc"))
+}
+
+/// Sets up a new connection. SQLite: WAL, `synchronous = FULL` (see the module
+/// documentation of `storage`), a 10 s busy timeout and foreign keys, which sqlx's `Any`
+/// driver cannot be told through its URL. PostgreSQL: nothing beyond its defaults (READ
+/// COMMITTED, synchronous commit on).
+pub(crate) async fn configure(conn: &mut AnyConnection, backend: Backend) -> Result<(), sqlx::Error> {
+    if backend == Backend::Sqlite {
+        conn.execute(
+            "PRAGMA journal_mode = WAL; PRAGMA synchronous = FULL; PRAGMA busy_timeout = 10000; \
+             PRAGMA foreign_keys = ON;",
+        )
+        .await?;
+    }
+    Ok(())
+}
+
+/// How a write transaction begins.
+pub(crate) fn begin_statement(backend: Backend) -> &'static str {
+    match backend {
+        Backend::Sqlite => "BEGIN IMMEDIATE",
+        Backend::Postgres => "BEGIN",
+    }
+}
+
+/// Takes `lock` for the rest of the transaction. SQLite's `BEGIN IMMEDIATE` already holds
+/// the database's one write lock.
+pub(crate) async fn lock(conn: &mut AnyConnection, backend: Backend, lock: Lock) -> Result<(), StorageError> {
+    if backend == Backend::Postgres {
+        sqlx::query("SELECT pg_advisory_xact_lock($1)").bind(lock.key()).execute(conn).await?;
+    }
+    Ok(())
+}
+
+/// Takes `lock` if no other transaction holds it; false if one does. For the job claim,
+/// which already holds a row lock and must never wait while holding it.
+pub(crate) async fn try_lock(conn: &mut AnyConnection, lock: Lock) -> Result<bool, StorageError> {
+    if Backend::of(conn) == Backend::Sqlite {
+        return Ok(true);
+    }
+    let taken: bool =
+        sqlx::query_scalar("SELECT pg_try_advisory_xact_lock($1)").bind(lock.key()).fetch_one(conn).await?;
+    Ok(taken)
+}
+
+/// What the job claim's candidate query ends with: on PostgreSQL the candidate row is
+/// locked, and rows other claims hold are skipped, so that two processes never take the
+/// same job and neither waits for the other.
+pub(crate) fn claim_row_lock(conn: &AnyConnection) -> &'static str {
+    match Backend::of(conn) {
+        Backend::Sqlite => "",
+        Backend::Postgres => " FOR UPDATE OF j SKIP LOCKED",
+    }
+}
