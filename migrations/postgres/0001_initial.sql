@@ -13,7 +13,9 @@ CREATE TABLE learners (
     network_version BIGINT NOT NULL,
     counters TEXT NOT NULL,
     explorations BIGINT NOT NULL,
-    created_at BIGINT NOT NULL
+    created_at BIGINT NOT NULL,
+    episodes_handed_out BIGINT NOT NULL DEFAULT 0,
+    episodes_rewarded BIGINT NOT NULL DEFAULT 0
 );
 
 CREATE TABLE tasks (
@@ -57,6 +59,23 @@ CREATE TABLE episodes (
 CREATE INDEX episodes_by_learner ON episodes (learner_id, id);
 CREATE INDEX episodes_by_task ON episodes (learner_id, task_id);
 CREATE INDEX episodes_by_job ON episodes (job_id, id);
+
+-- Kept up to date with every episode and reward, so that no request scans the history.
+CREATE TABLE task_episodes (
+    learner_id BIGINT NOT NULL REFERENCES learners (id),
+    task_id BIGINT NOT NULL REFERENCES tasks (id),
+    episodes BIGINT NOT NULL,
+    last_episode_id BIGINT NOT NULL,
+    PRIMARY KEY (learner_id, task_id)
+);
+
+CREATE TABLE policy_rewards (
+    learner_id BIGINT NOT NULL REFERENCES learners (id),
+    task_id BIGINT NOT NULL REFERENCES tasks (id),
+    actions TEXT NOT NULL,
+    reward DOUBLE PRECISION NOT NULL,
+    PRIMARY KEY (learner_id, task_id, actions)
+);
 
 CREATE TABLE training_targets (
     learner_id BIGINT NOT NULL REFERENCES learners (id),

@@ -262,27 +262,16 @@ impl Service {
         learners::get(&mut conn, id).await?.ok_or_else(|| ServiceError::NotFound(format!("no learner {id}")))
     }
 
-    /// One learner as the API shows it: with p (practical experiences: rewarded episodes)
-    /// and the training steps (episodes handed out) counted from its episodes. Jobs write the
-    /// other counters; these two change with every request, so the row does not keep them.
+    /// One learner as the API shows it, with p (practical experiences: rewarded episodes)
+    /// and the training steps (episodes handed out) as storage counts them.
     pub async fn learner_view(&self, id: i64) -> Result<views::Learner, ServiceError> {
-        let mut row = self.learner(id).await?;
-        let mut conn = self.db().pool().acquire().await?;
-        let counts = crate::storage::episodes::counts(&mut conn, id).await?;
-        with_episode_counts(&mut row, counts);
-        Ok(row)
+        self.learner(id).await
     }
 
-    /// A page of learners, counted as [`Service::learner_view`] does (in one query).
+    /// A page of learners.
     pub async fn learners(&self, after: i64, limit: i64) -> Result<Vec<views::Learner>, ServiceError> {
         let mut conn = self.db().pool().acquire().await?;
-        let mut rows = learners::list(&mut conn, after, limit).await?;
-        let (first, last) = (rows.first().map_or(0, |r| r.id), rows.last().map_or(0, |r| r.id));
-        let counts = crate::storage::episodes::counts_by_learner(&mut conn, first, last).await?;
-        for row in &mut rows {
-            with_episode_counts(row, counts.get(&row.id).copied().unwrap_or((0, 0)));
-        }
-        Ok(rows)
+        Ok(learners::list(&mut conn, after, limit).await?)
     }
 
     /// Creates a task from the catalog or from the client's spec.
@@ -382,10 +371,4 @@ impl Service {
             cache.insert((learner_id, task_id), best);
         }
     }
-}
-
-/// Sets the two counters that come from the episodes: (handed out, rewarded).
-fn with_episode_counts(row: &mut learners::LearnerRow, (handed_out, rewarded): (i64, i64)) {
-    row.counters.steps = handed_out as u64;
-    row.counters.practical_experiences = rewarded as u64;
 }

@@ -93,7 +93,7 @@ impl Service {
     pub async fn progress(&self, learner_id: i64) -> Result<Progress, ServiceError> {
         let learner = self.learner(learner_id).await?;
         let mut conn = self.db().pool().acquire().await?;
-        let (n_episodes, rewarded) = episodes::counts(&mut conn, learner_id).await?;
+        let (n_episodes, rewarded) = (learner.counters.steps as i64, learner.counters.practical_experiences as i64);
         let learned = networks::learned(&mut conn, learner_id).await?;
         let mut tasks = Vec::new();
         for p in episodes::task_progress(&mut conn, learner_id).await? {
@@ -105,9 +105,7 @@ impl Service {
             tasks.push(TaskView { progress: p, name, best_reward, best_possible });
         }
         let sigma = learner.config.exploration(learner.explorations as u64).sigma;
-        let mut counters = learner.counters;
-        counters.practical_experiences = rewarded as u64;
-        counters.steps = n_episodes as u64;
+        let counters = learner.counters;
         Ok(Progress {
             learner_id,
             network_version: learner.network_version,

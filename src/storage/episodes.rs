@@ -121,9 +121,27 @@ pub async fn insert(conn: &mut AnyConnection, e: &NewEpisode) -> Result<EpisodeR
     .bind(e.nodes_expanded as i64)
     .bind(e.job_id)
     .bind(now_ms())
-    .fetch_one(conn)
+    .fetch_one(&mut *conn)
     .await?;
-    row(&r)
+    let episode = row(&r)?;
+    sqlx::query("UPDATE learners SET episodes_handed_out = episodes_handed_out + 1 WHERE id = $1")
+        .bind(e.learner_id)
+        .execute(&mut *conn)
+        .await?;
+    // Ids are handed out before commit, so on PostgreSQL two inserts may reach this row in
+    // either order: keep the larger.
+    sqlx::query(
+        "INSERT INTO task_episodes (learner_id, task_id, episodes, last_episode_id) VALUES ($1, $2, 1, $3)
+         ON CONFLICT (learner_id, task_id) DO UPDATE SET episodes = task_episodes.episodes + 1,
+             last_episode_id = CASE WHEN excluded.last_episode_id > task_episodes.last_episode_id
+                                    THEN excluded.last_episode_id ELSE task_episodes.last_episode_id END",
+    )
+    .bind(e.learner_id)
+    .bind(e.task_id)
+    .bind(episode.id)
+    .execute(&mut *conn)
+    .await?;
+    Ok(episode)
 }
 
 /// One episode.
@@ -168,15 +186,33 @@ pub async fn unrewarded_of_job(
     rows.iter().map(row).collect()
 }
 
-/// Records the reward of an episode that has none yet; false if it already had one.
+/// Records the reward of an episode that has none yet; false if it already had one. The
+/// learner's count and the policy's best reward move with it, in the same transaction.
 pub async fn set_reward(conn: &mut AnyConnection, id: i64, reward: f64) -> Result<bool, StorageError> {
-    let done = sqlx::query("UPDATE episodes SET reward = $2, rewarded_at = $3 WHERE id = $1 AND reward IS NULL")
-        .bind(id)
-        .bind(reward)
-        .bind(now_ms())
-        .execute(conn)
+    let done = sqlx::query(
+        "UPDATE episodes SET reward = $2, rewarded_at = $3 WHERE id = $1 AND reward IS NULL RETURNING learner_id",
+    )
+    .bind(id)
+    .bind(reward)
+    .bind(now_ms())
+    .fetch_optional(&mut *conn)
+    .await?;
+    let Some(done) = done else { return Ok(false) };
+    let learner_id: i64 = done.try_get("learner_id")?;
+    sqlx::query("UPDATE learners SET episodes_rewarded = episodes_rewarded + 1 WHERE id = $1")
+        .bind(learner_id)
+        .execute(&mut *conn)
         .await?;
-    Ok(done.rows_affected() == 1)
+    sqlx::query(
+        "INSERT INTO policy_rewards (learner_id, task_id, actions, reward)
+         SELECT learner_id, task_id, actions, reward FROM episodes WHERE id = $1
+         ON CONFLICT (learner_id, task_id, actions) DO UPDATE SET
+             reward = CASE WHEN excluded.reward > policy_rewards.reward THEN excluded.reward ELSE policy_rewards.reward END",
+    )
+    .bind(id)
+    .execute(&mut *conn)
+    .await?;
+    Ok(true)
 }
 
 /// The best known reward of one policy on one task, if it was ever rewarded.
@@ -186,28 +222,25 @@ pub async fn known_reward(
     task_id: i64,
     actions: &[Action],
 ) -> Result<Option<f64>, StorageError> {
-    let reward: Option<f64> = sqlx::query_scalar(
-        "SELECT MAX(reward) FROM episodes WHERE learner_id = $1 AND task_id = $2 AND actions = $3 AND reward IS NOT NULL",
-    )
-    .bind(learner_id)
-    .bind(task_id)
-    .bind(to_json(&actions))
-    .fetch_one(conn)
-    .await?;
+    let reward: Option<f64> =
+        sqlx::query_scalar("SELECT reward FROM policy_rewards WHERE learner_id = $1 AND task_id = $2 AND actions = $3")
+            .bind(learner_id)
+            .bind(task_id)
+            .bind(to_json(&actions))
+            .fetch_optional(conn)
+            .await?;
     Ok(reward)
 }
 
-/// Every rewarded policy of a learner (the best reward of each), for verification.
+/// Every rewarded policy of a learner (the best reward of each), for verification: as many
+/// as it has distinct rewarded policies, however many episodes they had.
 pub async fn known_rewards(conn: &mut AnyConnection, learner_id: i64) -> Result<Vec<KnownReward>, StorageError> {
-    let rows = sqlx::query(
-        "SELECT task_id, actions, MAX(reward) AS reward FROM episodes
-         WHERE learner_id = $1 AND reward IS NOT NULL GROUP BY task_id, actions",
-    )
-    .bind(learner_id)
-    .fetch_all(conn)
-    .await?;
-    // By task and actions as bytes: SQLite's group order, which PostgreSQL's hash grouping
-    // does not keep, and verification must see the same list on both.
+    let rows = sqlx::query("SELECT task_id, actions, reward FROM policy_rewards WHERE learner_id = $1")
+        .bind(learner_id)
+        .fetch_all(conn)
+        .await?;
+    // By task and actions as bytes (SQLite's key order), whatever the database's collation:
+    // verification must see the same list on both backends.
     let mut keyed = rows
         .iter()
         .map(|r| {
@@ -222,33 +255,6 @@ pub async fn known_rewards(conn: &mut AnyConnection, learner_id: i64) -> Result<
             Ok(KnownReward { task_id: task_id.to_string(), actions: from_json("episode actions", &actions)?, reward })
         })
         .collect()
-}
-
-/// Counts of a learner's episodes: (handed out, rewarded).
-pub async fn counts(conn: &mut AnyConnection, learner_id: i64) -> Result<(i64, i64), StorageError> {
-    let r = sqlx::query("SELECT COUNT(*) AS n, COUNT(reward) AS rewarded FROM episodes WHERE learner_id = $1")
-        .bind(learner_id)
-        .fetch_one(conn)
-        .await?;
-    Ok((r.try_get("n")?, r.try_get("rewarded")?))
-}
-
-/// [`counts`] of every learner with an id in `first..=last`, in one query; learners
-/// without episodes are absent.
-pub async fn counts_by_learner(
-    conn: &mut AnyConnection,
-    first: i64,
-    last: i64,
-) -> Result<std::collections::HashMap<i64, (i64, i64)>, StorageError> {
-    let rows = sqlx::query(
-        "SELECT learner_id, COUNT(*) AS n, COUNT(reward) AS rewarded FROM episodes
-         WHERE learner_id BETWEEN $1 AND $2 GROUP BY learner_id",
-    )
-    .bind(first)
-    .bind(last)
-    .fetch_all(conn)
-    .await?;
-    rows.iter().map(|r| Ok((r.try_get("learner_id")?, (r.try_get("n")?, r.try_get("rewarded")?)))).collect()
 }
 
 /// One rewarded episode in a learner's reward history.
@@ -314,15 +320,15 @@ pub struct TaskProgress {
     pub expected_reward_version: Option<i64>,
 }
 
-/// [`TaskProgress`] of every task a learner has had episodes of.
+/// [`TaskProgress`] of every task a learner has had episodes of: one row per task.
 pub async fn task_progress(conn: &mut AnyConnection, learner_id: i64) -> Result<Vec<TaskProgress>, StorageError> {
     let rows = sqlx::query(
-        "SELECT t.task_id, t.n, last.network_version AS version,
-                (SELECT MAX(e.reward) FROM episodes e WHERE e.learner_id = $1 AND e.task_id = t.task_id
-                    AND e.actions = last.greedy_actions AND e.reward IS NOT NULL) AS expected
-         FROM (SELECT task_id, COUNT(*) AS n, MAX(id) AS last_id FROM episodes WHERE learner_id = $1
-               GROUP BY task_id) t
-         JOIN episodes last ON last.id = t.last_id
+        "SELECT t.task_id, t.episodes AS n, last.network_version AS version, p.reward AS expected
+         FROM task_episodes t
+         JOIN episodes last ON last.id = t.last_episode_id
+         LEFT JOIN policy_rewards p ON p.learner_id = t.learner_id AND p.task_id = t.task_id
+             AND p.actions = last.greedy_actions
+         WHERE t.learner_id = $1
          ORDER BY t.task_id",
     )
     .bind(learner_id)
@@ -340,8 +346,14 @@ pub async fn task_progress(conn: &mut AnyConnection, learner_id: i64) -> Result<
         .collect()
 }
 
-/// How many episodes and rewards the whole service holds: (episodes, rewarded).
+/// How many episodes and rewards the whole service holds: (episodes, rewarded), from the
+/// learners' counts.
 pub async fn totals(conn: &mut AnyConnection) -> Result<(i64, i64), StorageError> {
-    let r = sqlx::query("SELECT COUNT(*) AS n, COUNT(reward) AS rewarded FROM episodes").fetch_one(conn).await?;
+    let r = sqlx::query(
+        "SELECT CAST(COALESCE(SUM(episodes_handed_out), 0) AS BIGINT) AS n,
+                CAST(COALESCE(SUM(episodes_rewarded), 0) AS BIGINT) AS rewarded FROM learners",
+    )
+    .fetch_one(conn)
+    .await?;
     Ok((r.try_get("n")?, r.try_get("rewarded")?))
 }

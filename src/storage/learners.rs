@@ -23,7 +23,8 @@ pub struct LearnerRow {
     pub seed: u64,
     /// The current network version.
     pub network_version: i64,
-    /// Table 4.1's counters.
+    /// Table 4.1's counters, with the training steps and practical experiences counted
+    /// from the episodes.
     pub counters: Counters,
     /// Exploratory episodes handed out so far.
     pub explorations: i64,
@@ -32,6 +33,12 @@ pub struct LearnerRow {
 }
 
 fn row(row: &AnyRow) -> Result<LearnerRow, StorageError> {
+    let mut counters: Counters = from_json("learner counters", row.try_get("counters")?)?;
+    // Training steps (episodes handed out) and p (rewarded episodes) change with every
+    // request: they are counted in their own columns as episodes and rewards are written,
+    // and the stored counters' copies are only what a job last wrote.
+    counters.steps = row.try_get::<i64, _>("episodes_handed_out")? as u64;
+    counters.practical_experiences = row.try_get::<i64, _>("episodes_rewarded")? as u64;
     Ok(LearnerRow {
         id: row.try_get("id")?,
         name: row.try_get("name")?,
@@ -39,7 +46,7 @@ fn row(row: &AnyRow) -> Result<LearnerRow, StorageError> {
         config: from_json("learner config", row.try_get("config")?)?,
         seed: row.try_get::<i64, _>("seed")? as u64,
         network_version: row.try_get("network_version")?,
-        counters: from_json("learner counters", row.try_get("counters")?)?,
+        counters,
         explorations: row.try_get("explorations")?,
         created_at: row.try_get("created_at")?,
     })

@@ -207,3 +207,72 @@ async fn a_practice_episode_left_without_its_reward_is_finished_by_the_takeover(
     }
     assert_eq!((done["attempts"].as_i64(), done["takeovers"].as_i64()), (Some(1), Some(1)), "{done}");
 }
+
+/// The counts every request reads instead of scanning the history (episodes of the learner
+/// and of each task, rewards, each policy's best reward) agree with the history they count,
+/// after a practice job and a trainer wrote it side by side.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn the_counts_kept_per_request_agree_with_the_history() {
+    let server = spawn(1).await;
+    let c = &server.client;
+    let learner = create_learner(c, json!({})).await;
+    let metal = create_catalog_task(c, "trash-metal").await;
+    let job = c
+        .post_ok(
+            &format!("/v1/learners/{learner}/practice"),
+            &json!({ "episodes": 40, "catalog_ids": ["trash-metal", "simple-05"] }),
+            202,
+        )
+        .await;
+    for _ in 0..30 {
+        let e = c.post_ok(&format!("/v1/learners/{learner}/episodes"), &json!({ "task_id": metal }), 201).await;
+        let reward = simulate("trash-metal", &e);
+        c.post_ok(&format!("/v1/episodes/{}/reward", e["id"]), &json!({ "reward": reward }), 200).await;
+    }
+    // One left without its reward.
+    c.post_ok(&format!("/v1/learners/{learner}/episodes"), &json!({ "task_id": metal }), 201).await;
+    wait_for(c, &format!("/v1/jobs/{}", job["id"]), Duration::from_secs(120), |j| j["status"] == "succeeded").await;
+
+    let db = Database::open(&server.db).await.expect("opens");
+    let mut conn = db.pool().acquire().await.expect("connection");
+    let counted: (i64, i64) = sqlx::query_as("SELECT COUNT(*), COUNT(reward) FROM episodes WHERE learner_id = $1")
+        .bind(learner)
+        .fetch_one(&mut *conn)
+        .await
+        .expect("count");
+    assert_eq!(counted, (71, 70));
+    let shown = c.get_ok(&format!("/v1/learners/{learner}/progress")).await;
+    assert_eq!((shown["episodes"].as_i64(), shown["practical_experiences"].as_i64()), (Some(71), Some(70)));
+    let kept: Vec<(i64, i64, i64)> = sqlx::query_as(
+        "SELECT task_id, episodes, last_episode_id FROM task_episodes WHERE learner_id = $1 ORDER BY task_id",
+    )
+    .bind(learner)
+    .fetch_all(&mut *conn)
+    .await
+    .expect("read");
+    let from_history: Vec<(i64, i64, i64)> = sqlx::query_as(
+        "SELECT task_id, COUNT(*), MAX(id) FROM episodes WHERE learner_id = $1 GROUP BY task_id ORDER BY task_id",
+    )
+    .bind(learner)
+    .fetch_all(&mut *conn)
+    .await
+    .expect("read");
+    assert_eq!(kept, from_history);
+    let best_kept: Vec<(i64, String, f64)> = sqlx::query_as(
+        "SELECT task_id, actions, reward FROM policy_rewards WHERE learner_id = $1 ORDER BY task_id, reward, actions",
+    )
+    .bind(learner)
+    .fetch_all(&mut *conn)
+    .await
+    .expect("read");
+    let best_from_history: Vec<(i64, String, f64)> = sqlx::query_as(
+        "SELECT task_id, actions, MAX(reward) AS best FROM episodes WHERE learner_id = $1 AND reward IS NOT NULL
+         GROUP BY task_id, actions ORDER BY task_id, best, actions",
+    )
+    .bind(learner)
+    .fetch_all(&mut *conn)
+    .await
+    .expect("read");
+    assert_eq!(best_kept, best_from_history);
+    assert!(best_kept.len() >= 2, "several policies were rewarded: {best_kept:?}");
+}

@@ -76,3 +76,54 @@ async fn a_network_of_the_name_tied_encoding_is_refused_with_its_version() {
     let read = networks::network(&mut conn, learner.id, 0).await;
     assert!(matches!(read, Err(StorageError::OtherEncoding { found: 1, expected: 2 })), "{read:?}");
 }
+
+/// A database written before the counts a request reads were kept (migration 0005): the
+/// migration fills them from the stored episodes, and the API then shows the same counts,
+/// expected rewards and progress as it counted from the history before.
+#[tokio::test]
+async fn the_history_counts_are_filled_from_the_episodes_stored_before_them() {
+    use sqlx::Connection;
+    let dir = tempfile::tempdir().expect("temp dir");
+    let earlier = dir.path().join("migrations");
+    std::fs::create_dir(&earlier).expect("dir");
+    for name in
+        ["0001_initial.sql", "0002_learning_config_fields.sql", "0003_name_free_input.sql", "0004_job_takeovers.sql"]
+    {
+        std::fs::copy(format!("{}/migrations/sqlite/{name}", env!("CARGO_MANIFEST_DIR")), earlier.join(name))
+            .expect("copy");
+    }
+    let path = dir.path().join("imitate.db");
+    let url = format!("sqlite://{}?mode=rwc", path.display());
+    let mut conn = sqlx::SqliteConnection::connect(&url).await.expect("connects");
+    sqlx::migrate::Migrator::new(earlier.as_path()).await.expect("migrations").run(&mut conn).await.expect("0001-0004");
+    let config = serde_json::to_string(&LearningConfig::default()).expect("json");
+    let agent = serde_json::to_string(&AgentSpec::imitator()).expect("json");
+    let counters = serde_json::to_string(&imitate::learning::Counters::default()).expect("json");
+    sqlx::raw_sql(&format!(
+        "INSERT INTO learners VALUES (1, 'l', '{agent}', '{config}', 1, 0, '{counters}', 0, 0);
+         INSERT INTO tasks VALUES (1, 'a', NULL, '{{}}', 0), (2, 'b', NULL, '{{}}', 0);
+         INSERT INTO episodes (id, learner_id, task_id, mode, network_version, sigma, search_seed, actions, path,
+                               greedy_actions, total_cost, nodes_expanded, reward, created_at) VALUES
+           (1, 1, 1, 'exploit', 0, 0, 0, '[{{\"Move\":0}}]', '[]', '[{{\"Move\":0}}]', 1, 1, 5.0, 0),
+           (2, 1, 1, 'explore', 0, 1, 0, '[\"Drop\"]', '[]', '[{{\"Move\":0}}]', 1, 1, 9.0, 0),
+           (3, 1, 1, 'exploit', 0, 0, 0, '[{{\"Move\":0}}]', '[]', '[{{\"Move\":0}}]', 1, 1, 7.0, 0),
+           (4, 1, 2, 'exploit', 0, 0, 0, '[{{\"Grab\":1}}]', '[]', '[{{\"Grab\":1}}]', 1, 1, NULL, 0);"
+    ))
+    .execute(&mut conn)
+    .await
+    .expect("a history");
+    conn.close().await.expect("closed");
+
+    let db = Database::open(path.to_str().expect("utf-8 path")).await.expect("0005 applies");
+    let mut conn = db.pool().acquire().await.expect("connection");
+    let learner = learners::get(&mut conn, 1).await.expect("read").expect("stored");
+    assert_eq!((learner.counters.steps, learner.counters.practical_experiences), (4, 3));
+    // The policies' rewards: the best of each, by task.
+    let known = imitate::storage::episodes::known_rewards(&mut conn, 1).await.expect("read");
+    let known: Vec<(String, f64)> = known.iter().map(|k| (k.task_id.clone(), k.reward)).collect();
+    assert_eq!(known, [("1".to_owned(), 9.0), ("1".to_owned(), 7.0)]);
+    let progress = imitate::storage::episodes::task_progress(&mut conn, 1).await.expect("read");
+    let progress: Vec<(i64, i64, Option<f64>)> =
+        progress.iter().map(|p| (p.task_id, p.episodes, p.expected_reward)).collect();
+    assert_eq!(progress, [(1, 3, Some(7.0)), (2, 1, None)], "R̄ of the latest greedy policy, per task");
+}

@@ -1,0 +1,214 @@
+//! Per-request cost against history, and throughput without background jobs, on the real
+//! `imitate serve` binary: on SQLite, and on PostgreSQL where `IMITATE_BENCH_POSTGRES`
+//! names a server (`scripts/postgres start DIR` prints such a URL).
+//!
+//! 1. One client on a new learner: p50 of creating an exploit episode and of posting its
+//!    reward (`HISTORY_SAMPLES` pairs, default 300).
+//! 2. The learner's history grown to `IMITATE_HISTORY_EPISODES` (default 100,000) stored,
+//!    rewarded episodes, written by SQL beside the server (as many as the API would write,
+//!    with the counts it keeps), then the same measurement again.
+//! 3. Throughput: 50 trainers for `IMITATE_THROUGHPUT_SECS` (default 10) each, creating
+//!    episodes (mode auto, as a trainer would) and posting their rewards, against servers with
+//!    `--workers 0` (no background job): one server on SQLite; 1, 2 and 3 servers on one
+//!    PostgreSQL database, the trainers spread over them.
+//!
+//! `cargo bench --bench history` (a plain binary; it prints its figures).
+
+#[path = "../tests/common/mod.rs"]
+#[allow(unused_imports, missing_docs)]
+mod common;
+
+use std::sync::Arc;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::time::{Duration, Instant};
+
+use common::load::quantile;
+use common::service::{Client, ServerProcess, create_catalog_task, create_learner, simulate};
+use imitate::storage::Database;
+use serde_json::json;
+
+fn env_number(name: &str, default: u64) -> u64 {
+    std::env::var(name).ok().and_then(|v| v.parse().ok()).unwrap_or(default)
+}
+
+/// A new PostgreSQL database on the server of `IMITATE_BENCH_POSTGRES`.
+fn new_postgres_database(server: &str, name: &str) -> String {
+    let created = std::process::Command::new("psql")
+        .args(["-X", "-q", "-d", server, "-c", &format!("DROP DATABASE IF EXISTS {name}"), "-c"])
+        .arg(format!("CREATE DATABASE {name}"))
+        .status()
+        .expect("psql runs");
+    assert!(created.success(), "CREATE DATABASE {name}");
+    let (base, _) = server.rsplit_once('/').expect("the URL names a database");
+    format!("{base}/{name}")
+}
+
+/// p50 of (create exploit episode, post its reward) over `samples` sequential pairs.
+async fn latencies(c: &Client, learner: i64, task: i64, samples: usize) -> (Duration, Duration) {
+    let (mut create, mut reward) = (Vec::new(), Vec::new());
+    for _ in 0..samples {
+        let started = Instant::now();
+        let e = c
+            .post_ok(&format!("/v1/learners/{learner}/episodes"), &json!({ "task_id": task, "mode": "exploit" }), 201)
+            .await;
+        create.push(started.elapsed());
+        let r = simulate("trash-metal", &e);
+        let started = Instant::now();
+        c.post_ok(&format!("/v1/episodes/{}/reward", e["id"]), &json!({ "reward": r }), 200).await;
+        reward.push(started.elapsed());
+    }
+    (quantile(&create, 0.5), quantile(&reward, 0.5))
+}
+
+/// Grows the learner's history to `total` episodes: copies of its latest rewarded episode,
+/// with the counts the service keeps moved as the API would move them.
+async fn grow_history(db: &str, learner: i64, task: i64, total: u64) {
+    let db = Database::open(db).await.expect("opens");
+    let mut tx = db.write().await.expect("tx");
+    let (have,): (i64,) = sqlx::query_as("SELECT episodes_handed_out FROM learners WHERE id = $1")
+        .bind(learner)
+        .fetch_one(&mut *tx)
+        .await
+        .expect("count");
+    let add = total.saturating_sub(have as u64) as i64;
+    sqlx::query(
+        "WITH RECURSIVE n(i) AS (SELECT 1 UNION ALL SELECT i + 1 FROM n WHERE i < $2)
+         INSERT INTO episodes (learner_id, task_id, mode, network_version, sigma, search_seed, actions, path,
+                               greedy_actions, total_cost, nodes_expanded, reward, rewarded_at, job_id, created_at)
+         SELECT e.learner_id, e.task_id, e.mode, e.network_version, e.sigma, e.search_seed, e.actions, e.path,
+                e.greedy_actions, e.total_cost, e.nodes_expanded, e.reward, e.rewarded_at, e.job_id, e.created_at
+         FROM n, (SELECT * FROM episodes WHERE learner_id = $1 AND reward IS NOT NULL ORDER BY id DESC LIMIT 1) e",
+    )
+    .bind(learner)
+    .bind(add)
+    .execute(&mut *tx)
+    .await
+    .expect("history");
+    sqlx::query(
+        "UPDATE learners SET episodes_handed_out = episodes_handed_out + $2, episodes_rewarded = episodes_rewarded + $2
+         WHERE id = $1",
+    )
+    .bind(learner)
+    .bind(add)
+    .execute(&mut *tx)
+    .await
+    .expect("counts");
+    sqlx::query(
+        "UPDATE task_episodes SET episodes = episodes + $3,
+             last_episode_id = (SELECT MAX(id) FROM episodes WHERE learner_id = $1 AND task_id = $2)
+         WHERE learner_id = $1 AND task_id = $2",
+    )
+    .bind(learner)
+    .bind(task)
+    .bind(add)
+    .execute(&mut *tx)
+    .await
+    .expect("task counts");
+    tx.commit().await.expect("commit");
+    db.close().await;
+}
+
+/// 50 trainers for `secs` seconds over `clients` (trainer n uses client n mod len): pairs
+/// completed per second, and 5xx answers.
+async fn throughput(clients: &[Client], learner: i64, task: i64, secs: u64) -> (f64, usize) {
+    let pairs = Arc::new(AtomicUsize::new(0));
+    let errors = Arc::new(AtomicUsize::new(0));
+    let deadline = Instant::now() + Duration::from_secs(secs);
+    let started = Instant::now();
+    let mut trainers = Vec::new();
+    for n in 0..50 {
+        let c = clients[n % clients.len()].clone();
+        let (pairs, errors) = (Arc::clone(&pairs), Arc::clone(&errors));
+        trainers.push(tokio::spawn(async move {
+            while Instant::now() < deadline {
+                let (status, e) =
+                    c.post(&format!("/v1/learners/{learner}/episodes"), &json!({ "task_id": task })).await;
+                if status != 201 {
+                    if status >= 500 {
+                        errors.fetch_add(1, Ordering::Relaxed);
+                    }
+                    continue;
+                }
+                let r = simulate("trash-metal", &e);
+                let (status, _) = c.post(&format!("/v1/episodes/{}/reward", e["id"]), &json!({ "reward": r })).await;
+                if status == 200 {
+                    pairs.fetch_add(1, Ordering::Relaxed);
+                } else if status >= 500 {
+                    errors.fetch_add(1, Ordering::Relaxed);
+                }
+            }
+        }));
+    }
+    for t in trainers {
+        t.await.expect("trainer");
+    }
+    (pairs.load(Ordering::Relaxed) as f64 / started.elapsed().as_secs_f64(), errors.load(Ordering::Relaxed))
+}
+
+async fn history_figures(backend: &str, dir: &std::path::Path, db: &str, samples: usize, total: u64) {
+    let server = ServerProcess::start(dir, db, &["--workers", "0"]);
+    let c = server.client();
+    let learner = create_learner(&c, json!({})).await;
+    let task = create_catalog_task(&c, "trash-metal").await;
+    let (create_new, reward_new) = latencies(&c, learner, task, samples).await;
+    let started = Instant::now();
+    grow_history(db, learner, task, total).await;
+    let grown = started.elapsed();
+    let (create_old, reward_old) = latencies(&c, learner, task, samples).await;
+    let ratio = |a: Duration, b: Duration| a.as_secs_f64() / b.as_secs_f64();
+    println!("{backend}: {samples} sequential exploit pairs, p50 (history grown to {total} in {grown:.1?})");
+    println!(
+        "  create exploit episode   new {create_new:>10.3?}   at {total} {create_old:>10.3?}   ratio {:.2}",
+        ratio(create_old, create_new)
+    );
+    println!(
+        "  post reward              new {reward_new:>10.3?}   at {total} {reward_old:>10.3?}   ratio {:.2}",
+        ratio(reward_old, reward_new)
+    );
+    server.terminate(Duration::from_secs(30));
+}
+
+fn main() {
+    let samples = env_number("HISTORY_SAMPLES", 300) as usize;
+    let total = env_number("IMITATE_HISTORY_EPISODES", 100_000);
+    let secs = env_number("IMITATE_THROUGHPUT_SECS", 10);
+    let postgres = std::env::var("IMITATE_BENCH_POSTGRES").ok().filter(|u| !u.is_empty());
+    let runtime = tokio::runtime::Builder::new_multi_thread().worker_threads(2).enable_all().build().expect("runtime");
+    runtime.block_on(async {
+        let dir = tempfile::tempdir().expect("temp dir");
+        let sqlite = dir.path().join("history.db").display().to_string();
+        history_figures("sqlite", dir.path(), &sqlite, samples, total).await;
+        if let Some(server) = &postgres {
+            let db = new_postgres_database(server, "imitate_bench_history");
+            history_figures("postgres", dir.path(), &db, samples, total).await;
+        }
+
+        println!("throughput: 50 trainers for {secs} s, episode (mode auto) + reward pairs, --workers 0");
+        let db = dir.path().join("throughput.db").display().to_string();
+        let server = ServerProcess::start(dir.path(), &db, &["--workers", "0"]);
+        let c = server.client();
+        let learner = create_learner(&c, json!({})).await;
+        let task = create_catalog_task(&c, "trash-metal").await;
+        let (rate, errors) = throughput(&[c], learner, task, secs).await;
+        println!("  sqlite, 1 process        {rate:>8.0} pairs/s   5xx {errors}");
+        server.terminate(Duration::from_secs(30));
+        if let Some(server) = &postgres {
+            for processes in 1..=3 {
+                let db = new_postgres_database(server, &format!("imitate_bench_throughput_{processes}"));
+                let servers: Vec<ServerProcess> =
+                    (0..processes).map(|_| ServerProcess::start(dir.path(), &db, &["--workers", "0"])).collect();
+                let clients: Vec<Client> = servers.iter().map(ServerProcess::client).collect();
+                let learner = create_learner(&clients[0], json!({})).await;
+                let task = create_catalog_task(&clients[0], "trash-metal").await;
+                let (rate, errors) = throughput(&clients, learner, task, secs).await;
+                println!(
+                    "  postgres, {processes} process{}   {rate:>8.0} pairs/s   5xx {errors}",
+                    if processes == 1 { " " } else { "es" }
+                );
+                for s in servers {
+                    s.terminate(Duration::from_secs(30));
+                }
+            }
+        }
+    });
+}
