@@ -366,3 +366,47 @@ async fn three_servers_on_one_postgres_database_survive_a_kill_9_during_retraini
         server.terminate(Duration::from_secs(30));
     }
 }
+
+/// `serve --workers 0` serves and runs no job; `imitate work` on the same database runs
+/// them without listening, and stops on SIGTERM.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_server_without_workers_leaves_its_jobs_to_imitate_work() {
+    use std::io::{BufRead, BufReader};
+    use std::process::{Command, Stdio};
+    let dir = tempfile::tempdir().expect("temp dir");
+    let db = fresh_database(dir.path());
+    let server = ServerProcess::start(dir.path(), &db, &["--workers", "0"]);
+    let c = server.client();
+    let learner = create_learner(&c, json!({})).await;
+    let job = c
+        .post_ok(
+            &format!("/v1/learners/{learner}/practice"),
+            &json!({ "episodes": 5, "catalog_ids": ["trash-metal"] }),
+            202,
+        )
+        .await;
+    let job_path = format!("/v1/jobs/{}", job["id"]);
+    tokio::time::sleep(Duration::from_secs(1)).await;
+    assert_eq!(c.get_ok(&job_path).await["status"], "queued", "nobody runs it yet");
+
+    let mut worker = Command::new(env!("CARGO_BIN_EXE_imitate"))
+        .args(["work", "--workers", "1", "--db"])
+        .arg(&db)
+        .env("RUST_LOG", "warn,imitate=info")
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("imitate work starts");
+    let stderr = worker.stderr.take().expect("stderr");
+    let lines = std::thread::spawn(move || BufReader::new(stderr).lines().map_while(Result::ok).collect::<Vec<_>>());
+    let done = wait_for(&c, &job_path, Duration::from_secs(60), |j| j["status"] == "succeeded").await;
+    assert!(done["lease_owner"].is_null(), "{done}");
+    let pid = worker.id().to_string();
+    assert!(Command::new("kill").args(["-TERM", &pid]).status().expect("kill runs").success());
+    let status = worker.wait().expect("exits");
+    let log = lines.join().expect("log");
+    assert!(status.success(), "imitate work exits 0 on SIGTERM: {log:#?}");
+    assert!(log.iter().any(|l| l.contains("working")), "{log:#?}");
+    assert!(log.iter().any(|l| l.contains("job started")), "the worker ran the job: {log:#?}");
+    server.terminate(Duration::from_secs(30));
+}

@@ -23,8 +23,9 @@ pub struct ServeArgs {
     db: String,
     /// Workers running derivation, retraining and practice jobs [default: the number of
     /// cores]; 0 serves requests only, leaving the jobs to other processes on the same
-    /// PostgreSQL database (`imitate work`, or other servers).
-    #[arg(long, env = "IMITATE_WORKERS")]
+    /// PostgreSQL database (`imitate work`, or other servers); at most 1024.
+    #[arg(long, env = "IMITATE_WORKERS",
+          value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(0..=MAX_WORKERS as u64))]
     workers: Option<usize>,
     /// A file holding, on one line, the bearer token every write must carry; it should be
     /// readable by its owner only.
@@ -131,9 +132,6 @@ const MAX_WORKERS: usize = 1024;
 fn worker_config(workers: Option<usize>, lease_secs: f64, grace_secs: f64) -> Result<WorkerConfig, CliError> {
     let mut config = WorkerConfig::default();
     if let Some(n) = workers {
-        if n > MAX_WORKERS {
-            return Err(format!("--workers must be at most {MAX_WORKERS}, not {n}").into());
-        }
         config.workers = n;
     }
     config.lease = seconds("lease-secs", lease_secs)?;
@@ -171,8 +169,9 @@ pub struct WorkArgs {
     /// works too, beside a server with `--workers 0` on the same machine).
     #[arg(long, env = "IMITATE_DB")]
     db: String,
-    /// Workers [default: the number of cores].
-    #[arg(long, env = "IMITATE_WORKERS")]
+    /// Workers, 1 to 1024 [default: the number of cores].
+    #[arg(long, env = "IMITATE_WORKERS",
+          value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=MAX_WORKERS as u64))]
     workers: Option<usize>,
     /// Seconds a job stays a worker's without renewal.
     #[arg(long, env = "IMITATE_LEASE_SECS", default_value_t = 30.0)]
@@ -185,9 +184,6 @@ pub struct WorkArgs {
 /// `imitate work`: workers without a listener, until Ctrl-C or SIGTERM.
 pub fn run_work(args: WorkArgs) -> Result<(), CliError> {
     let workers = worker_config(args.workers, args.lease_secs, args.grace_secs)?;
-    if workers.workers == 0 {
-        return Err("--workers must be at least 1 for `imitate work`".into());
-    }
     let runtime = tokio::runtime::Builder::new_multi_thread().enable_all().build()?;
     let worked = runtime.block_on(async {
         let process = WorkerProcess::start(&args.db, workers.clone(), Limits::default()).await?;

@@ -174,3 +174,17 @@ fn zero_threads_is_a_usage_error() {
     assert!(stderr.contains("--threads"), "{stderr}");
     assert!(out.stdout.is_empty(), "no experiment ran");
 }
+
+#[test]
+fn worker_counts_out_of_range_are_usage_errors() {
+    for args in [
+        &["serve", "--workers", "1025"][..],
+        &["work", "--db", "unused.db", "--workers", "0"][..],
+        &["work", "--db", "unused.db", "--workers", "5000"][..],
+    ] {
+        let out = imitate(args);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
+        assert!(stderr.contains("--workers"), "{stderr}");
+    }
+}
