@@ -5,6 +5,7 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
+use super::jobs::DerivationPayload;
 use super::{Service, ServiceError, views};
 use crate::learning::derivation::policy_path;
 use crate::learning::exploration::SampledDistance;
@@ -292,10 +293,15 @@ impl Service {
             EpisodeMode::Explore if (expected.is_some() || best.is_some()) && beats(expected) && beats(best) => {
                 // Derivations of one task that wait in the queue coalesce: only the best
                 // episode is worth deriving from, and the queue stays as long as the tasks.
-                let payload = serde_json::json!({ "episode_id": episode_id, "reward": reward });
+                let payload = DerivationPayload { episode_id, reward };
+                let payload = serde_json::to_value(payload).map_err(|e| ServiceError::Background(e.to_string()))?;
                 let subject = format!("task:{}", p.task_id);
                 job = match jobs::find_queued(&mut tx, p.learner_id, JobKind::Derivation, &subject).await? {
-                    Some(queued) if queued.payload["reward"].as_f64().is_some_and(|r| r >= reward) => Some(queued),
+                    Some(queued)
+                        if DerivationPayload::deserialize(&queued.payload).is_ok_and(|q| q.reward >= reward) =>
+                    {
+                        Some(queued)
+                    }
                     Some(queued) => jobs::replace_queued_payload(&mut tx, queued.id, &payload).await?,
                     None => None,
                 };

@@ -84,6 +84,102 @@ pub struct StartPractice {
     pub seed: Option<u64>,
 }
 
+/// A derivation job's input: the exploratory episode that beat the expected reward. Queued
+/// derivations of one task coalesce into the one with the best reward.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize)]
+pub(crate) struct DerivationPayload {
+    /// The episode to derive from.
+    pub episode_id: i64,
+    /// Its reward.
+    pub reward: f64,
+}
+
+/// A derivation job's result.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(tag = "outcome", rename_all = "snake_case")]
+enum DerivationResult {
+    /// The policy earns no more than the task's best.
+    NotBetter,
+    /// Learning it already failed at this network version.
+    KnownFailure,
+    /// No targets make A* choose it.
+    GaveUp,
+    /// The network already yields it: stored as the task's best.
+    AlreadyYielded,
+    /// Targets derived and handed to a retraining job.
+    Derived {
+        /// How many.
+        targets: usize,
+        /// The retraining job.
+        retraining_job_id: i64,
+    },
+}
+
+/// A retraining job's result.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(tag = "outcome", rename_all = "snake_case")]
+enum RetrainingResult {
+    /// Nothing to learn, or the network already yields the policy: no new version.
+    NothingToLearn {
+        /// Whether the job ran on a newer version than its derivation.
+        rebased: bool,
+    },
+    /// Retrained and verified: a new version.
+    Verified {
+        /// The version written.
+        network_version: i64,
+        /// Derivation rounds.
+        derivation_rounds: u64,
+        /// SCG updates.
+        epochs: u64,
+        /// Targets accepted.
+        new_targets: usize,
+        /// Whether the job ran on a newer version than its derivation.
+        rebased: bool,
+    },
+    /// Verification failed: remembered as a failed attempt at the base version.
+    NotVerified {
+        /// Derivation rounds.
+        derivation_rounds: u64,
+        /// SCG updates.
+        epochs: u64,
+        /// Whether the job ran on a newer version than its derivation.
+        rebased: bool,
+    },
+}
+
+/// How far a practice job got: written after every episode, read on resume.
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+struct PracticeProgress {
+    /// Episodes done.
+    done: u64,
+    /// Episodes asked for.
+    total: u64,
+    /// The sum of their rewards.
+    total_reward: f64,
+    /// The latest one.
+    last_episode_id: Option<i64>,
+    /// The derivation the latest reward queued, run before the next episode.
+    chain_job_id: Option<i64>,
+}
+
+/// A practice job's result.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+struct PracticeResult {
+    episodes: u64,
+    mean_reward: f64,
+}
+
+/// A job's typed document as the JSON stored in its row.
+fn document<T: Serialize>(value: &T) -> Result<Value, JobError> {
+    serde_json::to_value(value).map_err(|e| JobError::Failed(format!("cannot write a job document: {e}")))
+}
+
+/// A job's stored JSON as its typed document.
+fn parse<T: serde::de::DeserializeOwned>(what: &str, value: &Value) -> Result<T, JobError> {
+    T::deserialize(value).map_err(|e| JobError::Failed(format!("malformed {what}: {e}")))
+}
+
 /// A practice job's input.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 struct PracticePayload {
@@ -242,9 +338,7 @@ async fn write_learned(tx: &mut WriteTx, learner: &Learner, learner_id: i64, ver
 }
 
 async fn derivation(ctx: &JobContext) -> Result<(), JobError> {
-    let episode_id = ctx.job.payload["episode_id"]
-        .as_i64()
-        .ok_or_else(|| JobError::Failed("payload lacks episode_id".to_owned()))?;
+    let DerivationPayload { episode_id, .. } = parse("derivation payload", &ctx.job.payload)?;
     let loaded = load(&ctx.service, ctx.job.learner_id, episode_id).await?;
     let (memory, parts) = (loaded.memory.clone(), learner_parts(&loaded));
     let (task, reward, path) = (loaded.task.learning_task(), loaded.reward, loaded.path.clone());
@@ -268,24 +362,30 @@ async fn derivation(ctx: &JobContext) -> Result<(), JobError> {
     let version = loaded.learner.network_version;
     let mut tx = ctx.service.db().write_for(Lock::Learner(loaded.learner.id)).await?;
     let result = match outcome {
-        Derivation::NotBetter => json!({ "outcome": "not_better" }),
-        Derivation::KnownFailure => json!({ "outcome": "known_failure" }),
-        Derivation::GaveUp => json!({ "outcome": "gave_up" }),
+        Derivation::NotBetter => DerivationResult::NotBetter,
+        Derivation::KnownFailure => DerivationResult::KnownFailure,
+        Derivation::GaveUp => DerivationResult::GaveUp,
         Derivation::AlreadyYielded => {
             write_learned(&mut tx, &learner, loaded.learner.id, version).await?;
-            json!({ "outcome": "already_yielded" })
+            DerivationResult::AlreadyYielded
         }
         Derivation::Derived { run, targets } => {
             let payload =
                 RetrainingPayload { episode_id, derivation_job_id: ctx.job.id, base_version: version, run, targets };
-            let n = payload.targets.len();
-            let payload = serde_json::to_value(&payload).map_err(|e| JobError::Failed(e.to_string()))?;
-            let retraining =
-                jobs::enqueue(&mut tx, loaded.learner.id, JobKind::Retraining, ctx.job.subject.as_deref(), &payload, 3)
-                    .await?;
-            json!({ "outcome": "derived", "targets": n, "retraining_job_id": retraining.id })
+            let targets = payload.targets.len();
+            let retraining = jobs::enqueue(
+                &mut tx,
+                loaded.learner.id,
+                JobKind::Retraining,
+                ctx.job.subject.as_deref(),
+                &document(&payload)?,
+                3,
+            )
+            .await?;
+            DerivationResult::Derived { targets, retraining_job_id: retraining.id }
         }
     };
+    let result = document(&result)?;
     learners::set_counters(&mut tx, loaded.learner.id, &learner.counters()).await?;
     let event = json!({ "job_id": ctx.job.id, "episode_id": episode_id, "task_id": loaded.task.id,
                         "reward": reward, "result": result });
@@ -338,7 +438,7 @@ async fn retraining(ctx: &JobContext) -> Result<(), JobError> {
         // Nothing to learn, or the network already yields it: no new version.
         None | Some(Retrained { verified: true, retrained: false, .. }) => {
             write_learned(&mut tx, &learner, id, base_version).await?;
-            json!({ "outcome": "nothing_to_learn", "rebased": rebase })
+            RetrainingResult::NothingToLearn { rebased: rebase }
         }
         Some(o) if o.verified => {
             let version = base_version + 1;
@@ -360,16 +460,25 @@ async fn retraining(ctx: &JobContext) -> Result<(), JobError> {
             .await?;
             networks::upsert_targets(&mut tx, id, version, &new_targets).await?;
             write_learned(&mut tx, &learner, id, version).await?;
-            json!({ "outcome": "verified", "network_version": version, "derivation_rounds": o.rounds,
-                    "epochs": o.updates, "new_targets": new_targets.len(), "rebased": rebase })
+            RetrainingResult::Verified {
+                network_version: version,
+                derivation_rounds: o.rounds,
+                epochs: o.updates,
+                new_targets: new_targets.len(),
+                rebased: rebase,
+            }
         }
         Some(o) => {
             let actions = crate::learning::derivation::path_actions(&loaded.path);
             networks::insert_failed_attempt(&mut tx, id, loaded.task.id, &actions, base_version).await?;
-            json!({ "outcome": "not_verified", "derivation_rounds": o.rounds, "epochs": o.updates, "rebased": rebase })
+            RetrainingResult::NotVerified { derivation_rounds: o.rounds, epochs: o.updates, rebased: rebase }
         }
     };
-    let version = result["network_version"].as_i64().unwrap_or(base_version);
+    let version = match result {
+        RetrainingResult::Verified { network_version, .. } => network_version,
+        _ => base_version,
+    };
+    let result = document(&result)?;
     if !learners::advance_version(&mut tx, id, base_version, version, &learner.counters()).await? {
         // Another job moved the learner on while this one computed (only possible if a lease
         // ran out): nothing of this job's is written; the retry rebases on the new version.
@@ -400,9 +509,11 @@ async fn practice(ctx: &JobContext) -> Result<(), JobError> {
     }
     let service = &ctx.service;
     let learner = service.learner(ctx.job.learner_id).await?;
-    let start = ctx.job.progress.as_ref().and_then(|p| p["done"].as_u64()).unwrap_or(0);
-    let mut total_reward = ctx.job.progress.as_ref().and_then(|p| p["total_reward"].as_f64()).unwrap_or(0.0);
-    if let Some(chain) = ctx.job.progress.as_ref().and_then(|p| p["chain_job_id"].as_i64()) {
+    let resumed: PracticeProgress =
+        ctx.job.progress.as_ref().map(|p| parse("practice progress", p)).transpose()?.unwrap_or_default();
+    let start = resumed.done;
+    let mut total_reward = resumed.total_reward;
+    if let Some(chain) = resumed.chain_job_id {
         // Interrupted while its last reward's derivation ran: that comes first.
         follow_chain(ctx, chain).await?;
     }
@@ -428,8 +539,13 @@ async fn practice(ctx: &JobContext) -> Result<(), JobError> {
         let outcome = service.post_reward(episode.id, PostReward { reward }).await?;
         let chain = outcome.job.map(|job| job.id);
         total_reward += reward;
-        let progress = json!({ "done": i + 1, "total": payload.episodes, "total_reward": total_reward,
-                               "last_episode_id": episode.id, "chain_job_id": chain });
+        let progress = document(&PracticeProgress {
+            done: i + 1,
+            total: payload.episodes,
+            total_reward,
+            last_episode_id: Some(episode.id),
+            chain_job_id: chain,
+        })?;
         // The progress write checks the lease (the worker renews it): a worker that lost it
         // plans no further episode. (A crash between an episode's reward and this write runs
         // that episode again on resume: practice episodes are at least once; each reward is
@@ -453,7 +569,7 @@ async fn practice(ctx: &JobContext) -> Result<(), JobError> {
     }
     let tx = service.db().write().await?;
     let mean = if payload.episodes > 0 { total_reward / payload.episodes as f64 } else { 0.0 };
-    let result = json!({ "episodes": payload.episodes, "mean_reward": mean });
+    let result = document(&PracticeResult { episodes: payload.episodes, mean_reward: mean })?;
     ctx.succeed(tx, &result).await
 }
 

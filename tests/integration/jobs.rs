@@ -20,9 +20,10 @@ async fn a_failing_job_is_retried_then_marked_failed_with_its_error() {
     // A second connection to the same file, as a second service process would have.
     let db = Database::open(&server.db).await.expect("opens");
     let mut tx = db.write().await.expect("tx");
-    let job = jobs::enqueue(&mut tx, learner, JobKind::Derivation, None, &json!({ "episode_id": 4242 }), 2)
-        .await
-        .expect("queued");
+    let job =
+        jobs::enqueue(&mut tx, learner, JobKind::Derivation, None, &json!({ "episode_id": 4242, "reward": 1.0 }), 2)
+            .await
+            .expect("queued");
     tx.commit().await.expect("commit");
     let failed =
         wait_for(c, &format!("/v1/jobs/{}", job.id), Duration::from_secs(30), |j| j["status"] == "failed").await;
