@@ -3,7 +3,7 @@
 //! names a server (`scripts/postgres start DIR` prints such a URL).
 //!
 //! 1. One client on a new learner: p50 of creating an exploit episode and of posting its
-//!    reward (`HISTORY_SAMPLES` pairs, default 300).
+//!    reward (`HISTORY_SAMPLES` pairs, default 300, after 30 not counted).
 //! 2. The learner's history grown to `IMITATE_HISTORY_EPISODES` (default 100,000) stored,
 //!    rewarded episodes, written by SQL beside the server (as many as the API would write,
 //!    with the counts it keeps), then the same measurement again.
@@ -150,6 +150,8 @@ async fn history_figures(backend: &str, dir: &std::path::Path, db: &str, samples
     let c = server.client();
     let learner = create_learner(&c, json!({})).await;
     let task = create_catalog_task(&c, "trash-metal").await;
+    // Warm-up (connections, statement caches, the network cache), not counted.
+    latencies(&c, learner, task, 30).await;
     let (create_new, reward_new) = latencies(&c, learner, task, samples).await;
     let started = Instant::now();
     grow_history(db, learner, task, total).await;

@@ -19,11 +19,9 @@ use super::extract::{ApiJson, ApiPath, ApiQuery};
 use super::{ApiError, AppState};
 use crate::service::episodes::{CreateEpisode, PostReward, RewardOutcome};
 use crate::service::jobs::StartPractice;
-use crate::service::progress::{JobCounts, Progress};
+use crate::service::progress::Progress;
 use crate::service::{CreateLearner, CreateTask, views};
-use crate::storage::jobs::{JobRow, JobStatus};
-use crate::storage::networks::NetworkVersionRow;
-use crate::storage::{StorageError, episodes, jobs, networks};
+use crate::storage::jobs::JobStatus;
 use crate::task::{Task, TaskSummary};
 
 /// One route: method, path (axum syntax), and whether it needs the write token.
@@ -141,14 +139,9 @@ async fn healthz(State(state): State<AppState>) -> Json<Value> {
 
 async fn metrics(State(state): State<AppState>) -> Result<Response, ApiError> {
     let started = Instant::now();
-    let mut conn = state.service().db().pool().acquire().await.map_err(StorageError::from).map_err(internal)?;
-    let learner_count: i64 = sqlx::query_scalar("SELECT COUNT(*) FROM learners")
-        .fetch_one(&mut *conn)
-        .await
-        .map_err(|e| internal(StorageError::from(e)))?;
-    let (n_episodes, rewarded) = episodes::totals(&mut conn).await.map_err(internal)?;
-    let job_counts = JobCounts::from_counts(&jobs::counts(&mut conn, None).await.map_err(internal)?);
-    drop(conn);
+    let totals = state.service().stored_totals().await?;
+    let (learner_count, n_episodes, rewarded, job_counts) =
+        (totals.learners, totals.episodes, totals.rewarded, totals.jobs);
     let mut out = String::new();
     let mut metric = |name: &str, kind: &str, help: &str, lines: &[(String, f64)]| {
         out.push_str(&format!("# HELP {name} {help}\n# TYPE {name} {kind}\n"));
@@ -189,10 +182,6 @@ async fn metrics(State(state): State<AppState>) -> Result<Response, ApiError> {
         .headers_mut()
         .insert(header::CONTENT_TYPE, HeaderValue::from_static("text/plain; version=0.0.4; charset=utf-8"));
     Ok(response)
-}
-
-fn internal(error: StorageError) -> ApiError {
-    ApiError::Internal(error.to_string())
 }
 
 async fn list_catalog(State(state): State<AppState>) -> Json<Vec<TaskSummary<'static>>> {
@@ -257,42 +246,29 @@ async fn start_practice(
     _: WriteAccess,
     ApiPath(id): ApiPath<i64>,
     ApiJson(request): ApiJson<StartPractice>,
-) -> Result<(StatusCode, Json<JobRow>), ApiError> {
+) -> Result<(StatusCode, Json<views::Job>), ApiError> {
     Ok((StatusCode::ACCEPTED, Json(state.service().start_practice(id, request).await?)))
 }
 
 async fn list_networks(
     State(state): State<AppState>,
     ApiPath(id): ApiPath<i64>,
-) -> Result<Json<Vec<NetworkVersionRow>>, ApiError> {
-    state.service().learner(id).await?;
-    let mut conn = state.service().db().pool().acquire().await.map_err(|e| internal(e.into()))?;
-    Ok(Json(networks::list_versions(&mut conn, id).await.map_err(internal)?))
+) -> Result<Json<Vec<views::NetworkVersion>>, ApiError> {
+    Ok(Json(state.service().network_versions(id).await?))
 }
 
 async fn get_network(
     State(state): State<AppState>,
     ApiPath((id, version)): ApiPath<(i64, i64)>,
-) -> Result<Json<NetworkVersionRow>, ApiError> {
-    state.service().learner(id).await?;
-    let mut conn = state.service().db().pool().acquire().await.map_err(|e| internal(e.into()))?;
-    networks::get_version(&mut conn, id, version)
-        .await
-        .map_err(internal)?
-        .map(Json)
-        .ok_or_else(|| ApiError::NotFound(format!("learner {id} has no network version {version}")))
+) -> Result<Json<views::NetworkVersion>, ApiError> {
+    Ok(Json(state.service().network_version(id, version).await?))
 }
 
 async fn export_network(
     State(state): State<AppState>,
     ApiPath((id, version)): ApiPath<(i64, i64)>,
 ) -> Result<Response, ApiError> {
-    state.service().learner(id).await?;
-    let mut conn = state.service().db().pool().acquire().await.map_err(|e| internal(e.into()))?;
-    let weights = networks::weights_json(&mut conn, id, version)
-        .await
-        .map_err(internal)?
-        .ok_or_else(|| ApiError::NotFound(format!("learner {id} has no network version {version}")))?;
+    let weights = state.service().network_file(id, version).await?;
     let disposition = format!("attachment; filename=\"learner-{id}-network-{version}.json\"");
     let mut response = Response::new(Body::from(weights));
     let headers = response.headers_mut();
@@ -356,12 +332,12 @@ struct JobQuery {
 async fn list_jobs(
     State(state): State<AppState>,
     ApiQuery(q): ApiQuery<JobQuery>,
-) -> Result<Json<Vec<JobRow>>, ApiError> {
+) -> Result<Json<Vec<views::Job>>, ApiError> {
     let (after, limit) = Page { after: q.after, limit: q.limit }.checked()?;
     Ok(Json(state.service().jobs(q.learner_id, q.status, after, limit).await?))
 }
 
-async fn get_job(State(state): State<AppState>, ApiPath(id): ApiPath<i64>) -> Result<Json<JobRow>, ApiError> {
+async fn get_job(State(state): State<AppState>, ApiPath(id): ApiPath<i64>) -> Result<Json<views::Job>, ApiError> {
     Ok(Json(state.service().job(id).await?))
 }
 

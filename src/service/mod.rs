@@ -331,6 +331,41 @@ impl Service {
         Ok(tasks::list(&mut conn, after, limit).await?.into_iter().map(views::Task::from).collect())
     }
 
+    /// A learner's network versions, oldest first.
+    pub async fn network_versions(&self, learner_id: i64) -> Result<Vec<views::NetworkVersion>, ServiceError> {
+        self.learner(learner_id).await?;
+        let mut conn = self.db().pool().acquire().await?;
+        Ok(networks::list_versions(&mut conn, learner_id).await?)
+    }
+
+    /// One network version of a learner, without its weights.
+    pub async fn network_version(&self, learner_id: i64, version: i64) -> Result<views::NetworkVersion, ServiceError> {
+        self.learner(learner_id).await?;
+        let mut conn = self.db().pool().acquire().await?;
+        networks::get_version(&mut conn, learner_id, version)
+            .await?
+            .ok_or_else(|| ServiceError::NotFound(format!("learner {learner_id} has no network version {version}")))
+    }
+
+    /// A network version's file (`imitate net` reads it), as stored.
+    pub async fn network_file(&self, learner_id: i64, version: i64) -> Result<String, ServiceError> {
+        self.learner(learner_id).await?;
+        let mut conn = self.db().pool().acquire().await?;
+        networks::weights_json(&mut conn, learner_id, version)
+            .await?
+            .ok_or_else(|| ServiceError::NotFound(format!("learner {learner_id} has no network version {version}")))
+    }
+
+    /// What the service holds, for `/metrics`: from counts kept as rows are written, so a
+    /// scrape costs the same however long the history.
+    pub async fn stored_totals(&self) -> Result<views::StoredTotals, ServiceError> {
+        let mut conn = self.db().pool().acquire().await?;
+        let learners = learners::count(&mut conn).await?;
+        let (episodes, rewarded) = crate::storage::episodes::totals(&mut conn).await?;
+        let jobs = progress::JobCounts::from_counts(&crate::storage::jobs::counts(&mut conn, None).await?);
+        Ok(views::StoredTotals { learners, episodes, rewarded, jobs })
+    }
+
     /// The network of a learner's version, from the cache when it is the latest asked for.
     pub(crate) async fn network(&self, learner_id: i64, version: i64) -> Result<Arc<DistanceNetwork>, ServiceError> {
         if let Ok(cache) = self.inner.networks.lock() {

@@ -10,6 +10,26 @@ use crate::world::NamedAction;
 /// counters, explorations, creation time).
 pub use crate::storage::learners::LearnerRow as Learner;
 
+/// A job: its stored row is its view (kind, status, payload, result, error, progress,
+/// attempts, takeovers, lease, times).
+pub use crate::storage::jobs::JobRow as Job;
+
+/// A network version without its weights: its stored row is its view.
+pub use crate::storage::networks::NetworkVersionRow as NetworkVersion;
+
+/// What `/metrics` reports from storage.
+#[derive(Debug, Clone, Copy)]
+pub struct StoredTotals {
+    /// Learners stored.
+    pub learners: i64,
+    /// Episodes handed out.
+    pub episodes: i64,
+    /// Episodes whose reward was accepted.
+    pub rewarded: i64,
+    /// Jobs by status.
+    pub jobs: crate::service::progress::JobCounts,
+}
+
 /// A task.
 #[derive(Debug, Clone, Serialize)]
 pub struct Task {

@@ -91,6 +91,11 @@ pub async fn list(conn: &mut AnyConnection, after: i64, limit: i64) -> Result<Ve
     rows.iter().map(row).collect()
 }
 
+/// How many learners there are.
+pub async fn count(conn: &mut AnyConnection) -> Result<i64, StorageError> {
+    Ok(sqlx::query_scalar("SELECT COUNT(*) FROM learners").fetch_one(conn).await?)
+}
+
 /// Counts one more exploratory episode; returns how many there were before.
 pub async fn count_exploration(conn: &mut AnyConnection, id: i64) -> Result<i64, StorageError> {
     let before: i64 = sqlx::query_scalar(
