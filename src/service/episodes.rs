@@ -15,7 +15,7 @@ use crate::storage::episodes::{self, EpisodeMode, NewEpisode};
 use crate::storage::jobs::{self, JobKind, JobRow};
 use crate::storage::learners::LearnerRow;
 use crate::storage::tasks::TaskRow;
-use crate::storage::{Lock, learners, networks, tasks};
+use crate::storage::{Backend, Lock, learners, networks, tasks};
 
 /// How to plan an episode.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -235,17 +235,24 @@ impl Service {
         }
         // The learner's lock (PostgreSQL): two rewards of one learner, posted to two
         // processes at once, would each find no queued derivation of the task and queue one.
-        let learner_id = {
-            let mut conn = self.db().pool().acquire().await?;
-            episodes::learner_of(&mut conn, episode_id)
-                .await?
-                .ok_or_else(|| ServiceError::NotFound(format!("no episode {episode_id}")))?
+        // SQLite's write transaction is that lock already, without a read first.
+        let mut tx = match self.db().backend() {
+            Backend::Sqlite => self.db().write().await?,
+            Backend::Postgres => {
+                let learner_id = {
+                    let mut conn = self.db().pool().acquire().await?;
+                    episodes::learner_of(&mut conn, episode_id)
+                        .await?
+                        .ok_or_else(|| ServiceError::NotFound(format!("no episode {episode_id}")))?
+                };
+                self.db().write_for(Lock::Learner(learner_id)).await?
+            }
         };
-        let mut tx = self.db().write_for(Lock::Learner(learner_id)).await?;
         let row = episodes::get(&mut tx, episode_id)
             .await?
             .ok_or_else(|| ServiceError::NotFound(format!("no episode {episode_id}")))?;
-        let task = tasks::get(&mut tx, row.planned.task_id)
+        let task = self
+            .task_on(&mut tx, row.planned.task_id)
             .await?
             .ok_or_else(|| ServiceError::NotFound(format!("episode {episode_id}'s task is gone")))?;
         if let Some(accepted) = row.reward {

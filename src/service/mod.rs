@@ -10,6 +10,7 @@
 //! * [`ranges`]: the range of every numeric setting a client gives.
 //! * [`views`]: the JSON shapes the API returns.
 
+mod cache;
 pub mod episodes;
 pub mod jobs;
 pub mod progress;
@@ -17,10 +18,11 @@ pub mod ranges;
 pub mod views;
 pub mod worker;
 
-use std::collections::HashMap;
-use std::sync::{Arc, Mutex};
+use std::sync::Arc;
 
 use serde::Deserialize;
+
+use cache::BoundedCache;
 
 use crate::learning::{LearningConfig, LearningError};
 use crate::network::DistanceNetwork;
@@ -159,14 +161,23 @@ pub struct Service {
     inner: Arc<Inner>,
 }
 
+/// Learners whose latest network a process keeps (each is one network, up to a few MB).
+const NETWORK_CACHE: usize = 256;
+/// (learner, task) pairs whose exhaustive best reward a process keeps.
+const BEST_REWARD_CACHE: usize = 65_536;
+/// Stored tasks a process keeps parsed.
+const TASK_CACHE: usize = 4096;
+
 struct Inner {
     db: Database,
     catalog: &'static Catalog,
     limits: Limits,
     /// The latest network of each learner that was asked for: (version, network).
-    networks: Mutex<HashMap<i64, (i64, Arc<DistanceNetwork>)>>,
+    networks: BoundedCache<i64, (i64, Arc<DistanceNetwork>)>,
     /// The best reward of (learner, task): the capability check is an exhaustive search.
-    best_rewards: Mutex<HashMap<(i64, i64), Option<f64>>>,
+    best_rewards: BoundedCache<(i64, i64), Option<f64>>,
+    /// Stored tasks, which never change once stored.
+    tasks: BoundedCache<i64, Arc<tasks::TaskRow>>,
     /// Wakes idle workers when a job is queued.
     job_queued: tokio::sync::Notify,
 }
@@ -179,8 +190,9 @@ impl Service {
                 db,
                 catalog: Catalog::builtin(),
                 limits,
-                networks: Mutex::new(HashMap::new()),
-                best_rewards: Mutex::new(HashMap::new()),
+                networks: BoundedCache::new(NETWORK_CACHE),
+                best_rewards: BoundedCache::new(BEST_REWARD_CACHE),
+                tasks: BoundedCache::new(TASK_CACHE),
                 job_queued: tokio::sync::Notify::new(),
             }),
         }
@@ -321,8 +333,29 @@ impl Service {
 
     /// One task.
     pub async fn task(&self, id: i64) -> Result<tasks::TaskRow, ServiceError> {
+        if let Some(task) = self.inner.tasks.get(&id) {
+            return Ok((*task).clone());
+        }
         let mut conn = self.db().pool().acquire().await?;
-        tasks::get(&mut conn, id).await?.ok_or_else(|| ServiceError::NotFound(format!("no task {id}")))
+        self.task_on(&mut conn, id).await?.ok_or_else(|| ServiceError::NotFound(format!("no task {id}")))
+    }
+
+    /// A stored task, from the cache or read on `conn` (inside a transaction that holds a
+    /// connection already: taking a second one from the pool could wait for ever when every
+    /// connection is held by a transaction waiting for the writer).
+    pub(crate) async fn task_on(
+        &self,
+        conn: &mut sqlx::AnyConnection,
+        id: i64,
+    ) -> Result<Option<tasks::TaskRow>, ServiceError> {
+        if let Some(task) = self.inner.tasks.get(&id) {
+            return Ok(Some((*task).clone()));
+        }
+        let task = tasks::get(conn, id).await?;
+        if let Some(task) = &task {
+            self.inner.tasks.insert(id, Arc::new(task.clone()));
+        }
+        Ok(task)
     }
 
     /// A page of tasks.
@@ -368,11 +401,9 @@ impl Service {
 
     /// The network of a learner's version, from the cache when it is the latest asked for.
     pub(crate) async fn network(&self, learner_id: i64, version: i64) -> Result<Arc<DistanceNetwork>, ServiceError> {
-        if let Ok(cache) = self.inner.networks.lock() {
-            if let Some((v, network)) = cache.get(&learner_id) {
-                if *v == version {
-                    return Ok(Arc::clone(network));
-                }
+        if let Some((v, network)) = self.inner.networks.get(&learner_id) {
+            if v == version {
+                return Ok(network);
             }
         }
         let mut conn = self.db().pool().acquire().await?;
@@ -388,22 +419,15 @@ impl Service {
         }
         .ok_or_else(|| ServiceError::NotFound(format!("learner {learner_id} has no network version {version}")))?;
         let network = Arc::new(network);
-        if let Ok(mut cache) = self.inner.networks.lock() {
-            let newer = cache.get(&learner_id).is_some_and(|(v, _)| *v > version);
-            if !newer {
-                cache.insert(learner_id, (version, Arc::clone(&network)));
-            }
-        }
+        self.inner.networks.insert_unless(learner_id, (version, Arc::clone(&network)), |(v, _)| *v > version);
         Ok(network)
     }
 
     pub(crate) fn cached_best_reward(&self, learner_id: i64, task_id: i64) -> Option<Option<f64>> {
-        self.inner.best_rewards.lock().ok().and_then(|c| c.get(&(learner_id, task_id)).copied())
+        self.inner.best_rewards.get(&(learner_id, task_id))
     }
 
     pub(crate) fn cache_best_reward(&self, learner_id: i64, task_id: i64, best: Option<f64>) {
-        if let Ok(mut cache) = self.inner.best_rewards.lock() {
-            cache.insert((learner_id, task_id), best);
-        }
+        self.inner.best_rewards.insert((learner_id, task_id), best);
     }
 }
