@@ -23,24 +23,12 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::{Duration, Instant};
 
 use common::load::quantile;
-use common::service::{Client, ServerProcess, create_catalog_task, create_learner, simulate};
+use common::service::{Client, ServerProcess, create_catalog_task, create_learner, new_postgres_database, simulate};
 use imitate::storage::Database;
 use serde_json::json;
 
 fn env_number(name: &str, default: u64) -> u64 {
     std::env::var(name).ok().and_then(|v| v.parse().ok()).unwrap_or(default)
-}
-
-/// A new PostgreSQL database on the server of `IMITATE_BENCH_POSTGRES`.
-fn new_postgres_database(server: &str, name: &str) -> String {
-    let created = std::process::Command::new("psql")
-        .args(["-X", "-q", "-d", server, "-c", &format!("DROP DATABASE IF EXISTS {name}"), "-c"])
-        .arg(format!("CREATE DATABASE {name}"))
-        .status()
-        .expect("psql runs");
-    assert!(created.success(), "CREATE DATABASE {name}");
-    let (base, _) = server.rsplit_once('/').expect("the URL names a database");
-    format!("{base}/{name}")
 }
 
 /// p50 of (create exploit episode, post its reward) over `samples` sequential pairs.

@@ -12,20 +12,8 @@
 mod common;
 
 use common::load::{self, quantile};
-use common::service::{ServerProcess, create_catalog_task, create_learner};
+use common::service::{ServerProcess, create_catalog_task, create_learner, new_postgres_database};
 use serde_json::json;
-
-/// A new, empty PostgreSQL database on the server of `IMITATE_BENCH_POSTGRES`.
-fn new_postgres_database(server: &str, name: &str) -> String {
-    let created = std::process::Command::new("psql")
-        .args(["-X", "-q", "-d", server, "-c", &format!("DROP DATABASE IF EXISTS {name}"), "-c"])
-        .arg(format!("CREATE DATABASE {name}"))
-        .status()
-        .expect("psql runs");
-    assert!(created.success(), "CREATE DATABASE {name}");
-    let (base, _) = server.rsplit_once('/').expect("the URL names a database");
-    format!("{base}/{name}")
-}
 
 async fn run_on(backend: &str, dir: &std::path::Path, db: &str, rounds: usize) {
     let server = ServerProcess::start(dir, db, &["--workers", "2"]);

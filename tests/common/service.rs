@@ -82,9 +82,16 @@ pub fn fresh_database(dir: &Path) -> String {
     let Some(server) = postgres_server() else { return dir.join("imitate.db").display().to_string() };
     static NEXT: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
     let n = NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-    let name = format!("imitate_test_{}_{n}", std::process::id());
+    new_postgres_database(&server, &format!("imitate_test_{}_{n}", std::process::id()))
+}
+
+/// Creates database `name` on the PostgreSQL server of `server` (a URL of any database on
+/// it), dropping one of that name first, and returns its URL.
+pub fn new_postgres_database(server: &str, name: &str) -> String {
     let created = Command::new("psql")
-        .args(["-X", "-q", "-v", "ON_ERROR_STOP=1", "-d", &server, "-c", &format!("CREATE DATABASE {name}")])
+        .args(["-X", "-q", "-v", "ON_ERROR_STOP=1", "-d", server])
+        .args(["-c", &format!("DROP DATABASE IF EXISTS {name}"), "-c", &format!("CREATE DATABASE {name}")])
+        .env("PGOPTIONS", "-c client_min_messages=warning")
         .status()
         .expect("psql runs");
     assert!(created.success(), "CREATE DATABASE {name} on {server}");
