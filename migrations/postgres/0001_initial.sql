@@ -123,6 +123,8 @@ CREATE TABLE jobs (
     finished_at BIGINT,
     takeovers BIGINT NOT NULL DEFAULT 0,
     max_takeovers BIGINT NOT NULL DEFAULT 10,
+    -- Takeovers since the job last wrote progress: max_takeovers limits these.
+    stalled_takeovers BIGINT NOT NULL DEFAULT 0,
     -- A running job has a lease; no other has one.
     CHECK ((status = 'running') = (lease_owner IS NOT NULL AND lease_until IS NOT NULL))
 );

@@ -5,7 +5,8 @@
 //! unexpired lease, so a stale worker whose lease ran out (whether or not the job was taken
 //! over yet) cannot overwrite anyone's work. A job whose lease ran out (its worker died) is
 //! taken over by the next claim; takeovers are counted apart from attempts, which count the
-//! job's own failures, and have their own, higher limit ([`MAX_TAKEOVERS`]). Derivation and
+//! job's own failures, and have their own, higher limit ([`MAX_TAKEOVERS`]) on those in a
+//! row without progress. Derivation and
 //! retraining jobs of one learner run one at a time, so its network versions form a line;
 //! practice jobs only plan episodes and post rewards, so they run beside them.
 
@@ -105,9 +106,12 @@ pub struct JobRow {
     pub max_attempts: i64,
     /// How often the job was taken over from a worker whose lease ran out.
     pub takeovers: i64,
-    /// Takeovers allowed: after this many, the next worker whose lease runs out on it
-    /// fails the job.
+    /// Takeovers in a row without progress allowed: after this many, the next worker
+    /// whose lease runs out on it fails the job.
     pub max_takeovers: i64,
+    /// Takeovers since the job last wrote progress.
+    #[serde(skip)]
+    pub stalled_takeovers: i64,
     /// Not to be claimed before (ms since the epoch): the retry backoff.
     pub run_after: i64,
     /// The worker holding the lease.
@@ -139,6 +143,7 @@ fn row(r: &AnyRow) -> Result<JobRow, StorageError> {
         max_attempts: r.try_get("max_attempts")?,
         takeovers: r.try_get("takeovers")?,
         max_takeovers: r.try_get("max_takeovers")?,
+        stalled_takeovers: r.try_get("stalled_takeovers")?,
         run_after: r.try_get("run_after")?,
         lease_owner: r.try_get("lease_owner")?,
         lease_until: r.try_get("lease_until")?,
@@ -153,9 +158,11 @@ fn row(r: &AnyRow) -> Result<JobRow, StorageError> {
 const LEARNING_JOB_RUNS: &str = "SELECT 1 FROM jobs o WHERE o.learner_id = j.learner_id AND o.id <> j.id
     AND o.kind <> 'practice' AND o.status = 'running' AND o.lease_until >= $1";
 
-/// How many takeovers a job allows: more than its attempts (3 for every job the service
-/// queues), since a takeover means its worker died, not that it failed. A worker that dies
-/// on the same job this often is more likely its victim than a bystander.
+/// How many takeovers in a row without progress a job allows: more than its attempts (3 for
+/// every job the service queues), since a takeover means its worker died, not that it
+/// failed. Workers that die on the same job this often before it moves on are more likely
+/// its victims than bystanders; a job that writes progress in between (a long practice) is
+/// never given up for its workers' deaths alone.
 pub const MAX_TAKEOVERS: i64 = 10;
 
 /// Queues a job; `subject` names what it is about (e.g. `task:12`), `max_attempts` how often
@@ -286,11 +293,11 @@ pub async fn claim(conn: &mut AnyConnection, worker: &str, lease_ms: i64) -> Res
         }
         let taken_over = candidate.status == JobStatus::Running;
         let given_up = if taken_over {
-            (candidate.takeovers >= candidate.max_takeovers).then(|| {
+            (candidate.stalled_takeovers >= candidate.max_takeovers).then(|| {
                 let mut error = format!(
-                    "gave up: {} workers lost their lease on it (crashed, killed, or cut off from the database); \
-                     the job may be what brings them down",
-                    candidate.takeovers + 1
+                    "gave up: {} workers in a row lost their lease on it before it made progress (crashed, killed, \
+                     or cut off from the database); the job may be what brings them down",
+                    candidate.stalled_takeovers + 1
                 );
                 if let Some(last) = &candidate.error {
                     error.push_str(&format!("; its last error: {last}"));
@@ -332,6 +339,7 @@ pub async fn claim(conn: &mut AnyConnection, worker: &str, lease_ms: i64) -> Res
             "UPDATE jobs SET status = 'running', lease_owner = $2, lease_until = $3,
                  attempts = attempts + CASE WHEN $5 THEN 0 ELSE 1 END,
                  takeovers = takeovers + CASE WHEN $5 THEN 1 ELSE 0 END,
+                 stalled_takeovers = stalled_takeovers + CASE WHEN $5 THEN 1 ELSE 0 END,
                  started_at = COALESCE(started_at, $4) WHERE id = $1 RETURNING *",
         )
         .bind(candidate.id)
@@ -363,10 +371,11 @@ pub async fn claim_queued(
         "UPDATE jobs SET status = 'running', lease_owner = $2, lease_until = $3,
              attempts = attempts + CASE WHEN status = 'running' THEN 0 ELSE 1 END,
              takeovers = takeovers + CASE WHEN status = 'running' THEN 1 ELSE 0 END,
+             stalled_takeovers = stalled_takeovers + CASE WHEN status = 'running' THEN 1 ELSE 0 END,
              started_at = COALESCE(started_at, $4)
          WHERE id = $1
            AND ((status = 'queued' AND run_after <= $4 AND attempts < max_attempts)
-                OR (status = 'running' AND lease_until < $4 AND takeovers < max_takeovers))
+                OR (status = 'running' AND lease_until < $4 AND stalled_takeovers < max_takeovers))
            AND NOT EXISTS (
                SELECT 1 FROM jobs o WHERE o.learner_id = jobs.learner_id AND o.id <> jobs.id
                    AND o.kind <> 'practice' AND o.status = 'running' AND o.lease_until >= $4)
@@ -396,7 +405,8 @@ pub async fn renew(conn: &mut AnyConnection, id: i64, worker: &str, lease_ms: i6
     Ok(done.rows_affected() == 1)
 }
 
-/// Records how far a job got; false if the worker no longer owns it.
+/// Records how far a job got, which also ends a run of takeovers without progress; false if
+/// the worker no longer owns it.
 pub async fn set_progress(
     conn: &mut AnyConnection,
     id: i64,
@@ -404,7 +414,8 @@ pub async fn set_progress(
     progress: &serde_json::Value,
 ) -> Result<bool, StorageError> {
     let done = sqlx::query(
-        "UPDATE jobs SET progress = $3 WHERE id = $1 AND lease_owner = $2 AND status = 'running' AND lease_until >= $4",
+        "UPDATE jobs SET progress = $3, stalled_takeovers = 0
+         WHERE id = $1 AND lease_owner = $2 AND status = 'running' AND lease_until >= $4",
     )
     .bind(id)
     .bind(worker)
@@ -557,6 +568,32 @@ mod tests {
         assert!(succeed(&mut conn, r.id, "A", &json!({})).await.expect("write"));
         let third = claim(&mut conn, "C", 60_000).await.expect("claim").expect("a job");
         assert_eq!(third.id, d1.id);
+        conn.commit().await.expect("commit");
+    }
+
+    #[tokio::test]
+    async fn a_job_that_progresses_between_its_workers_deaths_is_never_given_up() {
+        let (_dir, db, learner) = db_with_learner().await;
+        let mut conn = db.write().await.expect("tx");
+        let job = enqueue(&mut conn, learner, JobKind::Practice, None, &json!({}), 3).await.expect("queued");
+        // Three times its limit of workers die on it, each after a progress write.
+        for n in 0..3 * MAX_TAKEOVERS {
+            let worker = format!("w{n}");
+            let taken = claim(&mut conn, &worker, 60_000).await.expect("claim").expect("taken (over)");
+            assert_eq!((taken.id, taken.takeovers), (job.id, n));
+            assert!(set_progress(&mut conn, job.id, &worker, &json!({ "done": n })).await.expect("write"));
+            sqlx::query("UPDATE jobs SET lease_until = 0").execute(&mut *conn).await.expect("the worker dies");
+        }
+        // Then as many die before it moves on, and the next claim gives it up.
+        for n in 0..MAX_TAKEOVERS {
+            let taken = claim(&mut conn, "w", 60_000).await.expect("claim").expect("taken over");
+            assert_eq!(taken.stalled_takeovers, n + 1);
+            sqlx::query("UPDATE jobs SET lease_until = 0").execute(&mut *conn).await.expect("the worker dies");
+        }
+        assert!(claim(&mut conn, "w", 60_000).await.expect("claim").is_none());
+        let failed = get(&mut conn, job.id).await.expect("read").expect("there");
+        assert_eq!(failed.status, JobStatus::Failed);
+        assert!(failed.error.as_deref().is_some_and(|e| e.contains("in a row")), "{:?}", failed.error);
         conn.commit().await.expect("commit");
     }
 

@@ -36,8 +36,9 @@ class Job:
         max_attempts (int): Failed attempts allowed: the job is marked failed at the last.
         takeovers (int): How often the job was taken over from a worker whose lease ran out (it crashed, was killed, or
             lost the database).
-        max_takeovers (int): Takeovers allowed (10), more than attempts: after that many, the next lease that runs out
-            fails the job, which may be what brings its workers down.
+        max_takeovers (int): Takeovers in a row without progress allowed (10), more than attempts: after that many, the
+            next lease that runs out fails the job, which may be what brings its workers down. A progress write ends the
+            run.
         run_after (int): Not to be claimed before (ms since the epoch): the retry backoff.
         lease_owner (None | str): The worker holding the lease.
         lease_until (int | None): When the lease ends (ms since the epoch).
