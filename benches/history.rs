@@ -10,7 +10,9 @@
 //! 3. Throughput: 50 trainers for `IMITATE_THROUGHPUT_SECS` (default 10) each, creating
 //!    episodes (mode auto, as a trainer would) and posting their rewards, against servers with
 //!    `--workers 0` (no background job): one server on SQLite; 1, 2 and 3 servers on one
-//!    PostgreSQL database, the trainers spread over them.
+//!    PostgreSQL database, the trainers spread over them; all on one learner, then each on
+//!    its own. Beside them, the databases' own sequential commit rate, which bounds a
+//!    writer that commits once per request.
 //!
 //! `cargo bench --bench history` (a plain binary; it prints its figures).
 
@@ -96,9 +98,36 @@ async fn grow_history(db: &str, learner: i64, task: i64, total: u64) {
     db.close().await;
 }
 
-/// 50 trainers for `secs` seconds over `clients` (trainer n uses client n mod len): pairs
-/// completed per second, and 5xx answers.
-async fn throughput(clients: &[Client], learner: i64, task: i64, secs: u64) -> (f64, usize) {
+/// Commits a second of the database itself, for the ceiling they set: one-row inserts, one
+/// transaction each, one after another, on a connection opened as the service opens its
+/// own (SQLite: WAL, `synchronous = FULL`, the same disk).
+async fn raw_commits(db: &str, n: usize) -> f64 {
+    let db = Database::open(db).await.expect("opens");
+    let mut conn = db.pool().acquire().await.expect("connection");
+    sqlx::raw_sql("CREATE TABLE IF NOT EXISTS raw_commits (id BIGINT PRIMARY KEY, at BIGINT NOT NULL)")
+        .execute(&mut *conn)
+        .await
+        .expect("table");
+    let started = Instant::now();
+    for i in 0..n as i64 {
+        let mut tx = db.write().await.expect("tx");
+        sqlx::query("INSERT INTO raw_commits (id, at) VALUES ($1, $2)")
+            .bind(i)
+            .bind(i)
+            .execute(&mut *tx)
+            .await
+            .expect("insert");
+        tx.commit().await.expect("commit");
+    }
+    let rate = n as f64 / started.elapsed().as_secs_f64();
+    drop(conn);
+    db.close().await;
+    rate
+}
+
+/// 50 trainers for `secs` seconds over `clients` (trainer n uses client n mod len), each on
+/// `learners[n mod len]`: pairs completed per second, and 5xx answers.
+async fn throughput(clients: &[Client], learners: &[i64], task: i64, secs: u64) -> (f64, usize) {
     let pairs = Arc::new(AtomicUsize::new(0));
     let errors = Arc::new(AtomicUsize::new(0));
     let deadline = Instant::now() + Duration::from_secs(secs);
@@ -106,6 +135,7 @@ async fn throughput(clients: &[Client], learner: i64, task: i64, secs: u64) -> (
     let mut trainers = Vec::new();
     for n in 0..50 {
         let c = clients[n % clients.len()].clone();
+        let learner = learners[n % learners.len()];
         let (pairs, errors) = (Arc::clone(&pairs), Arc::clone(&errors));
         trainers.push(tokio::spawn(async move {
             while Instant::now() < deadline {
@@ -131,6 +161,15 @@ async fn throughput(clients: &[Client], learner: i64, task: i64, secs: u64) -> (
         t.await.expect("trainer");
     }
     (pairs.load(Ordering::Relaxed) as f64 / started.elapsed().as_secs_f64(), errors.load(Ordering::Relaxed))
+}
+
+/// `n` new learners and the trash-metal task.
+async fn learners_and_task(c: &Client, n: usize) -> (Vec<i64>, i64) {
+    let mut learners = Vec::new();
+    for _ in 0..n {
+        learners.push(create_learner(c, json!({})).await);
+    }
+    (learners, create_catalog_task(c, "trash-metal").await)
 }
 
 async fn history_figures(backend: &str, dir: &std::path::Path, db: &str, samples: usize, total: u64) {
@@ -174,29 +213,35 @@ fn main() {
         }
 
         println!("throughput: 50 trainers for {secs} s, episode (mode auto) + reward pairs, --workers 0");
-        let db = dir.path().join("throughput.db").display().to_string();
-        let server = ServerProcess::start(dir.path(), &db, &["--workers", "0"]);
-        let c = server.client();
-        let learner = create_learner(&c, json!({})).await;
-        let task = create_catalog_task(&c, "trash-metal").await;
-        let (rate, errors) = throughput(&[c], learner, task, secs).await;
-        println!("  sqlite, 1 process        {rate:>8.0} pairs/s   5xx {errors}");
-        server.terminate(Duration::from_secs(30));
+        let raw = raw_commits(&dir.path().join("raw.db").display().to_string(), 2000).await;
+        println!("  sqlite raw commits       {raw:>8.0} /s   (one-row transactions, one after another)");
         if let Some(server) = &postgres {
-            for processes in 1..=3 {
-                let db = new_postgres_database(server, &format!("imitate_bench_throughput_{processes}"));
-                let servers: Vec<ServerProcess> =
-                    (0..processes).map(|_| ServerProcess::start(dir.path(), &db, &["--workers", "0"])).collect();
-                let clients: Vec<Client> = servers.iter().map(ServerProcess::client).collect();
-                let learner = create_learner(&clients[0], json!({})).await;
-                let task = create_catalog_task(&clients[0], "trash-metal").await;
-                let (rate, errors) = throughput(&clients, learner, task, secs).await;
-                println!(
-                    "  postgres, {processes} process{}   {rate:>8.0} pairs/s   5xx {errors}",
-                    if processes == 1 { " " } else { "es" }
-                );
-                for s in servers {
-                    s.terminate(Duration::from_secs(30));
+            let raw = raw_commits(&new_postgres_database(server, "imitate_bench_raw"), 2000).await;
+            println!("  postgres raw commits     {raw:>8.0} /s   (one-row transactions, one after another)");
+        }
+        for shared in [true, false] {
+            let who = if shared { "one learner shared by all" } else { "a learner per trainer" };
+            let db = dir.path().join(format!("throughput-{shared}.db")).display().to_string();
+            let server = ServerProcess::start(dir.path(), &db, &["--workers", "0"]);
+            let c = server.client();
+            let (learners, task) = learners_and_task(&c, if shared { 1 } else { 50 }).await;
+            let (rate, errors) = throughput(&[c], &learners, task, secs).await;
+            println!("  sqlite, 1 process        {rate:>8.0} pairs/s   5xx {errors}   ({who})");
+            server.terminate(Duration::from_secs(30));
+            if let Some(server) = &postgres {
+                for processes in 1..=3 {
+                    let name = format!("imitate_bench_throughput_{processes}_{shared}");
+                    let db = new_postgres_database(server, &name);
+                    let servers: Vec<ServerProcess> =
+                        (0..processes).map(|_| ServerProcess::start(dir.path(), &db, &["--workers", "0"])).collect();
+                    let clients: Vec<Client> = servers.iter().map(ServerProcess::client).collect();
+                    let (learners, task) = learners_and_task(&clients[0], if shared { 1 } else { 50 }).await;
+                    let (rate, errors) = throughput(&clients, &learners, task, secs).await;
+                    let plural = if processes == 1 { " " } else { "es" };
+                    println!("  postgres, {processes} process{plural}   {rate:>8.0} pairs/s   5xx {errors}   ({who})");
+                    for s in servers {
+                        s.terminate(Duration::from_secs(30));
+                    }
                 }
             }
         }
