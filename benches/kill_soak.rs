@@ -1,17 +1,21 @@
 //! A kill -9 soak on PostgreSQL: three `imitate serve` processes (`--workers 1
 //! --lease-secs 2`) on one database, one learner with a deliberately heavy network (so that
-//! a retraining lasts seconds), a practice job on it, and concurrent trainers creating
-//! episodes on one process and posting their rewards to another. Each cycle waits until a
+//! a retraining lasts seconds), a practice job on it (10,000 episodes, the most the service
+//! takes, of trash-metal and simple-05), and concurrent trainers creating episodes on one
+//! process and posting their rewards to another. Each cycle waits until a
 //! job of the learner runs (a retraining if one does, else the practice job), kills the
-//! process that holds it with SIGKILL and starts a replacement on the same database. At the
-//! end the servers are stopped with SIGTERM and the database itself is checked: every
+//! process that holds it with SIGKILL, starts a replacement on the same database and waits
+//! until the job is taken over (its lease is 2 s), then a few seconds more. At the end the
+//! servers are stopped with SIGTERM and the database itself is checked: every
 //! acknowledged reward stored once and unchanged, no job failed, the network versions a
 //! line, and the counts the service keeps equal to what the history says.
 //!
 //! Needs a PostgreSQL server: `IMITATE_BENCH_POSTGRES` (`scripts/postgres start DIR` prints
 //! such a URL). Knobs: `IMITATE_SOAK_CYCLES` (default 30), `IMITATE_SOAK_TRAINERS` (6),
-//! `IMITATE_SOAK_PAUSE_SECS` (seconds between a kill and the next cycle, 4),
-//! `IMITATE_SOAK_HIDDEN` (hidden units, 300), `IMITATE_SOAK_UPDATES` (max updates, 2000).
+//! `IMITATE_SOAK_PAUSE_SECS` (seconds from the killed job's takeover to the next cycle, 6:
+//! time for a retraining of about 4 s to finish), `IMITATE_SOAK_HIDDEN` (hidden units, 300),
+//! `IMITATE_SOAK_UPDATES` (max updates, 2000), `IMITATE_SOAK_LOG` (a file to write every
+//! server's log to).
 //!
 //! `cargo bench --bench kill_soak` (a plain binary; it prints its figures, and exits 1 if an
 //! invariant was violated).
@@ -25,24 +29,14 @@ use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex, RwLock};
 use std::time::{Duration, Instant};
 
-use common::service::{Client, ServerProcess, TOKEN, create_catalog_task, create_learner, simulate};
+use common::service::{
+    Client, ServerProcess, TOKEN, create_catalog_task, create_learner, new_postgres_database, simulate,
+};
 use imitate::storage::Database;
 use serde_json::{Value, json};
 
 fn env_number(name: &str, default: u64) -> u64 {
     std::env::var(name).ok().and_then(|v| v.parse().ok()).unwrap_or(default)
-}
-
-/// A new PostgreSQL database on the server of `IMITATE_BENCH_POSTGRES`.
-fn new_postgres_database(server: &str, name: &str) -> String {
-    let created = std::process::Command::new("psql")
-        .args(["-X", "-q", "-d", server, "-c", &format!("DROP DATABASE IF EXISTS {name}"), "-c"])
-        .arg(format!("CREATE DATABASE {name}"))
-        .status()
-        .expect("psql runs");
-    assert!(created.success(), "CREATE DATABASE {name}");
-    let (base, _) = server.rsplit_once('/').expect("the URL names a database");
-    format!("{base}/{name}")
 }
 
 /// What a request came back with.
@@ -173,10 +167,9 @@ async fn trainer(shared: Arc<Shared>, n: usize, learner: i64, task: i64) {
         let reward = simulate("trash-metal", &episode);
         let reward_path = format!("/v1/episodes/{id}/reward");
         // Another server than the one that planned it; after a connection error, the next.
-        let mut target = k + 1;
-        for _attempt in 0..30 {
+        for attempt in 0..30 {
             let clients = shared.live();
-            let c = &clients[target % clients.len()];
+            let c = &clients[(k + 1 + attempt) % clients.len()];
             match send(c, &reward_path, Some(&json!({ "reward": reward }))).await {
                 Answer::Http(200, _) => {
                     shared.stats.rewards_acknowledged.fetch_add(1, Ordering::Relaxed);
@@ -198,10 +191,48 @@ async fn trainer(shared: Arc<Shared>, n: usize, learner: i64, task: i64) {
                     shared.stats.unreachable(&shared.killed, &c.base, &reward_path, timeout, &error);
                 }
             }
-            target += 1;
             tokio::time::sleep(Duration::from_millis(50)).await;
         }
     }
+}
+
+/// The practice job's request: the most episodes the service takes.
+fn practice_request() -> Value {
+    json!({ "episodes": 10_000, "catalog_ids": ["trash-metal", "simple-05"] })
+}
+
+/// Starts a new practice job on the learner if none is queued or running; its id. Asks the
+/// first live server that answers.
+async fn restart_practice(shared: &Shared, learner: i64) -> Option<i64> {
+    'servers: for c in shared.live() {
+        let mut practising = false;
+        for status in ["queued", "running"] {
+            let path = format!("/v1/jobs?learner_id={learner}&status={status}");
+            match send(&c, &path, None).await {
+                Answer::Http(200, Value::Array(jobs)) => practising |= jobs.iter().any(|j| j["kind"] == "practice"),
+                Answer::Http(status, body) => {
+                    shared.stats.unexpected(&c.base, &path, status, &body);
+                    continue 'servers;
+                }
+                Answer::Unreachable { timeout, error } => {
+                    shared.stats.unreachable(&shared.killed, &c.base, &path, timeout, &error);
+                    continue 'servers;
+                }
+            }
+        }
+        if practising {
+            return None;
+        }
+        let path = format!("/v1/learners/{learner}/practice");
+        match send(&c, &path, Some(&practice_request())).await {
+            Answer::Http(202, job) => return job["id"].as_i64(),
+            Answer::Http(status, body) => shared.stats.unexpected(&c.base, &path, status, &body),
+            Answer::Unreachable { timeout, error } => {
+                shared.stats.unreachable(&shared.killed, &c.base, &path, timeout, &error)
+            }
+        }
+    }
+    None
 }
 
 /// The running jobs of the learner, asked of any live server.
@@ -254,6 +285,70 @@ async fn victim(
         tokio::time::sleep(Duration::from_millis(100)).await;
     }
     None
+}
+
+/// Waits until the killed `job` is no longer the dead `owner`'s: taken over (or given up,
+/// or otherwise ended); how long after `killed_at`, and what became of it.
+async fn taken_over(
+    shared: &Shared,
+    job: &Value,
+    owner: &str,
+    killed_at: Instant,
+    limit: Duration,
+) -> (Option<Duration>, String) {
+    let path = format!("/v1/jobs/{}", job["id"]);
+    while killed_at.elapsed() < limit {
+        for c in shared.live() {
+            match send(&c, &path, None).await {
+                Answer::Http(200, now) => {
+                    if now["status"] != "running" || now["lease_owner"].as_str() != Some(owner) {
+                        let delay = killed_at.elapsed();
+                        let what = if now["status"] == "running" {
+                            format!("taken over after {delay:.1?} (takeovers {})", now["takeovers"])
+                        } else {
+                            format!(
+                                "{} after {delay:.1?} (takeovers {}, error {})",
+                                now["status"], now["takeovers"], now["error"]
+                            )
+                        };
+                        return (Some(delay), what);
+                    }
+                    break;
+                }
+                Answer::Http(status, body) => shared.stats.unexpected(&c.base, &path, status, &body),
+                Answer::Unreachable { timeout, error } => {
+                    shared.stats.unreachable(&shared.killed, &c.base, &path, timeout, &error)
+                }
+            }
+        }
+        tokio::time::sleep(Duration::from_millis(100)).await;
+    }
+    (None, format!("NOT taken over within {limit:?}"))
+}
+
+/// Samples PostgreSQL's lock table every 20 ms until the trainers stop: (samples, samples in
+/// which some transaction held the learner's advisory lock, most transactions seen waiting
+/// for it at once).
+async fn sample_learner_lock(shared: Arc<Shared>, db: String, learner: i64) -> (u64, u64, i64) {
+    let Ok(db) = Database::open_with(&db, 1).await else { return (0, 0, 0) };
+    let (mut samples, mut held, mut most_waiting) = (0, 0, 0);
+    while !shared.stop.load(Ordering::Relaxed) {
+        let row: Result<(i64, i64), _> = sqlx::query_as(
+            "SELECT COUNT(*) FILTER (WHERE granted), COUNT(*) FILTER (WHERE NOT granted) FROM pg_locks
+             WHERE locktype = 'advisory' AND CAST(objid AS BIGINT) = $1",
+        )
+        .bind(learner)
+        .fetch_one(db.pool())
+        .await;
+        if let Ok((granted, waiting)) = row {
+            samples += 1;
+            held += u64::from(granted > 0);
+            most_waiting = most_waiting.max(waiting);
+        }
+        tokio::time::sleep(Duration::from_millis(20)).await;
+    }
+    db.close().await;
+    (samples, held, most_waiting)
 }
 
 /// Log lines at WARN or ERROR, or of a panic.
@@ -319,7 +414,8 @@ async fn check_database(db_url: &str, learner: i64, acknowledged: &HashMap<i64, 
     v.jobs = jobs;
     v.takeovers = takeovers;
     let by_kind: Vec<(String, String, i64, i64)> = sqlx::query_as(
-        "SELECT kind, status, COUNT(*), CAST(MAX(takeovers) AS BIGINT) FROM jobs GROUP BY kind, status ORDER BY kind, status",
+        "SELECT kind, status, COUNT(*), CAST(MAX(takeovers) AS BIGINT) FROM jobs
+         GROUP BY kind, status ORDER BY kind, status",
     )
     .fetch_all(pool)
     .await
@@ -336,6 +432,8 @@ async fn check_database(db_url: &str, learner: i64, acknowledged: &HashMap<i64, 
         println!("VIOLATION failed job {id} ({kind}, attempts {attempts}, takeovers {takeovers}): {error:?}");
     }
     v.failed = failed.len();
+    v.failed_by_takeovers =
+        failed.iter().filter(|f| f.4.as_deref().is_some_and(|e| e.contains("lost their lease"))).count();
     let still_running: Vec<(i64, String, Option<String>, Option<i64>)> =
         sqlx::query_as("SELECT id, kind, lease_owner, lease_until FROM jobs WHERE status = 'running' ORDER BY id")
             .fetch_all(pool)
@@ -396,7 +494,8 @@ async fn check_database(db_url: &str, learner: i64, acknowledged: &HashMap<i64, 
     constraint(
         "jobs with a lease that are not running",
         count(
-            "SELECT COUNT(*) FROM jobs WHERE status <> 'running' AND (lease_owner IS NOT NULL OR lease_until IS NOT NULL)",
+            "SELECT COUNT(*) FROM jobs
+             WHERE status <> 'running' AND (lease_owner IS NOT NULL OR lease_until IS NOT NULL)",
         )
         .await,
     );
@@ -470,6 +569,8 @@ struct Violations {
     jobs: i64,
     takeovers: i64,
     failed: usize,
+    /// Of them, given up after `max_takeovers` takeovers (without progress).
+    failed_by_takeovers: usize,
     versions: usize,
     line_ok: bool,
     constraints: i64,
@@ -488,7 +589,7 @@ fn main() {
     };
     let cycles = env_number("IMITATE_SOAK_CYCLES", 30) as usize;
     let trainers = env_number("IMITATE_SOAK_TRAINERS", 6) as usize;
-    let pause = Duration::from_secs(env_number("IMITATE_SOAK_PAUSE_SECS", 4));
+    let pause = Duration::from_secs(env_number("IMITATE_SOAK_PAUSE_SECS", 6));
     let hidden = env_number("IMITATE_SOAK_HIDDEN", 300);
     let updates = env_number("IMITATE_SOAK_UPDATES", 2000);
     let runtime = tokio::runtime::Builder::new_multi_thread().worker_threads(2).enable_all().build().expect("runtime");
@@ -505,10 +606,7 @@ async fn soak(server: &str, cycles: usize, trainers: usize, pause: Duration, hid
     let db = new_postgres_database(server, "imitate_bench_kill_soak");
     let heavy = json!({ "hidden_units": hidden, "max_updates": updates, "check_every": updates, "training_goal": 0.0 });
     println!("kill_soak: 3 x `imitate serve --workers 1 --lease-secs 2` on one PostgreSQL database");
-    println!(
-        "config: {heavy}; {trainers} trainers; {cycles} cycles; {} s between a kill and the next cycle",
-        pause.as_secs()
-    );
+    println!("config: {heavy}; {trainers} trainers; {cycles} cycles; {} s after each takeover", pause.as_secs());
 
     let mut servers = Vec::new();
     for _ in 0..3 {
@@ -524,13 +622,7 @@ async fn soak(server: &str, cycles: usize, trainers: usize, pause: Duration, hid
     let first = shared.live();
     let learner = create_learner(&first[0], heavy).await;
     let task = create_catalog_task(&first[1], "trash-metal").await;
-    let practice = first[2]
-        .post_ok(
-            &format!("/v1/learners/{learner}/practice"),
-            &json!({ "episodes": 100_000, "catalog_ids": ["trash-metal", "simple-05"] }),
-            202,
-        )
-        .await;
+    let practice = first[2].post_ok(&format!("/v1/learners/{learner}/practice"), &practice_request(), 202).await;
     println!("learner {learner}, task {task}, practice job {}", practice["id"]);
 
     let mut tasks = Vec::new();
@@ -541,10 +633,22 @@ async fn soak(server: &str, cycles: usize, trainers: usize, pause: Duration, hid
     let mut logs: Vec<String> = Vec::new();
     let mut kills = 0;
     let mut killed_kinds: BTreeMap<String, usize> = BTreeMap::new();
+    let (mut delays, mut not_taken_over, mut practice_restarts) = (Vec::new(), 0, 0);
+    let sampler = tokio::spawn(sample_learner_lock(Arc::clone(&shared), db.clone(), learner));
     for cycle in 1..=cycles {
-        let Some((k, job)) = victim(&shared, &servers, learner, Duration::from_secs(5), Duration::from_secs(120)).await
-        else {
-            println!("cycle {cycle}: no running job held by a live server within 120 s; no kill");
+        let (prefer, limit) = (Duration::from_secs(5), Duration::from_secs(30));
+        let mut found = victim(&shared, &servers, learner, prefer, limit).await;
+        if found.is_none() {
+            // The trainers' rewards alone stop queueing derivations once the learner knows
+            // trash-metal; the practice job keeps the learning jobs coming, until it ends.
+            if let Some(id) = restart_practice(&shared, learner).await {
+                println!("cycle {cycle}: no job ran for 30 s and no practice job is left: started practice job {id}");
+                practice_restarts += 1;
+            }
+            found = victim(&shared, &servers, learner, prefer, Duration::from_secs(60)).await;
+        }
+        let Some((k, job)) = found else {
+            println!("cycle {cycle}: no running job held by a live server within 90 s; no kill");
             continue;
         };
         let mut victim_server = servers.remove(k);
@@ -555,6 +659,7 @@ async fn soak(server: &str, cycles: usize, trainers: usize, pause: Duration, hid
         let (_, empty) = std::sync::mpsc::channel();
         let log = std::mem::replace(&mut victim_server.log, empty);
         victim_server.kill_9();
+        let killed_at = Instant::now();
         kills += 1;
         let kind = job["kind"].as_str().unwrap_or("?").to_owned();
         *killed_kinds.entry(kind.clone()).or_default() += 1;
@@ -562,16 +667,22 @@ async fn soak(server: &str, cycles: usize, trainers: usize, pause: Duration, hid
             logs.push(format!("[pid {pid}] {line}"));
         }
         let replacement = start_server(dir.path(), &db).await;
-        println!(
-            "cycle {cycle}: killed pid {pid} holding {kind} job {} (takeovers before: {}); replacement pid {} at {} ({:.1?})",
-            job["id"],
-            job["takeovers"],
-            replacement.pid(),
-            replacement.base,
-            started.elapsed()
-        );
         shared.clients.write().expect("clients").push(replacement.client());
         servers.push(replacement);
+        let owner = job["lease_owner"].as_str().unwrap_or_default();
+        let (delay, outcome) = taken_over(&shared, &job, owner, killed_at, Duration::from_secs(60)).await;
+        match delay {
+            Some(delay) => delays.push(delay),
+            None => not_taken_over += 1,
+        }
+        println!(
+            "cycle {cycle}: killed pid {pid} holding {kind} job {} (takeovers before: {}); replacement pid {}; \
+             {outcome} ({:.1?})",
+            job["id"],
+            job["takeovers"],
+            servers.last().map(ServerProcess::pid).unwrap_or_default(),
+            started.elapsed()
+        );
         tokio::time::sleep(pause).await;
     }
 
@@ -581,6 +692,7 @@ async fn soak(server: &str, cycles: usize, trainers: usize, pause: Duration, hid
             println!("a trainer panicked: {error}");
         }
     }
+    let (samples, held, most_waiting) = sampler.await.unwrap_or_default();
     let mut bad_exits = 0;
     let stopping: Vec<_> = servers
         .into_iter()
@@ -608,6 +720,12 @@ async fn soak(server: &str, cycles: usize, trainers: usize, pause: Duration, hid
     let acknowledged = shared.acknowledged.lock().expect("acknowledged").clone();
     let v = check_database(&db, learner, &acknowledged).await;
     let s = &shared.stats;
+    if let Ok(path) = std::env::var("IMITATE_SOAK_LOG") {
+        match std::fs::write(&path, logs.join("\n") + "\n") {
+            Ok(()) => println!("server logs: {path}"),
+            Err(error) => println!("cannot write the server logs to {path}: {error}"),
+        }
+    }
     let notable_lines: Vec<&String> = logs.iter().filter(|l| notable(l)).collect();
     for line in notable_lines.iter().take(30) {
         println!("log: {line}");
@@ -630,7 +748,25 @@ async fn soak(server: &str, cycles: usize, trainers: usize, pause: Duration, hid
     println!("lost or changed rewards: {}", v.lost_or_changed);
     println!("duplicate rows: {}", v.duplicates);
     println!("episodes stored: {} (by trainers {}, without reward {})", v.episodes.0, v.episodes.1, v.episodes.2);
-    println!("failed jobs: {}", v.failed);
+    println!(
+        "failed jobs: {} ({} given up after takeovers, {} other)",
+        v.failed,
+        v.failed_by_takeovers,
+        v.failed - v.failed_by_takeovers
+    );
+    println!("practice jobs started after one ended: {practice_restarts}");
+    delays.sort();
+    println!(
+        "takeover delay after a kill: median {:.1?}, max {:.1?} ({} measured, {not_taken_over} not within 60 s)",
+        delays.get(delays.len() / 2).copied().unwrap_or_default(),
+        delays.last().copied().unwrap_or_default(),
+        delays.len()
+    );
+    println!(
+        "learner's advisory lock held in {:.0}% of {samples} samples (every 20 ms), \
+         most waiters at once {most_waiting}",
+        100.0 * held as f64 / samples.max(1) as f64
+    );
     println!("takeovers: {}", v.takeovers);
     println!("jobs: {}", v.jobs);
     println!("versions: {}", v.versions);
