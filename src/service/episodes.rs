@@ -15,7 +15,7 @@ use crate::storage::episodes::{self, EpisodeMode, NewEpisode};
 use crate::storage::jobs::{self, JobKind, JobRow};
 use crate::storage::learners::LearnerRow;
 use crate::storage::tasks::TaskRow;
-use crate::storage::{Backend, Lock, learners, networks, tasks};
+use crate::storage::{Lock, learners, networks, tasks};
 
 /// How to plan an episode.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -233,21 +233,7 @@ impl Service {
                 "a reward must be a finite number of at most 1e12, not {reward}"
             )));
         }
-        // The learner's lock (PostgreSQL): two rewards of one learner, posted to two
-        // processes at once, would each find no queued derivation of the task and queue one.
-        // SQLite's write transaction is that lock already, without a read first.
-        let mut tx = match self.db().backend() {
-            Backend::Sqlite => self.db().write().await?,
-            Backend::Postgres => {
-                let learner_id = {
-                    let mut conn = self.db().pool().acquire().await?;
-                    episodes::learner_of(&mut conn, episode_id)
-                        .await?
-                        .ok_or_else(|| ServiceError::NotFound(format!("no episode {episode_id}")))?
-                };
-                self.db().write_for(Lock::Learner(learner_id)).await?
-            }
-        };
+        let mut tx = self.db().write().await?;
         let row = episodes::get(&mut tx, episode_id)
             .await?
             .ok_or_else(|| ServiceError::NotFound(format!("no episode {episode_id}")))?;
@@ -269,6 +255,15 @@ impl Service {
             return Err(ServiceError::Conflict(format!(
                 "episode {episode_id} already has reward {accepted}; a reward is accepted once"
             )));
+        }
+        // An exploratory episode's reward may queue a derivation, merged into those queued:
+        // under the learner's lock (PostgreSQL; SQLite's write transaction is one), or two
+        // such rewards posted to two processes at once would each find none queued and queue
+        // one. Taken before this transaction locks any row (a job's final write takes the
+        // lock, then the learner's row), and only for exploratory episodes, so that greedy
+        // ones do not wait for it.
+        if row.planned.mode == EpisodeMode::Explore {
+            self.db().lock(&mut tx, Lock::Learner(row.planned.learner_id)).await?;
         }
         if !episodes::set_reward(&mut tx, episode_id, reward).await? {
             // Cannot happen under the learner's lock; kept for a database written by hand.

@@ -166,11 +166,6 @@ pub async fn list(
     rows.iter().map(row).collect()
 }
 
-/// The learner an episode belongs to.
-pub async fn learner_of(conn: &mut AnyConnection, id: i64) -> Result<Option<i64>, StorageError> {
-    Ok(sqlx::query_scalar("SELECT learner_id FROM episodes WHERE id = $1").bind(id).fetch_optional(conn).await?)
-}
-
 /// The episodes a (practice) job planned that have no reward, oldest first, at most `limit`:
 /// those its worker did not live to reward.
 pub async fn unrewarded_of_job(

@@ -259,24 +259,30 @@ pub async fn list(
 /// they are). A job taken over `max_takeovers` times already is marked failed instead.
 /// Run it inside a [`super::Database::write`] transaction.
 pub async fn claim(conn: &mut AnyConnection, worker: &str, lease_ms: i64) -> Result<Option<JobRow>, StorageError> {
-    let query = format!(
-        "SELECT * FROM jobs j
-         WHERE ((j.status = 'queued' AND j.run_after <= $1) OR (j.status = 'running' AND j.lease_until < $1))
-           AND (j.kind = 'practice' OR NOT EXISTS ({LEARNING_JOB_RUNS}))
-         ORDER BY CASE WHEN j.kind = 'retraining' THEN 0 ELSE 1 END, j.id
-         LIMIT 1{}",
-        dialect::claim_row_lock(conn)
-    );
+    let row_lock = dialect::claim_row_lock(conn);
+    let candidates = |kinds: &str| {
+        format!(
+            "SELECT * FROM jobs j
+             WHERE ((j.status = 'queued' AND j.run_after <= $1) OR (j.status = 'running' AND j.lease_until < $1))
+               AND {kinds}
+             ORDER BY CASE WHEN j.kind = 'retraining' THEN 0 ELSE 1 END, j.id
+             LIMIT 1{row_lock}"
+        )
+    };
+    let any_job = candidates(&format!("(j.kind = 'practice' OR NOT EXISTS ({LEARNING_JOB_RUNS}))"));
+    let practice_only = candidates("j.kind = 'practice'");
+    let mut query = &any_job;
     loop {
         let now = now_ms();
-        let candidate = sqlx::query(&query).bind(now).fetch_optional(&mut *conn).await?;
+        let candidate = sqlx::query(query).bind(now).fetch_optional(&mut *conn).await?;
         let Some(candidate) = candidate.as_ref().map(row).transpose()? else {
             return Ok(None);
         };
         // Where several processes claim at once (PostgreSQL), two may each see no learning
         // job of a learner running and take two of its jobs: whoever claims a derivation or
         // retraining holds the learner's lock and looks again under it. One that finds the
-        // lock taken leaves the job to the holder and claims nothing this time.
+        // lock taken (a reward post or a job's final write holds it a moment) leaves the
+        // job for a later claim and looks for a practice job instead, which needs no lock.
         if candidate.kind != JobKind::Practice && Backend::of(conn) == Backend::Postgres {
             let exclusive = dialect::try_lock(conn, Lock::Learner(candidate.learner_id)).await?
                 && sqlx::query_scalar::<_, i64>(&format!(
@@ -288,7 +294,9 @@ pub async fn claim(conn: &mut AnyConnection, worker: &str, lease_ms: i64) -> Res
                 .await?
                     == 0;
             if !exclusive {
-                return Ok(None);
+                // Practice candidates never come back here: no loop.
+                query = &practice_only;
+                continue;
             }
         }
         let taken_over = candidate.status == JobStatus::Running;
@@ -595,6 +603,31 @@ mod tests {
         assert_eq!(failed.status, JobStatus::Failed);
         assert!(failed.error.as_deref().is_some_and(|e| e.contains("in a row")), "{:?}", failed.error);
         conn.commit().await.expect("commit");
+    }
+
+    /// PostgreSQL only (on SQLite a second writer waits for the first): while another
+    /// transaction holds a learner's lock, a claim leaves that learner's derivation for later
+    /// and takes its practice job, instead of claiming nothing.
+    #[tokio::test]
+    async fn a_claim_that_finds_the_learner_locked_takes_a_practice_job_instead() {
+        let (_dir, db, learner) = db_with_learner().await;
+        if db.backend() != crate::storage::Backend::Postgres {
+            return;
+        }
+        let mut tx = db.write().await.expect("tx");
+        let derivation = enqueue(&mut tx, learner, JobKind::Derivation, None, &json!({}), 3).await.expect("queued");
+        let practice = enqueue(&mut tx, learner, JobKind::Practice, None, &json!({}), 3).await.expect("queued");
+        tx.commit().await.expect("commit");
+        let holder = db.write_for(Lock::Learner(learner)).await.expect("the learner's lock");
+        let mut tx = db.write().await.expect("tx");
+        let claimed = claim(&mut tx, "A", 60_000).await.expect("claim").expect("a job");
+        tx.commit().await.expect("commit");
+        assert_eq!(claimed.id, practice.id);
+        holder.rollback().await.expect("released");
+        let mut tx = db.write().await.expect("tx");
+        let claimed = claim(&mut tx, "B", 60_000).await.expect("claim").expect("a job");
+        tx.commit().await.expect("commit");
+        assert_eq!(claimed.id, derivation.id, "once the lock is free");
     }
 
     #[tokio::test]

@@ -18,9 +18,9 @@
 //!
 //! PostgreSQL has no single writer, and several server processes may share one database.
 //! A read-then-write step therefore names what it must have to itself
-//! ([`Database::write_for`] with a [`Lock`]): the learner (a reward post that merges queued
-//! derivations, a job's final write, a chain claim) or the catalog (find-or-insert of a
-//! catalog task). The lock is a transaction-level advisory lock, released at commit or
+//! ([`Database::write_for`] with a [`Lock`], or [`Database::lock`] within a transaction):
+//! the learner (a reward that merges into the queued derivations, a job's final write, a
+//! chain claim) or the catalog (find-or-insert of a catalog task). The lock is a transaction-level advisory lock, released at commit or
 //! rollback, also when the process dies; the job claim takes its row with `FOR UPDATE SKIP
 //! LOCKED`. On SQLite the lock is the write transaction itself.
 
@@ -135,6 +135,12 @@ impl Database {
         let mut tx = self.write().await?;
         dialect::lock(&mut tx, self.backend, lock).await?;
         Ok(tx)
+    }
+
+    /// Takes `lock` for the rest of transaction `tx`, as [`Database::write_for`] does at its
+    /// start: for a step that turns out to need it only after what the transaction read.
+    pub async fn lock(&self, tx: &mut WriteTx, lock: Lock) -> Result<(), StorageError> {
+        dialect::lock(tx, self.backend, lock).await
     }
 
     /// Closes every connection.
