@@ -318,3 +318,19 @@ async fn time_limit(request: Request, next: Next) -> Response {
         .into_response(),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::redacted;
+
+    #[test]
+    fn a_database_password_never_reaches_the_logs() {
+        assert_eq!(
+            redacted("postgres://imitate:s3cr:et@db.lab:5432/imitate"),
+            "postgres://imitate:***@db.lab:5432/imitate"
+        );
+        assert_eq!(redacted("postgres://imitate@127.0.0.1:5432/x"), "postgres://imitate@127.0.0.1:5432/x");
+        assert_eq!(redacted("postgresql://u:p@host"), "postgresql://u:***@host");
+        assert_eq!(redacted("/data/imitate.db"), "/data/imitate.db");
+    }
+}

@@ -65,10 +65,17 @@ impl Lock {
 /// The `sqlite:` URL of a database address (a path or a URL), for the `Any` driver, which
 /// takes URLs only: absolute, so that the URL parser cannot read a relative path's first
 /// component as a host, with `?`, `#`, `%` and spaces percent-encoded, and `mode=rwc`
-/// (create if missing).
+/// (create if missing; added to a `sqlite:` URL that does not say its mode).
 pub(crate) fn sqlite_url(address: &str) -> Result<String, StorageError> {
     if address.starts_with("sqlite:") {
-        return Ok(address.to_owned());
+        // Created if missing, as a plain path is, unless the URL says otherwise.
+        return Ok(if address.contains("mode=") {
+            address.to_owned()
+        } else if address.contains('?') {
+            format!("{address}&mode=rwc")
+        } else {
+            format!("{address}?mode=rwc")
+        });
     }
     let path = std::path::absolute(Path::new(address))
         .map_err(|e| StorageError::Address(format!("cannot resolve the database path {address:?}: {e}")))?;
@@ -137,5 +144,33 @@ pub(crate) fn claim_row_lock(conn: &AnyConnection) -> &'static str {
     match Backend::of(conn) {
         Backend::Sqlite => "",
         Backend::Postgres => " FOR UPDATE OF j SKIP LOCKED",
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_path_becomes_an_absolute_url_that_creates_the_file() {
+        let url = sqlite_url("/data/a b/what?#%.db").expect("a URL");
+        assert_eq!(url, "sqlite:///data/a%20b/what%3F%23%25.db?mode=rwc");
+        let relative = sqlite_url("imitate.db").expect("a URL");
+        assert!(relative.starts_with("sqlite:///") && relative.ends_with("/imitate.db?mode=rwc"), "{relative}");
+    }
+
+    #[test]
+    fn a_sqlite_url_keeps_its_mode_or_gets_create_if_missing() {
+        assert_eq!(sqlite_url("sqlite:x.db").expect("URL"), "sqlite:x.db?mode=rwc");
+        assert_eq!(sqlite_url("sqlite://x.db?cache=shared").expect("URL"), "sqlite://x.db?cache=shared&mode=rwc");
+        assert_eq!(sqlite_url("sqlite://x.db?mode=ro").expect("URL"), "sqlite://x.db?mode=ro");
+    }
+
+    #[test]
+    fn postgres_urls_name_postgres_and_everything_else_sqlite() {
+        assert_eq!(Backend::of_address("postgres://u@h/db"), Backend::Postgres);
+        assert_eq!(Backend::of_address("postgresql://u@h/db"), Backend::Postgres);
+        assert_eq!(Backend::of_address("imitate.db"), Backend::Sqlite);
+        assert_eq!(Backend::of_address("sqlite:imitate.db"), Backend::Sqlite);
     }
 }
