@@ -410,3 +410,53 @@ async fn a_server_without_workers_leaves_its_jobs_to_imitate_work() {
     assert!(log.iter().any(|l| l.contains("job started")), "the worker ran the job: {log:#?}");
     server.terminate(Duration::from_secs(30));
 }
+
+/// The same seeded practice on a SQLite server and on a PostgreSQL server plans the same
+/// episodes and ends with the same jobs and network files: rows whose order feeds learning
+/// are read in one order on both (byte order, whatever the database's collation).
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+#[ignore = "needs PostgreSQL: scripts/test runs it on a throwaway cluster (IMITATE_TEST_POSTGRES)"]
+async fn a_seeded_practice_ends_the_same_on_sqlite_and_on_postgres() {
+    let server = postgres_server().expect("IMITATE_TEST_POSTGRES must name a PostgreSQL server");
+    let dir = tempfile::tempdir().expect("temp dir");
+    let postgres = common::service::new_postgres_database(&server, &format!("imitate_same_{}", std::process::id()));
+    let mut ends = Vec::new();
+    for db in [dir.path().join("imitate.db").display().to_string(), postgres] {
+        let server = ServerProcess::start(dir.path(), &db, &["--workers", "2"]);
+        let c = server.client();
+        let learner = create_learner(&c, json!({ "observed_weight_spread": 0.0, "input": { "kind": "pooled" } })).await;
+        let ids = ["trash-metal", "toy-blue", "simple-05", "simple-12"];
+        let job = c
+            .post_ok(&format!("/v1/learners/{learner}/practice"), &json!({ "episodes": 150, "catalog_ids": ids }), 202)
+            .await;
+        let job_path = format!("/v1/jobs/{}", job["id"]);
+        wait_for(&c, &job_path, Duration::from_secs(240), |j| j["status"] == "succeeded").await;
+        let episodes: Vec<Value> = all_episodes(&c, learner)
+            .await
+            .iter()
+            .map(|e| json!([e["task_id"], e["mode"], e["network_version"], e["sigma"], e["policy"], e["reward"]]))
+            .collect();
+        let jobs: Vec<Value> = c
+            .get_ok(&format!("/v1/jobs?learner_id={learner}&limit=1000"))
+            .await
+            .as_array()
+            .expect("jobs")
+            .iter()
+            .map(|j| json!([j["kind"], j["status"], j["payload"], j["result"]]))
+            .collect();
+        let versions = c.get_ok(&format!("/v1/learners/{learner}/networks")).await;
+        let mut files = Vec::new();
+        for v in versions.as_array().expect("versions") {
+            let path = format!("{}/v1/learners/{learner}/networks/{}/export", c.base, v["version"]);
+            files.push(c.http().get(path).send().await.expect("export").text().await.expect("a file"));
+        }
+        server.terminate(Duration::from_secs(30));
+        ends.push((episodes, jobs, files));
+    }
+    let (sqlite, postgres) = (&ends[0], &ends[1]);
+    assert_eq!(sqlite.0.len(), 150);
+    assert_eq!(sqlite.0, postgres.0, "the same episodes");
+    assert_eq!(sqlite.1, postgres.1, "the same jobs");
+    assert!(sqlite.2.len() >= 2, "the practice improved the network");
+    assert!(sqlite.2 == postgres.2, "the same network files");
+}
