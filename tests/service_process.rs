@@ -97,10 +97,12 @@ async fn a_clean_restart_keeps_everything_and_runs_queued_jobs() {
 }
 
 /// Makes a learner with a deliberately heavy network and an unreachable training goal (one
-/// retraining runs for seconds) and posts simulator rewards until its retraining job runs.
+/// retraining runs for seconds: about 5 s here; 1,000 hidden units and 5,000 updates, as
+/// before, ran for 150 s on the 297-input encoding and, two tests at once on two cores, past
+/// the 300 s the tests wait) and posts simulator rewards until its retraining job runs.
 /// Returns the job and the rewards accepted on the way.
 async fn drive_until_retraining_runs(c: &Client) -> (i64, Value, BTreeMap<i64, f64>) {
-    let heavy = json!({ "hidden_units": 1000, "max_updates": 5000, "check_every": 5000, "training_goal": 0.0 });
+    let heavy = json!({ "hidden_units": 300, "max_updates": 2000, "check_every": 2000, "training_goal": 0.0 });
     let learner = create_learner(c, heavy).await;
     let task = create_catalog_task(c, "trash-metal").await;
     let mut accepted = BTreeMap::new();
@@ -293,7 +295,7 @@ async fn three_servers_on_one_postgres_database_survive_a_kill_9_during_retraini
     let mut servers: Vec<Option<ServerProcess>> =
         (0..3).map(|_| Some(ServerProcess::start(dir.path(), &db, &lease))).collect();
     let clients: Vec<Client> = servers.iter().flatten().map(ServerProcess::client).collect();
-    let heavy = json!({ "hidden_units": 1000, "max_updates": 5000, "check_every": 5000, "training_goal": 0.0 });
+    let heavy = json!({ "hidden_units": 300, "max_updates": 2000, "check_every": 2000, "training_goal": 0.0 });
     let learner = create_learner(&clients[0], heavy).await;
     let task = create_catalog_task(&clients[1], "trash-metal").await;
 
