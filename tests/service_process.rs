@@ -97,7 +97,8 @@ async fn a_clean_restart_keeps_everything_and_runs_queued_jobs() {
 }
 
 /// Makes a learner with a deliberately heavy network and an unreachable training goal (one
-/// retraining runs for seconds: about 5 s here; 1,000 hidden units and 5,000 updates, as
+/// retraining runs for seconds: 5.3 s in a release build, as the kill soak measured it with
+/// the same network; 1,000 hidden units and 5,000 updates, as
 /// before, ran for 150 s on the 297-input encoding and, two tests at once on two cores, past
 /// the 300 s the tests wait) and posts simulator rewards until its retraining job runs.
 /// Returns the job and the rewards accepted on the way.

@@ -215,7 +215,7 @@ async fn get_learner(
     State(state): State<AppState>,
     ApiPath(id): ApiPath<i64>,
 ) -> Result<Json<views::Learner>, ApiError> {
-    Ok(Json(state.service().learner_view(id).await?))
+    Ok(Json(state.service().learner(id).await?))
 }
 
 async fn get_progress(State(state): State<AppState>, ApiPath(id): ApiPath<i64>) -> Result<Json<Progress>, ApiError> {

@@ -266,7 +266,9 @@ impl Service {
             self.db().lock(&mut tx, Lock::Learner(row.planned.learner_id)).await?;
         }
         if !episodes::set_reward(&mut tx, episode_id, reward).await? {
-            // Cannot happen under the learner's lock; kept for a database written by hand.
+            // Another post of this episode's reward committed between the read above and this
+            // write: possible on PostgreSQL for a greedy episode, whose post takes no
+            // learner lock; never on SQLite, whose write transaction admits one writer.
             return Err(ServiceError::Conflict(format!(
                 "episode {episode_id}'s reward was posted concurrently; read it"
             )));

@@ -268,16 +268,11 @@ impl Service {
         Ok(())
     }
 
-    /// One learner.
+    /// One learner, as the API shows it: p (rewarded episodes) and the training steps
+    /// (episodes handed out) are the counts storage keeps as episodes and rewards are written.
     pub async fn learner(&self, id: i64) -> Result<learners::LearnerRow, ServiceError> {
         let mut conn = self.db().pool().acquire().await?;
         learners::get(&mut conn, id).await?.ok_or_else(|| ServiceError::NotFound(format!("no learner {id}")))
-    }
-
-    /// One learner as the API shows it, with p (practical experiences: rewarded episodes)
-    /// and the training steps (episodes handed out) as storage counts them.
-    pub async fn learner_view(&self, id: i64) -> Result<views::Learner, ServiceError> {
-        self.learner(id).await
     }
 
     /// A page of learners.
