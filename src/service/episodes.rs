@@ -267,11 +267,12 @@ impl Service {
         }
         if !episodes::set_reward(&mut tx, episode_id, reward).await? {
             // Another post of this episode's reward committed between the read above and this
-            // write: possible on PostgreSQL for a greedy episode, whose post takes no
-            // learner lock; never on SQLite, whose write transaction admits one writer.
-            return Err(ServiceError::Conflict(format!(
-                "episode {episode_id}'s reward was posted concurrently; read it"
-            )));
+            // write (PostgreSQL: reads take no lock; never on SQLite, whose write transaction
+            // admits one writer). Posted again, this one reads that reward and is answered as
+            // a post after it: a duplicate, or a conflict. Once: the reward it lost to is
+            // committed, so the second read sees it.
+            tx.rollback().await?;
+            return Box::pin(self.post_reward(episode_id, request)).await;
         }
         let p = &row.planned;
         let expected = episodes::known_reward(&mut tx, p.learner_id, p.task_id, &p.greedy_actions).await?;

@@ -317,3 +317,36 @@ async fn numeric_settings_outside_their_documented_ranges_are_refused() {
         assert!(explored["sigma"].as_f64().is_some_and(f64::is_finite), "{explored}");
     }
 }
+
+/// Twenty posts of one reward at once, for a greedy and for an exploratory episode: every one
+/// is answered 200, one accepted it, the others are duplicates (on PostgreSQL too, where a
+/// post may lose the race between its read and its write and is then answered as a post
+/// after the winner).
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn concurrent_posts_of_one_reward_accept_it_once_and_answer_the_rest_as_duplicates() {
+    let server = spawn(0).await;
+    let c = &server.client;
+    let learner = create_learner(c, json!({})).await;
+    let task = create_catalog_task(c, "trash-metal").await;
+    for mode in ["exploit", "explore"] {
+        let e = c
+            .post_ok(&format!("/v1/learners/{learner}/episodes"), &json!({ "task_id": task, "mode": mode }), 201)
+            .await;
+        let path = format!("/v1/episodes/{}/reward", e["id"]);
+        let posts: Vec<_> = (0..20)
+            .map(|_| {
+                let (c, path) = (c.clone(), path.clone());
+                tokio::spawn(async move { c.post(&path, &json!({ "reward": 29.0 })).await })
+            })
+            .collect();
+        let mut accepted = 0;
+        for post in posts {
+            let (status, body) = post.await.expect("a post");
+            assert_eq!(status, 200, "{mode}: {body}");
+            if body["duplicate"] == json!(false) {
+                accepted += 1;
+            }
+        }
+        assert_eq!(accepted, 1, "{mode}: accepted once");
+    }
+}
