@@ -115,13 +115,18 @@ pub struct InstanceResult {
     pub normalized: f64,
     /// The policy, as actions.
     pub actions: Vec<String>,
+    /// Whether no distance can tell the instance's best policy from a worse one
+    /// ([`ambiguous`]): such an instance is reported apart and left out of the group's means.
+    pub ambiguous: bool,
 }
 
-/// Mean and spread of one group.
+/// Mean and spread of one group, over its unambiguous instances.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct GroupSummary {
-    /// How many instances.
+    /// How many unambiguous instances the means are over.
     pub n: usize,
+    /// How many instances are ambiguous and left out of the means.
+    pub n_ambiguous: usize,
     /// Mean reward.
     pub mean: f64,
     /// Standard deviation of the reward (population).
@@ -187,6 +192,43 @@ pub fn evaluate_task(
         best,
         normalized: normalize(reward, best),
         actions: plan.actions.iter().map(|a| a.named(&task.environment).to_string()).collect(),
+        ambiguous: ambiguous(task, agent),
+    })
+}
+
+/// Whether the imitator's world has two objects that no distance can tell apart (alike in
+/// every feature and in the relation they start in, so every state pair that shows one
+/// could show the other) while the reward does: exchanging them in a best policy gives a
+/// policy that still executes but earns less.
+///
+/// Such an instance is a coin flip for any distance function, learned or hand-coded: which
+/// of the two A* takes is settled by a tie, not by anything the demonstration shows
+/// (DESIGN.md, *Correspondence*; the report's simple-15, -16 and -20, where the futon and
+/// the sofa look and start alike). Objects that look alike but play the same part (two
+/// pieces of trash) or that only one action can move (the futon, not the sofa, can be
+/// grabbed) do not make an instance ambiguous.
+pub fn ambiguous(task: &Task, agent: &AgentSpec) -> bool {
+    let env = &task.environment;
+    let start = task.start_observation();
+    let objects = env.objects();
+    let look = |i: usize| {
+        let name = &objects[i].name;
+        (start.relation(name), &objects[i].features)
+    };
+    let twins: Vec<(usize, usize)> = (0..objects.len())
+        .flat_map(|a| (a + 1..objects.len()).map(move |b| (a, b)))
+        .filter(|&(a, b)| look(a).0.is_some() && look(a) == look(b))
+        .collect();
+    if twins.is_empty() {
+        return false;
+    }
+    let Ok(best) = crate::task::best::best_reward(task, agent) else { return false };
+    let Ok(actions) = best.actions.iter().map(|a| a.resolve(env)).collect::<Result<Vec<_>, _>>() else {
+        return false;
+    };
+    twins.into_iter().any(|(a, b)| {
+        let swapped: Vec<_> = actions.iter().map(|action| action.swap_objects(a, b)).collect();
+        task.execute(agent, &swapped).is_ok_and(|e| e.score.reward + 1e-9 < best.reward)
     })
 }
 
@@ -204,12 +246,14 @@ pub fn evaluate_tasks(
 ) -> Result<GroupSummary, EvaluateError> {
     let instances: Vec<InstanceResult> =
         tasks.iter().map(|t| evaluate_task(t, agent, distance, config)).collect::<Result<_, _>>()?;
-    let rewards: Vec<f64> = instances.iter().map(|i| i.reward).collect();
-    let normalized: Vec<f64> = instances.iter().map(|i| i.normalized).collect();
+    let counted: Vec<&InstanceResult> = instances.iter().filter(|i| !i.ambiguous).collect();
+    let rewards: Vec<f64> = counted.iter().map(|i| i.reward).collect();
+    let normalized: Vec<f64> = counted.iter().map(|i| i.normalized).collect();
     let (mean, std) = mean_std(&rewards);
     let (normalized_mean, normalized_std) = mean_std(&normalized);
-    let best = mean_std(&instances.iter().map(|i| i.best).collect::<Vec<_>>()).0;
-    Ok(GroupSummary { n: instances.len(), mean, std, best, normalized_mean, normalized_std, instances })
+    let best = mean_std(&counted.iter().map(|i| i.best).collect::<Vec<_>>()).0;
+    let n_ambiguous = instances.len() - counted.len();
+    Ok(GroupSummary { n: counted.len(), n_ambiguous, mean, std, best, normalized_mean, normalized_std, instances })
 }
 
 #[cfg(test)]
@@ -231,9 +275,13 @@ mod tests {
                     &PlannerConfig::default(),
                 )
                 .expect("plans");
-                for instance in &summary.instances {
+                for instance in summary.instances.iter().filter(|i| !i.ambiguous) {
                     assert_eq!(instance.reward, instance.best, "case {case} {}: {:?}", instance.id, instance.actions);
                 }
+                let ambiguous: Vec<&str> =
+                    summary.instances.iter().filter(|i| i.ambiguous).map(|i| i.id.as_str()).collect();
+                let expected: &[&str] = if group == Group::Simple { &AMBIGUOUS } else { &[] };
+                assert_eq!(ambiguous, expected, "case {case} {}", group.name());
             }
         }
     }
@@ -254,7 +302,8 @@ mod tests {
                 let renamed = task.with_fresh_names(&mut rng).expect("renamed");
                 let result = evaluate_task(&renamed, &agent, &HandCodedDistance::new(), &PlannerConfig::default())
                     .expect("plans");
-                if !AMBIGUOUS.contains(&task.id.as_str()) {
+                assert_eq!(result.ambiguous, AMBIGUOUS.contains(&task.id.as_str()), "{}", task.id);
+                if !result.ambiguous {
                     assert_eq!(
                         result.reward, result.best,
                         "{}: {:?} in {:?}",

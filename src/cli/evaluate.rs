@@ -64,19 +64,26 @@ pub fn run(args: &EvaluateArgs) -> Result<(), CliError> {
         Names::Given => "the catalog's names".to_owned(),
     };
     say!("distance {}, case {}, {naming}", report.distance, report.case);
-    say!("{:<8} {:>3}  {:>16}  {:>7}  {:>14}", "group", "n", "reward ± std", "best", "reward/best");
+    say!("{:<8} {:>3}  {:>16}  {:>7}  {:>14}  {}", "group", "n", "reward ± std", "best", "reward/best", "ambiguous");
     for group in imitate::evaluate::Group::ALL {
         let g = &report.groups[group.name()];
         say!(
-            "{:<8} {:>3}  {:>7.2} ± {:>6.2}  {:>7.2}  {:>5.2} ± {:>5.2}",
+            "{:<8} {:>3}  {:>7.2} ± {:>6.2}  {:>7.2}  {:>5.2} ± {:>5.2}  {}",
             group.name(),
             g.n,
             g.mean,
             g.std,
             g.best,
             g.normalized_mean,
-            g.normalized_std
+            g.normalized_std,
+            ambiguous_ids(g)
         );
     }
     Ok(())
+}
+
+/// The ambiguous instances of a group, left out of its means, or `-`.
+fn ambiguous_ids(group: &GroupSummary) -> String {
+    let ids: Vec<&str> = group.instances.iter().filter(|i| i.ambiguous).map(|i| i.id.as_str()).collect();
+    if ids.is_empty() { "-".to_owned() } else { ids.join(", ") }
 }

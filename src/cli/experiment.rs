@@ -44,6 +44,21 @@ pub struct ExperimentArgs {
     /// Print the report as JSON instead of the table.
     #[arg(long)]
     json: bool,
+    /// The network's input (default: the configuration's): `matched` learns the
+    /// correspondence itself, `assigned` and `pooled` count comparisons in bins.
+    #[arg(long, value_enum)]
+    input: Option<InputChoice>,
+}
+
+/// The inputs `--input` names.
+#[derive(Debug, Clone, Copy, clap::ValueEnum)]
+pub enum InputChoice {
+    /// The matched network (learned pair costs under the cheapest matching).
+    Matched,
+    /// Bins over the assignment by agreement.
+    Assigned,
+    /// Bins over every agreeing pair.
+    Pooled,
 }
 
 pub fn run(args: &ExperimentArgs) -> Result<(), CliError> {
@@ -61,6 +76,13 @@ pub fn run(args: &ExperimentArgs) -> Result<(), CliError> {
     }
     if let Some(cases) = &args.cases {
         config.select_cases(cases)?;
+    }
+    if let Some(input) = args.input {
+        config.learning.input.kind = match input {
+            InputChoice::Matched => imitate::network::InputKind::Matched,
+            InputChoice::Assigned => imitate::network::InputKind::Assigned,
+            InputChoice::Pooled => imitate::network::InputKind::Pooled,
+        };
     }
     if let Some(runs) = args.runs {
         config.runs = runs;

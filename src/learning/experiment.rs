@@ -6,7 +6,7 @@
 //! and the run index) and run on a pool of threads; results are put back in run order, so
 //! they do not depend on the number of threads.
 
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet};
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
@@ -345,8 +345,10 @@ pub struct RunResult {
     /// Per distance (`random`, `1st`, `2nd`, `hand-coded`), mean reward/best per group, on
     /// the run's evaluation instances.
     pub scores: BTreeMap<String, GroupScores>,
-    /// Per distance, each instance's reward/best.
+    /// Per distance, each unambiguous instance's reward/best.
     pub instances: BTreeMap<String, BTreeMap<String, f64>>,
+    /// The run's evaluation instances left out as ambiguous.
+    pub ambiguous: Vec<String>,
     /// The first phase.
     pub phase1: PhaseOutcome,
     /// The second phase.
@@ -408,7 +410,9 @@ fn group_scores(
         let refs: Vec<&Task> = tasks.iter().collect();
         let summary = evaluate_tasks(&refs, agent, distance, &config.planner())?;
         scores.insert(group.name().to_owned(), summary.normalized_mean);
-        instances.extend(summary.instances.into_iter().map(|i| (i.id, i.normalized)));
+        // Ambiguous instances are a coin flip for every distance: reported apart, never
+        // counted as learned or failed.
+        instances.extend(summary.instances.into_iter().filter(|i| !i.ambiguous).map(|i| (i.id, i.normalized)));
     }
     Ok((scores, instances))
 }
@@ -466,6 +470,12 @@ pub fn run_once(
     let phase2 = run_phase(&mut learner, &training, &config.phase2, &mut rng, |_, l| recorder.observe(l, 2))?;
     let curve = recorder.finish(&learner)?;
     record("2nd", group_scores(&groups, learner.network(), &agent, &config.learning)?);
+    let ambiguous = groups
+        .iter()
+        .flat_map(|(_, tasks)| tasks)
+        .filter(|t| crate::evaluate::ambiguous(t, &agent))
+        .map(|t| t.id.clone())
+        .collect();
 
     Ok(RunResult {
         case: case.id,
@@ -473,6 +483,7 @@ pub fn run_once(
         seed,
         scores,
         instances,
+        ambiguous,
         phase1,
         phase2,
         stable: phase2.stable,
@@ -518,6 +529,13 @@ pub struct ExperimentReport {
     /// In how many runs the 2nd-step network earned the best reward on simple-14 (push the
     /// toy into the corner with a second object beside it).
     pub simple_14_learned: usize,
+    /// In how many runs the 2nd-step network earned at least 0.95 of Hand-coded's mean
+    /// reward/best in each of the report's groups (simple, complex, new), ambiguous
+    /// instances left out.
+    pub runs_near_hand_coded: usize,
+    /// The instances left out of every score as ambiguous ([`crate::evaluate::ambiguous`]),
+    /// in any run.
+    pub ambiguous: Vec<String>,
     /// Wall time in seconds.
     pub seconds: f64,
     /// Threads used.
@@ -539,6 +557,18 @@ pub fn pairs_near_hand_coded(runs: &[RunResult], group: &[&Task], fraction: f64)
         }
     }
     (met, all)
+}
+
+/// Whether a run's 2nd-step network earned at least `fraction` of Hand-coded's mean
+/// reward/best in each of the report's three groups.
+fn near_hand_coded(run: &RunResult, fraction: f64) -> bool {
+    let (Some(learned), Some(hand)) = (run.scores.get("2nd"), run.scores.get("hand-coded")) else { return false };
+    [Group::Simple, Group::Complex, Group::New].iter().all(|group| {
+        match (learned.get(group.name()), hand.get(group.name())) {
+            (Some(l), Some(h)) => *l + 1e-9 >= fraction * h,
+            _ => false,
+        }
+    })
 }
 
 /// Aggregates runs.
@@ -616,6 +646,9 @@ pub fn run_experiment(
         .iter()
         .filter(|r| r.instances.get("2nd").and_then(|i| i.get("simple-14")).is_some_and(|v| *v > 1.0 - 1e-9))
         .count();
+    let runs_near_hand_coded = runs.iter().filter(|r| near_hand_coded(r, 0.95)).count();
+    let ambiguous: Vec<String> =
+        runs.iter().flat_map(|r| r.ambiguous.iter().cloned()).collect::<BTreeSet<_>>().into_iter().collect();
     let per_case = config
         .cases
         .iter()
@@ -633,6 +666,8 @@ pub fn run_experiment(
         runs,
         decided_pairs,
         simple_14_learned,
+        runs_near_hand_coded,
+        ambiguous,
         seconds: started.elapsed().as_secs_f64(),
         threads,
     })

@@ -40,7 +40,7 @@ use crate::network::{
     TrainingError,
 };
 use crate::planner::household::ObservedDistance;
-use crate::planner::{Imitation, ImitationError, Plan};
+use crate::planner::{Imitation, ImitationError, PairDistance, Plan};
 use crate::task::{ExecuteError, Task};
 use crate::world::{Action, AgentSpec, Observation, WorldState};
 
@@ -303,6 +303,38 @@ struct LostPolicy {
 /// The network's distance of each state pair seen so far, for one task.
 type PairCache = HashMap<(WorldState, usize), f64>;
 
+/// The share of the derivation margin ε by which a learned policy must win for verification
+/// to count it: A* with this much added to every pair of the policy must still choose it.
+///
+/// Without it a tie counted: A* picked the learned policy among equal costs by its order of
+/// generation, and under another naming or listing of the same world the tie went the other
+/// way (DESIGN.md, *Correspondence*: "a tie is not knowledge").
+pub const VERIFICATION_SHARE: f64 = 0.25;
+
+/// The least verification margin, so that a configuration with ε = 0 still refuses ties.
+const LEAST_VERIFICATION_MARGIN: f64 = 1e-3;
+
+/// State-pair distances with a penalty on the pairs of one policy: if A* still chooses that
+/// policy, it is cheaper than every other by at least the penalty on each pair it does not
+/// share with it.
+struct Contested<'a, P> {
+    inner: P,
+    pairs: &'a HashSet<(WorldState, usize)>,
+    penalty: f64,
+}
+
+impl<P: PairDistance<WorldState>> PairDistance<WorldState> for Contested<'_, P> {
+    fn distances(&mut self, observed_idx: usize, states: &[&WorldState]) -> Vec<f64> {
+        let mut values = self.inner.distances(observed_idx, states);
+        for (value, state) in values.iter_mut().zip(states) {
+            if self.pairs.contains(&((*state).clone(), observed_idx)) {
+                *value += self.penalty;
+            }
+        }
+        values
+    }
+}
+
 /// The distance targets gathered so far, one per distinct network input.
 #[derive(Debug, Clone, Default)]
 struct TargetSet {
@@ -392,6 +424,9 @@ pub struct Learner {
     learned: BTreeMap<String, LearnedPolicy>,
     rewards: HashMap<(String, Vec<Action>), f64>,
     greedy: HashMap<String, (u64, Plan)>,
+    /// Per task, the last margin check of [`Learner::rival`]: the network version, the
+    /// learned policy checked and what stood against it.
+    rivals: HashMap<String, (u64, Vec<Action>, Option<Plan>)>,
     /// Per task, the network's distances of the pairs seen so far, valid for one version:
     /// exploration asks for the same pairs step after step while the network is unchanged.
     means: HashMap<String, (u64, PairCache)>,
@@ -412,7 +447,7 @@ impl Learner {
     pub fn new(agent: AgentSpec, config: LearningConfig, seed: u64) -> Result<Self, LearningError> {
         config.validate()?;
         let encoder = config.encoder().map_err(ConfigError::from)?;
-        let network = DistanceNetwork::mlp(encoder, config.hidden_units, seed)?;
+        let network = DistanceNetwork::untrained(encoder, config.hidden_units, seed)?;
         Ok(Self {
             agent,
             config,
@@ -424,6 +459,7 @@ impl Learner {
             learned: BTreeMap::new(),
             rewards: HashMap::new(),
             greedy: HashMap::new(),
+            rivals: HashMap::new(),
             means: HashMap::new(),
             best_rewards: HashMap::new(),
             failed_attempts: HashSet::new(),
@@ -586,6 +622,7 @@ impl Learner {
         self.lowered = before.lowered;
         // The restored network's cached policies are those of its own version again.
         self.greedy.retain(|_, (version, _)| *version <= self.version);
+        self.rivals.retain(|_, (version, _, _)| *version <= self.version);
         self.failed_attempts.insert((run.task_id, actions, self.version));
     }
 
@@ -646,6 +683,32 @@ impl Learner {
         let plan = imitation.plan(&self.network, &self.config.planner())?;
         self.greedy.insert(task.id.clone(), (self.version, plan.clone()));
         Ok(plan)
+    }
+
+    /// What stands against a task's learned policy `actions` under the current network:
+    /// `None` when A* chooses it by the verification margin, otherwise the policy A* chooses
+    /// instead (the greedy one, or, where the learned policy only ties or wins narrowly, the
+    /// one chosen once the margin is added to the learned policy's pairs).
+    fn rival(&mut self, task: &Task, actions: &[Action]) -> Result<Option<Plan>, LearningError> {
+        let plan = self.policy(task)?;
+        if plan.actions != actions {
+            return Ok(Some(plan));
+        }
+        if let Some((version, checked, rival)) = self.rivals.get(&task.id)
+            && *version == self.version
+            && checked == actions
+        {
+            return Ok(rival.clone());
+        }
+        let pairs: HashSet<(WorldState, usize)> =
+            policy_path(&plan.search).into_iter().skip(1).map(|p| (p.state, p.observed_idx)).collect();
+        let penalty = (VERIFICATION_SHARE * self.config.margin).max(LEAST_VERIFICATION_MARGIN);
+        let imitation = checked_imitation(&mut self.best_rewards, task, &self.agent)?;
+        let mut contested = Contested { inner: ObservedDistance::new(task, &self.network), pairs: &pairs, penalty };
+        let contested = imitation.plan_with(&mut contested, &self.config.planner())?;
+        let rival = (contested.actions != actions).then_some(contested);
+        self.rivals.insert(task.id.clone(), (self.version, actions.to_vec(), rival.clone()));
+        Ok(rival)
     }
 
     /// The reward of executing `actions` on `task`: a practical experience the first time,
@@ -748,10 +811,7 @@ impl Learner {
             self.learned.iter().map(|(id, l)| (id.clone(), l.task.clone(), l.actions.clone(), l.reward)).collect();
         let mut failing = Vec::new();
         for (id, task, actions, reward) in learned {
-            let plan = self.policy(&task)?;
-            if plan.actions == actions {
-                continue;
-            }
+            let Some(plan) = self.rival(&task, &actions)? else { continue };
             let Some(new_reward) = self.verification_reward(&task, &plan.actions)? else {
                 failing.push(LostPolicy { task_id: id, reward: None });
                 continue;
@@ -774,10 +834,7 @@ impl Learner {
         let learned: Vec<(Task, Vec<Action>, f64)> =
             self.learned.values().map(|l| (l.task.clone(), l.actions.clone(), l.reward)).collect();
         for (task, actions, reward) in learned {
-            let plan = self.policy(&task)?;
-            if plan.actions == actions {
-                continue;
-            }
+            let Some(plan) = self.rival(&task, &actions)? else { continue };
             match self.rewards.get(&(task.id.clone(), plan.actions.clone())) {
                 Some(&known) if known + 1e-9 >= reward => {}
                 _ => return Ok(false),
@@ -821,11 +878,20 @@ impl Learner {
         for id in failing {
             let learned = self.learned[&id].clone();
             let current = self.policy(&learned.task)?;
+            // Where the network yields the learned policy but not by the margin, the policy
+            // that stood against it is only in the search that had the margin added.
+            let rival = match self.rivals.get(&id) {
+                Some((version, checked, Some(rival))) if *version == self.version && *checked == current.actions => {
+                    Some(rival.clone())
+                }
+                _ => None,
+            };
+            let mut trees = vec![&current.search];
+            trees.extend(rival.as_ref().map(|r| &r.search));
             let imitation = checked_imitation(&mut self.best_rewards, &learned.task, &self.agent)?;
             let mut pairs = ObservedDistance::new(&learned.task, &self.network);
-            let derivation =
-                derive(&imitation.space(), &mut pairs, &[&current.search], &learned.path, &derivation_config)
-                    .map_err(|source| ImitationError::Plan { task: id.clone(), source })?;
+            let derivation = derive(&imitation.space(), &mut pairs, &trees, &learned.path, &derivation_config)
+                .map_err(|source| ImitationError::Plan { task: id.clone(), source })?;
             let demo = learned.task.demonstration.scenes();
             let start = learned.task.start_observation();
             for target in &derivation.targets {
@@ -859,7 +925,7 @@ impl Learner {
                 // would not catch.
                 tracing::debug!(error = report.final_error, "saturated network: fresh weights");
                 let encoder = self.network.encoder().clone();
-                self.network = DistanceNetwork::mlp(encoder, self.config.hidden_units, self.rng.random())?;
+                self.network = DistanceNetwork::untrained(encoder, self.config.hidden_units, self.rng.random())?;
                 self.counters.restarts += 1;
                 report = self.network.train(&data, &ScgConfig::default(), &stop, &mut NoObserver)?;
             }

@@ -75,10 +75,13 @@ pub fn text(report: &ExperimentReport) -> String {
 fn learned_lines(report: &ExperimentReport) -> String {
     let (met, pairs) = report.decided_pairs;
     let n = report.runs.len();
+    let ambiguous = if report.ambiguous.is_empty() { "none".to_owned() } else { report.ambiguous.join(", ") };
     format!(
         "feature-decided scenarios: the 2nd step earned at least 0.95 of Hand-coded in {met} of {pairs} (scenario, run) pairs\n\
-         simple-14 learned (the 2nd step earns its best) in {} of {n} runs\n",
-        report.simple_14_learned
+         simple-14 learned (the 2nd step earns its best) in {} of {n} runs\n\
+         runs whose 2nd step earned at least 0.95 of Hand-coded in simple, complex and new: {} of {n}\n\
+         ambiguous instances, left out of every score (no distance can tell their best policy from a worse one): {ambiguous}\n",
+        report.simple_14_learned, report.runs_near_hand_coded
     )
 }
 

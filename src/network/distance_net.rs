@@ -27,7 +27,8 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
 use super::dataset::Dataset;
-use super::encoding::{ENCODING_VERSION, PairEncoder};
+use super::encoding::{ENCODING_VERSION, InputKind, PairEncoder};
+use super::matched::Matched;
 use super::mlp::Mlp;
 use super::model::{Differentiable, Model, ModelError};
 use super::scg::{Observer, Scg, ScgConfig, StopConditions, StopReason, TrainingError, TrainingReport, train};
@@ -225,6 +226,17 @@ impl DistanceNetwork {
     pub fn mlp(encoder: PairEncoder, n_hidden: usize, seed: u64) -> Result<Self, NetworkError> {
         let mlp = Mlp::new(encoder.width(), n_hidden, &mut ChaCha8Rng::seed_from_u64(seed))?;
         Self::new(encoder, mlp.into())
+    }
+
+    /// The untrained network a learner starts from for its encoder's input: the matched
+    /// network for the matched input, an MLP otherwise; `n_hidden` hidden units (per cost,
+    /// for the matched network) and weights from `seed`.
+    pub fn untrained(encoder: PairEncoder, n_hidden: usize, seed: u64) -> Result<Self, NetworkError> {
+        if encoder.kind() != InputKind::Matched {
+            return Self::mlp(encoder, n_hidden, seed);
+        }
+        let matched = Matched::new(encoder.attributes().len(), n_hidden, &mut ChaCha8Rng::seed_from_u64(seed))?;
+        Self::new(encoder, matched.into())
     }
 
     /// The state-pair encoder.

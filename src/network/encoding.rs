@@ -72,6 +72,7 @@ use std::collections::BTreeSet;
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 
+use super::matched::{MAX_MATCHED_OBJECTS, MatchedLayout};
 use crate::distance::assignment::{MATCH_LEVEL, MAX_OBJECTS, PairScore, best_assignment};
 use crate::world::{Relation, Scene, SceneObject};
 
@@ -82,7 +83,7 @@ pub const ENCODING_VERSION: u32 = 2;
 pub const MAX_ATTRIBUTES: usize = 4;
 
 /// Relations per side: NEXT, AWAY, HELD.
-const RELATIONS: usize = 3;
+use super::matched::RELATIONS;
 
 /// Unordered pairs of relations.
 const RELATION_PAIRS: usize = 6;
@@ -243,6 +244,9 @@ pub enum InputKind {
     Assigned,
     /// Every agreeing pair across the sides and within each side.
     Pooled,
+    /// Every object's description and every cross-side pair's agreements, for the matched
+    /// network that learns the correspondence ([`crate::network::matched`]).
+    Matched,
 }
 
 /// The network input of a learner: what it compares and how far it counts.
@@ -357,18 +361,28 @@ impl PairEncoder {
         (1 << self.attributes.len()) - 1
     }
 
-    /// How many bins the input counts.
+    /// How many bins the input counts (the matched input has no bins: each of its entries
+    /// is one).
     pub fn n_bins(&self) -> usize {
         let p = self.agreements();
         match self.input.kind {
             InputKind::Assigned => 27 * p + 18,
             InputKind::Pooled => 30 * p + 6,
+            InputKind::Matched => self.matched_layout().width(),
         }
     }
 
-    /// The input width: `cap` entries per bin.
+    /// The input width: `cap` entries per bin; the matched input's own width.
     pub fn width(&self) -> usize {
-        self.n_bins() * self.input.cap
+        match self.input.kind {
+            InputKind::Matched => self.n_bins(),
+            _ => self.n_bins() * self.input.cap,
+        }
+    }
+
+    /// The layout of the matched input, for the attributes this encoder compares.
+    pub fn matched_layout(&self) -> MatchedLayout {
+        MatchedLayout::new(self.attributes.len())
     }
 
     /// The attributes on which two objects agree, as a bit mask.
@@ -430,6 +444,51 @@ impl PairEncoder {
         match self.input.kind {
             InputKind::Assigned => self.assigned_counts(observed, internal),
             InputKind::Pooled => self.pooled_counts(observed, internal),
+            InputKind::Matched => {
+                let mut counts = vec![0; self.n_bins()];
+                self.write_matched(observed, internal, |i| counts[i] = 1);
+                counts
+            }
+        }
+    }
+
+    /// The matched input: each object's description in its slot (the scene's canonical
+    /// order), then the agreements of every (observed, internal) pair of slots.
+    fn write_matched(&self, observed: &Scene, internal: &Scene, mut set_one: impl FnMut(usize)) {
+        let layout = self.matched_layout();
+        let all = self.agreements();
+        let sides = [observed.objects(), internal.objects()].map(|o| &o[..o.len().min(MAX_MATCHED_OBJECTS)]);
+        for (side, objects) in sides.iter().enumerate() {
+            for (slot, object) in objects.iter().enumerate() {
+                let base = layout.object(side, slot);
+                set_one(base + relation_index(object.relation));
+                if let Some(initial) = object.initial {
+                    set_one(base + RELATIONS + relation_index(initial));
+                }
+                let mut shared = 0;
+                let mut twin = false;
+                for (other_slot, other) in objects.iter().enumerate() {
+                    if other_slot != slot {
+                        let p = self.agreement(object, other);
+                        shared |= p;
+                        twin |= p == all;
+                    }
+                }
+                if twin {
+                    set_one(base + 2 * RELATIONS);
+                }
+                for t in (0..self.attributes.len()).filter(|t| shared & (1 << t) != 0) {
+                    set_one(base + 2 * RELATIONS + 1 + t);
+                }
+            }
+        }
+        for (o, a) in sides[0].iter().enumerate() {
+            for (i, b) in sides[1].iter().enumerate() {
+                let p = self.agreement(a, b);
+                for t in (0..self.attributes.len()).filter(|t| p & (1 << t) != 0) {
+                    set_one(layout.agreement(o, i, t));
+                }
+            }
         }
     }
 
@@ -522,6 +581,9 @@ impl PairEncoder {
     }
 
     fn write(&self, observed: &Scene, internal: &Scene, mut set_one: impl FnMut(usize)) {
+        if self.input.kind == InputKind::Matched {
+            return self.write_matched(observed, internal, set_one);
+        }
         let cap = self.input.cap;
         for (bin, &count) in self.counts(observed, internal).iter().enumerate() {
             for t in 0..count.min(cap) {

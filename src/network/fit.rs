@@ -93,6 +93,10 @@ pub fn fit(data: &Dataset, config: &FitConfig) -> Result<FitOutcome, FitError> {
                 RbfConfig { n_centres: config.n_hidden, neighbours: config.rbf_neighbours, ..RbfConfig::default() };
             Rbf::from_inputs(data.inputs(), &rbf_config, &mut rng)?.into()
         }
+        // Its inputs are state-pair descriptions, not raw vectors: learners build it.
+        ModelKind::Matched => {
+            return Err(ModelError::Shape("the matched network is fitted to state pairs by a learner".into()).into());
+        }
     };
     tracing::debug!(
         model = %config.model,

@@ -21,6 +21,7 @@ mod distance_net;
 pub mod encoding;
 pub mod fit;
 pub mod jsonl;
+pub mod matched;
 mod mlp;
 mod model;
 mod rbf;
@@ -33,6 +34,7 @@ pub use encoding::{
 };
 pub use fit::{FitConfig, FitError, FitOutcome, PredictOutcome};
 pub use jsonl::{JsonlError, read_examples, read_examples_file};
+pub use matched::Matched;
 pub use mlp::Mlp;
 pub use model::{Differentiable, Model, ModelError, ModelKind};
 pub use rbf::{Rbf, RbfConfig};

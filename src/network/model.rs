@@ -8,6 +8,7 @@ use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 
 use super::dataset::{Dataset, SparseRows, mean_squared_error};
+use super::matched::Matched;
 use super::mlp::Mlp;
 use super::rbf::Rbf;
 
@@ -104,6 +105,9 @@ pub enum ModelKind {
     Mlp,
     /// Radial-basis-function network (§4.6.2.2).
     Rbf,
+    /// The matched network: learned pair costs under the cheapest matching
+    /// ([`crate::network::matched`]).
+    Matched,
 }
 
 impl fmt::Display for ModelKind {
@@ -111,6 +115,7 @@ impl fmt::Display for ModelKind {
         f.write_str(match self {
             ModelKind::Mlp => "mlp",
             ModelKind::Rbf => "rbf",
+            ModelKind::Matched => "matched",
         })
     }
 }
@@ -123,6 +128,8 @@ pub enum Model {
     Mlp(Mlp),
     /// A radial-basis-function network.
     Rbf(Rbf),
+    /// A matched network.
+    Matched(Matched),
 }
 
 impl Model {
@@ -131,6 +138,7 @@ impl Model {
         match self {
             Model::Mlp(_) => ModelKind::Mlp,
             Model::Rbf(_) => ModelKind::Rbf,
+            Model::Matched(_) => ModelKind::Matched,
         }
     }
 
@@ -139,6 +147,7 @@ impl Model {
         match self {
             Model::Mlp(mlp) => mlp.n_hidden(),
             Model::Rbf(rbf) => rbf.n_centres(),
+            Model::Matched(matched) => matched.n_hidden(),
         }
     }
 
@@ -146,6 +155,7 @@ impl Model {
         match self {
             Model::Mlp(mlp) => mlp,
             Model::Rbf(rbf) => rbf,
+            Model::Matched(matched) => matched,
         }
     }
 
@@ -153,6 +163,7 @@ impl Model {
         match self {
             Model::Mlp(mlp) => mlp,
             Model::Rbf(rbf) => rbf,
+            Model::Matched(matched) => matched,
         }
     }
 }
@@ -190,6 +201,12 @@ impl Differentiable for Model {
 impl From<Mlp> for Model {
     fn from(mlp: Mlp) -> Self {
         Model::Mlp(mlp)
+    }
+}
+
+impl From<Matched> for Model {
+    fn from(matched: Matched) -> Self {
+        Model::Matched(matched)
     }
 }
 

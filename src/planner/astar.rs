@@ -15,7 +15,9 @@
 //!   `g` change, and it is queued again (and expanded again, should a heuristic that is
 //!   admissible but not consistent ever pop it too early).
 //! * Ties on `f` break by generation order: the node queued first is popped first. Given a
-//!   deterministic successor order, the search is deterministic.
+//!   deterministic successor order, the search is deterministic; a space whose states can be
+//!   put in a canonical order lists its successors in it, so that ties do not follow how a
+//!   world happens to list its objects (the household space sorts by scene).
 //! * Every generated node stays in the [`Search`] tree with its parent, `g` and distance:
 //!   derivation (§4.5) works on that tree.
 //! * At most [`PlannerConfig::node_budget`] nodes are expanded; past that the search ends

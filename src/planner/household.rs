@@ -40,11 +40,19 @@ pub enum ImitationError {
 }
 
 /// The household world as a space of internal states for A*.
-#[derive(Debug, Clone, Copy)]
+///
+/// Successors come in a canonical order: by the scene each leads to (what a distance sees
+/// of it), then by cost. A* breaks ties among equal costs by generation order, so an order
+/// that followed the environment's list would let the list decide between look-alikes; in
+/// this order only states that every distance sees alike keep their list order among
+/// themselves (DESIGN.md, *Correspondence*: "A*'s order among equal costs must not depend on
+/// list order").
+#[derive(Debug, Clone)]
 pub struct HouseholdSpace<'a> {
     env: &'a Environment,
     agent: &'a AgentSpec,
     n_observed: usize,
+    start: Observation,
 }
 
 impl StatePairSpace for HouseholdSpace<'_> {
@@ -60,7 +68,13 @@ impl StatePairSpace for HouseholdSpace<'_> {
     }
 
     fn successors(&self, state: &WorldState, out: &mut Vec<(Action, WorldState, f64)>) {
-        out.extend(simulator::successors(self.env, self.agent, state));
+        let mut keyed: Vec<(Scene, (Action, WorldState, f64))> = simulator::successors(self.env, self.agent, state)
+            .into_iter()
+            .map(|successor| (Observation::of(self.env, &successor.1).scene(&self.start), successor))
+            .collect();
+        // A stable sort: successors that look alike keep the environment's order.
+        keyed.sort_by(|(a, x), (b, y)| a.cmp(b).then(x.2.total_cmp(&y.2)));
+        out.extend(keyed.into_iter().map(|(_, successor)| successor));
     }
 }
 
@@ -213,7 +227,12 @@ impl<'a> Imitation<'a> {
 
     /// The A* search space of this imitation.
     pub fn space(&self) -> HouseholdSpace<'a> {
-        HouseholdSpace { env: &self.task.environment, agent: self.agent, n_observed: self.task.demonstration.len() }
+        HouseholdSpace {
+            env: &self.task.environment,
+            agent: self.agent,
+            n_observed: self.task.demonstration.len(),
+            start: self.task.start_observation(),
+        }
     }
 
     /// Plans with `distance`.

@@ -236,7 +236,7 @@ impl Service {
         }
         let encoder = config.encoder().map_err(|e| ServiceError::Invalid(e.to_string()))?;
         let hidden = config.hidden_units;
-        let network = tokio::task::spawn_blocking(move || DistanceNetwork::mlp(encoder, hidden, seed))
+        let network = tokio::task::spawn_blocking(move || DistanceNetwork::untrained(encoder, hidden, seed))
             .await?
             .map_err(|e| ServiceError::Invalid(e.to_string()))?;
         let mut tx = self.db().write().await?;

@@ -74,6 +74,25 @@ impl Action {
         }
     }
 
+    /// The same action with objects `a` and `b` exchanged.
+    pub fn swap_objects(self, a: usize, b: usize) -> Self {
+        let swap = |i: usize| {
+            if i == a {
+                b
+            } else if i == b {
+                a
+            } else {
+                i
+            }
+        };
+        match self {
+            Action::Move(t) => Action::Move(swap(t)),
+            Action::Grab(o) => Action::Grab(swap(o)),
+            Action::Drop => Action::Drop,
+            Action::Push { object, target } => Action::Push { object: swap(object), target: swap(target) },
+        }
+    }
+
     /// The action with object names instead of indices.
     pub fn named(&self, env: &Environment) -> NamedAction {
         let name = |i: usize| env.objects()[i].name.clone();

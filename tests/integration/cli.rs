@@ -50,19 +50,24 @@ fn the_hand_coded_distance_earns_the_best_reward_whatever_the_names() {
         let r = random["groups"][group]["mean"].as_f64().expect("mean");
         assert!(r < 0.5 * best, "{group}: random {r} is not clearly below best {best}");
     }
-    assert_eq!(given["groups"]["simple"]["n"], 27);
+    // The three instances no distance can decide are counted apart, not in the means.
+    assert_eq!(given["groups"]["simple"]["n"], 24);
+    assert_eq!(given["groups"]["simple"]["n_ambiguous"], 3);
     assert_eq!(given["groups"]["complex"]["n"], 14);
     assert_eq!(given["groups"]["new"]["n"], 7);
     assert_eq!(given["groups"]["decided"]["n"], 7);
-    // Under fresh names, only the three instances whose demonstration cannot say which of two
-    // look-alike objects it shows may miss their best, as A*'s tie-break falls.
+    // Under fresh names too, every instance but the three whose demonstration cannot say
+    // which of two look-alike objects it shows earns its best; those three are marked
+    // ambiguous, whichever way A*'s tie falls.
     for seed in ["1", "2", "3"] {
         let fresh = json(&["evaluate", "--distance", "hand-coded", "--names-seed", seed, "--json"]);
         for group in fresh["groups"].as_object().expect("groups").values() {
             for instance in group["instances"].as_array().expect("instances") {
                 let id = instance["id"].as_str().expect("an id");
+                let ambiguous = ["simple-15", "simple-16", "simple-20"].contains(&id);
+                assert_eq!(instance["ambiguous"], ambiguous, "names seed {seed}, {id}");
                 let (reward, best) = (instance["reward"].as_f64(), instance["best"].as_f64());
-                if !["simple-15", "simple-16", "simple-20"].contains(&id) {
+                if !ambiguous {
                     assert_eq!(reward, best, "names seed {seed}, {id}: {instance}");
                 }
             }

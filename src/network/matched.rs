@@ -1,0 +1,668 @@
+//! The matched network: a distance that learns the correspondence itself.
+//!
+//! The distance of a state pair is the cost of the cheapest *matching* of the two sides'
+//! objects, each observed object paired with at most one internal object:
+//!
+//! ```text
+//! D(O, I) = min over matchings M of   Σ_{(o,i) ∈ M} c(φ(o, i))  +  Σ_{x unmatched} u(ψ(x))
+//! ```
+//!
+//! `c` (how unlike it is that `o` and `i` play the same part, in the relations they are in)
+//! and `u` (what an object without a partner costs) are small perceptrons with softplus
+//! outputs, so every term and the distance are ≥ 0. Nothing fixes the pairing beforehand:
+//! the matching is the one the learned costs make cheapest, so raising the cost of a wrong
+//! pairing is how a wrong pairing is unlearned, and every object of every state, settled or
+//! not, takes part. The minimum does not depend on the order either side lists its objects
+//! in, and a cost is a function of what the two objects show, never of a name.
+//!
+//! What the costs see ([`MatchedLayout`] lays it out in the input vector):
+//!
+//! * of each object `x`: its relation now and where it started (one-hot over the relations),
+//!   whether another object of its side is alike in every attribute (a *twin*), and per
+//!   attribute whether another object of its side shares the value: the object's relations
+//!   to the other objects of its side, which tell the toy beside a look-alike distractor
+//!   from the trash that stands alone;
+//! * of a pair: per attribute whether the two agree (values compared, never recognised), and
+//!   whether they are in the same relation and started in the same one.
+//!
+//! The input vector is that description, object slot by object slot in the scene's
+//! canonical order, and the agreement bits of every (observed slot, internal slot) pair, so
+//! that a stored training target is still a set of active indices. At most
+//! [`MAX_MATCHED_OBJECTS`] objects per side are described; objects beyond are left out.
+//!
+//! Training minimises the mean squared error of `D` against the targets with the gradient
+//! of the cheapest matching (a subgradient where two matchings cost the same), as SCG needs.
+//! A training set has few distinct pair descriptions, so each epoch evaluates each
+//! perceptron once per distinct description, not once per pair of every example.
+
+use std::collections::HashMap;
+
+use nalgebra::{DMatrix, DVector};
+use rand::{Rng, RngExt};
+use serde::{Deserialize, Serialize};
+
+use super::dataset::{Dataset, mean_squared_error};
+use super::model::{Differentiable, ModelError, check_parameter_count, sigmoid, softplus};
+
+/// The most objects per side the input describes: the service's limit.
+pub const MAX_MATCHED_OBJECTS: usize = 8;
+
+/// Relations an object can be in (NEXT, AWAY, HELD): the width of a relation's one-hot.
+pub(crate) const RELATIONS: usize = 3;
+
+/// Where each part of a state pair's description sits in the input vector.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct MatchedLayout {
+    attributes: usize,
+}
+
+impl MatchedLayout {
+    /// The layout for `attributes` compared attributes.
+    pub fn new(attributes: usize) -> Self {
+        Self { attributes }
+    }
+
+    /// Entries describing one object: relation now, relation at the start, twin, shares.
+    pub fn object_width(&self) -> usize {
+        2 * RELATIONS + 1 + self.attributes
+    }
+
+    /// The whole input width.
+    pub fn width(&self) -> usize {
+        2 * MAX_MATCHED_OBJECTS * self.object_width() + MAX_MATCHED_OBJECTS * MAX_MATCHED_OBJECTS * self.attributes
+    }
+
+    /// The first entry of an object's description: `side` 0 observed, 1 internal.
+    pub fn object(&self, side: usize, slot: usize) -> usize {
+        (side * MAX_MATCHED_OBJECTS + slot) * self.object_width()
+    }
+
+    /// The entry saying that observed slot `o` and internal slot `i` agree on attribute `t`.
+    pub fn agreement(&self, o: usize, i: usize, t: usize) -> usize {
+        2 * MAX_MATCHED_OBJECTS * self.object_width() + (o * MAX_MATCHED_OBJECTS + i) * self.attributes + t
+    }
+
+    /// Inputs of the pair cost `c`: both objects' descriptions, agreements, same relation
+    /// now, same relation at the start.
+    fn pair_inputs(&self) -> usize {
+        2 * self.object_width() + self.attributes + 2
+    }
+
+    /// Inputs of the unmatched cost `u`: the object's description and its side.
+    fn single_inputs(&self) -> usize {
+        self.object_width() + 1
+    }
+}
+
+/// One hidden layer of sigmoid units and a softplus output: a cost ≥ 0.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Cost {
+    /// One row per hidden unit.
+    input_weights: Vec<Vec<f64>>,
+    hidden_biases: Vec<f64>,
+    output_weights: Vec<f64>,
+    output_bias: f64,
+}
+
+/// A cost's forward pass kept for its backward pass.
+struct Forward {
+    hidden: Vec<f64>,
+    z: f64,
+}
+
+/// The active inputs of one cost term, as a bit set (a cost has at most 64 inputs).
+type Active = u64;
+
+fn bits(active: Active) -> impl Iterator<Item = usize> {
+    let mut rest = active;
+    std::iter::from_fn(move || {
+        (rest != 0).then(|| {
+            let bit = rest.trailing_zeros() as usize;
+            rest &= rest - 1;
+            bit
+        })
+    })
+}
+
+impl Cost {
+    fn new<R: Rng + ?Sized>(n_inputs: usize, n_hidden: usize, rng: &mut R) -> Self {
+        let input_scale = 1.0 / (n_inputs as f64).sqrt();
+        let output_scale = 1.0 / (n_hidden as f64).sqrt();
+        let input_weights = (0..n_hidden)
+            .map(|_| (0..n_inputs).map(|_| rng.random_range(-input_scale..input_scale)).collect())
+            .collect();
+        let hidden_biases = (0..n_hidden).map(|_| rng.random_range(-input_scale..input_scale)).collect();
+        let output_weights = (0..n_hidden).map(|_| rng.random_range(-output_scale..output_scale)).collect();
+        Self { input_weights, hidden_biases, output_weights, output_bias: 0.0 }
+    }
+
+    fn n_inputs(&self) -> usize {
+        self.input_weights.first().map_or(0, Vec::len)
+    }
+
+    fn n_parameters(&self) -> usize {
+        self.hidden_biases.len() * (self.n_inputs() + 2) + 1
+    }
+
+    /// Inputs are 0/1: a hidden pre-activation sums the weights of the active inputs.
+    fn forward(&self, active: Active) -> Forward {
+        let hidden: Vec<f64> = self
+            .input_weights
+            .iter()
+            .zip(&self.hidden_biases)
+            .map(|(weights, bias)| sigmoid(bias + bits(active).map(|a| weights[a]).sum::<f64>()))
+            .collect();
+        let z = self.output_bias + hidden.iter().zip(&self.output_weights).map(|(h, w)| h * w).sum::<f64>();
+        Forward { hidden, z }
+    }
+
+    fn cost(&self, active: Active) -> f64 {
+        softplus(self.forward(active).z)
+    }
+
+    /// Adds `scale · ∂cost/∂w` to `gradient` (this cost's parameters, in [`Cost::write`]'s order).
+    fn backward(&self, active: Active, forward: &Forward, scale: f64, gradient: &mut [f64]) {
+        let n_inputs = self.n_inputs();
+        let n_hidden = self.hidden_biases.len();
+        let delta = scale * sigmoid(forward.z);
+        let (inputs, rest) = gradient.split_at_mut(n_hidden * n_inputs);
+        let (biases, rest) = rest.split_at_mut(n_hidden);
+        let (outputs, bias) = rest.split_at_mut(n_hidden);
+        bias[0] += delta;
+        for j in 0..n_hidden {
+            let h = forward.hidden[j];
+            outputs[j] += delta * h;
+            let back = delta * self.output_weights[j] * h * (1.0 - h);
+            biases[j] += back;
+            for a in bits(active) {
+                inputs[j * n_inputs + a] += back;
+            }
+        }
+    }
+
+    fn write(&self, out: &mut Vec<f64>) {
+        out.extend(self.input_weights.iter().flatten());
+        out.extend(&self.hidden_biases);
+        out.extend(&self.output_weights);
+        out.push(self.output_bias);
+    }
+
+    fn read(&mut self, values: &[f64]) {
+        let n_inputs = self.n_inputs();
+        let n_hidden = self.hidden_biases.len();
+        for (j, unit) in self.input_weights.iter_mut().enumerate() {
+            unit.copy_from_slice(&values[j * n_inputs..(j + 1) * n_inputs]);
+        }
+        let rest = &values[n_hidden * n_inputs..];
+        self.hidden_biases.copy_from_slice(&rest[..n_hidden]);
+        self.output_weights.copy_from_slice(&rest[n_hidden..2 * n_hidden]);
+        self.output_bias = rest[2 * n_hidden];
+    }
+
+    fn check(&self, n_inputs: usize, what: &str) -> Result<(), ModelError> {
+        let n_hidden = self.hidden_biases.len();
+        if n_hidden == 0 {
+            return Err(ModelError::ZeroSize("hidden unit"));
+        }
+        if self.input_weights.len() != n_hidden
+            || self.input_weights.iter().any(|unit| unit.len() != n_inputs)
+            || self.output_weights.len() != n_hidden
+        {
+            return Err(ModelError::Shape(format!(
+                "the {what} cost needs {n_hidden} weight rows of {n_inputs} and {n_hidden} output weights"
+            )));
+        }
+        let finite = self
+            .input_weights
+            .iter()
+            .flatten()
+            .chain(&self.hidden_biases)
+            .chain(&self.output_weights)
+            .all(|v| v.is_finite())
+            && self.output_bias.is_finite();
+        if finite { Ok(()) } else { Err(ModelError::NonFinite) }
+    }
+}
+
+/// One state pair read back from its input row: the active inputs of every cost term.
+struct Problem {
+    n_observed: usize,
+    /// Row-major, `n_observed × n_internal`: the active inputs of `c` for the a-th present
+    /// observed and the b-th present internal object.
+    pairs: Vec<Active>,
+    /// The active inputs of `u` for the present observed objects, then the internal ones.
+    singles: Vec<Active>,
+}
+
+/// The matched network; see the module documentation.
+///
+/// Parameter order: the pair cost's input weights (hidden unit by hidden unit), hidden
+/// biases, output weights and output bias, then the unmatched cost's, in the same order.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "MatchedFile", into = "MatchedFile")]
+pub struct Matched {
+    attributes: usize,
+    pair: Cost,
+    single: Cost,
+}
+
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct MatchedFile {
+    attributes: usize,
+    n_hidden: usize,
+    pair: Cost,
+    single: Cost,
+}
+
+impl TryFrom<MatchedFile> for Matched {
+    type Error = ModelError;
+
+    fn try_from(file: MatchedFile) -> Result<Self, Self::Error> {
+        check_attributes(file.attributes)?;
+        let layout = MatchedLayout::new(file.attributes);
+        file.pair.check(layout.pair_inputs(), "pair")?;
+        file.single.check(layout.single_inputs(), "unmatched")?;
+        if file.pair.hidden_biases.len() != file.n_hidden || file.single.hidden_biases.len() != file.n_hidden {
+            return Err(ModelError::Shape(format!("both costs need {} hidden units", file.n_hidden)));
+        }
+        Ok(Self { attributes: file.attributes, pair: file.pair, single: file.single })
+    }
+}
+
+impl From<Matched> for MatchedFile {
+    fn from(m: Matched) -> Self {
+        Self { attributes: m.attributes, n_hidden: m.n_hidden(), pair: m.pair, single: m.single }
+    }
+}
+
+/// A pair cost's inputs must fit one [`Active`] bit set.
+fn check_attributes(attributes: usize) -> Result<(), ModelError> {
+    if attributes == 0 {
+        return Err(ModelError::ZeroSize("attribute"));
+    }
+    if MatchedLayout::new(attributes).pair_inputs() > 64 {
+        return Err(ModelError::Shape(format!("the matched network compares at most 12 attributes, not {attributes}")));
+    }
+    Ok(())
+}
+
+impl Matched {
+    /// A matched network comparing `attributes` attributes, each cost with `n_hidden`
+    /// hidden units, weights drawn from `rng`.
+    pub fn new<R: Rng + ?Sized>(attributes: usize, n_hidden: usize, rng: &mut R) -> Result<Self, ModelError> {
+        check_attributes(attributes)?;
+        if n_hidden == 0 {
+            return Err(ModelError::ZeroSize("hidden unit"));
+        }
+        let layout = MatchedLayout::new(attributes);
+        let pair = Cost::new(layout.pair_inputs(), n_hidden, rng);
+        let single = Cost::new(layout.single_inputs(), n_hidden, rng);
+        Ok(Self { attributes, pair, single })
+    }
+
+    /// Hidden units of each cost.
+    pub fn n_hidden(&self) -> usize {
+        self.pair.hidden_biases.len()
+    }
+
+    fn layout(&self) -> MatchedLayout {
+        MatchedLayout::new(self.attributes)
+    }
+
+    /// Reads a state pair back from its input row (entries are 0 or 1).
+    fn problem(&self, on: impl Fn(usize) -> bool) -> Problem {
+        let layout = self.layout();
+        let ow = layout.object_width();
+        // Each present object's description, and its slot.
+        let describe = |side: usize| -> Vec<(usize, Active)> {
+            (0..MAX_MATCHED_OBJECTS)
+                .filter_map(|slot| {
+                    let base = layout.object(side, slot);
+                    let active = (0..ow).filter(|&e| on(base + e)).fold(0, |mask, e| mask | (1 << e));
+                    (active & RELATION_BITS != 0).then_some((slot, active))
+                })
+                .collect()
+        };
+        let (observed, internal) = (describe(0), describe(1));
+        let singles = observed.iter().map(|&(_, a)| a).chain(internal.iter().map(|&(_, a)| a | (1 << ow))).collect();
+        let t0 = 2 * ow;
+        let mut pairs = Vec::with_capacity(observed.len() * internal.len());
+        for &(o, a) in &observed {
+            for &(i, b) in &internal {
+                let mut active = a | (b << ow);
+                for t in (0..self.attributes).filter(|&t| on(layout.agreement(o, i, t))) {
+                    active |= 1 << (t0 + t);
+                }
+                if a & b & RELATION_BITS != 0 {
+                    active |= 1 << (t0 + self.attributes);
+                }
+                if a & b & (RELATION_BITS << RELATIONS) != 0 {
+                    active |= 1 << (t0 + self.attributes + 1);
+                }
+                pairs.push(active);
+            }
+        }
+        Problem { n_observed: observed.len(), pairs, singles }
+    }
+
+    fn row_problem(&self, inputs: &DMatrix<f64>, r: usize) -> Problem {
+        self.problem(|c| inputs[(r, c)] > 0.5)
+    }
+
+    /// The cheapest matching's cost and, for each present observed object, its partner.
+    ///
+    /// `pairs` is row-major `n_observed × n_internal`; `singles` the unmatched costs of the
+    /// observed objects, then of the internal ones.
+    fn cheapest(pairs: &[f64], singles: &[f64], n_observed: usize) -> (f64, Vec<Option<usize>>) {
+        let n_internal = singles.len() - n_observed;
+        // Pairing o with i saves their unmatched costs: minimise c − u_o − u_i over matchings
+        // (dynamic programming over the internal objects taken), then add every u.
+        let states = 1usize << n_internal;
+        let mut best = vec![f64::INFINITY; states];
+        let mut how: Vec<(usize, Option<usize>)> = vec![(0, None); (n_observed + 1) * states];
+        best[0] = 0.0;
+        let mut next = vec![f64::INFINITY; states];
+        for a in 0..n_observed {
+            next.fill(f64::INFINITY);
+            for mask in 0..states {
+                let value = best[mask];
+                if !value.is_finite() {
+                    continue;
+                }
+                if value < next[mask] {
+                    next[mask] = value;
+                    how[(a + 1) * states + mask] = (mask, None);
+                }
+                for b in (0..n_internal).filter(|b| mask & (1 << b) == 0) {
+                    let to = mask | (1 << b);
+                    let v = value + pairs[a * n_internal + b] - singles[a] - singles[n_observed + b];
+                    if v < next[to] {
+                        next[to] = v;
+                        how[(a + 1) * states + to] = (mask, Some(b));
+                    }
+                }
+            }
+            std::mem::swap(&mut best, &mut next);
+        }
+        let (mut state, mut saved) = (0, f64::INFINITY);
+        for (mask, &value) in best.iter().enumerate() {
+            if value < saved {
+                saved = value;
+                state = mask;
+            }
+        }
+        let mut partners = vec![None; n_observed];
+        for a in (0..n_observed).rev() {
+            let (from, partner) = how[(a + 1) * states + state];
+            partners[a] = partner;
+            state = from;
+        }
+        (singles.iter().sum::<f64>() + saved, partners)
+    }
+
+    fn distance(&self, problem: &Problem) -> f64 {
+        let pairs: Vec<f64> = problem.pairs.iter().map(|&a| self.pair.cost(a)).collect();
+        let singles: Vec<f64> = problem.singles.iter().map(|&a| self.single.cost(a)).collect();
+        Self::cheapest(&pairs, &singles, problem.n_observed).0
+    }
+
+    /// Predictions, and with `gradient` the gradient of the mean squared error.
+    fn evaluate(&self, data: &Dataset, gradient: bool) -> (DVector<f64>, Option<DVector<f64>>) {
+        let n = data.n_examples();
+        // Distinct descriptions, each evaluated once.
+        let mut pair_index: HashMap<Active, usize> = HashMap::new();
+        let mut single_index: HashMap<Active, usize> = HashMap::new();
+        let mut pair_terms: Vec<Active> = Vec::new();
+        let mut single_terms: Vec<Active> = Vec::new();
+        let intern = |active: Active, index: &mut HashMap<Active, usize>, terms: &mut Vec<Active>| {
+            *index.entry(active).or_insert_with(|| {
+                terms.push(active);
+                terms.len() - 1
+            })
+        };
+        let read: Vec<Problem> = match data.sparse_inputs() {
+            Some(sparse) => {
+                sparse.by_row().rows().map(|(columns, _)| self.problem(|c| columns.binary_search(&c).is_ok())).collect()
+            }
+            None => (0..n).map(|r| self.row_problem(data.inputs(), r)).collect(),
+        };
+        let problems: Vec<(usize, Vec<usize>, Vec<usize>)> = read
+            .into_iter()
+            .map(|problem| {
+                let pairs = problem.pairs.iter().map(|&a| intern(a, &mut pair_index, &mut pair_terms)).collect();
+                let singles =
+                    problem.singles.iter().map(|&a| intern(a, &mut single_index, &mut single_terms)).collect();
+                (problem.n_observed, pairs, singles)
+            })
+            .collect();
+        let pair_forward: Vec<Forward> = pair_terms.iter().map(|&a| self.pair.forward(a)).collect();
+        let single_forward: Vec<Forward> = single_terms.iter().map(|&a| self.single.forward(a)).collect();
+        let pair_cost: Vec<f64> = pair_forward.iter().map(|f| softplus(f.z)).collect();
+        let single_cost: Vec<f64> = single_forward.iter().map(|f| softplus(f.z)).collect();
+        let mut predictions = DVector::zeros(n);
+        let mut pair_weight = vec![0.0; pair_terms.len()];
+        let mut single_weight = vec![0.0; single_terms.len()];
+        for (r, (n_observed, pairs, singles)) in problems.iter().enumerate() {
+            let n_internal = singles.len() - n_observed;
+            let costs: Vec<f64> = pairs.iter().map(|&k| pair_cost[k]).collect();
+            let unmatched: Vec<f64> = singles.iter().map(|&k| single_cost[k]).collect();
+            let (d, partners) = Self::cheapest(&costs, &unmatched, *n_observed);
+            predictions[r] = d;
+            if gradient {
+                let residual = 2.0 * (d - data.targets()[r]) / n as f64;
+                let mut taken = vec![false; n_internal];
+                for (a, partner) in partners.iter().enumerate() {
+                    match partner {
+                        Some(b) => {
+                            pair_weight[pairs[a * n_internal + b]] += residual;
+                            taken[*b] = true;
+                        }
+                        None => single_weight[singles[a]] += residual,
+                    }
+                }
+                for (b, taken) in taken.iter().enumerate() {
+                    if !taken {
+                        single_weight[singles[n_observed + b]] += residual;
+                    }
+                }
+            }
+        }
+        if !gradient {
+            return (predictions, None);
+        }
+        let np = self.pair.n_parameters();
+        let mut g = vec![0.0; np + self.single.n_parameters()];
+        let (gp, gs) = g.split_at_mut(np);
+        for ((&active, forward), &w) in pair_terms.iter().zip(&pair_forward).zip(&pair_weight) {
+            if w != 0.0 {
+                self.pair.backward(active, forward, w, gp);
+            }
+        }
+        for ((&active, forward), &w) in single_terms.iter().zip(&single_forward).zip(&single_weight) {
+            if w != 0.0 {
+                self.single.backward(active, forward, w, gs);
+            }
+        }
+        (predictions, Some(DVector::from_vec(g)))
+    }
+}
+
+/// The bits of an object's description that say its relation now: one is set for every
+/// present object.
+const RELATION_BITS: Active = (1 << RELATIONS) - 1;
+
+impl Differentiable for Matched {
+    fn n_inputs(&self) -> usize {
+        self.layout().width()
+    }
+
+    fn n_parameters(&self) -> usize {
+        self.pair.n_parameters() + self.single.n_parameters()
+    }
+
+    fn parameters(&self) -> DVector<f64> {
+        let mut out = Vec::with_capacity(self.n_parameters());
+        self.pair.write(&mut out);
+        self.single.write(&mut out);
+        DVector::from_vec(out)
+    }
+
+    fn set_parameters(&mut self, parameters: &DVector<f64>) -> Result<(), ModelError> {
+        check_parameter_count(self.n_parameters(), parameters)?;
+        let np = self.pair.n_parameters();
+        self.pair.read(&parameters.as_slice()[..np]);
+        self.single.read(&parameters.as_slice()[np..]);
+        Ok(())
+    }
+
+    fn predict(&self, inputs: &DMatrix<f64>) -> DVector<f64> {
+        assert_eq!(inputs.ncols(), self.n_inputs(), "the network takes {} inputs", self.n_inputs());
+        DVector::from_iterator(inputs.nrows(), (0..inputs.nrows()).map(|r| self.distance(&self.row_problem(inputs, r))))
+    }
+
+    fn loss_and_gradient(&self, data: &Dataset) -> (f64, DVector<f64>) {
+        assert_eq!(data.n_inputs(), self.n_inputs(), "the network takes {} inputs", self.n_inputs());
+        let (predictions, gradient) = self.evaluate(data, true);
+        let gradient = gradient.unwrap_or_else(|| DVector::zeros(self.n_parameters()));
+        (mean_squared_error(&predictions, data.targets()), gradient)
+    }
+
+    fn loss(&self, data: &Dataset) -> f64 {
+        assert_eq!(data.n_inputs(), self.n_inputs(), "the network takes {} inputs", self.n_inputs());
+        mean_squared_error(&self.evaluate(data, false).0, data.targets())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::network::encoding::{InputConfig, PairEncoder};
+    use crate::network::model::testing::gradient_relative_error;
+    use crate::network::scg::{NoObserver, Scg, ScgConfig, StopConditions, train};
+    use crate::world::{Features, Relation, Scene, SceneObject};
+    use Relation::*;
+    use rand::SeedableRng;
+    use rand_chacha::ChaCha8Rng;
+
+    fn encoder() -> PairEncoder {
+        PairEncoder::with_attributes(
+            vec!["color".into(), "texture".into()],
+            InputConfig { kind: crate::network::InputKind::Matched, cap: 1 },
+        )
+        .expect("valid")
+    }
+
+    fn object(color: &str, texture: &str, relation: Relation, initial: Relation) -> SceneObject {
+        SceneObject {
+            features: Features::new([("color", color), ("texture", texture)]),
+            relation,
+            initial: Some(initial),
+        }
+    }
+
+    fn network(seed: u64) -> Matched {
+        Matched::new(2, 6, &mut ChaCha8Rng::seed_from_u64(seed)).expect("valid")
+    }
+
+    /// The trash world with a look-alike: the demonstrator holds the green paper trash; the
+    /// imitator holds either the green metal trash or a red paper object.
+    fn trash_pairs() -> (Scene, Scene, Scene) {
+        let observed = Scene::new(vec![object("GREEN", "PAPER", Held, Away), object("BLACK", "METAL", Away, Away)]);
+        let bin = object("BLACK", "METAL", Away, Away);
+        let holding_trash =
+            Scene::new(vec![object("GREEN", "METAL", Held, Away), object("RED", "PAPER", Away, Away), bin.clone()]);
+        let holding_decoy =
+            Scene::new(vec![object("GREEN", "METAL", Away, Away), object("RED", "PAPER", Held, Away), bin]);
+        (observed, holding_trash, holding_decoy)
+    }
+
+    fn data(rows: &[(&Scene, &Scene, f64)]) -> Dataset {
+        let encoder = encoder();
+        let inputs: Vec<Vec<f64>> = rows.iter().map(|(o, i, _)| encoder.encode(o, i).as_slice().to_vec()).collect();
+        let targets: Vec<f64> = rows.iter().map(|r| r.2).collect();
+        Dataset::from_rows(&inputs, &targets).expect("finite")
+    }
+
+    #[test]
+    fn the_input_width_follows_the_attributes() {
+        assert_eq!(encoder().width(), MatchedLayout::new(2).width());
+        assert_eq!(MatchedLayout::new(2).width(), 2 * 8 * 9 + 64 * 2);
+        assert_eq!(network(0).n_inputs(), encoder().width());
+    }
+
+    #[test]
+    fn the_distance_does_not_depend_on_how_a_side_lists_its_objects() {
+        let (observed, holding_trash, _) = trash_pairs();
+        let net = network(1);
+        let encoder = encoder();
+        let d = |o: &Scene, i: &Scene| {
+            net.predict(&DMatrix::from_row_slice(1, encoder.width(), encoder.encode(o, i).as_slice()))[0]
+        };
+        let mut reversed: Vec<SceneObject> = holding_trash.objects().to_vec();
+        reversed.reverse();
+        // Scenes sort their objects; a matching does not care about slots either.
+        assert_eq!(d(&observed, &holding_trash).to_bits(), d(&observed, &Scene::new(reversed)).to_bits());
+        assert!(d(&observed, &holding_trash) > 0.0);
+    }
+
+    #[test]
+    fn gradient_matches_central_differences() {
+        let (observed, holding_trash, holding_decoy) = trash_pairs();
+        let empty = Scene::new(vec![]);
+        let data =
+            data(&[(&observed, &holding_trash, 0.5), (&observed, &holding_decoy, 9.0), (&observed, &empty, 4.0)]);
+        for seed in 0..4 {
+            let mut net = network(seed);
+            let error = gradient_relative_error(&mut net, &data);
+            assert!(error < 1e-5, "relative gradient error {error:e} with seed {seed}");
+        }
+    }
+
+    #[test]
+    fn loss_is_the_error_of_the_predictions_bit_for_bit() {
+        let (observed, holding_trash, holding_decoy) = trash_pairs();
+        let data = data(&[(&observed, &holding_trash, 1.0), (&observed, &holding_decoy, 6.0)]);
+        let net = network(3);
+        let predictions = net.predict(data.inputs());
+        assert_eq!(net.loss(&data).to_bits(), mean_squared_error(&predictions, data.targets()).to_bits());
+        assert_eq!(net.loss(&data).to_bits(), net.loss_and_gradient(&data).0.to_bits());
+    }
+
+    #[test]
+    fn training_gives_the_look_alikes_the_distances_the_targets_ask_for() {
+        // Held out of training: the decoy beside the trash. Trained: holding the trash is
+        // close, holding nothing is far; a second scene of the toy kind says that agreeing
+        // on texture alone is no match here.
+        let (observed, holding_trash, holding_decoy) = trash_pairs();
+        let nothing_held = Scene::new(vec![
+            object("GREEN", "METAL", Away, Away),
+            object("RED", "PAPER", Away, Away),
+            object("BLACK", "METAL", Away, Away),
+        ]);
+        let data = data(&[
+            (&observed, &holding_trash, 0.0),
+            (&observed, &holding_decoy, 10.0),
+            (&observed, &nothing_held, 6.0),
+        ]);
+        let mut net = Model::from(network(4));
+        let stop = StopConditions { max_epochs: 400, ..StopConditions::default() };
+        train(&mut net, &data, &mut Scg::new(ScgConfig::default()), &stop, &mut NoObserver).expect("trains");
+        let d = net.predict(data.inputs());
+        assert!(d[0] < 1.0 && d[1] > 8.0 && (d[2] - 6.0).abs() < 1.0, "{d:?}");
+    }
+
+    #[test]
+    fn json_round_trip_keeps_every_bit_and_shapes_are_checked() {
+        let net = network(5);
+        let json = serde_json::to_string(&net).expect("serialise");
+        let back: Matched = serde_json::from_str(&json).expect("parse");
+        assert_eq!(back, net);
+        let mut value: serde_json::Value = serde_json::from_str(&json).expect("JSON");
+        value["n_hidden"] = serde_json::json!(7);
+        assert!(serde_json::from_value::<Matched>(value).is_err());
+    }
+
+    use super::super::model::Model;
+}
