@@ -42,7 +42,7 @@ use crate::network::{
 use crate::planner::household::ObservedDistance;
 use crate::planner::{Imitation, ImitationError, PairDistance, Plan};
 use crate::task::{ExecuteError, Task};
-use crate::world::{Action, AgentSpec, Observation, WorldState};
+use crate::world::{Action, AgentSpec, Observation, Scene, WorldState};
 
 /// Why learning stopped with an error.
 #[derive(Debug, thiserror::Error)]
@@ -706,7 +706,15 @@ impl Learner {
         let imitation = checked_imitation(&mut self.best_rewards, task, &self.agent)?;
         let mut contested = Contested { inner: ObservedDistance::new(task, &self.network), pairs: &pairs, penalty };
         let contested = imitation.plan_with(&mut contested, &self.config.planner())?;
-        let rival = (contested.actions != actions).then_some(contested);
+        // A rival that passes through state pairs every distance sees alike (the same scenes,
+        // matched to the same observed states: the futon instead of the sofa that looks and
+        // started alike) cannot be beaten by any margin: no distance tells the two apart, so
+        // the tie is the task's, not the network's, and insisting would fail every later
+        // verification.
+        let seen = |plan: &Plan| -> Vec<(Scene, usize)> {
+            policy_path(&plan.search).iter().map(|p| (task.internal_scene(&p.state), p.observed_idx)).collect()
+        };
+        let rival = (contested.actions != actions && seen(&contested) != seen(&plan)).then_some(contested);
         self.rivals.insert(task.id.clone(), (self.version, actions.to_vec(), rival.clone()));
         Ok(rival)
     }
