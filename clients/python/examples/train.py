@@ -14,41 +14,30 @@ spent), waiting for those jobs after each improvement, then plans one greedy epi
 Exit status 0 if the learner improved (a network version >= 1 whose greedy policy earns more
 than the first one did), 1 if not within `--episodes`, 2 on a usage or server error.
 
-Only the generated client `imitate_client` talks to the server. The URL and the write token
-also come from IMITATE_URL (default http://127.0.0.1:8080) and IMITATE_TOKEN (none: the
-server must have been started without --token-file).
+Only the client `imitate_client.Imitate` talks to the server. The URL and the write token
+also come from IMITATE_URL (default http://127.0.0.1:8080) and IMITATE_TOKEN (none, or empty:
+no token is sent, as a server started without --token-file expects).
 """
 
 from __future__ import annotations
 
 import argparse
-import os
 import sys
 import time
 
-import httpx
-
-from imitate_client import AuthenticatedClient
-from imitate_client.api.episodes import create_episode, post_reward
-from imitate_client.api.learners import create_learner, get_progress
-from imitate_client.api.tasks import create_task
-from imitate_client.models import (
-    CreateEpisode,
-    CreateEpisodeMode,
-    CreateLearner,
-    CreateTaskFromCatalog,
+from imitate_client import (
+    Action,
     DropAction,
     Episode,
     EpisodeMode,
-    Error,
     GrabAction,
+    Imitate,
+    ImitateError,
     MoveAction,
-    PostReward,
     Progress,
     PushAction,
     RewardOutcome,
 )
-from imitate_client.types import Response
 
 TASK = "trash-metal"
 
@@ -79,7 +68,7 @@ COSTS = {"move": 6.0, "grab": 5.0, "drop": 5.0}
 BEST = 58.0
 
 
-def execute_trash_metal(policy: list[MoveAction | GrabAction | DropAction | PushAction]) -> float:
+def execute_trash_metal(policy: list[Action]) -> float:
     """Executes a policy in the trash-metal world and returns the environment's reward."""
     place: dict[str, int | str] = {name: i for i, name in enumerate(OBJECTS)}  # a place, "held" or "gone"
     agent = len(OBJECTS)  # the agent starts apart from every object: all of them AWAY
@@ -131,21 +120,7 @@ def execute_trash_metal(policy: list[MoveAction | GrabAction | DropAction | Push
 # ---------------------------------------------------------------------------------------------
 
 
-class ServerError(Exception):
-    pass
-
-
-def ok(response: Response, what: str):
-    """The typed model of a successful answer; a ServerError with the server's error otherwise."""
-    if isinstance(response.parsed, Error):
-        error = response.parsed.error
-        raise ServerError(f"{what}: {int(response.status_code)} {error.code}: {error.message}")
-    if response.parsed is None:
-        raise ServerError(f"{what}: {int(response.status_code)} with no body the client knows")
-    return response.parsed
-
-
-def format_action(action: MoveAction | GrabAction | DropAction | PushAction) -> str:
+def format_action(action: Action) -> str:
     if isinstance(action, MoveAction):
         return f"move({action.move})"
     if isinstance(action, GrabAction):
@@ -159,16 +134,11 @@ def format_policy(policy) -> str:
     return " ".join(format_action(a) for a in policy) or "(nothing)"
 
 
-def run_episode(
-    client: AuthenticatedClient, learner: int, task: int, mode: CreateEpisodeMode
-) -> tuple[Episode, float, RewardOutcome]:
+def run_episode(imitate: Imitate, learner: int, task: int, mode: str) -> tuple[Episode, float, RewardOutcome]:
     """Plans an episode, executes its policy and posts the reward; prints one line."""
-    body = CreateEpisode(task_id=task, mode=mode)
-    episode: Episode = ok(create_episode.sync_detailed(id=learner, client=client, body=body), "plan an episode")
+    episode = imitate.plan_episode(learner, task, mode)
     reward = execute_trash_metal(episode.policy)
-    outcome: RewardOutcome = ok(
-        post_reward.sync_detailed(id=episode.id, client=client, body=PostReward(reward=reward)), "post a reward"
-    )
+    outcome = imitate.post_reward(episode, reward)
     expected = "unknown" if outcome.expected_reward is None else f"{outcome.expected_reward:g}"
     job = f", queued {outcome.job.kind.value} job {outcome.job.id}" if outcome.job is not None else ""
     sigma = f" sigma {episode.sigma:.2f}" if episode.mode == EpisodeMode.EXPLORE else ""
@@ -177,24 +147,6 @@ def run_episode(
         f"{format_policy(episode.policy)}  reward {reward:g} (expected {expected}){job}"
     )
     return episode, reward, outcome
-
-
-def progress(client: AuthenticatedClient, learner: int) -> Progress:
-    return ok(get_progress.sync_detailed(id=learner, client=client), "read the progress")
-
-
-def wait_for_jobs(client: AuthenticatedClient, learner: int, timeout: float) -> Progress:
-    """Polls the progress until no job of the learner is queued or running (twice in a row)."""
-    deadline = time.monotonic() + timeout
-    idle = 0
-    while True:
-        p = progress(client, learner)
-        idle = idle + 1 if p.jobs.queued == 0 and p.jobs.running == 0 else 0
-        if idle >= 2:
-            return p
-        if time.monotonic() > deadline:
-            raise ServerError(f"jobs still queued or running after {timeout:g} s: {p.jobs}")
-        time.sleep(0.25)
 
 
 def print_progress(p: Progress) -> None:
@@ -213,8 +165,8 @@ def print_progress(p: Progress) -> None:
 
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--url", default=os.environ.get("IMITATE_URL", "http://127.0.0.1:8080"))
-    parser.add_argument("--token", default=os.environ.get("IMITATE_TOKEN"), help="the write token (IMITATE_TOKEN)")
+    parser.add_argument("--url", help="the server (default: IMITATE_URL, then http://127.0.0.1:8080)")
+    parser.add_argument("--token", help="the write token (default: IMITATE_TOKEN; none for a server without one)")
     parser.add_argument("--episodes", type=int, default=200, help="at most this many exploratory episodes")
     parser.add_argument(
         "--until-version", type=int, help="stop exploring at this network version (default: at the best reward)"
@@ -224,56 +176,52 @@ def main() -> int:
     parser.add_argument("--job-timeout", type=float, default=180.0, help="seconds to wait for a derivation's jobs")
     args = parser.parse_args()
 
-    # A server without a token ignores the Authorization header.
-    client = AuthenticatedClient(
-        base_url=args.url, token=args.token or "", timeout=httpx.Timeout(30.0), raise_on_unexpected_status=True
-    )
     try:
-        with client:
-            return train(client, args)
-    except (ServerError, httpx.HTTPError, ValueError) as e:
+        with Imitate(args.url, args.token) as imitate:
+            return train(imitate, args)
+    except (ImitateError, ValueError) as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
 
 
-def train(client: AuthenticatedClient, args: argparse.Namespace) -> int:
-    body = CreateLearner(name=args.name, seed=args.seed)
-    learner = ok(create_learner.sync_detailed(client=client, body=body), "create a learner")
+def train(imitate: Imitate, args: argparse.Namespace) -> int:
+    learner = imitate.create_learner(args.name, seed=args.seed)
     costs = learner.agent.actions
     print(
         f"learner {learner.id} ({learner.name}): network version {learner.network_version}, "
         f"action costs move {costs.move:g} grab {costs.grab:g} drop {costs.drop:g}"
     )
-    task = ok(create_task.sync_detailed(client=client, body=CreateTaskFromCatalog(catalog_id=TASK)), "create the task")
+    task = imitate.create_task(TASK)
     print(
         f"task {task.id} ({task.name}): {task.n_objects} objects, demonstration of {task.demonstration_length} states"
     )
 
     # The greedy policy of the untrained network, for comparison.
-    _, first_reward, _ = run_episode(client, learner.id, task.id, CreateEpisodeMode.EXPLOIT)
+    _, first_reward, _ = run_episode(imitate, learner.id, task.id, "exploit")
 
     # `auto` explores, except right after a new network version, whose greedy reward is
     # not known yet: then it exploits once.
     explored = 0
-    p = progress(client, learner.id)
+    p = imitate.progress(learner)
     while explored < args.episodes and (args.until_version is None or p.network_version < args.until_version):
-        episode, _, outcome = run_episode(client, learner.id, task.id, CreateEpisodeMode.AUTO)
+        episode, _, outcome = run_episode(imitate, learner.id, task.id, "auto")
         explored += episode.mode == EpisodeMode.EXPLORE
         if outcome.job is not None:
             start = time.monotonic()
-            p = wait_for_jobs(client, learner.id, args.job_timeout)
+            # The derivation's job, then the retraining it queues: everything of the learner.
+            p = imitate.wait_idle(learner, timeout=args.job_timeout)
             print(f"  jobs done in {time.monotonic() - start:.1f} s: network version {p.network_version}")
         else:
-            p = progress(client, learner.id)
+            p = imitate.progress(learner)
         if p.tasks and all(
             t.best_possible is not None and (t.expected_reward or 0) >= t.best_possible for t in p.tasks
         ):
             break  # the greedy policy earns the best there is: nothing left to learn
-    p = wait_for_jobs(client, learner.id, args.job_timeout)
+    p = imitate.wait_idle(learner, timeout=args.job_timeout)
     print(f"explored {explored} episodes")
     print_progress(p)
 
-    greedy, greedy_reward, _ = run_episode(client, learner.id, task.id, CreateEpisodeMode.EXPLOIT)
+    greedy, greedy_reward, _ = run_episode(imitate, learner.id, task.id, "exploit")
     print(
         f"greedy policy at version {greedy.network_version}: {format_policy(greedy.policy)}, "
         f"reward {greedy_reward:g} (first greedy reward {first_reward:g}, best {BEST:g})"

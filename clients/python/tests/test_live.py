@@ -1,30 +1,24 @@
-"""The generated client against a live `imitate serve`.
+"""The generated layer, imitate_api, and the example, against the live servers of conftest.py.
 
-The server is started here, once for the module, on a port of 127.0.0.1 that the OS picks,
-with a fresh database and a write token in a temporary directory; it is stopped (SIGTERM,
-then SIGKILL) when the tests end. The binary is $IMITATE_BIN (default target/debug/imitate).
-
-    pytest clients/python/tests          # with imitate_client installed (scripts/python-client-test)
+pytest clients/python/tests          # with imitate-client installed (scripts/python-client-test)
 """
 
 from __future__ import annotations
 
 import os
 import re
-import secrets
-import signal
 import subprocess
 import sys
 import time
-from pathlib import Path
 
 import pytest
+from conftest import REPO
 
-from imitate_client import AuthenticatedClient, Client
-from imitate_client.api.episodes import create_episode, post_reward
-from imitate_client.api.learners import create_learner, get_learner, get_progress
-from imitate_client.api.tasks import create_task
-from imitate_client.models import (
+from imitate_api import AuthenticatedClient, Client
+from imitate_api.api.episodes import create_episode, post_reward
+from imitate_api.api.learners import create_learner, get_learner, get_progress
+from imitate_api.api.tasks import create_task
+from imitate_api.models import (
     Counters,
     CreateEpisode,
     CreateEpisodeMode,
@@ -49,69 +43,17 @@ from imitate_client.models import (
     RewardOutcome,
     RewardPoint,
     RewardSpec,
-    ScoreRuleType1,
-    ScoreRuleType1Rule,
     ScriptedDemonstration,
+    ScriptedDemonstrationSpec,
     TaskProgress,
     TaskSpec,
     TaskView,
+    TrashCleaningRule,
+    TrashCleaningRuleKind,
 )
-from imitate_client.models.demonstration_spec_type_1 import DemonstrationSpecType1
 
-REPO = Path(__file__).resolve().parents[3]
 EXAMPLE = REPO / "clients/python/examples/train.py"
-START_TIMEOUT = 20.0
 EXAMPLE_TIMEOUT = 300.0
-
-
-def strip_ansi(text: str) -> str:
-    return re.sub(r"\x1b\[[0-9;]*m", "", text)
-
-
-@pytest.fixture(scope="module")
-def server(tmp_path_factory):
-    """(url, token) of a fresh server; its log is printed if it fails to start."""
-    binary = Path(os.environ.get("IMITATE_BIN", "target/debug/imitate"))
-    if not binary.is_absolute():
-        binary = REPO / binary
-    if not os.access(binary, os.X_OK):
-        pytest.fail(f"no executable at {binary}: build it (cargo build) or set IMITATE_BIN")
-    tmp = tmp_path_factory.mktemp("imitate")
-    token = secrets.token_hex(16)
-    token_file = tmp / "token"
-    token_file.write_text(token + "\n")
-    token_file.chmod(0o600)
-    log_path = tmp / "server.log"
-    with open(log_path, "wb") as log:
-        proc = subprocess.Popen(
-            [str(binary), "serve", "--bind", "127.0.0.1:0", "--db", str(tmp / "imitate.db")]
-            + ["--token-file", str(token_file), "--workers", "2", "--grace-secs", "2"],
-            stdin=subprocess.DEVNULL,
-            stdout=subprocess.DEVNULL,
-            stderr=log,
-        )
-    try:
-        # `INFO imitate::cli::serve: listening addr=127.0.0.1:PORT db=… auth=true`
-        deadline = time.monotonic() + START_TIMEOUT
-        url = None
-        while url is None:
-            for line in strip_ansi(log_path.read_text(errors="replace")).splitlines():
-                found = re.search(r"addr=(127\.0\.0\.1:\d+)", line)
-                if "listening" in line and found:
-                    url = f"http://{found.group(1)}"
-            if url is None:
-                if proc.poll() is not None or time.monotonic() > deadline:
-                    pytest.fail(f"the server did not start:\n{log_path.read_text(errors='replace')}")
-                time.sleep(0.05)
-        yield url, token
-    finally:
-        if proc.poll() is None:
-            proc.send_signal(signal.SIGTERM)
-            try:
-                proc.wait(timeout=15)
-            except subprocess.TimeoutExpired:
-                proc.kill()
-                proc.wait(timeout=5)
 
 
 @pytest.fixture
@@ -122,8 +64,14 @@ def client(server):
 
 
 def run_example(server, *args: str, token: str | None = None) -> subprocess.CompletedProcess:
+    """Runs examples/train.py with IMITATE_URL of `server` and IMITATE_TOKEN `token` (default:
+    the server's own; unset when that is None too, as for a server without a token)."""
     url, right_token = server
-    env = dict(os.environ, IMITATE_URL=url, IMITATE_TOKEN=right_token if token is None else token)
+    env = dict(os.environ, IMITATE_URL=url)
+    env.pop("IMITATE_TOKEN", None)
+    token = right_token if token is None else token
+    if token is not None:
+        env["IMITATE_TOKEN"] = token
     return subprocess.run(
         [sys.executable, str(EXAMPLE), *args],
         env=env,
@@ -142,6 +90,14 @@ def test_the_example_trains_a_learner_that_improves(server):
     assert "the learner improved" in result.stdout
     version = re.search(r"the learner improved: network version (\d+)", result.stdout)
     assert version and int(version.group(1)) >= 1
+
+
+@pytest.mark.parametrize("token", [None, ""], ids=["IMITATE_TOKEN unset", "IMITATE_TOKEN empty"])
+def test_the_example_trains_against_a_server_without_a_token(tokenless_server, token):
+    # It used to send `Authorization: Bearer ` and fail: "Illegal header value b'Bearer '".
+    result = run_example(tokenless_server, "--until-version", "1", token=token)
+    assert result.returncode == 0, result.stdout + result.stderr
+    assert "network version" in result.stdout
 
 
 def test_the_example_takes_url_and_token_from_the_command_line(server):
@@ -190,10 +146,10 @@ def trash_task(trash: str) -> TaskSpec:
         MoveAction(move="Bin"),
         DropAction.DROP,
     ]
-    score = ScoreRuleType1(rule=ScoreRuleType1Rule.TRASH_CLEANING, trash=[trash], bin_="Bin", per_piece=80.0)
+    score = TrashCleaningRule(rule=TrashCleaningRuleKind.TRASH_CLEANING, trash=[trash], bin_="Bin", per_piece=80.0)
     return TaskSpec(
         id="cans",
-        demonstration=DemonstrationSpecType1(scripted=ScriptedDemonstration(environment=world, actions=actions)),
+        demonstration=ScriptedDemonstrationSpec(scripted=ScriptedDemonstration(environment=world, actions=actions)),
         environment=world,
         reward=RewardSpec(score=score),
     )

@@ -7,7 +7,7 @@ from attrs import define as _attrs_define
 
 if TYPE_CHECKING:
     from ..models.demonstrated_object import DemonstratedObject
-    from ..models.observed_demonstration_states_item import ObservedDemonstrationStatesItem
+    from ..models.observed_state import ObservedState
 
 
 T = TypeVar("T", bound="ObservedDemonstration")
@@ -18,11 +18,11 @@ class ObservedDemonstration:
     """
     Attributes:
         objects (list[DemonstratedObject]):
-        states (list[ObservedDemonstrationStatesItem]): Each observed state: present object → relation.
+        states (list[ObservedState]): Each observed state: present object → relation.
     """
 
     objects: list[DemonstratedObject]
-    states: list[ObservedDemonstrationStatesItem]
+    states: list[ObservedState]
 
     def to_dict(self) -> dict[str, Any]:
         objects = []
@@ -49,7 +49,7 @@ class ObservedDemonstration:
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
         from ..models.demonstrated_object import DemonstratedObject  # noqa: PLC0415
-        from ..models.observed_demonstration_states_item import ObservedDemonstrationStatesItem  # noqa: PLC0415
+        from ..models.observed_state import ObservedState  # noqa: PLC0415
 
         d = dict(src_dict)
         objects = []
@@ -62,7 +62,7 @@ class ObservedDemonstration:
         states = []
         _states = d.pop("states")
         for states_item_data in _states:
-            states_item = ObservedDemonstrationStatesItem.from_dict(states_item_data)
+            states_item = ObservedState.from_dict(states_item_data)
 
             states.append(states_item)
 

@@ -5,11 +5,11 @@ from typing import Any, TypeVar
 
 from attrs import define as _attrs_define
 
-T = TypeVar("T", bound="ErrorError")
+T = TypeVar("T", bound="ErrorDetail")
 
 
 @_attrs_define
-class ErrorError:
+class ErrorDetail:
     """
     Attributes:
         code (str): A stable, machine-readable code: `bad_request`, `bad_json` (JSON syntax), `duplicate_key` (an object
@@ -46,9 +46,9 @@ class ErrorError:
 
         message = d.pop("message")
 
-        error_error = cls(
+        error_detail = cls(
             code=code,
             message=message,
         )
 
-        return error_error
+        return error_detail

@@ -1,8 +1,8 @@
 from enum import StrEnum
 
 
-class ScoreRuleType2Rule(StrEnum):
-    TOY_COLLECTION = "toy-collection"
+class StateMatchRuleKind(StrEnum):
+    STATE_MATCH = "state-match"
 
     def __str__(self) -> str:
         return str(self.value)

@@ -6,12 +6,12 @@ from typing import Any, TypeVar
 from attrs import define as _attrs_define
 from attrs import field as _attrs_field
 
-T = TypeVar("T", bound="JobProgressType0")
+T = TypeVar("T", bound="NetworkEncoder")
 
 
 @_attrs_define
-class JobProgressType0:
-    """How far it got, while running."""
+class NetworkEncoder:
+    """The pair encoder: vocabulary and object slots."""
 
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
@@ -25,10 +25,10 @@ class JobProgressType0:
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
         d = dict(src_dict)
-        job_progress_type_0 = cls()
+        network_encoder = cls()
 
-        job_progress_type_0.additional_properties = d
-        return job_progress_type_0
+        network_encoder.additional_properties = d
+        return network_encoder
 
     @property
     def additional_keys(self) -> list[str]:

@@ -9,11 +9,11 @@ if TYPE_CHECKING:
     from ..models.scripted_demonstration import ScriptedDemonstration
 
 
-T = TypeVar("T", bound="DemonstrationSpecType1")
+T = TypeVar("T", bound="ScriptedDemonstrationSpec")
 
 
 @_attrs_define
-class DemonstrationSpecType1:
+class ScriptedDemonstrationSpec:
     """
     Attributes:
         scripted (ScriptedDemonstration):
@@ -41,8 +41,8 @@ class DemonstrationSpecType1:
         d = dict(src_dict)
         scripted = ScriptedDemonstration.from_dict(d.pop("scripted"))
 
-        demonstration_spec_type_1 = cls(
+        scripted_demonstration_spec = cls(
             scripted=scripted,
         )
 
-        return demonstration_spec_type_1
+        return scripted_demonstration_spec

@@ -5,22 +5,22 @@ from typing import Any, TypeVar
 
 from attrs import define as _attrs_define
 
-from ..models.score_rule_type_2_rule import ScoreRuleType2Rule
+from ..models.toy_collection_rule_kind import ToyCollectionRuleKind
 
-T = TypeVar("T", bound="ScoreRuleType2")
+T = TypeVar("T", bound="ToyCollectionRule")
 
 
 @_attrs_define
-class ScoreRuleType2:
+class ToyCollectionRule:
     """
     Attributes:
-        rule (ScoreRuleType2Rule):
+        rule (ToyCollectionRuleKind):
         toy (str): The toy.
         corner (str): Where it belongs.
         full (float): Credit for the finished task. A finite number from −1,000,000 to 1,000,000.
     """
 
-    rule: ScoreRuleType2Rule
+    rule: ToyCollectionRuleKind
     toy: str
     corner: str
     full: float
@@ -50,7 +50,7 @@ class ScoreRuleType2:
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
         d = dict(src_dict)
-        rule = ScoreRuleType2Rule(d.pop("rule"))
+        rule = ToyCollectionRuleKind(d.pop("rule"))
 
         toy = d.pop("toy")
 
@@ -58,11 +58,11 @@ class ScoreRuleType2:
 
         full = d.pop("full")
 
-        score_rule_type_2 = cls(
+        toy_collection_rule = cls(
             rule=rule,
             toy=toy,
             corner=corner,
             full=full,
         )
 
-        return score_rule_type_2
+        return toy_collection_rule

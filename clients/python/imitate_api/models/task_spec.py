@@ -10,10 +10,10 @@ from ..models.task_set import TaskSet
 from ..types import UNSET, Unset
 
 if TYPE_CHECKING:
-    from ..models.demonstration_spec_type_0 import DemonstrationSpecType0
-    from ..models.demonstration_spec_type_1 import DemonstrationSpecType1
     from ..models.environment import Environment
+    from ..models.observed_demonstration_spec import ObservedDemonstrationSpec
     from ..models.reward_spec import RewardSpec
+    from ..models.scripted_demonstration_spec import ScriptedDemonstrationSpec
 
 
 T = TypeVar("T", bound="TaskSpec")
@@ -27,7 +27,7 @@ class TaskSpec:
 
         Attributes:
             id (str): The task id: not blank, at most 200 bytes.
-            demonstration (DemonstrationSpecType0 | DemonstrationSpecType1): A demonstration: the observed states
+            demonstration (ObservedDemonstrationSpec | ScriptedDemonstrationSpec): A demonstration: the observed states
                 themselves, or a scripted demonstrator run.
             environment (Environment): An environment: its objects and its start.
             reward (RewardSpec): A task's reward function.
@@ -37,7 +37,7 @@ class TaskSpec:
     """
 
     id: str
-    demonstration: DemonstrationSpecType0 | DemonstrationSpecType1
+    demonstration: ObservedDemonstrationSpec | ScriptedDemonstrationSpec
     environment: Environment
     reward: RewardSpec
     set_: TaskSet | Unset = UNSET
@@ -45,12 +45,12 @@ class TaskSpec:
     case: int | None | Unset = UNSET
 
     def to_dict(self) -> dict[str, Any]:
-        from ..models.demonstration_spec_type_0 import DemonstrationSpecType0  # noqa: PLC0415
+        from ..models.observed_demonstration_spec import ObservedDemonstrationSpec  # noqa: PLC0415
 
         id = self.id
 
         demonstration: dict[str, Any]
-        if isinstance(self.demonstration, DemonstrationSpecType0):
+        if isinstance(self.demonstration, ObservedDemonstrationSpec):
             demonstration = self.demonstration.to_dict()
         else:
             demonstration = self.demonstration.to_dict()
@@ -94,26 +94,26 @@ class TaskSpec:
 
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
-        from ..models.demonstration_spec_type_0 import DemonstrationSpecType0  # noqa: PLC0415
-        from ..models.demonstration_spec_type_1 import DemonstrationSpecType1  # noqa: PLC0415
         from ..models.environment import Environment  # noqa: PLC0415
+        from ..models.observed_demonstration_spec import ObservedDemonstrationSpec  # noqa: PLC0415
         from ..models.reward_spec import RewardSpec  # noqa: PLC0415
+        from ..models.scripted_demonstration_spec import ScriptedDemonstrationSpec  # noqa: PLC0415
 
         d = dict(src_dict)
         id = d.pop("id")
 
-        def _parse_demonstration(data: object) -> DemonstrationSpecType0 | DemonstrationSpecType1:
+        def _parse_demonstration(data: object) -> ObservedDemonstrationSpec | ScriptedDemonstrationSpec:
             try:
                 if not isinstance(data, dict):
                     raise TypeError()
-                componentsschemas_demonstration_spec_type_0 = DemonstrationSpecType0.from_dict(data)
+                componentsschemas_demonstration_spec_type_0 = ObservedDemonstrationSpec.from_dict(data)
 
                 return componentsschemas_demonstration_spec_type_0
             except (TypeError, ValueError, AttributeError, KeyError):
                 pass
             if not isinstance(data, dict):
                 raise TypeError()
-            componentsschemas_demonstration_spec_type_1 = DemonstrationSpecType1.from_dict(data)
+            componentsschemas_demonstration_spec_type_1 = ScriptedDemonstrationSpec.from_dict(data)
 
             return componentsschemas_demonstration_spec_type_1
 

@@ -9,11 +9,11 @@ if TYPE_CHECKING:
     from ..models.observed_demonstration import ObservedDemonstration
 
 
-T = TypeVar("T", bound="DemonstrationSpecType0")
+T = TypeVar("T", bound="ObservedDemonstrationSpec")
 
 
 @_attrs_define
-class DemonstrationSpecType0:
+class ObservedDemonstrationSpec:
     """
     Attributes:
         observed (ObservedDemonstration):
@@ -41,8 +41,8 @@ class DemonstrationSpecType0:
         d = dict(src_dict)
         observed = ObservedDemonstration.from_dict(d.pop("observed"))
 
-        demonstration_spec_type_0 = cls(
+        observed_demonstration_spec = cls(
             observed=observed,
         )
 
-        return demonstration_spec_type_0
+        return observed_demonstration_spec

@@ -5,20 +5,20 @@ from typing import Any, TypeVar
 
 from attrs import define as _attrs_define
 
-from ..models.score_rule_type_0_rule import ScoreRuleType0Rule
+from ..models.state_match_rule_kind import StateMatchRuleKind
 
-T = TypeVar("T", bound="ScoreRuleType0")
+T = TypeVar("T", bound="StateMatchRule")
 
 
 @_attrs_define
-class ScoreRuleType0:
+class StateMatchRule:
     """
     Attributes:
-        rule (ScoreRuleType0Rule):
+        rule (StateMatchRuleKind):
         per_state (float): Credit per observed state reached. A finite number from −1,000,000 to 1,000,000.
     """
 
-    rule: ScoreRuleType0Rule
+    rule: StateMatchRuleKind
     per_state: float
 
     def to_dict(self) -> dict[str, Any]:
@@ -40,13 +40,13 @@ class ScoreRuleType0:
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
         d = dict(src_dict)
-        rule = ScoreRuleType0Rule(d.pop("rule"))
+        rule = StateMatchRuleKind(d.pop("rule"))
 
         per_state = d.pop("per_state")
 
-        score_rule_type_0 = cls(
+        state_match_rule = cls(
             rule=rule,
             per_state=per_state,
         )
 
-        return score_rule_type_0
+        return state_match_rule

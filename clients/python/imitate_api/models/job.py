@@ -11,8 +11,8 @@ from ..models.job_status import JobStatus
 
 if TYPE_CHECKING:
     from ..models.job_payload import JobPayload
-    from ..models.job_progress_type_0 import JobProgressType0
-    from ..models.job_result_type_0 import JobResultType0
+    from ..models.job_progress import JobProgress
+    from ..models.job_result import JobResult
 
 
 T = TypeVar("T", bound="Job")
@@ -28,9 +28,9 @@ class Job:
         kind (JobKind): What a job does.
         status (JobStatus): Where a job is in its life.
         payload (JobPayload): Its input.
-        result (JobResultType0 | None): Its output, once succeeded.
+        result (JobResult | None): Its output, once succeeded.
         error (None | str): The last error.
-        progress (JobProgressType0 | None): How far it got, while running.
+        progress (JobProgress | None): How far it got, while running.
         attempts (int): Attempts so far: the running one and those that failed. A takeover after a dead worker's lease
             ran out continues the attempt it interrupted and does not count.
         max_attempts (int): Failed attempts allowed: the job is marked failed at the last.
@@ -52,9 +52,9 @@ class Job:
     kind: JobKind
     status: JobStatus
     payload: JobPayload
-    result: JobResultType0 | None
+    result: JobResult | None
     error: None | str
-    progress: JobProgressType0 | None
+    progress: JobProgress | None
     attempts: int
     max_attempts: int
     takeovers: int
@@ -68,8 +68,8 @@ class Job:
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
-        from ..models.job_progress_type_0 import JobProgressType0  # noqa: PLC0415
-        from ..models.job_result_type_0 import JobResultType0  # noqa: PLC0415
+        from ..models.job_progress import JobProgress  # noqa: PLC0415
+        from ..models.job_result import JobResult  # noqa: PLC0415
 
         id = self.id
 
@@ -82,7 +82,7 @@ class Job:
         payload = self.payload.to_dict()
 
         result: dict[str, Any] | None
-        if isinstance(self.result, JobResultType0):
+        if isinstance(self.result, JobResult):
             result = self.result.to_dict()
         else:
             result = self.result
@@ -91,7 +91,7 @@ class Job:
         error = self.error
 
         progress: dict[str, Any] | None
-        if isinstance(self.progress, JobProgressType0):
+        if isinstance(self.progress, JobProgress):
             progress = self.progress.to_dict()
         else:
             progress = self.progress
@@ -150,8 +150,8 @@ class Job:
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
         from ..models.job_payload import JobPayload  # noqa: PLC0415
-        from ..models.job_progress_type_0 import JobProgressType0  # noqa: PLC0415
-        from ..models.job_result_type_0 import JobResultType0  # noqa: PLC0415
+        from ..models.job_progress import JobProgress  # noqa: PLC0415
+        from ..models.job_result import JobResult  # noqa: PLC0415
 
         d = dict(src_dict)
         id = d.pop("id")
@@ -164,18 +164,18 @@ class Job:
 
         payload = JobPayload.from_dict(d.pop("payload"))
 
-        def _parse_result(data: object) -> JobResultType0 | None:
+        def _parse_result(data: object) -> JobResult | None:
             if data is None:
                 return data
             try:
                 if not isinstance(data, dict):
                     raise TypeError()
-                result_type_0 = JobResultType0.from_dict(data)
+                result_type_0 = JobResult.from_dict(data)
 
                 return result_type_0
             except (TypeError, ValueError, AttributeError, KeyError):
                 pass
-            return cast(JobResultType0 | None, data)
+            return cast(JobResult | None, data)
 
         result = _parse_result(d.pop("result"))
 
@@ -186,18 +186,18 @@ class Job:
 
         error = _parse_error(d.pop("error"))
 
-        def _parse_progress(data: object) -> JobProgressType0 | None:
+        def _parse_progress(data: object) -> JobProgress | None:
             if data is None:
                 return data
             try:
                 if not isinstance(data, dict):
                     raise TypeError()
-                progress_type_0 = JobProgressType0.from_dict(data)
+                progress_type_0 = JobProgress.from_dict(data)
 
                 return progress_type_0
             except (TypeError, ValueError, AttributeError, KeyError):
                 pass
-            return cast(JobProgressType0 | None, data)
+            return cast(JobProgress | None, data)
 
         progress = _parse_progress(d.pop("progress"))
 

@@ -6,13 +6,13 @@ import httpx
 
 from ... import errors
 from ...client import AuthenticatedClient, Client
-from ...models.dashboard_asset_asset import DashboardAssetAsset
+from ...models.dashboard_asset_name import DashboardAssetName
 from ...models.error import Error
 from ...types import Response
 
 
 def _get_kwargs(
-    asset: DashboardAssetAsset,
+    asset: DashboardAssetName,
 ) -> dict[str, Any]:
 
     _kwargs: dict[str, Any] = {
@@ -61,14 +61,14 @@ def _build_response(*, client: AuthenticatedClient | Client, response: httpx.Res
 
 
 def sync_detailed(
-    asset: DashboardAssetAsset,
+    asset: DashboardAssetName,
     *,
     client: AuthenticatedClient | Client,
 ) -> Response[Error | str]:
     """The dashboard's script and style sheet
 
     Args:
-        asset (DashboardAssetAsset):
+        asset (DashboardAssetName):
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -90,14 +90,14 @@ def sync_detailed(
 
 
 def sync(
-    asset: DashboardAssetAsset,
+    asset: DashboardAssetName,
     *,
     client: AuthenticatedClient | Client,
 ) -> Error | str | None:
     """The dashboard's script and style sheet
 
     Args:
-        asset (DashboardAssetAsset):
+        asset (DashboardAssetName):
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -114,14 +114,14 @@ def sync(
 
 
 async def asyncio_detailed(
-    asset: DashboardAssetAsset,
+    asset: DashboardAssetName,
     *,
     client: AuthenticatedClient | Client,
 ) -> Response[Error | str]:
     """The dashboard's script and style sheet
 
     Args:
-        asset (DashboardAssetAsset):
+        asset (DashboardAssetName):
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -141,14 +141,14 @@ async def asyncio_detailed(
 
 
 async def asyncio(
-    asset: DashboardAssetAsset,
+    asset: DashboardAssetName,
     *,
     client: AuthenticatedClient | Client,
 ) -> Error | str | None:
     """The dashboard's script and style sheet
 
     Args:
-        asset (DashboardAssetAsset):
+        asset (DashboardAssetName):
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.

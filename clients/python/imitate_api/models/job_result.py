@@ -6,11 +6,11 @@ from typing import Any, TypeVar
 from attrs import define as _attrs_define
 from attrs import field as _attrs_field
 
-T = TypeVar("T", bound="JobResultType0")
+T = TypeVar("T", bound="JobResult")
 
 
 @_attrs_define
-class JobResultType0:
+class JobResult:
     """Its output, once succeeded."""
 
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
@@ -25,10 +25,10 @@ class JobResultType0:
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
         d = dict(src_dict)
-        job_result_type_0 = cls()
+        job_result = cls()
 
-        job_result_type_0.additional_properties = d
-        return job_result_type_0
+        job_result.additional_properties = d
+        return job_result
 
     @property
     def additional_keys(self) -> list[str]:

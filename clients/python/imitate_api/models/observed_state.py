@@ -8,11 +8,11 @@ from attrs import field as _attrs_field
 
 from ..models.relation import Relation
 
-T = TypeVar("T", bound="ObservedDemonstrationStatesItem")
+T = TypeVar("T", bound="ObservedState")
 
 
 @_attrs_define
-class ObservedDemonstrationStatesItem:
+class ObservedState:
     additional_properties: dict[str, Relation] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
@@ -26,7 +26,7 @@ class ObservedDemonstrationStatesItem:
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
         d = dict(src_dict)
-        observed_demonstration_states_item = cls()
+        observed_state = cls()
 
         additional_properties = {}
         for prop_name, prop_dict in d.items():
@@ -34,8 +34,8 @@ class ObservedDemonstrationStatesItem:
 
             additional_properties[prop_name] = additional_property
 
-        observed_demonstration_states_item.additional_properties = additional_properties
-        return observed_demonstration_states_item
+        observed_state.additional_properties = additional_properties
+        return observed_state
 
     @property
     def additional_keys(self) -> list[str]:

@@ -7,9 +7,9 @@ from attrs import define as _attrs_define
 from attrs import field as _attrs_field
 
 if TYPE_CHECKING:
-    from ..models.network_document_encoder_type_0 import NetworkDocumentEncoderType0
     from ..models.network_document_model import NetworkDocumentModel
-    from ..models.network_document_stats_type_0 import NetworkDocumentStatsType0
+    from ..models.network_encoder import NetworkEncoder
+    from ..models.network_stats import NetworkStats
 
 
 T = TypeVar("T", bound="NetworkDocument")
@@ -21,25 +21,25 @@ class NetworkDocument:
 
     Attributes:
         encoding_version (int): The state-pair encoding version.
-        encoder (NetworkDocumentEncoderType0 | None): The pair encoder: vocabulary and object slots.
+        encoder (NetworkEncoder | None): The pair encoder: vocabulary and object slots.
         model (NetworkDocumentModel): The model and its weights.
-        stats (NetworkDocumentStatsType0 | None): Training statistics; null for an untrained network.
+        stats (NetworkStats | None): Training statistics; null for an untrained network.
     """
 
     encoding_version: int
-    encoder: NetworkDocumentEncoderType0 | None
+    encoder: NetworkEncoder | None
     model: NetworkDocumentModel
-    stats: NetworkDocumentStatsType0 | None
+    stats: NetworkStats | None
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
-        from ..models.network_document_encoder_type_0 import NetworkDocumentEncoderType0  # noqa: PLC0415
-        from ..models.network_document_stats_type_0 import NetworkDocumentStatsType0  # noqa: PLC0415
+        from ..models.network_encoder import NetworkEncoder  # noqa: PLC0415
+        from ..models.network_stats import NetworkStats  # noqa: PLC0415
 
         encoding_version = self.encoding_version
 
         encoder: dict[str, Any] | None
-        if isinstance(self.encoder, NetworkDocumentEncoderType0):
+        if isinstance(self.encoder, NetworkEncoder):
             encoder = self.encoder.to_dict()
         else:
             encoder = self.encoder
@@ -47,7 +47,7 @@ class NetworkDocument:
         model = self.model.to_dict()
 
         stats: dict[str, Any] | None
-        if isinstance(self.stats, NetworkDocumentStatsType0):
+        if isinstance(self.stats, NetworkStats):
             stats = self.stats.to_dict()
         else:
             stats = self.stats
@@ -67,42 +67,42 @@ class NetworkDocument:
 
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
-        from ..models.network_document_encoder_type_0 import NetworkDocumentEncoderType0  # noqa: PLC0415
         from ..models.network_document_model import NetworkDocumentModel  # noqa: PLC0415
-        from ..models.network_document_stats_type_0 import NetworkDocumentStatsType0  # noqa: PLC0415
+        from ..models.network_encoder import NetworkEncoder  # noqa: PLC0415
+        from ..models.network_stats import NetworkStats  # noqa: PLC0415
 
         d = dict(src_dict)
         encoding_version = d.pop("encoding_version")
 
-        def _parse_encoder(data: object) -> NetworkDocumentEncoderType0 | None:
+        def _parse_encoder(data: object) -> NetworkEncoder | None:
             if data is None:
                 return data
             try:
                 if not isinstance(data, dict):
                     raise TypeError()
-                encoder_type_0 = NetworkDocumentEncoderType0.from_dict(data)
+                encoder_type_0 = NetworkEncoder.from_dict(data)
 
                 return encoder_type_0
             except (TypeError, ValueError, AttributeError, KeyError):
                 pass
-            return cast(NetworkDocumentEncoderType0 | None, data)
+            return cast(NetworkEncoder | None, data)
 
         encoder = _parse_encoder(d.pop("encoder"))
 
         model = NetworkDocumentModel.from_dict(d.pop("model"))
 
-        def _parse_stats(data: object) -> NetworkDocumentStatsType0 | None:
+        def _parse_stats(data: object) -> NetworkStats | None:
             if data is None:
                 return data
             try:
                 if not isinstance(data, dict):
                     raise TypeError()
-                stats_type_0 = NetworkDocumentStatsType0.from_dict(data)
+                stats_type_0 = NetworkStats.from_dict(data)
 
                 return stats_type_0
             except (TypeError, ValueError, AttributeError, KeyError):
                 pass
-            return cast(NetworkDocumentStatsType0 | None, data)
+            return cast(NetworkStats | None, data)
 
         stats = _parse_stats(d.pop("stats"))
 

@@ -7,11 +7,11 @@ from attrs import define as _attrs_define
 
 from ..types import UNSET, Unset
 
-T = TypeVar("T", bound="AgentSpecActions")
+T = TypeVar("T", bound="ActionCosts")
 
 
 @_attrs_define
-class AgentSpecActions:
+class ActionCosts:
     """Each action kind the agent has, with its cost: a finite number from 0 to 1000 (the report's imitator pays 5 and 6).
 
     Attributes:
@@ -60,11 +60,11 @@ class AgentSpecActions:
 
         push = d.pop("push", UNSET)
 
-        agent_spec_actions = cls(
+        action_costs = cls(
             move=move,
             grab=grab,
             drop=drop,
             push=push,
         )
 
-        return agent_spec_actions
+        return action_costs

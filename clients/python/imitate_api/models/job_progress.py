@@ -6,12 +6,12 @@ from typing import Any, TypeVar
 from attrs import define as _attrs_define
 from attrs import field as _attrs_field
 
-T = TypeVar("T", bound="NetworkDocumentStatsType0")
+T = TypeVar("T", bound="JobProgress")
 
 
 @_attrs_define
-class NetworkDocumentStatsType0:
-    """Training statistics; null for an untrained network."""
+class JobProgress:
+    """How far it got, while running."""
 
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
@@ -25,10 +25,10 @@ class NetworkDocumentStatsType0:
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
         d = dict(src_dict)
-        network_document_stats_type_0 = cls()
+        job_progress = cls()
 
-        network_document_stats_type_0.additional_properties = d
-        return network_document_stats_type_0
+        job_progress.additional_properties = d
+        return job_progress
 
     @property
     def additional_keys(self) -> list[str]:

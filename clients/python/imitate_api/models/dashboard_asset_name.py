@@ -1,8 +1,9 @@
 from enum import StrEnum
 
 
-class ScoreRuleType0Rule(StrEnum):
-    STATE_MATCH = "state-match"
+class DashboardAssetName(StrEnum):
+    APP_JS = "app.js"
+    STYLE_CSS = "style.css"
 
     def __str__(self) -> str:
         return str(self.value)

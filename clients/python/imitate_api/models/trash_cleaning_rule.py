@@ -5,22 +5,22 @@ from typing import Any, TypeVar, cast
 
 from attrs import define as _attrs_define
 
-from ..models.score_rule_type_1_rule import ScoreRuleType1Rule
+from ..models.trash_cleaning_rule_kind import TrashCleaningRuleKind
 
-T = TypeVar("T", bound="ScoreRuleType1")
+T = TypeVar("T", bound="TrashCleaningRule")
 
 
 @_attrs_define
-class ScoreRuleType1:
+class TrashCleaningRule:
     """
     Attributes:
-        rule (ScoreRuleType1Rule):
+        rule (TrashCleaningRuleKind):
         trash (list[str]): The objects that are trash.
         bin_ (str): The disposal place.
         per_piece (float): Credit for each piece disposed of. A finite number from −1,000,000 to 1,000,000.
     """
 
-    rule: ScoreRuleType1Rule
+    rule: TrashCleaningRuleKind
     trash: list[str]
     bin_: str
     per_piece: float
@@ -50,7 +50,7 @@ class ScoreRuleType1:
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
         d = dict(src_dict)
-        rule = ScoreRuleType1Rule(d.pop("rule"))
+        rule = TrashCleaningRuleKind(d.pop("rule"))
 
         trash = cast(list[str], d.pop("trash"))
 
@@ -58,11 +58,11 @@ class ScoreRuleType1:
 
         per_piece = d.pop("per_piece")
 
-        score_rule_type_1 = cls(
+        trash_cleaning_rule = cls(
             rule=rule,
             trash=trash,
             bin_=bin_,
             per_piece=per_piece,
         )
 
-        return score_rule_type_1
+        return trash_cleaning_rule

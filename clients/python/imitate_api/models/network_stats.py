@@ -6,12 +6,12 @@ from typing import Any, TypeVar
 from attrs import define as _attrs_define
 from attrs import field as _attrs_field
 
-T = TypeVar("T", bound="NetworkDocumentEncoderType0")
+T = TypeVar("T", bound="NetworkStats")
 
 
 @_attrs_define
-class NetworkDocumentEncoderType0:
-    """The pair encoder: vocabulary and object slots."""
+class NetworkStats:
+    """Training statistics; null for an untrained network."""
 
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
@@ -25,10 +25,10 @@ class NetworkDocumentEncoderType0:
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
         d = dict(src_dict)
-        network_document_encoder_type_0 = cls()
+        network_stats = cls()
 
-        network_document_encoder_type_0.additional_properties = d
-        return network_document_encoder_type_0
+        network_stats.additional_properties = d
+        return network_stats
 
     @property
     def additional_keys(self) -> list[str]:

@@ -1,7 +1,7 @@
 from enum import StrEnum
 
 
-class ScoreRuleType1Rule(StrEnum):
+class TrashCleaningRuleKind(StrEnum):
     TRASH_CLEANING = "trash-cleaning"
 
     def __str__(self) -> str:

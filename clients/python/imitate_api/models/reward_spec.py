@@ -9,9 +9,9 @@ from ..types import UNSET, Unset
 
 if TYPE_CHECKING:
     from ..models.reward_spec_correspondence import RewardSpecCorrespondence
-    from ..models.score_rule_type_0 import ScoreRuleType0
-    from ..models.score_rule_type_1 import ScoreRuleType1
-    from ..models.score_rule_type_2 import ScoreRuleType2
+    from ..models.state_match_rule import StateMatchRule
+    from ..models.toy_collection_rule import ToyCollectionRule
+    from ..models.trash_cleaning_rule import TrashCleaningRule
 
 
 T = TypeVar("T", bound="RewardSpec")
@@ -22,7 +22,7 @@ class RewardSpec:
     """A task's reward function.
 
     Attributes:
-        score (ScoreRuleType0 | ScoreRuleType1 | ScoreRuleType2): How the reached state is scored, by `rule`.
+        score (StateMatchRule | ToyCollectionRule | TrashCleaningRule): How the reached state is scored, by `rule`.
         harm_penalty (float | Unset): Charged for each object destroyed that the task does not list as disposable
             (default 40): a finite number from 0 to 1,000,000.
         correspondence (RewardSpecCorrespondence | Unset): For scoring only: demonstrated object → the imitator's object
@@ -33,19 +33,19 @@ class RewardSpec:
             those playing a part the demonstrator destroyed and a trash-cleaning rule's trash.
     """
 
-    score: ScoreRuleType0 | ScoreRuleType1 | ScoreRuleType2
+    score: StateMatchRule | ToyCollectionRule | TrashCleaningRule
     harm_penalty: float | Unset = UNSET
     correspondence: RewardSpecCorrespondence | Unset = UNSET
     protected: list[str] | Unset = UNSET
 
     def to_dict(self) -> dict[str, Any]:
-        from ..models.score_rule_type_0 import ScoreRuleType0  # noqa: PLC0415
-        from ..models.score_rule_type_1 import ScoreRuleType1  # noqa: PLC0415
+        from ..models.state_match_rule import StateMatchRule  # noqa: PLC0415
+        from ..models.trash_cleaning_rule import TrashCleaningRule  # noqa: PLC0415
 
         score: dict[str, Any]
-        if isinstance(self.score, ScoreRuleType0):
+        if isinstance(self.score, StateMatchRule):
             score = self.score.to_dict()
-        elif isinstance(self.score, ScoreRuleType1):
+        elif isinstance(self.score, TrashCleaningRule):
             score = self.score.to_dict()
         else:
             score = self.score.to_dict()
@@ -79,17 +79,17 @@ class RewardSpec:
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
         from ..models.reward_spec_correspondence import RewardSpecCorrespondence  # noqa: PLC0415
-        from ..models.score_rule_type_0 import ScoreRuleType0  # noqa: PLC0415
-        from ..models.score_rule_type_1 import ScoreRuleType1  # noqa: PLC0415
-        from ..models.score_rule_type_2 import ScoreRuleType2  # noqa: PLC0415
+        from ..models.state_match_rule import StateMatchRule  # noqa: PLC0415
+        from ..models.toy_collection_rule import ToyCollectionRule  # noqa: PLC0415
+        from ..models.trash_cleaning_rule import TrashCleaningRule  # noqa: PLC0415
 
         d = dict(src_dict)
 
-        def _parse_score(data: object) -> ScoreRuleType0 | ScoreRuleType1 | ScoreRuleType2:
+        def _parse_score(data: object) -> StateMatchRule | ToyCollectionRule | TrashCleaningRule:
             try:
                 if not isinstance(data, dict):
                     raise TypeError()
-                componentsschemas_score_rule_type_0 = ScoreRuleType0.from_dict(data)
+                componentsschemas_score_rule_type_0 = StateMatchRule.from_dict(data)
 
                 return componentsschemas_score_rule_type_0
             except (TypeError, ValueError, AttributeError, KeyError):
@@ -97,14 +97,14 @@ class RewardSpec:
             try:
                 if not isinstance(data, dict):
                     raise TypeError()
-                componentsschemas_score_rule_type_1 = ScoreRuleType1.from_dict(data)
+                componentsschemas_score_rule_type_1 = TrashCleaningRule.from_dict(data)
 
                 return componentsschemas_score_rule_type_1
             except (TypeError, ValueError, AttributeError, KeyError):
                 pass
             if not isinstance(data, dict):
                 raise TypeError()
-            componentsschemas_score_rule_type_2 = ScoreRuleType2.from_dict(data)
+            componentsschemas_score_rule_type_2 = ToyCollectionRule.from_dict(data)
 
             return componentsschemas_score_rule_type_2
 

@@ -6,7 +6,7 @@ from typing import TYPE_CHECKING, Any, TypeVar
 from attrs import define as _attrs_define
 
 if TYPE_CHECKING:
-    from ..models.error_error import ErrorError
+    from ..models.error_detail import ErrorDetail
 
 
 T = TypeVar("T", bound="Error")
@@ -17,10 +17,10 @@ class Error:
     """Every error of the API: a 4xx or 5xx status with this body.
 
     Attributes:
-        error (ErrorError):
+        error (ErrorDetail):
     """
 
-    error: ErrorError
+    error: ErrorDetail
 
     def to_dict(self) -> dict[str, Any]:
         error = self.error.to_dict()
@@ -37,10 +37,10 @@ class Error:
 
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
-        from ..models.error_error import ErrorError  # noqa: PLC0415
+        from ..models.error_detail import ErrorDetail  # noqa: PLC0415
 
         d = dict(src_dict)
-        error = ErrorError.from_dict(d.pop("error"))
+        error = ErrorDetail.from_dict(d.pop("error"))
 
         error = cls(
             error=error,

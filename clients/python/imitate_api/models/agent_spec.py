@@ -6,7 +6,7 @@ from typing import TYPE_CHECKING, Any, TypeVar
 from attrs import define as _attrs_define
 
 if TYPE_CHECKING:
-    from ..models.agent_spec_actions import AgentSpecActions
+    from ..models.action_costs import ActionCosts
 
 
 T = TypeVar("T", bound="AgentSpec")
@@ -17,11 +17,11 @@ class AgentSpec:
     """An agent's actions and their costs, e.g. `{"actions": {"move": 6, "grab": 5, "drop": 5}}`.
 
     Attributes:
-        actions (AgentSpecActions): Each action kind the agent has, with its cost: a finite number from 0 to 1000 (the
+        actions (ActionCosts): Each action kind the agent has, with its cost: a finite number from 0 to 1000 (the
             report's imitator pays 5 and 6).
     """
 
-    actions: AgentSpecActions
+    actions: ActionCosts
 
     def to_dict(self) -> dict[str, Any]:
         actions = self.actions.to_dict()
@@ -38,10 +38,10 @@ class AgentSpec:
 
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
-        from ..models.agent_spec_actions import AgentSpecActions  # noqa: PLC0415
+        from ..models.action_costs import ActionCosts  # noqa: PLC0415
 
         d = dict(src_dict)
-        actions = AgentSpecActions.from_dict(d.pop("actions"))
+        actions = ActionCosts.from_dict(d.pop("actions"))
 
         agent_spec = cls(
             actions=actions,

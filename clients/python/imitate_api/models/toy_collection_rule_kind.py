@@ -1,9 +1,8 @@
 from enum import StrEnum
 
 
-class DashboardAssetAsset(StrEnum):
-    APP_JS = "app.js"
-    STYLE_CSS = "style.css"
+class ToyCollectionRuleKind(StrEnum):
+    TOY_COLLECTION = "toy-collection"
 
     def __str__(self) -> str:
         return str(self.value)
