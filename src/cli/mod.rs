@@ -10,6 +10,7 @@ macro_rules! say {
 
 mod evaluate;
 mod experiment;
+mod healthcheck;
 pub mod net;
 mod plan;
 mod serve;
@@ -52,6 +53,8 @@ enum Command {
     Serve(serve::ServeArgs),
     /// Run jobs of a shared database without serving requests.
     Work(serve::WorkArgs),
+    /// Ask a server on this host for its health (exit 0 if healthy, 1 if not): a container's check.
+    Healthcheck(healthcheck::HealthcheckArgs),
 }
 
 /// Which distance function to plan with.
@@ -125,6 +128,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Net(command) => net::run(command),
         Command::Serve(args) => serve::run(args),
         Command::Work(args) => serve::run_work(args),
+        Command::Healthcheck(args) => healthcheck::run(&args),
     }
 }
 
