@@ -7,6 +7,14 @@
 #
 # The servers answer on 127.0.0.1:8080 and 127.0.0.1:8081; both see every learner,
 # episode and reward. Scale the workers with `docker compose up --scale worker=3`.
+#
+# All three run one image, `imitate:local`, built once from the Dockerfile: the services
+# share the `x-imitate` block below (the same `build` and `image`), so a rebuild cannot
+# leave one of them on an older binary.
+
+x-imitate: &imitate
+  image: imitate:local
+  build: .
 
 services:
   db:
@@ -23,7 +31,7 @@ services:
       retries: 30
 
   web:
-    build: .
+    <<: *imitate
     command: ["imitate", "serve", "--bind", "0.0.0.0:8080", "--workers", "0"]
     environment: &imitate-env
       IMITATE_DB: postgres://imitate:imitate@db:5432/imitate
@@ -35,7 +43,7 @@ services:
       db: {condition: service_healthy}
 
   web-and-jobs:
-    build: .
+    <<: *imitate
     command: ["imitate", "serve", "--bind", "0.0.0.0:8080"]
     environment: *imitate-env
     secrets: [imitate_token]
@@ -44,9 +52,12 @@ services:
       db: {condition: service_healthy}
 
   worker:
-    build: .
+    <<: *imitate
     command: ["imitate", "work"]
     environment: *imitate-env
+    # The image's HEALTHCHECK asks an HTTP server; a worker does not listen.
+    healthcheck:
+      disable: true
     depends_on:
       db: {condition: service_healthy}
 
