@@ -1,9 +1,0 @@
-from enum import StrEnum
-
-
-class DashboardAssetAsset(StrEnum):
-    APP_JS = "app.js"
-    STYLE_CSS = "style.css"
-
-    def __str__(self) -> str:
-        return str(self.value)

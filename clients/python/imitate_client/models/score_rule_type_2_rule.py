@@ -1,8 +1,0 @@
-from enum import StrEnum
-
-
-class ScoreRuleType2Rule(StrEnum):
-    TOY_COLLECTION = "toy-collection"
-
-    def __str__(self) -> str:
-        return str(self.value)
