@@ -1,6 +1,9 @@
 //! The server at the level of HTTP connections, over real TCP on a random loopback port with
 //! requests written by hand: timeouts on request heads and idle keep-alive connections, what
-//! a 401 says and does to the connection, and the `Host` check of a server without a token.
+//! a 401 says and does to the connection, the `Host` check of a server without a token (an
+//! absolute-form target, two `Host`s), the JSON error of a request hyper cannot parse, an
+//! encoded body, a declared length over the limit, a demonstration that repeats a state, and
+//! the request id.
 
 mod common;
 
@@ -228,6 +231,224 @@ async fn a_tokenless_server_answers_only_requests_addressed_to_a_loopback_name()
         let mut c = Connection::open(&addr);
         let answer = c.request("GET /healthz HTTP/1.1\r\nHost: imitate.lab.example", "").expect("answered");
         assert_eq!(answer.status, 200, "{answer:?}");
+    })
+    .await;
+}
+
+/// A server without a token, for the checks of the `Host` a request is addressed to.
+async fn tokenless() -> TestServer {
+    spawn_with(1, |config| config.token = None).await
+}
+
+/// The documented error body: `{"error": {"code", "message"}}` with this code, as JSON.
+fn assert_json_error(answer: &Response, status: u16, code: &str) {
+    assert_eq!(answer.status, status, "{answer:?}");
+    assert!(
+        answer.header("content-type").is_some_and(|t| t.starts_with("application/json")),
+        "not declared JSON: {answer:?}"
+    );
+    let error = &answer.json()["error"];
+    assert_eq!(error["code"], code, "{answer:?}");
+    assert!(error["message"].as_str().is_some_and(|m| !m.is_empty()), "no message: {answer:?}");
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn an_absolute_form_target_is_checked_as_a_host_is() {
+    let server = tokenless().await;
+    let addr = server.addr();
+    let port = addr.rsplit(':').next().expect("a port").to_owned();
+    blocking(move || {
+        // The target names the host; RFC 9112 has the server ignore `Host` then.
+        for (method, target, body) in [
+            ("POST", "http://evil.example/v1/learners", "{}"),
+            ("POST", &format!("http://evil.example:{port}/v1/learners"), "{}"),
+            ("GET", "http://evil.example/healthz", ""),
+        ] {
+            let mut c = Connection::open(&addr);
+            let head = format!(
+                "{method} {target} HTTP/1.1\r\nHost: localhost:{port}\r\nContent-Type: application/json"
+            );
+            let answer = c.request(&head, body).expect("answered");
+            assert_json_error(&answer, 421, "misdirected_request");
+        }
+        // An absolute-form target that names a loopback host is served.
+        let mut c = Connection::open(&addr);
+        let head = format!(
+            "POST http://127.0.0.1:{port}/v1/learners HTTP/1.1\r\nHost: 127.0.0.1:{port}\r\nContent-Type: application/json"
+        );
+        let created = c.request(&head, "{}").expect("answered");
+        assert_eq!(created.status, 201, "{created:?}");
+        let listed = c.request(&format!("GET /v1/learners HTTP/1.1\r\nHost: localhost:{port}"), "").expect("answered");
+        assert_eq!(listed.json().as_array().map(Vec::len), Some(1), "only the loopback-addressed write was stored");
+    })
+    .await;
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn two_host_headers_are_a_400_on_any_server() {
+    let open = tokenless().await;
+    let guarded = spawn(1).await;
+    for addr in [open.addr(), guarded.addr()] {
+        blocking(move || {
+            for second in ["evil.example", "localhost"] {
+                let mut c = Connection::open(&addr);
+                let head = format!(
+                    "POST /v1/learners HTTP/1.1\r\nHost: localhost\r\nHost: {second}\r\n\
+                     Authorization: Bearer {TOKEN}\r\nContent-Type: application/json"
+                );
+                let answer = c.request(&head, "{}").expect("answered");
+                assert_json_error(&answer, 400, "bad_host");
+            }
+        })
+        .await;
+    }
+    let (status, body) = guarded.client.get("/v1/learners").await;
+    assert_eq!((status, body.as_array().map(Vec::len)), (200, Some(0)), "nothing was stored");
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn requests_hyper_cannot_parse_get_the_json_error_and_a_closed_connection() {
+    let server = spawn(1).await;
+    let addr = server.addr();
+    blocking(move || {
+        let many_headers: String = (0..120).map(|i| format!("X-H{i}: v\r\n")).collect();
+        let cases: Vec<(&str, String, u16, &str)> = vec![
+            (
+                "two Content-Lengths",
+                format!(
+                    "POST /v1/learners HTTP/1.1\r\nHost: {addr}\r\nContent-Length: 2\r\nContent-Length: 3\r\n\r\n{{}}"
+                ),
+                400,
+                "bad_request",
+            ),
+            (
+                "a negative Content-Length",
+                format!("POST /v1/learners HTTP/1.1\r\nHost: {addr}\r\nContent-Length: -1\r\n\r\n"),
+                400,
+                "bad_request",
+            ),
+            ("HTTP/3.0", format!("GET /healthz HTTP/3.0\r\nHost: {addr}\r\n\r\n"), 400, "bad_request"),
+            (
+                "a 70 kB target",
+                format!("GET /healthz?q={} HTTP/1.1\r\nHost: {addr}\r\n\r\n", "a".repeat(70_000)),
+                414,
+                "uri_too_long",
+            ),
+            (
+                "120 headers",
+                format!("GET /healthz HTTP/1.1\r\nHost: {addr}\r\n{many_headers}\r\n"),
+                431,
+                "headers_too_large",
+            ),
+        ];
+        for (what, request, status, code) in cases {
+            let mut c = Connection::open(&addr);
+            assert!(c.send(request.as_bytes()), "{what}: sent");
+            let answer = c.response(Duration::from_secs(10)).unwrap_or_else(|| panic!("{what}: no answer"));
+            assert_json_error(&answer, status, code);
+            assert!(answer.says_close(), "{what}: {answer:?}");
+            assert!(c.closed_within(Duration::from_secs(5)), "{what}: the connection stayed open");
+        }
+        // The server still answers well-formed requests after all that.
+        let mut c = Connection::open(&addr);
+        let answer = c.request(&format!("GET /healthz HTTP/1.1\r\nHost: {addr}"), "").expect("answered");
+        assert_eq!(answer.status, 200, "{answer:?}");
+    })
+    .await;
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn an_encoded_json_body_is_a_415() {
+    let server = spawn(1).await;
+    let addr = server.addr();
+    blocking(move || {
+        let head = |encoding: &str| {
+            format!(
+                "POST /v1/learners HTTP/1.1\r\nHost: {addr}\r\nAuthorization: Bearer {TOKEN}\r\n\
+                 Content-Type: application/json\r\nContent-Encoding: {encoding}"
+            )
+        };
+        for encoding in ["gzip", "br", "identity, gzip", "deflate"] {
+            let mut c = Connection::open(&addr);
+            let answer = c.request(&head(encoding), "{}").expect("answered");
+            assert_json_error(&answer, 415, "unsupported_encoding");
+            assert_eq!(answer.header("accept-encoding"), Some("identity"), "{answer:?}");
+            keeps_its_word(&mut c, &answer, &addr);
+        }
+        // `identity` is no coding at all.
+        let mut c = Connection::open(&addr);
+        let answer = c.request(&head("identity"), "{}").expect("answered");
+        assert_eq!(answer.status, 201, "{answer:?}");
+    })
+    .await;
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_declared_length_over_the_limit_is_refused_at_once() {
+    let server = spawn(1).await;
+    let addr = server.addr();
+    blocking(move || {
+        for length in [(1 << 20) + 1, 10_000_000_000u64] {
+            let mut c = Connection::open(&addr);
+            let head = format!(
+                "POST /v1/learners HTTP/1.1\r\nHost: {addr}\r\nAuthorization: Bearer {TOKEN}\r\n\
+                 Content-Type: application/json\r\nContent-Length: {length}\r\n\r\n"
+            );
+            assert!(c.send(head.as_bytes()));
+            // Without the check the server waits for the body until its 60 s request limit.
+            let started = std::time::Instant::now();
+            let answer = c.response(Duration::from_secs(5)).expect("answered before any of the body is sent");
+            assert!(started.elapsed() < Duration::from_secs(5));
+            assert_json_error(&answer, 413, "too_large");
+            assert!(answer.says_close(), "{answer:?}");
+            assert!(c.closed_within(Duration::from_secs(5)), "the connection stayed open");
+        }
+        // At the limit exactly, the body is read (and then judged on its content).
+        let mut c = Connection::open(&addr);
+        let body = format!("{{\"name\": \"{}\"}}", "x".repeat((1 << 20) - 12));
+        assert_eq!(body.len(), 1 << 20);
+        let head = format!(
+            "POST /v1/learners HTTP/1.1\r\nHost: {addr}\r\nAuthorization: Bearer {TOKEN}\r\nContent-Type: application/json"
+        );
+        let answer = c.request(&head, &body).expect("answered");
+        assert_ne!(answer.status, 413, "{answer:?}");
+    })
+    .await;
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_demonstration_that_repeats_a_state_is_refused_with_that_reason() {
+    let server = spawn(1).await;
+    let addr = server.addr();
+    blocking(move || {
+        let task = |states: &str| {
+            format!(
+                r#"{{"task": {{"id": "cup",
+                  "demonstration": {{"observed": {{"objects": [{{"name": "Cup", "features": {{"color": "RED"}}}}],
+                                                  "states": {states}}}}},
+                  "environment": {{"objects": [{{"name": "Cup", "features": {{"color": "RED"}}, "mobility": "carriable"}}]}},
+                  "reward": {{"score": {{"rule": "state-match", "per_state": 20}}}}}}}}"#
+            )
+        };
+        let head = format!(
+            "POST /v1/tasks HTTP/1.1\r\nHost: {addr}\r\nAuthorization: Bearer {TOKEN}\r\nContent-Type: application/json"
+        );
+        let mut c = Connection::open(&addr);
+        for (states, first) in [
+            (r#"[{"Cup": "AWAY"}, {"Cup": "NEXT"}, {"Cup": "NEXT"}]"#, 1),
+            (r#"[{"Cup": "AWAY"}, {"Cup": "AWAY"}, {"Cup": "NEXT"}]"#, 0),
+        ] {
+            let answer = c.request(&head, &task(states)).expect("answered");
+            assert_json_error(&answer, 422, "invalid");
+            let message = answer.json()["error"]["message"].as_str().unwrap_or_default().to_owned();
+            assert!(
+                message.contains(&format!("observed states {first} and {} ", first + 1)) && message.contains("the same"),
+                "{message}"
+            );
+            assert!(!message.contains("lacks actions"), "{message}");
+        }
+        let answer = c.request(&head, &task(r#"[{"Cup": "AWAY"}, {"Cup": "NEXT"}]"#)).expect("answered");
+        assert_eq!(answer.status, 201, "{answer:?}");
     })
     .await;
 }

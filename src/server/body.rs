@@ -7,6 +7,11 @@
 //! response carries `Connection: close`, and hyper closes the connection after it, so a
 //! client always knows whether it may send the next request on it. A request without a body,
 //! or whose body was read, keeps its connection.
+//!
+//! [`refuse_declared_oversize`] answers 413 at once to a request whose `Content-Length`
+//! already says its body is over the limit: reading would only find that out once the limit's
+//! worth had arrived, and a client that declares 10 GB and sends nothing would hold the
+//! request until the request timeout (408) instead.
 
 use std::pin::Pin;
 use std::sync::Arc;
@@ -14,11 +19,29 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::task::{Context, Poll};
 
 use axum::body::{Body, Bytes, HttpBody};
-use axum::extract::Request;
-use axum::http::{HeaderValue, header};
+use axum::extract::{Request, State};
+use axum::http::{HeaderValue, StatusCode, header};
 use axum::middleware::Next;
-use axum::response::Response;
+use axum::response::{IntoResponse, Response};
 use http_body::{Frame, SizeHint};
+
+use super::ApiError;
+
+/// Middleware: 413 `too_large` for a request whose declared length (`Content-Length`, which
+/// hyper turns into the body's exact size hint) exceeds `limit` bytes. A chunked body, whose
+/// length nobody knows beforehand, is left to the limit applied while reading.
+pub(super) async fn refuse_declared_oversize(State(limit): State<usize>, request: Request, next: Next) -> Response {
+    let declared = request.body().size_hint().lower();
+    if declared > limit as u64 {
+        return ApiError::BadRequest {
+            code: "too_large",
+            message: format!("the body is declared as {declared} bytes; this server accepts at most {limit}"),
+            status: StatusCode::PAYLOAD_TOO_LARGE,
+        }
+        .into_response();
+    }
+    next.run(request).await
+}
 
 /// Middleware: `Connection: close` on the response to a request whose body was not read to
 /// its end.

@@ -105,7 +105,7 @@ enum Expired {
 
 async fn serve_connection(stream: TcpStream, router: Router, timeouts: Timeouts, mut stopped: watch::Receiver<bool>) {
     let activity = Arc::new(Activity::new());
-    let io = TokioIo::new(Watched { stream, activity: Arc::clone(&activity) });
+    let io = TokioIo::new(Watched::new(stream, Arc::clone(&activity)));
     let service = {
         let activity = Arc::clone(&activity);
         hyper::service::service_fn(move |request: Request<Incoming>| {
@@ -290,10 +290,106 @@ impl HttpBody for UntilWritten {
     }
 }
 
-/// The socket, telling [`Activity`] when bytes arrive.
+/// The socket, telling [`Activity`] when bytes arrive, and giving hyper's own error
+/// responses the API's JSON body.
+///
+/// hyper answers a request head it cannot parse itself, before any service sees it: 400 (a
+/// malformed request line or header, two `Content-Length`s, a negative one, `HTTP/3.0`), 414
+/// (the target is too long), 431 (the head is too large), each with an empty body, and then
+/// closes the connection. It has no hook to shape that answer, so it is recognised where it
+/// is written: a response head alone, with `content-length: 0` and one of those statuses,
+/// written while no request is in flight (every response of the router is written with its
+/// request in flight, and every error of the router has a body). It is replaced by the same
+/// status with the documented `{"error": {"code", "message"}}` body.
 struct Watched {
     stream: TcpStream,
     activity: Arc<Activity>,
+    /// The replacement of hyper's error response and how much of it has been sent.
+    rewritten: Option<(Vec<u8>, usize)>,
+}
+
+impl Watched {
+    fn new(stream: TcpStream, activity: Arc<Activity>) -> Self {
+        Self { stream, activity, rewritten: None }
+    }
+
+    /// Sends what is left of a replacement response, if any.
+    fn poll_rewritten(&mut self, cx: &mut Context<'_>) -> Poll<io::Result<()>> {
+        if self.rewritten.is_none() {
+            return Poll::Ready(Ok(()));
+        }
+        while let Some((bytes, sent)) = &mut self.rewritten {
+            if *sent == bytes.len() {
+                self.rewritten = None;
+                break;
+            }
+            match Pin::new(&mut self.stream).poll_write(cx, &bytes[*sent..]) {
+                Poll::Ready(Ok(0)) => return Poll::Ready(Err(io::ErrorKind::WriteZero.into())),
+                Poll::Ready(Ok(n)) => *sent += n,
+                Poll::Ready(Err(error)) => return Poll::Ready(Err(error)),
+                Poll::Pending => {
+                    self.activity.wrote(true);
+                    return Poll::Pending;
+                }
+            }
+        }
+        self.activity.wrote(false);
+        Poll::Ready(Ok(()))
+    }
+
+    /// If `data` is hyper's answer to an unparsable request, takes it over (see the type's
+    /// docs): true when it did.
+    fn takes_over(&mut self, data: &[u8]) -> bool {
+        if self.activity.in_flight() > 0 {
+            return false;
+        }
+        match parse_error_response(data) {
+            Some(replacement) => {
+                self.rewritten = Some((replacement, 0));
+                true
+            }
+            None => false,
+        }
+    }
+}
+
+/// The JSON replacement of `data` if it is one of hyper's automatic error responses: a
+/// response head with no body, `content-length: 0`, and status 400, 414 or 431.
+fn parse_error_response(data: &[u8]) -> Option<Vec<u8>> {
+    let head = std::str::from_utf8(data).ok()?.strip_suffix("\r\n\r\n")?;
+    let mut lines = head.split("\r\n");
+    let status_line = lines.next()?;
+    let status = status_line.strip_prefix("HTTP/1.1 ")?.get(..3)?;
+    let (code, message) = match status {
+        "400" => (
+            "bad_request",
+            "the request could not be parsed: a malformed request line, HTTP version (HTTP/1.0 and HTTP/1.1 are \
+             served), header or body length (more than one Content-Length, or one that is not a non-negative number)",
+        ),
+        "414" => ("uri_too_long", "the request target is longer than this server reads"),
+        "431" => ("headers_too_large", "the request head has more or larger header fields than this server reads"),
+        _ => return None,
+    };
+    let headers: Vec<&str> = lines.collect();
+    if !headers.iter().any(|h| h.eq_ignore_ascii_case("content-length: 0")) {
+        return None;
+    }
+    let body = serde_json::json!({ "error": { "code": code, "message": message } }).to_string();
+    tracing::info!(target: "imitate::access", status, code, "request refused before routing");
+    let mut out = format!("{status_line}\r\n");
+    for header in headers.iter().filter(|h| {
+        let name = h.split(':').next().unwrap_or("").trim();
+        !name.eq_ignore_ascii_case("content-length") && !name.eq_ignore_ascii_case("connection")
+    }) {
+        out.push_str(header);
+        out.push_str("\r\n");
+    }
+    // hyper closes the connection after such an answer: say so.
+    out.push_str(&format!(
+        "content-type: application/json\r\ncontent-length: {}\r\nconnection: close\r\n\r\n{body}",
+        body.len()
+    ));
+    Some(out.into_bytes())
 }
 
 impl AsyncRead for Watched {
@@ -309,6 +405,16 @@ impl AsyncRead for Watched {
 
 impl AsyncWrite for Watched {
     fn poll_write(mut self: Pin<&mut Self>, cx: &mut Context<'_>, data: &[u8]) -> Poll<io::Result<usize>> {
+        if self.rewritten.is_some() {
+            std::task::ready!(self.poll_rewritten(cx))?;
+        }
+        if self.takes_over(data) {
+            // Accepted whole: what is left of the replacement goes out on the next calls.
+            return match self.poll_rewritten(cx) {
+                Poll::Ready(Err(error)) => Poll::Ready(Err(error)),
+                _ => Poll::Ready(Ok(data.len())),
+            };
+        }
         let polled = Pin::new(&mut self.stream).poll_write(cx, data);
         self.activity.wrote(polled.is_pending());
         polled
@@ -319,6 +425,17 @@ impl AsyncWrite for Watched {
         cx: &mut Context<'_>,
         data: &[io::IoSlice<'_>],
     ) -> Poll<io::Result<usize>> {
+        if self.rewritten.is_some() {
+            std::task::ready!(self.poll_rewritten(cx))?;
+        }
+        let total: usize = data.iter().map(|slice| slice.len()).sum();
+        let alone = data.iter().find(|slice| !slice.is_empty()).filter(|first| first.len() == total);
+        if alone.is_some_and(|first| self.takes_over(first)) {
+            return match self.poll_rewritten(cx) {
+                Poll::Ready(Err(error)) => Poll::Ready(Err(error)),
+                _ => Poll::Ready(Ok(total)),
+            };
+        }
         let polled = Pin::new(&mut self.stream).poll_write_vectored(cx, data);
         self.activity.wrote(polled.is_pending());
         polled
@@ -329,10 +446,49 @@ impl AsyncWrite for Watched {
     }
 
     fn poll_flush(mut self: Pin<&mut Self>, cx: &mut Context<'_>) -> Poll<io::Result<()>> {
+        std::task::ready!(self.poll_rewritten(cx))?;
         Pin::new(&mut self.stream).poll_flush(cx)
     }
 
     fn poll_shutdown(mut self: Pin<&mut Self>, cx: &mut Context<'_>) -> Poll<io::Result<()>> {
+        std::task::ready!(self.poll_rewritten(cx))?;
         Pin::new(&mut self.stream).poll_shutdown(cx)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::parse_error_response;
+
+    #[test]
+    fn only_hypers_body_less_error_heads_are_replaced() {
+        let hyper_400 = "HTTP/1.1 400 Bad Request\r\ncontent-length: 0\r\nconnection: close\r\ndate: Fri, 18 Dec 2026 15:00:00 GMT\r\n\r\n";
+        let replaced = parse_error_response(hyper_400.as_bytes()).expect("replaced");
+        let text = String::from_utf8(replaced).expect("text");
+        let (head, body) = text.split_once("\r\n\r\n").expect("a head and a body");
+        assert!(head.starts_with("HTTP/1.1 400 Bad Request\r\n"), "{head}");
+        assert!(head.contains("\r\ndate: Fri, 18 Dec 2026 15:00:00 GMT"), "the other headers stay: {head}");
+        assert_eq!(head.matches("connection: close").count(), 1, "{head}");
+        assert!(head.contains(&format!("content-length: {}", body.len())), "{head}");
+        let json: serde_json::Value = serde_json::from_str(body).expect("JSON");
+        assert_eq!(json["error"]["code"], "bad_request");
+        for (status, code) in
+            [("414 URI Too Long", "uri_too_long"), ("431 Request Header Fields Too Large", "headers_too_large")]
+        {
+            let head = format!("HTTP/1.1 {status}\r\ncontent-length: 0\r\n\r\n");
+            let replaced = parse_error_response(head.as_bytes()).expect("replaced");
+            assert!(String::from_utf8_lossy(&replaced).contains(code), "{status}");
+        }
+        for untouched in [
+            // A response with a body, a body-less response of another status, a head without
+            // its end, a 400 that declares a body.
+            "HTTP/1.1 400 Bad Request\r\ncontent-length: 2\r\n\r\n{}",
+            "HTTP/1.1 204 No Content\r\ncontent-length: 0\r\n\r\n",
+            "HTTP/1.1 400 Bad Request\r\ncontent-length: 0\r\n",
+            "HTTP/1.1 400 Bad Request\r\ncontent-length: 17\r\n\r\n",
+            "not HTTP at all\r\n\r\n",
+        ] {
+            assert!(parse_error_response(untouched.as_bytes()).is_none(), "{untouched:?}");
+        }
     }
 }

@@ -34,6 +34,9 @@ pub enum ApiError {
     /// rebinding).
     #[error("{0}")]
     MisdirectedRequest(String),
+    /// The body is in a content coding the server does not decode (gzip, …): the codings.
+    #[error("the body's Content-Encoding is {0}; this server reads only unencoded (identity) JSON bodies")]
+    UnsupportedEncoding(String),
     /// The method is not allowed on this route.
     #[error("method not allowed")]
     MethodNotAllowed,
@@ -55,6 +58,7 @@ impl ApiError {
             ApiError::Unauthorized => StatusCode::UNAUTHORIZED,
             ApiError::NotFound(_) | ApiError::NoRoute(_) => StatusCode::NOT_FOUND,
             ApiError::MethodNotAllowed => StatusCode::METHOD_NOT_ALLOWED,
+            ApiError::UnsupportedEncoding(_) => StatusCode::UNSUPPORTED_MEDIA_TYPE,
             ApiError::MisdirectedRequest(_) => StatusCode::MISDIRECTED_REQUEST,
             ApiError::Conflict(_) => StatusCode::CONFLICT,
             ApiError::Unprocessable(_) => StatusCode::UNPROCESSABLE_ENTITY,
@@ -69,6 +73,7 @@ impl ApiError {
             ApiError::NotFound(_) => "not_found",
             ApiError::NoRoute(_) => "no_route",
             ApiError::MethodNotAllowed => "method_not_allowed",
+            ApiError::UnsupportedEncoding(_) => "unsupported_encoding",
             ApiError::MisdirectedRequest(_) => "misdirected_request",
             ApiError::Conflict(_) => "conflict",
             ApiError::Unprocessable(_) => "invalid",
@@ -107,6 +112,10 @@ impl IntoResponse for ApiError {
             response
                 .headers_mut()
                 .insert(header::WWW_AUTHENTICATE, HeaderValue::from_static("Bearer realm=\"imitate\""));
+        }
+        if let ApiError::UnsupportedEncoding(_) = self {
+            // RFC 9110 §15.5.16: a 415 for a content coding says which codings would do.
+            response.headers_mut().insert(header::ACCEPT_ENCODING, HeaderValue::from_static("identity"));
         }
         response
     }

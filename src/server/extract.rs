@@ -10,7 +10,8 @@ use serde::de::DeserializeOwned;
 
 use super::{ApiError, strict};
 
-/// A JSON body: `Content-Type: application/json`, valid JSON (else 400 `bad_json`) with no
+/// A JSON body: `Content-Type: application/json` without a `Content-Encoding` (else 415
+/// `unsupported_encoding`), valid JSON (else 400 `bad_json`) with no
 /// key twice in one object (else 400 `duplicate_key`), and the expected shape (else 422
 /// `invalid_json`), with arrays refused where objects are expected.
 pub struct ApiJson<T>(pub T);
@@ -34,6 +35,19 @@ impl<S: Send + Sync, T: DeserializeOwned> FromRequest<S> for ApiJson<T> {
                 message: "Expected request with `Content-Type: application/json`".to_owned(),
                 status: StatusCode::UNSUPPORTED_MEDIA_TYPE,
             });
+        }
+        // RFC 9110 §8.4: a body in a content coding the server does not decode is refused with
+        // 415 rather than parsed as if it were plain JSON; `identity` is no coding at all.
+        let encodings: Vec<&str> = req
+            .headers()
+            .get_all(header::CONTENT_ENCODING)
+            .iter()
+            .flat_map(|v| v.to_str().unwrap_or("?").split(','))
+            .map(str::trim)
+            .filter(|coding| !coding.is_empty() && !coding.eq_ignore_ascii_case("identity"))
+            .collect();
+        if !encodings.is_empty() {
+            return Err(ApiError::UnsupportedEncoding(encodings.join(", ")));
         }
         let bytes = Bytes::from_request(req, state).await.map_err(|rejection| {
             let status = rejection.status();

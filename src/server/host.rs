@@ -19,16 +19,29 @@ use axum::response::{IntoResponse, Response};
 
 use super::{ApiError, AppState};
 
-/// Middleware: on a server without a token, 421 for a request whose `Host` is not a
-/// loopback name.
+/// Middleware: 400 for a request with more than one `Host` (RFC 9112 §3.2: which would the
+/// server believe?), on every server; and, on a server without a token, 421 for a request
+/// addressed to a name that is not a loopback name.
+///
+/// The name a request is addressed to is the authority of an absolute-form target
+/// (`POST http://evil.example/v1/learners`) when it has one, whatever its `Host` says: RFC
+/// 9112 §3.2.2 has a server ignore `Host` then, and a proxy forwards by the target, so
+/// checking `Host` alone would let such a request past.
 pub(super) async fn loopback_names_only(State(state): State<AppState>, request: Request, next: Next) -> Response {
+    let mut hosts = request.headers().get_all(header::HOST).iter();
+    if let (Some(_), Some(_)) = (hosts.next(), hosts.next()) {
+        return ApiError::bad_request(
+            "bad_host",
+            "the request has more than one Host header; HTTP/1.1 allows exactly one (RFC 9112, section 3.2)",
+        )
+        .into_response();
+    }
     if state.token().is_some() {
         return next.run(request).await;
     }
-    let host = match request.headers().get(header::HOST) {
-        Some(value) => value.to_str().ok(),
-        // HTTP/1.1 requires Host; an absolute-form request line names the host instead.
-        None => request.uri().authority().map(|a| a.as_str()),
+    let host = match request.uri().authority() {
+        Some(authority) => Some(authority.as_str()),
+        None => request.headers().get(header::HOST).and_then(|value| value.to_str().ok()),
     };
     if host.is_some_and(is_loopback_name) {
         return next.run(request).await;
@@ -36,7 +49,7 @@ pub(super) async fn loopback_names_only(State(state): State<AppState>, request: 
     let shown = host.map_or_else(|| "none".to_owned(), |h| format!("{h:?}"));
     ApiError::MisdirectedRequest(format!(
         "this server has no write token, so it answers only requests addressed to a loopback name \
-         (localhost, 127.0.0.1, [::1], with or without the port); this one's Host is {shown}"
+         (localhost, 127.0.0.1, [::1], with or without the port); this one is addressed to {shown}"
     ))
     .into_response()
 }

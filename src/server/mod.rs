@@ -153,6 +153,7 @@ pub fn app(state: AppState, body_limit: usize) -> Router {
     routes::router()
         .layer(DefaultBodyLimit::max(body_limit))
         .layer(middleware::from_fn(time_limit))
+        .layer(middleware::from_fn_with_state(body_limit, body::refuse_declared_oversize))
         .layer(middleware::from_fn_with_state(state.clone(), host::loopback_names_only))
         .layer(middleware::from_fn(body::close_unless_read))
         .layer(middleware::from_fn_with_state(state.clone(), count_requests))

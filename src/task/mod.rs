@@ -201,6 +201,21 @@ pub enum TaskError {
         /// Objects in the imitator's environment.
         imitator: usize,
     },
+    /// Two consecutive observed states are equal: the demonstration shows a step that changed
+    /// nothing observable. Accepted, such a task is never finished: planning refuses every
+    /// episode of it (as an agent that lacks actions, which is not the reason), so it is
+    /// refused here, where the reason can be told.
+    #[error(
+        "task {task}: observed states {first} and {second} of the demonstration are the same; consecutive observed states must differ (a step that changes nothing cannot be imitated): remove the repeated state, or the demonstrator action that changes nothing"
+    )]
+    RepeatedState {
+        /// The task id.
+        task: String,
+        /// The first of the two states (0-based).
+        first: usize,
+        /// The state that repeats it.
+        second: usize,
+    },
     /// An object has no feature at all: nothing could tell it from another.
     #[error(
         "task {task}: {which} object {object:?} has no features; objects are matched by their features (e.g. {{\"color\": \"GREEN\"}})"
@@ -328,8 +343,8 @@ impl<'a> From<&'a Task> for TaskSummary<'a> {
 }
 
 impl Task {
-    /// A validated task: the demonstration has at least two states, holds at most one object
-    /// at a time and shows no more objects than the imitator's world has; every object has
+    /// A validated task: the demonstration has at least two states, no two consecutive ones
+    /// equal, holds at most one object at a time and shows no more objects than the imitator's world has; every object has
     /// features; the reward names only the imitator's objects and knows which of them plays
     /// each demonstrated part (explicitly, or by equal names).
     pub fn new(
@@ -352,6 +367,9 @@ impl Task {
             if held > 1 {
                 return Err(TaskError::TwoHeld { task: id, state: state_idx });
             }
+        }
+        if let Some(first) = demonstration.states().windows(2).position(|pair| pair[0] == pair[1]) {
+            return Err(TaskError::RepeatedState { task: id, first, second: first + 1 });
         }
         let demonstrated = demonstration.objects();
         if demonstrated.len() > environment.objects().len() {

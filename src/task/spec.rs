@@ -134,3 +134,28 @@ fn observed_states(
         })
         .collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::TaskSpec;
+    use crate::task::TaskError;
+
+    fn cup(states: &str) -> TaskSpec {
+        let text = format!(
+            r#"{{"id": "cup",
+                "demonstration": {{"observed": {{"objects": [{{"name": "Cup", "features": {{"color": "RED"}}}}],
+                                                "states": {states}}}}},
+                "environment": {{"objects": [{{"name": "Cup", "features": {{"color": "RED"}}, "mobility": "carriable"}}]}},
+                "reward": {{"score": {{"rule": "state-match", "per_state": 20}}}}}}"#
+        );
+        serde_json::from_str(&text).expect("a task file")
+    }
+
+    #[test]
+    fn a_demonstration_that_repeats_a_state_is_refused_and_says_which() {
+        let refused = cup(r#"[{"Cup": "AWAY"}, {"Cup": "NEXT"}, {"Cup": "NEXT"}]"#).build();
+        assert_eq!(refused.err(), Some(TaskError::RepeatedState { task: "cup".to_owned(), first: 1, second: 2 }));
+        // A state may come back later: only a step that changes nothing is refused.
+        assert!(cup(r#"[{"Cup": "AWAY"}, {"Cup": "NEXT"}, {"Cup": "AWAY"}]"#).build().is_ok());
+    }
+}

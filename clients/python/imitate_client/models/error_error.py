@@ -12,11 +12,13 @@ T = TypeVar("T", bound="ErrorError")
 class ErrorError:
     """
     Attributes:
-        code (str): A stable, machine-readable code: `bad_request`, `bad_json` (JSON syntax), `duplicate_key` (an object
-            names a key twice), `invalid_json` (JSON of the wrong shape: a missing, unknown or mistyped field), `bad_path`,
-            `bad_query`, `unsupported_media_type`, `too_large`, `unauthorized`, `not_found`, `no_route`,
-            `method_not_allowed`, `misdirected_request` (a server without a token asked under a non-loopback `Host`),
-            `conflict`, `invalid` (well-formed but refused content), `internal`.
+        code (str): A stable, machine-readable code: `bad_request` (also a request that cannot be parsed at all),
+            `bad_host` (more than one `Host`), `uri_too_long`, `headers_too_large`, `bad_json` (JSON syntax),
+            `duplicate_key` (an object names a key twice), `invalid_json` (JSON of the wrong shape: a missing, unknown or
+            mistyped field), `bad_path`, `bad_query`, `unsupported_media_type`, `unsupported_encoding` (a `Content-Encoding`
+            other than `identity`), `too_large`, `unauthorized`, `not_found`, `no_route`, `method_not_allowed`,
+            `misdirected_request` (a server without a token asked under a non-loopback `Host`), `conflict`, `invalid` (well-
+            formed but refused content), `internal`.
         message (str): What went wrong, for people.
     """
 
