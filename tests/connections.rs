@@ -452,3 +452,55 @@ async fn a_demonstration_that_repeats_a_state_is_refused_with_that_reason() {
     })
     .await;
 }
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn every_response_carries_a_request_id_kept_when_sane_else_made() {
+    let server = spawn(1).await;
+    let addr = server.addr();
+    blocking(move || {
+        let mut c = Connection::open(&addr);
+        let get = |extra: &str| format!("GET /healthz HTTP/1.1\r\nHost: {addr}{extra}");
+        let kept = c.request(&get("\r\nX-Request-Id: trainer-7.run:3_x"), "").expect("answered");
+        assert_eq!(kept.header("x-request-id"), Some("trainer-7.run:3_x"), "{kept:?}");
+        let mut made = Vec::new();
+        for extra in [
+            "",
+            "\r\nX-Request-Id: has space",
+            &format!("\r\nX-Request-Id: {}", "x".repeat(129)),
+            "\r\nX-Request-Id: a\r\nX-Request-Id: b",
+        ] {
+            let answer = c.request(&get(extra), "").expect("answered");
+            let id = answer.header("x-request-id").unwrap_or_else(|| panic!("no request id for {extra:?}: {answer:?}"));
+            assert_eq!(id.len(), 36, "a UUID for {extra:?}: {id}");
+            made.push(id.to_owned());
+        }
+        made.sort();
+        made.dedup();
+        assert_eq!(made.len(), 4, "each request its own id: {made:?}");
+        // Errors carry it too.
+        let missing =
+            c.request(&format!("GET /nowhere HTTP/1.1\r\nHost: {addr}\r\nX-Request-Id: abc"), "").expect("answered");
+        assert_eq!((missing.status, missing.header("x-request-id")), (404, Some("abc")), "{missing:?}");
+    })
+    .await;
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn the_request_time_limit_is_the_configured_one() {
+    let server = spawn_with(1, |config| config.request_timeout = Duration::from_secs(1)).await;
+    let addr = server.addr();
+    blocking(move || {
+        let mut c = Connection::open(&addr);
+        let head = format!(
+            "POST /v1/learners HTTP/1.1\r\nHost: {addr}\r\nAuthorization: Bearer {TOKEN}\r\n\
+             Content-Type: application/json\r\nContent-Length: 10\r\n\r\n{{"
+        );
+        assert!(c.send(head.as_bytes()));
+        // The rest of the body never comes: 408 after the 1 s limit, not the default 60 s.
+        let started = std::time::Instant::now();
+        let answer = c.response(Duration::from_secs(10)).expect("answered within 10 s");
+        assert_json_error(&answer, 408, "timeout");
+        assert!(started.elapsed() >= Duration::from_millis(900), "{:?}", started.elapsed());
+    })
+    .await;
+}

@@ -31,8 +31,28 @@ pub type CliError = Box<dyn std::error::Error + Send + Sync>;
 #[derive(Debug, Parser)]
 #[command(name = "imitate", version, about)]
 pub struct Cli {
+    /// How log lines (stderr) are written: `text` for people, `json` (one object a line) for
+    /// a log collector.
+    #[arg(long, global = true, env = "IMITATE_LOG_FORMAT", value_enum, default_value_t = LogFormat::Text)]
+    log_format: LogFormat,
     #[command(subcommand)]
     command: Command,
+}
+
+/// The format of log lines.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum LogFormat {
+    /// One line of text per event, with its span's fields.
+    Text,
+    /// One JSON object per event: timestamp, level, target, fields, and its spans' fields.
+    Json,
+}
+
+impl Cli {
+    /// The log format asked for.
+    pub fn log_format(&self) -> LogFormat {
+        self.log_format
+    }
 }
 
 #[derive(Debug, Subcommand)]
@@ -128,12 +148,21 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
     }
 }
 
-/// Logs go to stderr, filtered by `RUST_LOG` (default: warnings, and info for `imitate`).
-pub fn init_tracing() {
+/// Logs go to stderr, filtered by `RUST_LOG` (default: warnings, and info for `imitate`,
+/// which includes the access log, target `imitate::access`), as text or JSON.
+pub fn init_tracing(format: LogFormat) {
     let filter = tracing_subscriber::EnvFilter::try_from_default_env()
         .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new("warn,imitate=info"));
-    let ansi = std::io::IsTerminal::is_terminal(&std::io::stderr());
-    tracing_subscriber::fmt().with_env_filter(filter).with_writer(std::io::stderr).with_ansi(ansi).init();
+    let builder = tracing_subscriber::fmt().with_env_filter(filter).with_writer(std::io::stderr);
+    match format {
+        LogFormat::Text => {
+            let ansi = std::io::IsTerminal::is_terminal(&std::io::stderr());
+            builder.with_ansi(ansi).init();
+        }
+        // The current span's fields (an access line's method, route and request id) are in
+        // `span`; the list of all spans adds nothing here.
+        LogFormat::Json => builder.json().with_current_span(true).with_span_list(false).init(),
+    }
 }
 
 fn read_file(path: &Path) -> Result<String, CliError> {

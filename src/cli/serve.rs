@@ -6,7 +6,7 @@ use std::time::Duration;
 
 use clap::Args;
 
-use imitate::server::{Application, ServerConfig, WorkerProcess};
+use imitate::server::{Application, PoolConfig, ServerConfig, WorkerProcess};
 use imitate::service::Limits;
 use imitate::service::worker::WorkerConfig;
 
@@ -38,6 +38,33 @@ pub struct ServeArgs {
     /// Seconds shutdown waits for running jobs before handing them back.
     #[arg(long, env = "IMITATE_GRACE_SECS", default_value_t = 20.0)]
     grace_secs: f64,
+    #[command(flatten)]
+    pool: PoolArgs,
+    /// Seconds a client has to send a whole request head, from its first byte.
+    #[arg(long, env = "IMITATE_HEADER_READ_TIMEOUT_SECS", default_value_t = 10.0)]
+    header_read_timeout_secs: f64,
+    /// Seconds a connection with no request in flight is kept open for the next one.
+    #[arg(long, env = "IMITATE_IDLE_TIMEOUT_SECS", default_value_t = 75.0)]
+    idle_timeout_secs: f64,
+    /// Seconds a request may take, reading its body included (then 408).
+    #[arg(long, env = "IMITATE_REQUEST_TIMEOUT_SECS", default_value_t = 60.0)]
+    request_timeout_secs: f64,
+}
+
+/// The database connection pool, for `serve` and `work`.
+#[derive(Debug, Args)]
+struct PoolArgs {
+    /// The most database connections this process holds at once (on PostgreSQL, every
+    /// process takes its share of the server's max_connections).
+    #[arg(long, env = "IMITATE_DB_POOL_SIZE", default_value_t = imitate::server::DEFAULT_POOL_SIZE,
+          value_parser = clap::builder::RangedU64ValueParser::<u32>::new().range(1..=1024))]
+    db_pool_size: u32,
+}
+
+impl PoolArgs {
+    fn config(&self) -> PoolConfig {
+        PoolConfig { max_connections: self.db_pool_size }
+    }
 }
 
 fn seconds(name: &str, value: f64) -> Result<Duration, CliError> {
@@ -142,7 +169,17 @@ fn worker_config(workers: Option<usize>, lease_secs: f64, grace_secs: f64) -> Re
 pub fn run(args: ServeArgs) -> Result<(), CliError> {
     let token = args.token_file.as_deref().map(read_token_file).transpose()?;
     let workers = worker_config(args.workers, args.lease_secs, args.grace_secs)?;
-    let config = ServerConfig { bind: args.bind, db: args.db, token, workers, ..ServerConfig::default() };
+    let config = ServerConfig {
+        bind: args.bind,
+        db: args.db,
+        token,
+        workers,
+        pool: args.pool.config(),
+        header_read_timeout: seconds("header-read-timeout-secs", args.header_read_timeout_secs)?,
+        idle_timeout: seconds("idle-timeout-secs", args.idle_timeout_secs)?,
+        request_timeout: seconds("request-timeout-secs", args.request_timeout_secs)?,
+        ..ServerConfig::default()
+    };
     let runtime = tokio::runtime::Builder::new_multi_thread().enable_all().build()?;
     let served = runtime.block_on(async {
         let app = Application::build(config.clone()).await?;
@@ -150,6 +187,7 @@ pub fn run(args: ServeArgs) -> Result<(), CliError> {
             addr = %app.local_addr()?,
             db = %imitate::server::redacted(&config.db),
             workers = config.workers.workers,
+            pool = config.pool.max_connections,
             auth = config.token.is_some(),
             "listening"
         );
@@ -179,6 +217,8 @@ pub struct WorkArgs {
     /// Seconds shutdown waits for running jobs before handing them back.
     #[arg(long, env = "IMITATE_GRACE_SECS", default_value_t = 20.0)]
     grace_secs: f64,
+    #[command(flatten)]
+    pool: PoolArgs,
 }
 
 /// `imitate work`: workers without a listener, until Ctrl-C or SIGTERM.
@@ -186,8 +226,14 @@ pub fn run_work(args: WorkArgs) -> Result<(), CliError> {
     let workers = worker_config(args.workers, args.lease_secs, args.grace_secs)?;
     let runtime = tokio::runtime::Builder::new_multi_thread().enable_all().build()?;
     let worked = runtime.block_on(async {
-        let process = WorkerProcess::start(&args.db, workers.clone(), Limits::default()).await?;
-        tracing::info!(db = %imitate::server::redacted(&args.db), workers = workers.workers, "working");
+        let pool = args.pool.config();
+        let process = WorkerProcess::start(&args.db, workers.clone(), Limits::default(), pool).await?;
+        tracing::info!(
+            db = %imitate::server::redacted(&args.db),
+            workers = workers.workers,
+            pool = pool.max_connections,
+            "working"
+        );
         process.run_until(shutdown_signal()).await;
         Ok::<_, CliError>(())
     });

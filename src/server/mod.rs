@@ -13,12 +13,13 @@ mod extract;
 mod host;
 mod routes;
 mod strict;
+mod telemetry;
 
 pub use error::ApiError;
 pub use routes::{ROUTES, Route};
+pub use telemetry::{process_name, recorder};
 
 use std::net::SocketAddr;
-use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
@@ -27,6 +28,8 @@ use axum::extract::{DefaultBodyLimit, Request, State};
 use axum::middleware::{self, Next};
 use axum::response::{IntoResponse, Response};
 use tokio::net::TcpListener;
+use tower_http::request_id::{MakeRequestUuid, PropagateRequestIdLayer, SetRequestIdLayer};
+use tower_http::trace::TraceLayer;
 
 use crate::service::worker::{WorkerConfig, WorkerPool};
 use crate::service::{Limits, Service};
@@ -42,8 +45,6 @@ struct Inner {
     service: Service,
     token: Option<String>,
     started: Instant,
-    /// Requests answered by status class: 1xx..5xx.
-    requests: [AtomicU64; 5],
     busy: Arc<Mutex<Vec<(String, i64)>>>,
 }
 
@@ -54,7 +55,7 @@ impl AppState {
     }
 
     fn with_busy(service: Service, token: Option<String>, busy: Arc<Mutex<Vec<(String, i64)>>>) -> Self {
-        Self { inner: Arc::new(Inner { service, token, started: Instant::now(), requests: Default::default(), busy }) }
+        Self { inner: Arc::new(Inner { service, token, started: Instant::now(), busy }) }
     }
 
     fn service(&self) -> &Service {
@@ -71,15 +72,6 @@ impl AppState {
 
     fn busy_workers(&self) -> usize {
         self.inner.busy.lock().map(|b| b.len()).unwrap_or(0)
-    }
-
-    fn request_counts(&self) -> Vec<(String, u64)> {
-        self.inner
-            .requests
-            .iter()
-            .enumerate()
-            .map(|(i, n)| (format!("{}xx", i + 1), n.load(Ordering::Relaxed)))
-            .collect()
     }
 }
 
@@ -104,7 +96,28 @@ pub struct ServerConfig {
     /// How long a connection with no request in flight (a new one, or a keep-alive one after
     /// its last response) is kept open for the next request.
     pub idle_timeout: Duration,
+    /// The longest a request may take, reading its body included (then 408).
+    pub request_timeout: Duration,
+    /// The database connection pool.
+    pub pool: PoolConfig,
 }
+
+/// The database connection pool of a process.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct PoolConfig {
+    /// The most connections the process holds at once (PostgreSQL counts them per server:
+    /// every process on a database takes its share of the server's `max_connections`).
+    pub max_connections: u32,
+}
+
+impl Default for PoolConfig {
+    fn default() -> Self {
+        Self { max_connections: DEFAULT_POOL_SIZE }
+    }
+}
+
+/// The default [`PoolConfig::max_connections`], as [`Database::open`] has it.
+pub const DEFAULT_POOL_SIZE: u32 = 8;
 
 impl Default for ServerConfig {
     fn default() -> Self {
@@ -117,6 +130,8 @@ impl Default for ServerConfig {
             limits: Limits::default(),
             header_read_timeout: HEADER_READ_TIMEOUT,
             idle_timeout: IDLE_TIMEOUT,
+            request_timeout: REQUEST_TIMEOUT,
+            pool: PoolConfig::default(),
         }
     }
 }
@@ -148,23 +163,36 @@ pub enum StartError {
     },
 }
 
-/// The router with every route and layer.
+/// The router with every route and layer, with the default request time limit.
 pub fn app(state: AppState, body_limit: usize) -> Router {
+    app_with(state, body_limit, REQUEST_TIMEOUT)
+}
+
+/// The router with every route and layer. From the outside in: a sane request id (kept or
+/// made, and returned), the access log, request metrics, `Connection: close` when the body
+/// was left unread, the `Host` check, the declared-length check, the time limit, the body
+/// limit.
+fn app_with(state: AppState, body_limit: usize, request_timeout: Duration) -> Router {
+    let access_log = TraceLayer::new_for_http()
+        .make_span_with(telemetry::request_span)
+        .on_request(())
+        .on_response(telemetry::log_response)
+        .on_body_chunk(())
+        .on_eos(())
+        // A 5xx is logged by the access line with its status, and its cause by ApiError.
+        .on_failure(());
     routes::router()
         .layer(DefaultBodyLimit::max(body_limit))
-        .layer(middleware::from_fn(time_limit))
+        .layer(middleware::from_fn_with_state(request_timeout, time_limit))
         .layer(middleware::from_fn_with_state(body_limit, body::refuse_declared_oversize))
         .layer(middleware::from_fn_with_state(state.clone(), host::loopback_names_only))
         .layer(middleware::from_fn(body::close_unless_read))
-        .layer(middleware::from_fn_with_state(state.clone(), count_requests))
+        .layer(middleware::from_fn(telemetry::record_request))
+        .layer(access_log)
+        .layer(PropagateRequestIdLayer::new(telemetry::REQUEST_ID))
+        .layer(SetRequestIdLayer::new(telemetry::REQUEST_ID, MakeRequestUuid))
+        .layer(middleware::from_fn(telemetry::sane_request_id))
         .with_state(state)
-}
-
-async fn count_requests(State(state): State<AppState>, request: Request, next: Next) -> Response {
-    let response = next.run(request).await;
-    let class = (response.status().as_u16() / 100).clamp(1, 5) as usize - 1;
-    state.inner.requests[class].fetch_add(1, Ordering::Relaxed);
-    response
 }
 
 /// A bound, not yet serving, service with its worker pool running.
@@ -174,6 +202,7 @@ pub struct Application {
     pool: WorkerPool,
     db: Database,
     body_limit: usize,
+    request_timeout: Duration,
     timeouts: connection::Timeouts,
 }
 
@@ -186,7 +215,9 @@ impl Application {
         if !config.bind.ip().is_loopback() && config.token.is_none() {
             return Err(StartError::NotLoopback(config.bind));
         }
-        let db = Database::open(&config.db)
+        // Installed before anything records: the workers time their jobs from the start.
+        let _ = telemetry::recorder();
+        let db = Database::open_with(&config.db, config.pool.max_connections)
             .await
             .map_err(|source| StartError::Database { db: redacted(&config.db), source })?;
         let listener =
@@ -195,7 +226,15 @@ impl Application {
         let pool = WorkerPool::start(service.clone(), config.workers.clone());
         let state = AppState::with_busy(service, config.token.clone(), pool.busy_gauge());
         let timeouts = connection::Timeouts { header_read: config.header_read_timeout, idle: config.idle_timeout };
-        Ok(Self { listener, state, pool, db, body_limit: config.body_limit, timeouts })
+        Ok(Self {
+            listener,
+            state,
+            pool,
+            db,
+            body_limit: config.body_limit,
+            request_timeout: config.request_timeout,
+            timeouts,
+        })
     }
 
     /// The address actually bound (the port is chosen by the OS when 0 was asked for).
@@ -212,7 +251,7 @@ impl Application {
     /// byte, and a connection with no request in flight is closed after
     /// [`ServerConfig::idle_timeout`].
     pub async fn run_until(self, shutdown: impl Future<Output = ()> + Send + 'static) -> std::io::Result<()> {
-        let router = app(self.state, self.body_limit);
+        let router = app_with(self.state, self.body_limit, self.request_timeout);
         let (signal, stopped) = tokio::sync::watch::channel(false);
         let pool = self.pool;
         let mut pool_signal = stopped.clone();
@@ -261,8 +300,11 @@ pub struct WorkerProcess {
 
 impl WorkerProcess {
     /// Opens the database (applying its migrations, as a server does) and starts the workers.
-    pub async fn start(db: &str, workers: WorkerConfig, limits: Limits) -> Result<Self, StartError> {
-        let database = Database::open(db).await.map_err(|source| StartError::Database { db: redacted(db), source })?;
+    pub async fn start(db: &str, workers: WorkerConfig, limits: Limits, pool: PoolConfig) -> Result<Self, StartError> {
+        let _ = telemetry::recorder();
+        let database = Database::open_with(db, pool.max_connections)
+            .await
+            .map_err(|source| StartError::Database { db: redacted(db), source })?;
         let pool = WorkerPool::start(Service::new(database.clone(), limits), workers);
         Ok(Self { pool, db: database })
     }
@@ -304,16 +346,17 @@ pub const HEADER_READ_TIMEOUT: Duration = Duration::from_secs(10);
 /// close an idle connection first and never send a request on one the server just closed.
 pub const IDLE_TIMEOUT: Duration = Duration::from_secs(75);
 
-/// The longest a request may take, reading its body included: a client that sends its body
-/// a byte at a time gets a 408 instead of holding a connection and a task for ever.
+/// The default [`ServerConfig::request_timeout`]: the longest a request may take, reading its
+/// body included: a client that sends its body a byte at a time gets a 408 instead of
+/// holding a connection and a task for ever.
 pub const REQUEST_TIMEOUT: Duration = Duration::from_secs(60);
 
-async fn time_limit(request: Request, next: Next) -> Response {
-    match tokio::time::timeout(REQUEST_TIMEOUT, next.run(request)).await {
+async fn time_limit(State(limit): State<Duration>, request: Request, next: Next) -> Response {
+    match tokio::time::timeout(limit, next.run(request)).await {
         Ok(response) => response,
         Err(_) => ApiError::BadRequest {
             code: "timeout",
-            message: format!("the request took longer than {} s", REQUEST_TIMEOUT.as_secs()),
+            message: format!("the request took longer than {} s", limit.as_secs_f64()),
             status: axum::http::StatusCode::REQUEST_TIMEOUT,
         }
         .into_response(),

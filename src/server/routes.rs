@@ -54,6 +54,7 @@ routes! {
     GET "/dashboard/{asset}" false => dashboard_asset;
     GET "/healthz" false => healthz;
     GET "/metrics" false => metrics;
+    GET "/openapi.json" false => openapi_document;
     GET "/v1/catalog" false => list_catalog;
     GET "/v1/catalog/{id}" false => get_catalog_task;
     POST "/v1/learners" true => create_learner;
@@ -137,21 +138,38 @@ async fn healthz(State(state): State<AppState>) -> Json<Value> {
     Json(json!({ "status": "ok", "uptime_seconds": state.started().elapsed().as_secs() }))
 }
 
+/// The OpenAPI document, as it is in the repository: compiled in, so what a server serves is
+/// the description of the very routes it has.
+const OPENAPI: &str = include_str!("../../openapi/openapi.json");
+
+async fn openapi_document() -> Response {
+    let mut response = OPENAPI.into_response();
+    response.headers_mut().insert(header::CONTENT_TYPE, HeaderValue::from_static("application/json"));
+    response
+}
+
+/// Prometheus text: this process's own series (see `telemetry`: every one with its
+/// `process` label), then the database-wide gauges, read now, without one.
 async fn metrics(State(state): State<AppState>) -> Result<Response, ApiError> {
     let started = Instant::now();
     let totals = state.service().stored_totals().await?;
     let (learner_count, n_episodes, rewarded, job_counts) =
         (totals.learners, totals.episodes, totals.rewarded, totals.jobs);
-    let mut out = String::new();
+    let mut out = super::telemetry::recorder().map(|r| r.render()).unwrap_or_default();
     let mut metric = |name: &str, kind: &str, help: &str, lines: &[(String, f64)]| {
         out.push_str(&format!("# HELP {name} {help}\n# TYPE {name} {kind}\n"));
         for (labels, value) in lines {
             out.push_str(&format!("{name}{labels} {value}\n"));
         }
     };
-    metric("imitate_learners", "gauge", "Learners stored.", &[(String::new(), learner_count as f64)]);
-    metric("imitate_episodes", "gauge", "Episodes handed out.", &[(String::new(), n_episodes as f64)]);
-    metric("imitate_rewards", "gauge", "Episodes whose reward was accepted.", &[(String::new(), rewarded as f64)]);
+    metric("imitate_learners", "gauge", "Learners stored (database-wide).", &[(String::new(), learner_count as f64)]);
+    metric("imitate_episodes", "gauge", "Episodes handed out (database-wide).", &[(String::new(), n_episodes as f64)]);
+    metric(
+        "imitate_rewards",
+        "gauge",
+        "Episodes whose reward was accepted (database-wide).",
+        &[(String::new(), rewarded as f64)],
+    );
     let jobs_lines: Vec<(String, f64)> = [
         ("queued", job_counts.queued),
         ("running", job_counts.running),
@@ -161,21 +179,19 @@ async fn metrics(State(state): State<AppState>) -> Result<Response, ApiError> {
     .iter()
     .map(|(s, n)| (format!("{{status=\"{s}\"}}"), *n as f64))
     .collect();
-    metric("imitate_jobs", "gauge", "Jobs by status.", &jobs_lines);
+    metric("imitate_jobs", "gauge", "Jobs by status (database-wide).", &jobs_lines);
+    let process = format!("{{process=\"{}\"}}", super::telemetry::process_name());
     metric(
         "imitate_workers_busy",
         "gauge",
-        "Workers running a job now.",
-        &[(String::new(), state.busy_workers() as f64)],
+        "Workers of this process running a job now.",
+        &[(process.clone(), state.busy_workers() as f64)],
     );
-    let requests: Vec<(String, f64)> =
-        state.request_counts().into_iter().map(|(class, n)| (format!("{{status=\"{class}\"}}"), n as f64)).collect();
-    metric("imitate_http_requests_total", "counter", "HTTP requests answered, by status class.", &requests);
     metric(
         "imitate_metrics_scrape_seconds",
         "gauge",
         "Time taken to gather these metrics.",
-        &[(String::new(), started.elapsed().as_secs_f64())],
+        &[(process, started.elapsed().as_secs_f64())],
     );
     let mut response = out.into_response();
     response

@@ -616,7 +616,8 @@ async fn follow_chain(ctx: &JobContext, first: i64) -> Result<(), JobError> {
                     JobKind::Practice => Err(JobError::Failed("a practice job is no chain job".to_owned())),
                 }
             };
-            worker::run_leased(service, &ctx.worker, ctx.lease, id, attempts, work).await;
+            let kind = chained.job.kind;
+            worker::run_leased(service, &ctx.worker, ctx.lease, (id, kind), attempts, work).await;
             continue;
         }
         let job = service.job(id).await?;

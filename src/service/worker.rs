@@ -9,10 +9,14 @@
 //! grace period (a practice job stops between episodes and goes back to the queue with its
 //! progress), and hands back whatever is still running after that, so the next start takes
 //! it up at once instead of waiting for the lease to expire.
+//!
+//! Every job run is timed, from its claim to its end, into the histogram
+//! `imitate_job_duration_seconds` by kind and outcome (see [`run_leased`]): a practice job's
+//! time includes the chain jobs it runs itself, which are also recorded on their own.
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 use tokio::task::JoinSet;
 
@@ -192,20 +196,29 @@ impl Worker {
             jobs::run(&ctx).await
         });
         let work = async { handler.await.unwrap_or_else(|e| Err(JobError::Failed(format!("the job panicked: {e}")))) };
-        run_leased(&self.service, &self.name, self.config.lease, id, attempts, work).await;
+        run_leased(&self.service, &self.name, self.config.lease, (id, kind), attempts, work).await;
         if let Ok(mut r) = self.running.lock() {
             r.retain(|(_, j)| *j != id);
         }
     }
 }
 
-/// Runs `work`, the job `id` a worker claimed (at attempt `attempts`), renewing its lease
-/// every third of `lease` while it runs, and records how it ended: succeeded (the job wrote
-/// that itself), handed back (shutdown), or failed with a backoff while attempts remain.
-pub(crate) async fn run_leased<F>(service: &Service, worker: &str, lease: Duration, id: i64, attempts: i64, work: F)
-where
+/// Runs `work`, the job `id` of `kind` a worker claimed (at attempt `attempts`), renewing its
+/// lease every third of `lease` while it runs, and records how it ended: succeeded (the job
+/// wrote that itself), handed back (shutdown), or failed with a backoff while attempts
+/// remain; and how long it ran, in `imitate_job_duration_seconds{kind, outcome}` with
+/// outcome `succeeded`, `failed`, `handed_back` or `lost_lease`.
+pub(crate) async fn run_leased<F>(
+    service: &Service,
+    worker: &str,
+    lease: Duration,
+    (id, kind): (i64, JobKind),
+    attempts: i64,
+    work: F,
+) where
     F: std::future::Future<Output = Result<(), JobError>>,
 {
+    let started = Instant::now();
     let lease_ms = lease.as_millis() as i64;
     tokio::pin!(work);
     let mut renew = tokio::time::interval(lease / 3);
@@ -220,15 +233,29 @@ where
             }
         }
     };
-    match outcome {
-        Ok(()) => tracing::info!(worker, job = id, "job succeeded"),
-        Err(JobError::LostLease) => tracing::warn!(worker, job = id, "job taken over by another worker"),
-        Err(JobError::Interrupted) => record_end(service, worker, id, None).await,
+    // Timed before the end is recorded: the time the job took, not the bookkeeping after it.
+    let took = started.elapsed();
+    let ended = match outcome {
+        Ok(()) => {
+            tracing::info!(worker, job = id, "job succeeded");
+            "succeeded"
+        }
+        Err(JobError::LostLease) => {
+            tracing::warn!(worker, job = id, "job taken over by another worker");
+            "lost_lease"
+        }
+        Err(JobError::Interrupted) => {
+            record_end(service, worker, id, None).await;
+            "handed_back"
+        }
         Err(JobError::Failed(error)) => {
             tracing::warn!(worker, job = id, %error, "job failed");
             record_end(service, worker, id, Some((error, attempts))).await;
+            "failed"
         }
-    }
+    };
+    metrics::histogram!("imitate_job_duration_seconds", "kind" => kind.as_str(), "outcome" => ended)
+        .record(took.as_secs_f64());
 }
 
 /// Renews the lease; false only when the lease is known to be lost. A database error is

@@ -100,7 +100,9 @@ async fn workers_busy(client: &Client) -> usize {
     let Ok(response) = client.http().get(format!("{}/metrics", client.base)).send().await else { return 0 };
     let text = response.text().await.unwrap_or_default();
     text.lines()
-        .find_map(|l| l.strip_prefix("imitate_workers_busy "))
+        // `imitate_workers_busy{process="…"} N`: the process's own gauge.
+        .find(|l| l.starts_with("imitate_workers_busy{") || l.starts_with("imitate_workers_busy "))
+        .and_then(|l| l.rsplit(' ').next())
         .and_then(|v| v.trim().parse::<f64>().ok())
         .map_or(0, |v| v as usize)
 }

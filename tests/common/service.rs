@@ -164,6 +164,17 @@ impl ServerProcess {
     /// Starts the binary as [`ServerProcess::start`] does, with the token in `token_file` as
     /// it is.
     pub fn start_with_token_file(token_file: &Path, db: impl AsRef<std::ffi::OsStr>, extra: &[&str]) -> Self {
+        Self::start_with_env(token_file, db, extra, &[])
+    }
+
+    /// Starts the binary as [`ServerProcess::start_with_token_file`] does, with these
+    /// environment variables besides (`IMITATE_LOG_FORMAT`, …).
+    pub fn start_with_env(
+        token_file: &Path,
+        db: impl AsRef<std::ffi::OsStr>,
+        extra: &[&str],
+        env: &[(&str, &str)],
+    ) -> Self {
         let mut child = Command::new(env!("CARGO_BIN_EXE_imitate"))
             .args(["serve", "--bind", "127.0.0.1:0", "--db"])
             .arg(db)
@@ -171,6 +182,7 @@ impl ServerProcess {
             .arg(token_file)
             .args(extra)
             .env("RUST_LOG", "warn,imitate=info")
+            .envs(env.iter().copied())
             .stdout(Stdio::null())
             .stderr(Stdio::piped())
             .spawn()
@@ -191,9 +203,12 @@ impl ServerProcess {
             match rx.recv_timeout(deadline.saturating_duration_since(Instant::now())) {
                 Ok(line) => {
                     startup_log.push(line.clone());
-                    if let Some(rest) = line.split("addr=").nth(1).filter(|_| line.contains("listening")) {
-                        let addr = rest.split_whitespace().next().unwrap_or_default().to_owned();
-                        return Self { child, base: format!("http://{addr}"), log: rx, startup_log };
+                    // `addr=127.0.0.1:PORT` in text, `"addr":"127.0.0.1:PORT"` in JSON.
+                    let text = line.split("addr=").nth(1).and_then(|rest| rest.split_whitespace().next());
+                    let json = line.split("\"addr\":\"").nth(1).and_then(|rest| rest.split('"').next());
+                    if let Some(addr) = text.or(json).filter(|_| line.contains("listening")) {
+                        let base = format!("http://{addr}");
+                        return Self { child, base, log: rx, startup_log };
                     }
                 }
                 Err(error) => {

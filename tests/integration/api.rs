@@ -204,7 +204,11 @@ async fn metrics_are_prometheus_text() {
     let text = response.text().await.expect("text");
     assert!(text.contains("# TYPE imitate_jobs gauge"), "{text}");
     assert!(text.contains("imitate_jobs{status=\"queued\"} 0"), "{text}");
-    assert!(text.contains("imitate_http_requests_total{status=\"2xx\"}"), "{text}");
+    // Per-process series carry a `process` label besides their own (see the observability tests).
+    assert!(
+        text.lines().any(|l| l.starts_with("imitate_http_requests_total{") && l.contains("status=\"2xx\"")),
+        "{text}"
+    );
 }
 
 #[tokio::test]

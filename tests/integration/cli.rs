@@ -188,3 +188,24 @@ fn worker_counts_out_of_range_are_usage_errors() {
         assert!(stderr.contains("--workers"), "{stderr}");
     }
 }
+
+#[test]
+fn pool_size_timeouts_and_log_format_are_checked_before_anything_starts() {
+    for (args, named) in [
+        (&["serve", "--db-pool-size", "0"][..], "--db-pool-size"),
+        (&["work", "--db", "x.db", "--db-pool-size", "2000"][..], "--db-pool-size"),
+        (&["serve", "--log-format", "xml"][..], "--log-format"),
+    ] {
+        let out = imitate(args);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
+        assert!(stderr.contains(named), "{args:?}: {stderr}");
+    }
+    let dir = tempfile::tempdir().expect("temp dir");
+    let db = dir.path().join("x.db").display().to_string();
+    fails_with(
+        &["serve", "--db", &db, "--bind", "127.0.0.1:0", "--request-timeout-secs", "0.5"],
+        "--request-timeout-secs",
+    );
+    fails_with(&["serve", "--db", &db, "--bind", "127.0.0.1:0", "--idle-timeout-secs", "nan"], "--idle-timeout-secs");
+}

@@ -15,6 +15,7 @@ mod jobs;
 mod learner;
 mod migrations;
 mod net_cli;
+mod observability;
 mod openapi;
 mod reference;
 mod service_learning;

@@ -52,6 +52,7 @@ from .object_spec import ObjectSpec
 from .observed_demonstration import ObservedDemonstration
 from .observed_demonstration_states_item import ObservedDemonstrationStatesItem
 from .observed_object import ObservedObject
+from .openapi_document_response_200 import OpenapiDocumentResponse200
 from .post_reward import PostReward
 from .progress import Progress
 from .progress_event import ProgressEvent
@@ -132,6 +133,7 @@ __all__ = (
     "ObservedDemonstration",
     "ObservedDemonstrationStatesItem",
     "ObservedObject",
+    "OpenapiDocumentResponse200",
     "PostReward",
     "Progress",
     "ProgressEvent",

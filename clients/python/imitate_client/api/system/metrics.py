@@ -60,6 +60,15 @@ def sync_detailed(
 ) -> Response[Error | str]:
     """Prometheus metrics
 
+     Prometheus text. This process's own series carry a `process` label (its host and pid) and are summed
+    over processes: `imitate_http_requests_total{status}` (by status class), the histogram
+    `imitate_http_request_duration_seconds{method, route, status}` (route is the matched template, e.g.
+    `/v1/learners/{id}`, or `unmatched`), the histogram `imitate_job_duration_seconds{kind, outcome}`
+    (outcome `succeeded`, `failed`, `handed_back` or `lost_lease`; a practice job's time includes the
+    chain jobs it runs), `imitate_workers_busy` and `imitate_metrics_scrape_seconds`. The database-wide
+    gauges `imitate_learners`, `imitate_episodes`, `imitate_rewards` and `imitate_jobs{status}` carry no
+    `process` label: every process reports the same values, so aggregate them with `max`, not `sum`.
+
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
         httpx.TimeoutException: If the request takes longer than Client.timeout.
@@ -83,6 +92,15 @@ def sync(
 ) -> Error | str | None:
     """Prometheus metrics
 
+     Prometheus text. This process's own series carry a `process` label (its host and pid) and are summed
+    over processes: `imitate_http_requests_total{status}` (by status class), the histogram
+    `imitate_http_request_duration_seconds{method, route, status}` (route is the matched template, e.g.
+    `/v1/learners/{id}`, or `unmatched`), the histogram `imitate_job_duration_seconds{kind, outcome}`
+    (outcome `succeeded`, `failed`, `handed_back` or `lost_lease`; a practice job's time includes the
+    chain jobs it runs), `imitate_workers_busy` and `imitate_metrics_scrape_seconds`. The database-wide
+    gauges `imitate_learners`, `imitate_episodes`, `imitate_rewards` and `imitate_jobs{status}` carry no
+    `process` label: every process reports the same values, so aggregate them with `max`, not `sum`.
+
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
         httpx.TimeoutException: If the request takes longer than Client.timeout.
@@ -101,6 +119,15 @@ async def asyncio_detailed(
     client: AuthenticatedClient | Client,
 ) -> Response[Error | str]:
     """Prometheus metrics
+
+     Prometheus text. This process's own series carry a `process` label (its host and pid) and are summed
+    over processes: `imitate_http_requests_total{status}` (by status class), the histogram
+    `imitate_http_request_duration_seconds{method, route, status}` (route is the matched template, e.g.
+    `/v1/learners/{id}`, or `unmatched`), the histogram `imitate_job_duration_seconds{kind, outcome}`
+    (outcome `succeeded`, `failed`, `handed_back` or `lost_lease`; a practice job's time includes the
+    chain jobs it runs), `imitate_workers_busy` and `imitate_metrics_scrape_seconds`. The database-wide
+    gauges `imitate_learners`, `imitate_episodes`, `imitate_rewards` and `imitate_jobs{status}` carry no
+    `process` label: every process reports the same values, so aggregate them with `max`, not `sum`.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -122,6 +149,15 @@ async def asyncio(
     client: AuthenticatedClient | Client,
 ) -> Error | str | None:
     """Prometheus metrics
+
+     Prometheus text. This process's own series carry a `process` label (its host and pid) and are summed
+    over processes: `imitate_http_requests_total{status}` (by status class), the histogram
+    `imitate_http_request_duration_seconds{method, route, status}` (route is the matched template, e.g.
+    `/v1/learners/{id}`, or `unmatched`), the histogram `imitate_job_duration_seconds{kind, outcome}`
+    (outcome `succeeded`, `failed`, `handed_back` or `lost_lease`; a practice job's time includes the
+    chain jobs it runs), `imitate_workers_busy` and `imitate_metrics_scrape_seconds`. The database-wide
+    gauges `imitate_learners`, `imitate_episodes`, `imitate_rewards` and `imitate_jobs{status}` carry no
+    `process` label: every process reports the same values, so aggregate them with `max`, not `sum`.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
