@@ -371,7 +371,8 @@ async fn three_servers_on_one_postgres_database_survive_a_kill_9_during_retraini
 }
 
 /// `serve --workers 0` serves and runs no job; `imitate work` on the same database runs
-/// them without listening, and stops on SIGTERM.
+/// them without the API's listener (its own metrics on `--metrics-bind` show the job's
+/// duration), and stops on SIGTERM.
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn a_server_without_workers_leaves_its_jobs_to_imitate_work() {
     use std::io::{BufRead, BufReader};
@@ -393,7 +394,7 @@ async fn a_server_without_workers_leaves_its_jobs_to_imitate_work() {
     assert_eq!(c.get_ok(&job_path).await["status"], "queued", "nobody runs it yet");
 
     let mut worker = Command::new(env!("CARGO_BIN_EXE_imitate"))
-        .args(["work", "--workers", "1", "--db"])
+        .args(["work", "--workers", "1", "--metrics-bind", "127.0.0.1:0", "--db"])
         .arg(&db)
         .env("RUST_LOG", "warn,imitate=info")
         .stdout(Stdio::null())
@@ -401,9 +402,33 @@ async fn a_server_without_workers_leaves_its_jobs_to_imitate_work() {
         .spawn()
         .expect("imitate work starts");
     let stderr = worker.stderr.take().expect("stderr");
-    let lines = std::thread::spawn(move || BufReader::new(stderr).lines().map_while(Result::ok).collect::<Vec<_>>());
+    let (line_tx, line_rx) = std::sync::mpsc::channel();
+    let lines = std::thread::spawn(move || {
+        let mut all = Vec::new();
+        for line in BufReader::new(stderr).lines().map_while(Result::ok) {
+            let _ = line_tx.send(line.clone());
+            all.push(line);
+        }
+        all
+    });
+    let metrics_addr = loop {
+        let line = line_rx.recv_timeout(Duration::from_secs(30)).expect("imitate work logs its metrics address");
+        if let Some(rest) = line.split("addr=").nth(1).filter(|_| line.contains("serving metrics")) {
+            break rest.split_whitespace().next().unwrap_or_default().to_owned();
+        }
+    };
     let done = wait_for(&c, &job_path, Duration::from_secs(60), |j| j["status"] == "succeeded").await;
     assert!(done["lease_owner"].is_null(), "{done}");
+    // The job ran in `imitate work`, so its duration is in that process's metrics.
+    let metrics = c.http().get(format!("http://{metrics_addr}/metrics")).send().await.expect("answered");
+    let text = metrics.text().await.expect("text");
+    let practice = text.lines().find(|l| {
+        l.starts_with("imitate_job_duration_seconds_count{")
+            && l.contains("kind=\"practice\"")
+            && l.contains("outcome=\"succeeded\"")
+    });
+    assert_eq!(practice.and_then(|l| l.rsplit(' ').next()), Some("1"), "{text}");
+    assert!(text.lines().any(|l| l.starts_with("imitate_workers_busy{process=")), "{text}");
     let pid = worker.id().to_string();
     assert!(Command::new("kill").args(["-TERM", &pid]).status().expect("kill runs").success());
     let status = worker.wait().expect("exits");

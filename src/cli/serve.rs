@@ -219,6 +219,10 @@ pub struct WorkArgs {
     grace_secs: f64,
     #[command(flatten)]
     pool: PoolArgs,
+    /// Also serve this process's metrics (`GET /metrics`: job durations, busy workers) on
+    /// this address; port 0 picks one.
+    #[arg(long, env = "IMITATE_METRICS_BIND")]
+    metrics_bind: Option<SocketAddr>,
 }
 
 /// `imitate work`: workers without a listener, until Ctrl-C or SIGTERM.
@@ -227,7 +231,13 @@ pub fn run_work(args: WorkArgs) -> Result<(), CliError> {
     let runtime = tokio::runtime::Builder::new_multi_thread().enable_all().build()?;
     let worked = runtime.block_on(async {
         let pool = args.pool.config();
-        let process = WorkerProcess::start(&args.db, workers.clone(), Limits::default(), pool).await?;
+        let mut process = WorkerProcess::start(&args.db, workers.clone(), Limits::default(), pool).await?;
+        if let Some(bind) = args.metrics_bind {
+            process = process.serve_metrics(bind).await?;
+        }
+        if let Some(addr) = process.metrics_addr() {
+            tracing::info!(%addr, "serving metrics");
+        }
         tracing::info!(
             db = %imitate::server::redacted(&args.db),
             workers = workers.workers,

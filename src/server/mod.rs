@@ -291,11 +291,14 @@ impl Application {
     }
 }
 
-/// Workers without a listener: `imitate work`, which runs jobs of a shared (PostgreSQL)
-/// database on a machine that serves no requests.
+/// Workers without the API's listener: `imitate work`, which runs jobs of a shared
+/// (PostgreSQL) database on a machine that serves no requests; optionally with a listener
+/// for its own metrics ([`WorkerProcess::serve_metrics`]), since its job durations are
+/// recorded in it and in no server.
 pub struct WorkerProcess {
     pool: WorkerPool,
     db: Database,
+    metrics: Option<TcpListener>,
 }
 
 impl WorkerProcess {
@@ -306,17 +309,63 @@ impl WorkerProcess {
             .await
             .map_err(|source| StartError::Database { db: redacted(db), source })?;
         let pool = WorkerPool::start(Service::new(database.clone(), limits), workers);
-        Ok(Self { pool, db: database })
+        Ok(Self { pool, db: database, metrics: None })
+    }
+
+    /// Also serves `GET /metrics` on `bind` (port 0 allowed): this process's own series
+    /// (job durations, busy workers), the database-wide gauges being the servers' to
+    /// report. Read-only, so no token is needed beyond loopback.
+    pub async fn serve_metrics(mut self, bind: SocketAddr) -> Result<Self, StartError> {
+        let listener = TcpListener::bind(bind).await.map_err(|source| StartError::Bind { addr: bind, source })?;
+        self.metrics = Some(listener);
+        Ok(self)
+    }
+
+    /// The address the metrics listener is bound to, if there is one.
+    pub fn metrics_addr(&self) -> Option<SocketAddr> {
+        self.metrics.as_ref().and_then(|listener| listener.local_addr().ok())
     }
 
     /// Runs jobs until `shutdown` completes, then stops as a server's pool does (running
     /// jobs finish within the grace period or are handed back) and closes the database.
     pub async fn run_until(self, shutdown: impl Future<Output = ()>) {
+        let (stop, stopped) = tokio::sync::oneshot::channel::<()>();
+        if let Some(listener) = self.metrics {
+            let busy = self.pool.busy_gauge();
+            let router = Router::new().route("/metrics", axum::routing::get(move || worker_metrics(Arc::clone(&busy))));
+            tokio::spawn(async move {
+                let served = axum::serve(listener, router).with_graceful_shutdown(async {
+                    let _ = stopped.await;
+                });
+                if let Err(error) = served.await {
+                    tracing::error!(%error, "the metrics listener failed");
+                }
+            });
+        }
         shutdown.await;
         tracing::info!("shutting down: stopping workers");
         self.pool.shutdown().await;
+        let _ = stop.send(());
         self.db.close().await;
     }
+}
+
+/// `GET /metrics` of `imitate work`: the recorder's series and the busy workers, each with
+/// this process's `process` label.
+async fn worker_metrics(busy: Arc<Mutex<Vec<(String, i64)>>>) -> Response {
+    let mut out = telemetry::recorder().map(|r| r.render()).unwrap_or_default();
+    let n = busy.lock().map(|b| b.len()).unwrap_or(0);
+    out.push_str(&format!(
+        "# HELP imitate_workers_busy Workers of this process running a job now.\n\
+         # TYPE imitate_workers_busy gauge\nimitate_workers_busy{{process=\"{}\"}} {n}\n",
+        telemetry::process_name()
+    ));
+    let mut response = out.into_response();
+    response.headers_mut().insert(
+        axum::http::header::CONTENT_TYPE,
+        axum::http::HeaderValue::from_static("text/plain; version=0.0.4; charset=utf-8"),
+    );
+    response
 }
 
 /// A database address fit for logs: a URL's password replaced by `***`.
