@@ -51,6 +51,7 @@ from .observed_demonstration import ObservedDemonstration
 from .observed_demonstration_spec import ObservedDemonstrationSpec
 from .observed_object import ObservedObject
 from .observed_state import ObservedState
+from .openapi_document_response_200 import OpenapiDocumentResponse200
 from .post_reward import PostReward
 from .progress import Progress
 from .progress_event import ProgressEvent
@@ -131,6 +132,7 @@ __all__ = (
     "ObservedDemonstrationSpec",
     "ObservedObject",
     "ObservedState",
+    "OpenapiDocumentResponse200",
     "PostReward",
     "Progress",
     "ProgressEvent",
