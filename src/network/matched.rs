@@ -1,10 +1,13 @@
 //! The matched network: a distance that learns the correspondence itself.
 //!
 //! The distance of a state pair is the cost of the cheapest *matching* of the two sides'
-//! objects, each observed object paired with at most one internal object:
+//! objects, each observed object paired with at most one internal object, taken as a soft
+//! minimum of temperature τ ([`TEMPERATURE`]) so that training sees every matching that
+//! nearly ties:
 //!
 //! ```text
-//! D(O, I) = min over matchings M of   Σ_{(o,i) ∈ M} c(φ(o, i))  +  Σ_{x unmatched} u(ψ(x))
+//! C(M)    = Σ_{(o,i) ∈ M} c(φ(o, i))  +  Σ_{x unmatched by M} u(ψ(x))
+//! D(O, I) = max(0, −τ · ln Σ_M e^(−C(M)/τ))          ∈ [min C − τ·ln(number of matchings), min C]
 //! ```
 //!
 //! `c` (how unlike it is that `o` and `i` play the same part, in the relations they are in)
@@ -30,8 +33,10 @@
 //! that a stored training target is still a set of active indices. At most
 //! [`MAX_MATCHED_OBJECTS`] objects per side are described; objects beyond are left out.
 //!
-//! Training minimises the mean squared error of `D` against the targets with the gradient
-//! of the cheapest matching (a subgradient where two matchings cost the same), as SCG needs.
+//! Training minimises the mean squared error of `D` against the targets; the gradient of a
+//! term is its weight in the soft minimum (the probability that a matching drawn with weight
+//! e^(−C/τ) uses it), computed by a forward and a backward pass over the same dynamic
+//! programme as the sum, so SCG sees a smooth function.
 //! A training set has few distinct pair descriptions, so each epoch evaluates each
 //! perceptron once per distinct description, not once per pair of every example.
 
@@ -351,61 +356,74 @@ impl Matched {
         self.problem(|c| inputs[(r, c)] > 0.5)
     }
 
-    /// The cheapest matching's cost and, for each present observed object, its partner.
+    /// The soft minimum over matchings of their cost, and how much each term counts in it:
+    /// for every (observed a, internal b) pair the probability that a matching drawn with
+    /// weight e^(−cost/τ) pairs them (row-major), and for every object the probability that
+    /// it is left unmatched (observed first).
     ///
     /// `pairs` is row-major `n_observed × n_internal`; `singles` the unmatched costs of the
-    /// observed objects, then of the internal ones.
-    fn cheapest(pairs: &[f64], singles: &[f64], n_observed: usize) -> (f64, Vec<Option<usize>>) {
+    /// observed objects, then of the internal ones. The soft minimum lies between the
+    /// cheapest matching's cost less τ·ln(number of matchings) and that cost; a distance is
+    /// its positive part ([`Matched::evaluate`] passes no gradient where it is cut at 0).
+    fn soft_cheapest(pairs: &[f64], singles: &[f64], n_observed: usize) -> (f64, Vec<f64>, Vec<f64>) {
         let n_internal = singles.len() - n_observed;
-        // Pairing o with i saves their unmatched costs: minimise c − u_o − u_i over matchings
-        // (dynamic programming over the internal objects taken), then add every u.
         let states = 1usize << n_internal;
-        let mut best = vec![f64::INFINITY; states];
-        let mut how: Vec<(usize, Option<usize>)> = vec![(0, None); (n_observed + 1) * states];
-        best[0] = 0.0;
-        let mut next = vec![f64::INFINITY; states];
+        // Pairing a with b saves their unmatched costs: in log space, each matching weighs
+        // −Σ (c − u_a − u_b)/τ, and the empty one 0.
+        let w = |a: usize, b: usize| -(pairs[a * n_internal + b] - singles[a] - singles[n_observed + b]) / TEMPERATURE;
+        let mut forward = vec![f64::NEG_INFINITY; (n_observed + 1) * states];
+        forward[0] = 0.0;
         for a in 0..n_observed {
-            next.fill(f64::INFINITY);
             for mask in 0..states {
-                let value = best[mask];
-                if !value.is_finite() {
+                let f = forward[a * states + mask];
+                if f == f64::NEG_INFINITY {
                     continue;
                 }
-                if value < next[mask] {
-                    next[mask] = value;
-                    how[(a + 1) * states + mask] = (mask, None);
-                }
+                let here = (a + 1) * states;
+                forward[here + mask] = log_add(forward[here + mask], f);
                 for b in (0..n_internal).filter(|b| mask & (1 << b) == 0) {
-                    let to = mask | (1 << b);
-                    let v = value + pairs[a * n_internal + b] - singles[a] - singles[n_observed + b];
-                    if v < next[to] {
-                        next[to] = v;
-                        how[(a + 1) * states + to] = (mask, Some(b));
+                    let to = here + (mask | (1 << b));
+                    forward[to] = log_add(forward[to], f + w(a, b));
+                }
+            }
+        }
+        let last = n_observed * states;
+        let log_z = forward[last..].iter().fold(f64::NEG_INFINITY, |acc, &v| log_add(acc, v));
+        let distance = singles.iter().sum::<f64>() - TEMPERATURE * log_z;
+        // Backward pass: the log weight of every way to finish from (a, mask).
+        let mut backward = vec![f64::NEG_INFINITY; (n_observed + 1) * states];
+        backward[last..].fill(0.0);
+        let mut paired = vec![0.0; n_observed * n_internal];
+        for a in (0..n_observed).rev() {
+            for mask in 0..states {
+                let next = (a + 1) * states;
+                let mut total = backward[next + mask];
+                for b in (0..n_internal).filter(|b| mask & (1 << b) == 0) {
+                    let via = w(a, b) + backward[next + (mask | (1 << b))];
+                    total = log_add(total, via);
+                    let f = forward[a * states + mask];
+                    if f != f64::NEG_INFINITY {
+                        paired[a * n_internal + b] += (f + via - log_z).exp();
                     }
                 }
-            }
-            std::mem::swap(&mut best, &mut next);
-        }
-        let (mut state, mut saved) = (0, f64::INFINITY);
-        for (mask, &value) in best.iter().enumerate() {
-            if value < saved {
-                saved = value;
-                state = mask;
+                backward[a * states + mask] = total;
             }
         }
-        let mut partners = vec![None; n_observed];
-        for a in (0..n_observed).rev() {
-            let (from, partner) = how[(a + 1) * states + state];
-            partners[a] = partner;
-            state = from;
+        let mut unmatched = vec![1.0; singles.len()];
+        for a in 0..n_observed {
+            for b in 0..n_internal {
+                let p = paired[a * n_internal + b];
+                unmatched[a] -= p;
+                unmatched[n_observed + b] -= p;
+            }
         }
-        (singles.iter().sum::<f64>() + saved, partners)
+        (distance, paired, unmatched)
     }
 
     fn distance(&self, problem: &Problem) -> f64 {
         let pairs: Vec<f64> = problem.pairs.iter().map(|&a| self.pair.cost(a)).collect();
         let singles: Vec<f64> = problem.singles.iter().map(|&a| self.single.cost(a)).collect();
-        Self::cheapest(&pairs, &singles, problem.n_observed).0
+        Self::soft_cheapest(&pairs, &singles, problem.n_observed).0.max(0.0)
     }
 
     /// Predictions, and with `gradient` the gradient of the mean squared error.
@@ -445,27 +463,18 @@ impl Matched {
         let mut pair_weight = vec![0.0; pair_terms.len()];
         let mut single_weight = vec![0.0; single_terms.len()];
         for (r, (n_observed, pairs, singles)) in problems.iter().enumerate() {
-            let n_internal = singles.len() - n_observed;
             let costs: Vec<f64> = pairs.iter().map(|&k| pair_cost[k]).collect();
             let unmatched: Vec<f64> = singles.iter().map(|&k| single_cost[k]).collect();
-            let (d, partners) = Self::cheapest(&costs, &unmatched, *n_observed);
+            let (soft, paired, alone) = Self::soft_cheapest(&costs, &unmatched, *n_observed);
+            let d = soft.max(0.0);
             predictions[r] = d;
-            if gradient {
+            if gradient && soft > 0.0 {
                 let residual = 2.0 * (d - data.targets()[r]) / n as f64;
-                let mut taken = vec![false; n_internal];
-                for (a, partner) in partners.iter().enumerate() {
-                    match partner {
-                        Some(b) => {
-                            pair_weight[pairs[a * n_internal + b]] += residual;
-                            taken[*b] = true;
-                        }
-                        None => single_weight[singles[a]] += residual,
-                    }
+                for (k, p) in pairs.iter().zip(&paired) {
+                    pair_weight[*k] += residual * p;
                 }
-                for (b, taken) in taken.iter().enumerate() {
-                    if !taken {
-                        single_weight[singles[n_observed + b]] += residual;
-                    }
+                for (k, p) in singles.iter().zip(&alone) {
+                    single_weight[*k] += residual * p;
                 }
             }
         }
@@ -487,6 +496,25 @@ impl Matched {
         }
         (predictions, Some(DVector::from_vec(g)))
     }
+}
+
+/// τ, the temperature of the soft minimum over matchings: how far apart (in distance units)
+/// two matchings' costs must be before the cheaper one alone decides. A hard minimum passes
+/// its gradient through one matching only, and training stalled where two tied (the look-
+/// alike held and nothing held settled halfway between their targets); against the
+/// derivation margin ε (8 by default) one unit still lets the cheapest matching decide.
+pub const TEMPERATURE: f64 = 1.0;
+
+/// log(e^x + e^y), exact for −∞.
+fn log_add(x: f64, y: f64) -> f64 {
+    if x == f64::NEG_INFINITY {
+        return y;
+    }
+    if y == f64::NEG_INFINITY {
+        return x;
+    }
+    let (hi, lo) = if x > y { (x, y) } else { (y, x) };
+    hi + (lo - hi).exp().ln_1p()
 }
 
 /// The bits of an object's description that say its relation now: one is set for every
