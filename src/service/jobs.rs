@@ -17,7 +17,10 @@ use serde_json::{Value, json};
 use super::episodes::{CreateEpisode, PostReward, RequestedMode};
 use super::{Service, ServiceError, worker};
 use crate::learning::derivation::PathPair;
-use crate::learning::{Begun, ImprovementRun, LearnedPolicy, Learner, LearnerMemory, RewardSource, StoredTarget};
+use crate::learning::{
+    Begun, FailedAttempt, ImprovementRun, KnownReward, LearnedPolicy, Learner, LearnerMemory, RewardSource,
+    StoredTarget,
+};
 use crate::storage::jobs::{self, JobKind, JobRow, JobStatus};
 use crate::storage::learners::LearnerRow;
 use crate::storage::tasks::TaskRow;
@@ -257,13 +260,62 @@ pub(crate) async fn run(ctx: &JobContext) -> Result<(), JobError> {
     }
 }
 
-/// What a learning job needs: the learner, its memory, and the episode's task and policy.
+/// What a learning job needs: the learner, its memory, the episode's task and policy, and
+/// the keys learning knows the learner's tasks by.
 struct Loaded {
     learner: LearnerRow,
     memory: LearnerMemory,
     task: TaskRow,
     reward: f64,
     path: Vec<PathPair>,
+    keys: TaskKeys,
+}
+
+/// The key learning knows each of a learner's tasks by: the place of the task in the order
+/// the learner first practised it, zero-padded so that its byte order is that order (the
+/// learner visits its learned tasks in key order when it verifies and derives). Never the
+/// row id: that depends on what else the database holds, and as text "10" sorts before "6",
+/// so the same practice learned differently on a database where other tasks came first.
+struct TaskKeys {
+    by_row: HashMap<i64, String>,
+    by_key: HashMap<String, i64>,
+}
+
+impl TaskKeys {
+    fn new(ordinals: HashMap<i64, i64>) -> Result<Self, JobError> {
+        let mut by_row = HashMap::with_capacity(ordinals.len());
+        let mut by_key = HashMap::with_capacity(ordinals.len());
+        for (task_id, ordinal) in ordinals {
+            // Ten digits hold every u32, so every key has the same width.
+            let ordinal = u32::try_from(ordinal).map_err(|_| {
+                JobError::Failed(format!("task {task_id} has a stored ordinal out of range: {ordinal}"))
+            })?;
+            let key = format!("{ordinal:010}");
+            by_key.insert(key.clone(), task_id);
+            by_row.insert(task_id, key);
+        }
+        Ok(Self { by_row, by_key })
+    }
+
+    /// The key of task `task_id`; every task with an episode of the learner has one.
+    fn key(&self, task_id: i64) -> Result<&str, JobError> {
+        self.by_row
+            .get(&task_id)
+            .map(String::as_str)
+            .ok_or_else(|| JobError::Failed(format!("task {task_id} has no episode of this learner")))
+    }
+
+    /// The task as the learner sees it: under its key.
+    fn task(&self, row: &TaskRow) -> Result<crate::task::Task, JobError> {
+        let mut task = row.task.clone();
+        task.id = self.key(row.id)?.to_owned();
+        Ok(task)
+    }
+
+    /// The row id of the task with key `key`.
+    fn row(&self, key: &str) -> Result<i64, JobError> {
+        self.by_key.get(key).copied().ok_or_else(|| JobError::Failed(format!("learning names an unknown task {key}")))
+    }
 }
 
 async fn load(service: &Service, learner_id: i64, episode_id: i64) -> Result<Loaded, JobError> {
@@ -280,6 +332,7 @@ async fn load(service: &Service, learner_id: i64, episode_id: i64) -> Result<Loa
     let network = networks::network(&mut conn, learner.id, version)
         .await?
         .ok_or_else(|| JobError::Failed(format!("network version {version} is gone")))?;
+    let keys = TaskKeys::new(episodes::task_ordinals(&mut conn, learner.id).await?)?;
     let mut task_rows: HashMap<i64, TaskRow> = HashMap::new();
     let mut learned = Vec::new();
     for l in networks::learned(&mut conn, learner.id).await? {
@@ -289,19 +342,29 @@ async fn load(service: &Service, learner_id: i64, episode_id: i64) -> Result<Loa
             }
         }
         if let Some(t) = task_rows.get(&l.task_id) {
-            learned.push(LearnedPolicy { task: t.learning_task(), reward: l.reward, actions: l.actions, path: l.path });
+            learned.push(LearnedPolicy { task: keys.task(t)?, reward: l.reward, actions: l.actions, path: l.path });
         }
     }
+    let rewards = episodes::known_rewards(&mut conn, learner.id)
+        .await?
+        .into_iter()
+        .map(|r| Ok(KnownReward { task_id: keys.key(r.task_id)?.to_owned(), actions: r.actions, reward: r.reward }))
+        .collect::<Result<_, JobError>>()?;
+    let failed_attempts = networks::failed_attempts(&mut conn, learner.id)
+        .await?
+        .into_iter()
+        .map(|f| Ok(FailedAttempt { task_id: keys.key(f.task_id)?.to_owned(), actions: f.actions, version: f.version }))
+        .collect::<Result<_, JobError>>()?;
     let memory = LearnerMemory {
         version: version as u64,
         network,
         targets: networks::targets(&mut conn, learner.id).await?,
         learned,
-        rewards: episodes::known_rewards(&mut conn, learner.id).await?,
-        failed_attempts: networks::failed_attempts(&mut conn, learner.id).await?,
+        rewards,
+        failed_attempts,
         counters: learner.counters,
     };
-    Ok(Loaded { learner, memory, task, reward, path: episode.planned.path })
+    Ok(Loaded { learner, memory, task, reward, path: episode.planned.path, keys })
 }
 
 /// What rebuilding the learner needs besides its memory: agent, configuration, seed.
@@ -319,9 +382,15 @@ fn restore((agent, config, seed): LearnerParts, memory: LearnerMemory) -> Result
 
 /// Writes the learned policies a job's learner holds: only those that earn more win, except
 /// where a trade lowered a task's best, which replaces the best it lowered.
-async fn write_learned(tx: &mut WriteTx, learner: &Learner, learner_id: i64, version: i64) -> Result<(), JobError> {
+async fn write_learned(
+    tx: &mut WriteTx,
+    learner: &Learner,
+    keys: &TaskKeys,
+    learner_id: i64,
+    version: i64,
+) -> Result<(), JobError> {
     for l in learner.learned() {
-        let task_id: i64 = l.task.id.parse().map_err(|_| JobError::Failed(format!("bad task id {}", l.task.id)))?;
+        let task_id = keys.row(&l.task.id)?;
         let row = networks::LearnedRow {
             task_id,
             reward: l.reward,
@@ -331,7 +400,7 @@ async fn write_learned(tx: &mut WriteTx, learner: &Learner, learner_id: i64, ver
         };
         let lowered_from = learner.lowered_from(&l.task.id);
         if !networks::upsert_learned(tx, learner_id, &row, lowered_from).await? && lowered_from.is_some() {
-            tracing::warn!(task = %l.task.id, "a traded best changed meanwhile; kept the stored one");
+            tracing::warn!(task = task_id, "a traded best changed meanwhile; kept the stored one");
         }
     }
     Ok(())
@@ -341,7 +410,7 @@ async fn derivation(ctx: &JobContext) -> Result<(), JobError> {
     let DerivationPayload { episode_id, .. } = parse("derivation payload", &ctx.job.payload)?;
     let loaded = load(&ctx.service, ctx.job.learner_id, episode_id).await?;
     let (memory, parts) = (loaded.memory.clone(), learner_parts(&loaded));
-    let (task, reward, path) = (loaded.task.learning_task(), loaded.reward, loaded.path.clone());
+    let (task, reward, path) = (loaded.keys.task(&loaded.task)?, loaded.reward, loaded.path.clone());
     let (outcome, learner) = tokio::task::spawn_blocking(move || {
         let mut learner = restore(parts, memory)?;
         // The improvement's first stage; a retraining job resumes it where it needs more.
@@ -366,7 +435,7 @@ async fn derivation(ctx: &JobContext) -> Result<(), JobError> {
         Derivation::KnownFailure => DerivationResult::KnownFailure,
         Derivation::GaveUp => DerivationResult::GaveUp,
         Derivation::AlreadyYielded => {
-            write_learned(&mut tx, &learner, loaded.learner.id, version).await?;
+            write_learned(&mut tx, &learner, &loaded.keys, loaded.learner.id, version).await?;
             DerivationResult::AlreadyYielded
         }
         Derivation::Derived { run, targets } => {
@@ -397,12 +466,16 @@ async fn derivation(ctx: &JobContext) -> Result<(), JobError> {
 }
 
 async fn retraining(ctx: &JobContext) -> Result<(), JobError> {
-    let payload: RetrainingPayload = serde_json::from_value(ctx.job.payload.clone())
+    let mut payload: RetrainingPayload = serde_json::from_value(ctx.job.payload.clone())
         .map_err(|e| JobError::Failed(format!("malformed retraining payload: {e}")))?;
     let loaded = load(&ctx.service, ctx.job.learner_id, payload.episode_id).await?;
     let base_version = loaded.learner.network_version;
     let (memory, parts) = (loaded.memory.clone(), learner_parts(&loaded));
-    let (task, reward, path) = (loaded.task.learning_task(), loaded.reward, loaded.path.clone());
+    let (task, reward, path) = (loaded.keys.task(&loaded.task)?, loaded.reward, loaded.path.clone());
+    if payload.run.task_id == loaded.task.id.to_string() {
+        // Queued by a release that keyed tasks by row id: the same task, under today's key.
+        payload.run.task_id = task.id.clone();
+    }
     let rebase = base_version != payload.base_version;
     let work = tokio::task::spawn_blocking(move || {
         let mut learner = restore(parts, memory)?;
@@ -437,7 +510,7 @@ async fn retraining(ctx: &JobContext) -> Result<(), JobError> {
     let result = match outcome {
         // Nothing to learn, or the network already yields it: no new version.
         None | Some(Retrained { verified: true, retrained: false, .. }) => {
-            write_learned(&mut tx, &learner, id, base_version).await?;
+            write_learned(&mut tx, &learner, &loaded.keys, id, base_version).await?;
             RetrainingResult::NothingToLearn { rebased: rebase }
         }
         Some(o) if o.verified => {
@@ -459,7 +532,7 @@ async fn retraining(ctx: &JobContext) -> Result<(), JobError> {
             )
             .await?;
             networks::upsert_targets(&mut tx, id, version, &new_targets).await?;
-            write_learned(&mut tx, &learner, id, version).await?;
+            write_learned(&mut tx, &learner, &loaded.keys, id, version).await?;
             RetrainingResult::Verified {
                 network_version: version,
                 derivation_rounds: o.rounds,

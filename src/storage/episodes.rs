@@ -5,7 +5,6 @@ use sqlx::any::AnyRow;
 use sqlx::{AnyConnection, Row};
 
 use super::{StorageError, from_json, now_ms, to_json};
-use crate::learning::KnownReward;
 use crate::learning::derivation::PathPair;
 use crate::world::Action;
 
@@ -130,17 +129,31 @@ pub async fn insert(conn: &mut AnyConnection, e: &NewEpisode) -> Result<EpisodeR
         .await?;
     // Ids are handed out before commit, so on PostgreSQL two inserts may reach this row in
     // either order: keep the larger.
-    sqlx::query(
-        "INSERT INTO task_episodes (learner_id, task_id, episodes, last_episode_id) VALUES ($1, $2, 1, $3)
-         ON CONFLICT (learner_id, task_id) DO UPDATE SET episodes = task_episodes.episodes + 1,
-             last_episode_id = CASE WHEN excluded.last_episode_id > task_episodes.last_episode_id
-                                    THEN excluded.last_episode_id ELSE task_episodes.last_episode_id END",
+    let counted = sqlx::query(
+        "UPDATE task_episodes SET episodes = episodes + 1,
+             last_episode_id = CASE WHEN $3 > last_episode_id THEN $3 ELSE last_episode_id END
+         WHERE learner_id = $1 AND task_id = $2",
     )
     .bind(e.learner_id)
     .bind(e.task_id)
     .bind(episode.id)
     .execute(&mut *conn)
     .await?;
+    if counted.rows_affected() == 0 {
+        // The learner's first episode of this task: the task takes the next ordinal, the
+        // key learning knows it by (see `task_ordinals`). Counting is safe on PostgreSQL
+        // too: the learner's row, updated above, stays locked until this transaction ends,
+        // so a concurrent first episode of another task waits and then counts this row.
+        sqlx::query(
+            "INSERT INTO task_episodes (learner_id, task_id, episodes, last_episode_id, ordinal)
+             VALUES ($1, $2, 1, $3, (SELECT COUNT(*) FROM task_episodes WHERE learner_id = $1))",
+        )
+        .bind(e.learner_id)
+        .bind(e.task_id)
+        .bind(episode.id)
+        .execute(&mut *conn)
+        .await?;
+    }
     Ok(episode)
 }
 
@@ -227,9 +240,20 @@ pub async fn known_reward(
     Ok(reward)
 }
 
+/// The best reward posted for one policy of a task.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PolicyReward {
+    /// The task (its row id: the service gives learning its learner's key for it).
+    pub task_id: i64,
+    /// The policy's actions.
+    pub actions: Vec<Action>,
+    /// Its best reward.
+    pub reward: f64,
+}
+
 /// Every rewarded policy of a learner (the best reward of each), for verification: as many
 /// as it has distinct rewarded policies, however many episodes they had.
-pub async fn known_rewards(conn: &mut AnyConnection, learner_id: i64) -> Result<Vec<KnownReward>, StorageError> {
+pub async fn known_rewards(conn: &mut AnyConnection, learner_id: i64) -> Result<Vec<PolicyReward>, StorageError> {
     let rows = sqlx::query("SELECT task_id, actions, reward FROM policy_rewards WHERE learner_id = $1")
         .bind(learner_id)
         .fetch_all(conn)
@@ -247,9 +271,23 @@ pub async fn known_rewards(conn: &mut AnyConnection, learner_id: i64) -> Result<
     keyed
         .into_iter()
         .map(|(task_id, actions, reward)| {
-            Ok(KnownReward { task_id: task_id.to_string(), actions: from_json("episode actions", &actions)?, reward })
+            Ok(PolicyReward { task_id, actions: from_json("episode actions", &actions)?, reward })
         })
         .collect()
+}
+
+/// The place of each task in the order the learner first practised them, by task row id:
+/// 0 for its first task. Learning keys tasks by it (not by row ids, which depend on what
+/// else the database holds), so the same practice learns the same on any database.
+pub async fn task_ordinals(
+    conn: &mut AnyConnection,
+    learner_id: i64,
+) -> Result<std::collections::HashMap<i64, i64>, StorageError> {
+    let rows = sqlx::query("SELECT task_id, ordinal FROM task_episodes WHERE learner_id = $1")
+        .bind(learner_id)
+        .fetch_all(conn)
+        .await?;
+    rows.iter().map(|r| Ok((r.try_get("task_id")?, r.try_get("ordinal")?))).collect()
 }
 
 /// One rewarded episode in a learner's reward history.

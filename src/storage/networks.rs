@@ -6,8 +6,8 @@ use sqlx::any::AnyRow;
 use sqlx::{AnyConnection, Row};
 
 use super::{StorageError, from_json, now_ms, to_json};
+use crate::learning::StoredTarget;
 use crate::learning::derivation::PathPair;
-use crate::learning::{FailedAttempt, StoredTarget};
 use crate::network::{DistanceNetwork, NetworkError};
 use crate::world::Action;
 
@@ -256,8 +256,19 @@ pub async fn upsert_learned(
     Ok(done.rows_affected() == 1)
 }
 
+/// An improvement that failed verification, as stored.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct FailedAttemptRow {
+    /// The task (its row id: the service gives learning its learner's key for it).
+    pub task_id: i64,
+    /// The better policy's actions.
+    pub actions: Vec<Action>,
+    /// The network version at which learning it failed.
+    pub version: u64,
+}
+
 /// Every failed attempt of a learner.
-pub async fn failed_attempts(conn: &mut AnyConnection, learner_id: i64) -> Result<Vec<FailedAttempt>, StorageError> {
+pub async fn failed_attempts(conn: &mut AnyConnection, learner_id: i64) -> Result<Vec<FailedAttemptRow>, StorageError> {
     let rows = sqlx::query("SELECT task_id, actions, network_version FROM failed_attempts WHERE learner_id = $1")
         .bind(learner_id)
         .fetch_all(conn)
@@ -274,11 +285,7 @@ pub async fn failed_attempts(conn: &mut AnyConnection, learner_id: i64) -> Resul
     keyed
         .into_iter()
         .map(|(task_id, actions, version)| {
-            Ok(FailedAttempt {
-                task_id: task_id.to_string(),
-                actions: from_json("failed actions", &actions)?,
-                version: version as u64,
-            })
+            Ok(FailedAttemptRow { task_id, actions: from_json("failed actions", &actions)?, version: version as u64 })
         })
         .collect()
 }

@@ -23,8 +23,10 @@ pub struct TaskRow {
 }
 
 impl TaskRow {
-    /// The task as learning sees it: its id is the row id, so that two tasks made from the
-    /// same catalog instance are still two tasks.
+    /// The task under its row id, for planning and executing an episode (whose errors name
+    /// the task as clients know it), so that two tasks made from the same catalog instance
+    /// are still two tasks. A learner restored for a job sees its tasks under keys of its
+    /// own instead (`service::jobs`): row ids depend on what else the database holds.
     pub fn learning_task(&self) -> Task {
         let mut task = self.task.clone();
         task.id = self.id.to_string();

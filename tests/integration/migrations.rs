@@ -120,8 +120,8 @@ async fn the_history_counts_are_filled_from_the_episodes_stored_before_them() {
     assert_eq!((learner.counters.steps, learner.counters.practical_experiences), (4, 3));
     // The policies' rewards: the best of each, by task.
     let known = imitate::storage::episodes::known_rewards(&mut conn, 1).await.expect("read");
-    let known: Vec<(String, f64)> = known.iter().map(|k| (k.task_id.clone(), k.reward)).collect();
-    assert_eq!(known, [("1".to_owned(), 9.0), ("1".to_owned(), 7.0)]);
+    let known: Vec<(i64, f64)> = known.iter().map(|k| (k.task_id, k.reward)).collect();
+    assert_eq!(known, [(1, 9.0), (1, 7.0)]);
     let progress = imitate::storage::episodes::task_progress(&mut conn, 1).await.expect("read");
     let progress: Vec<(i64, i64, Option<f64>)> =
         progress.iter().map(|p| (p.task_id, p.episodes, p.expected_reward)).collect();

@@ -322,3 +322,44 @@ async fn practice_with_a_seed_ends_the_same_on_a_quiet_and_a_busy_server() {
         assert!(a == b, "network version {v} differs between the two servers");
     }
 }
+
+/// The same practice (learner seed, practice seed, catalog tasks and their order) ends the
+/// same on a fresh server and on one where five other catalog tasks were stored first, so
+/// that its tasks get other row ids (6 and up, where "10" sorts before "6" as text): learning
+/// must key tasks by what the learner did with them, never by the database's ids.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn the_same_practice_ends_the_same_whatever_row_ids_its_tasks_get() {
+    let ids = ["trash-metal", "toy-blue", "simple-05", "simple-12", "simple-07", "simple-20"];
+    let (fresh, shifted) = (spawn(1).await, spawn(1).await);
+    for other in ["simple-00", "simple-01", "simple-02", "simple-03", "simple-04"] {
+        create_catalog_task(&shifted.client, other).await;
+    }
+    let mut ends = Vec::new();
+    let mut task_ids = Vec::new();
+    for server in [&fresh, &shifted] {
+        let c = &server.client;
+        let learner = create_learner(c, json!({})).await;
+        let practice = json!({ "episodes": 250, "catalog_ids": ids, "seed": 3 });
+        let job = c.post_ok(&format!("/v1/learners/{learner}/practice"), &practice, 202).await;
+        task_ids.push(job["payload"]["task_ids"].clone());
+        let job_path = format!("/v1/jobs/{}", job["id"]);
+        wait_for(c, &job_path, Duration::from_secs(400), |j| j["status"] == "succeeded").await;
+        wait_for(c, &format!("/v1/learners/{learner}/progress"), Duration::from_secs(300), |p| {
+            p["jobs"]["queued"] == 0 && p["jobs"]["running"] == 0
+        })
+        .await;
+        ends.push(practised(c, learner).await);
+    }
+    // The shift was real: the tasks' ids differ, and some sort otherwise as text.
+    assert_eq!(task_ids[0], json!([1, 2, 3, 4, 5, 6]), "{task_ids:?}");
+    assert_eq!(task_ids[1], json!([6, 7, 8, 9, 10, 11]), "{task_ids:?}");
+    let (a, b) = (&ends[0], &ends[1]);
+    // Enough happened to depend on an order: several improvements, some verified.
+    assert!(a.0["improvements"].as_u64().is_some_and(|n| n >= 3), "{}", a.0);
+    assert!(a.1 >= 2, "the practice retrained the network at least twice: {}", a.0);
+    assert_eq!(a.0, b.0, "the same counters");
+    assert_eq!(a.1, b.1, "the same network version");
+    for (v, (x, y)) in a.2.iter().zip(&b.2).enumerate() {
+        assert!(x == y, "network version {v} differs between the two servers");
+    }
+}
