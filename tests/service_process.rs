@@ -463,3 +463,106 @@ async fn a_seeded_practice_ends_the_same_on_sqlite_and_on_postgres() {
     assert!(sqlite.2.len() >= 2, "the practice improved the network");
     assert!(sqlite.2 == postgres.2, "the same network files");
 }
+
+/// A throwaway PostgreSQL cluster of `scripts/postgres`, stopped and deleted when dropped.
+struct Cluster {
+    dir: std::path::PathBuf,
+    url: String,
+}
+
+impl Cluster {
+    /// Starts one in a new directory under `parent`; `--ssl` makes it speak TLS only.
+    fn start(parent: &std::path::Path, extra: &[&str]) -> Self {
+        let dir = parent.join("cluster");
+        let script = concat!(env!("CARGO_MANIFEST_DIR"), "/scripts/postgres");
+        let out = std::process::Command::new(script).arg("start").arg(&dir).args(extra).output().expect("runs");
+        assert!(out.status.success(), "scripts/postgres start: {}", String::from_utf8_lossy(&out.stderr));
+        let url = String::from_utf8(out.stdout).expect("a URL").trim().to_owned();
+        Self { dir, url }
+    }
+}
+
+impl Drop for Cluster {
+    fn drop(&mut self) {
+        let script = concat!(env!("CARGO_MANIFEST_DIR"), "/scripts/postgres");
+        let _ = std::process::Command::new(script).arg("stop").arg(&self.dir).status();
+    }
+}
+
+/// Runs `imitate serve` over `db`, expecting it to refuse to start within a minute (a server
+/// that starts is killed then, and the test fails); returns what it logged.
+fn refused(dir: &std::path::Path, db: &str) -> String {
+    use std::io::Read;
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_imitate"))
+        .args(["serve", "--bind", "127.0.0.1:0", "--workers", "0", "--db", db])
+        .env("RUST_LOG", "warn")
+        .current_dir(dir)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("the binary runs");
+    let deadline = Instant::now() + Duration::from_secs(60);
+    let status = loop {
+        if let Some(status) = child.try_wait().expect("waitable") {
+            break Some(status);
+        }
+        if Instant::now() > deadline {
+            let _ = child.kill();
+            let _ = child.wait();
+            break None;
+        }
+        std::thread::sleep(Duration::from_millis(100));
+    };
+    let mut log = String::new();
+    child.stderr.take().expect("stderr").read_to_string(&mut log).expect("its log");
+    assert!(status.is_some_and(|s| !s.success()), "serve --db {db} started ({status:?}): {log}");
+    log
+}
+
+/// TLS to PostgreSQL: against a cluster that speaks TLS only (a throwaway CA and a server
+/// certificate, `scripts/postgres start --ssl`), `sslmode=require` serves, and so does
+/// `verify-full` with the CA, by IP and by name; `verify-full` with another CA is refused,
+/// and so is plain text. Against a plain-text-only server (`IMITATE_TEST_POSTGRES`),
+/// `require` is refused rather than served in clear.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+#[ignore = "needs PostgreSQL: scripts/test runs it on a throwaway cluster (IMITATE_TEST_POSTGRES)"]
+async fn postgres_over_tls_serves_with_sslmode_require_and_verify_full_and_refuses_plain_text() {
+    let plain = postgres_server().expect("IMITATE_TEST_POSTGRES must name a PostgreSQL server");
+    let dir = tempfile::tempdir().expect("temp dir");
+    let tls = Cluster::start(dir.path(), &["--ssl"]);
+    let ca = tls.dir.join("ca.crt").display().to_string();
+    // psql (libpq) creates it over TLS; the URL it returns has no parameters.
+    let base = common::service::new_postgres_database(&format!("{}?sslmode=require", tls.url), "imitate_tls");
+    let by_name = base.replacen("127.0.0.1", "localhost", 1);
+    for db in [
+        format!("{base}?sslmode=require"),
+        format!("{base}?sslmode=verify-full&sslrootcert={ca}"),
+        format!("{by_name}?sslmode=verify-full&sslrootcert={ca}"),
+    ] {
+        let server = ServerProcess::start(dir.path(), &db, &["--workers", "0"]);
+        let c = server.client();
+        let learner = create_learner(&c, json!({})).await;
+        assert_eq!(c.get_ok(&format!("/v1/learners/{learner}")).await["id"], learner, "{db}");
+        server.terminate(Duration::from_secs(30));
+    }
+    // The cluster refuses plain text, so the servers above spoke TLS.
+    let log = refused(dir.path(), &format!("{base}?sslmode=disable"));
+    assert!(log.contains("no encryption"), "{log}");
+    // Another CA's certificate does not verify the server's.
+    let other = dir.path().join("other-ca.crt");
+    let made = std::process::Command::new("openssl")
+        .args(["req", "-x509", "-newkey", "rsa:2048", "-nodes", "-days", "1", "-subj", "/CN=other-ca"])
+        .args(["-addext", "basicConstraints=critical,CA:TRUE", "-keyout"])
+        .arg(dir.path().join("other-ca.key"))
+        .arg("-out")
+        .arg(&other)
+        .output()
+        .expect("openssl runs");
+    assert!(made.status.success(), "{}", String::from_utf8_lossy(&made.stderr));
+    let log = refused(dir.path(), &format!("{base}?sslmode=verify-full&sslrootcert={}", other.display()));
+    assert!(log.to_lowercase().contains("certificate"), "{log}");
+    // A server that speaks plain text only is not used in clear when TLS is required.
+    let plain_db = common::service::new_postgres_database(&plain, &format!("imitate_plain_{}", std::process::id()));
+    let log = refused(dir.path(), &format!("{plain_db}?sslmode=require"));
+    assert!(log.to_lowercase().contains("tls") || log.to_lowercase().contains("ssl"), "{log}");
+}
