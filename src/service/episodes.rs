@@ -153,9 +153,16 @@ impl Service {
             nodes_expanded: plan.search.expanded as u64,
             job_id: practice_job,
         };
-        let mut tx = self.db().write().await?;
-        let row = episodes::insert(&mut tx, &new).await?;
-        tx.commit().await?;
+        // A deadlock's victim on PostgreSQL (the learner's row against a reward post's) is
+        // written again rather than answered 500: nothing of it was written.
+        let (db, planned) = (self.db(), &new);
+        let row = crate::storage::retry_conflicts(|| async move {
+            let mut tx = db.write().await?;
+            let row = episodes::insert(&mut tx, planned).await?;
+            tx.commit().await?;
+            Ok::<_, crate::storage::StorageError>(row)
+        })
+        .await?;
         Ok((views::Episode::new(&row, &task.task), task))
     }
 
@@ -225,8 +232,15 @@ impl Service {
     /// Accepts the reward of an episode, once: the same reward again is answered as before,
     /// a different one is a conflict. The reward is committed before this returns. An
     /// exploratory episode that beat the expected reward (and the task's best) queues a
-    /// derivation job; a greedy one that beat the task's best becomes its best policy.
+    /// derivation job; a greedy one that beat the task's best becomes its best policy. On
+    /// PostgreSQL a post that a deadlock or a serialization failure aborted (nothing of it
+    /// written) is posted again, a bounded number of times (`storage::retry_conflicts`).
     pub async fn post_reward(&self, episode_id: i64, request: PostReward) -> Result<RewardOutcome, ServiceError> {
+        crate::storage::retry_conflicts(move || self.post_reward_once(episode_id, request.clone())).await
+    }
+
+    /// One try of [`Service::post_reward`]: one transaction.
+    async fn post_reward_once(&self, episode_id: i64, request: PostReward) -> Result<RewardOutcome, ServiceError> {
         let reward = request.reward;
         if !reward.is_finite() || reward.abs() > 1e12 {
             return Err(ServiceError::Invalid(format!(
@@ -272,7 +286,7 @@ impl Service {
             // a post after it: a duplicate, or a conflict. Once: the reward it lost to is
             // committed, so the second read sees it.
             tx.rollback().await?;
-            return Box::pin(self.post_reward(episode_id, request)).await;
+            return Box::pin(self.post_reward_once(episode_id, request)).await;
         }
         let p = &row.planned;
         let expected = episodes::known_reward(&mut tx, p.learner_id, p.task_id, &p.greedy_actions).await?;

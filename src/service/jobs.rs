@@ -693,13 +693,15 @@ async fn follow_chain(ctx: &JobContext, first: i64) -> Result<(), JobError> {
             continue;
         }
         let job = service.job(id).await?;
+        // Retry times are in the database's clock, as the claim compares them.
+        let now = service.db().clock_ms().await?;
         match job.status {
             JobStatus::Succeeded => next = job.result.as_ref().and_then(|r| r["retraining_job_id"].as_i64()),
             JobStatus::Failed => {
                 tracing::warn!(job = id, practice = ctx.job.id, "a chain job failed; practice goes on");
                 next = None;
             }
-            JobStatus::Queued if job.attempts > 0 && job.run_after > crate::storage::now_ms() => {
+            JobStatus::Queued if job.attempts > 0 && job.run_after > now => {
                 // It failed once and waits for its retry: the pool takes it from here.
                 tracing::warn!(job = id, practice = ctx.job.id, "a chain job waits for a retry; practice goes on");
                 next = None;

@@ -68,6 +68,12 @@ impl From<LearningError> for ServiceError {
     }
 }
 
+impl crate::storage::Conflict for ServiceError {
+    fn is_conflict(&self) -> bool {
+        matches!(self, ServiceError::Storage(e) if e.is_conflict())
+    }
+}
+
 impl From<sqlx::Error> for ServiceError {
     fn from(error: sqlx::Error) -> Self {
         ServiceError::Storage(StorageError::from(error))

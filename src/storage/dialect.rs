@@ -137,6 +137,23 @@ pub(crate) async fn try_lock(conn: &mut AnyConnection, lock: Lock) -> Result<boo
     Ok(taken)
 }
 
+/// The database's clock, in milliseconds since the epoch: what leases, retry times and a
+/// job's timestamps are written and compared in. On PostgreSQL the server's clock
+/// (`clock_timestamp()`, the time of the statement: `now()`, the transaction's start, lags
+/// by whatever the transaction waited for a lock), shared by every process on the database,
+/// so that a host whose clock runs ahead can neither take over a live lease early nor keep
+/// its own past the others' view; on SQLite, whose processes share one host, that host's.
+pub(crate) async fn clock_ms(conn: &mut AnyConnection) -> Result<i64, StorageError> {
+    match Backend::of(conn) {
+        Backend::Sqlite => Ok(super::now_ms()),
+        Backend::Postgres => {
+            Ok(sqlx::query_scalar("SELECT CAST(EXTRACT(EPOCH FROM clock_timestamp()) * 1000 AS BIGINT)")
+                .fetch_one(conn)
+                .await?)
+        }
+    }
+}
+
 /// What the job claim's candidate query ends with: on PostgreSQL the candidate row is
 /// locked, and rows other claims hold are skipped, so that two processes never take the
 /// same job and neither waits for the other.

@@ -14,7 +14,7 @@ use serde::Serialize;
 use sqlx::any::AnyRow;
 use sqlx::{AnyConnection, Row};
 
-use super::{Backend, Lock, StorageError, dialect, from_json, now_ms, to_json};
+use super::{Backend, Lock, StorageError, dialect, from_json, to_json};
 
 /// What a job does.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
@@ -175,7 +175,7 @@ pub async fn enqueue(
     payload: &serde_json::Value,
     max_attempts: i64,
 ) -> Result<JobRow, StorageError> {
-    let now = now_ms();
+    let now = dialect::clock_ms(&mut *conn).await?;
     let r = sqlx::query(
         "INSERT INTO jobs (learner_id, kind, subject, status, payload, attempts, max_attempts, takeovers,
                            max_takeovers, run_after, created_at)
@@ -273,7 +273,7 @@ pub async fn claim(conn: &mut AnyConnection, worker: &str, lease_ms: i64) -> Res
     let practice_only = candidates("j.kind = 'practice'");
     let mut query = &any_job;
     loop {
-        let now = now_ms();
+        let now = dialect::clock_ms(&mut *conn).await?;
         let candidate = sqlx::query(query).bind(now).fetch_optional(&mut *conn).await?;
         let Some(candidate) = candidate.as_ref().map(row).transpose()? else {
             return Ok(None);
@@ -374,7 +374,7 @@ pub async fn claim_queued(
     worker: &str,
     lease_ms: i64,
 ) -> Result<Option<JobRow>, StorageError> {
-    let now = now_ms();
+    let now = dialect::clock_ms(&mut *conn).await?;
     let claimed = sqlx::query(
         "UPDATE jobs SET status = 'running', lease_owner = $2, lease_until = $3,
              attempts = attempts + CASE WHEN status = 'running' THEN 0 ELSE 1 END,
@@ -400,7 +400,7 @@ pub async fn claim_queued(
 
 /// Extends the lease; false if the worker no longer owns it.
 pub async fn renew(conn: &mut AnyConnection, id: i64, worker: &str, lease_ms: i64) -> Result<bool, StorageError> {
-    let now = now_ms();
+    let now = dialect::clock_ms(&mut *conn).await?;
     let done = sqlx::query(
         "UPDATE jobs SET lease_until = $3 WHERE id = $1 AND lease_owner = $2 AND status = 'running' AND lease_until >= $4",
     )
@@ -421,6 +421,7 @@ pub async fn set_progress(
     worker: &str,
     progress: &serde_json::Value,
 ) -> Result<bool, StorageError> {
+    let now = dialect::clock_ms(&mut *conn).await?;
     let done = sqlx::query(
         "UPDATE jobs SET progress = $3, stalled_takeovers = 0
          WHERE id = $1 AND lease_owner = $2 AND status = 'running' AND lease_until >= $4",
@@ -428,7 +429,7 @@ pub async fn set_progress(
     .bind(id)
     .bind(worker)
     .bind(to_json(progress))
-    .bind(now_ms())
+    .bind(now)
     .execute(conn)
     .await?;
     Ok(done.rows_affected() == 1)
@@ -442,6 +443,7 @@ pub async fn succeed(
     worker: &str,
     result: &serde_json::Value,
 ) -> Result<bool, StorageError> {
+    let now = dialect::clock_ms(&mut *conn).await?;
     let done = sqlx::query(
         "UPDATE jobs SET status = 'succeeded', result = $3, error = NULL, lease_owner = NULL, lease_until = NULL,
              finished_at = $4 WHERE id = $1 AND lease_owner = $2 AND status = 'running' AND lease_until >= $4",
@@ -449,7 +451,7 @@ pub async fn succeed(
     .bind(id)
     .bind(worker)
     .bind(to_json(result))
-    .bind(now_ms())
+    .bind(now)
     .execute(conn)
     .await?;
     Ok(done.rows_affected() == 1)
@@ -464,7 +466,7 @@ pub async fn fail(
     error: &str,
     backoff_ms: i64,
 ) -> Result<bool, StorageError> {
-    let now = now_ms();
+    let now = dialect::clock_ms(&mut *conn).await?;
     let done = sqlx::query(
         "UPDATE jobs SET
              status = CASE WHEN attempts < max_attempts THEN 'queued' ELSE 'failed' END,
@@ -486,12 +488,13 @@ pub async fn fail(
 /// Hands back every job `worker` holds (shutdown): a practice job and the chain job it runs
 /// under the same name. Returns their ids.
 pub async fn release_all_of(conn: &mut AnyConnection, worker: &str) -> Result<Vec<i64>, StorageError> {
+    let now = dialect::clock_ms(&mut *conn).await?;
     let rows = sqlx::query(
         "UPDATE jobs SET status = 'queued', attempts = attempts - 1, lease_owner = NULL, lease_until = NULL
          WHERE lease_owner = $1 AND status = 'running' AND lease_until >= $2 RETURNING id",
     )
     .bind(worker)
-    .bind(now_ms())
+    .bind(now)
     .fetch_all(conn)
     .await?;
     rows.iter().map(|r| Ok(r.try_get("id")?)).collect()
@@ -499,13 +502,14 @@ pub async fn release_all_of(conn: &mut AnyConnection, worker: &str) -> Result<Ve
 
 /// Hands a job back to the queue unfinished (shutdown): the attempt does not count.
 pub async fn release(conn: &mut AnyConnection, id: i64, worker: &str) -> Result<bool, StorageError> {
+    let now = dialect::clock_ms(&mut *conn).await?;
     let done = sqlx::query(
         "UPDATE jobs SET status = 'queued', attempts = attempts - 1, lease_owner = NULL, lease_until = NULL
          WHERE id = $1 AND lease_owner = $2 AND status = 'running' AND lease_until >= $3",
     )
     .bind(id)
     .bind(worker)
-    .bind(now_ms())
+    .bind(now)
     .execute(conn)
     .await?;
     Ok(done.rows_affected() == 1)
@@ -639,7 +643,7 @@ mod tests {
         assert!(fail(&mut conn, job.id, "A", "boom", 60_000).await.expect("write"));
         let retry = get(&mut conn, job.id).await.expect("read").expect("there");
         assert_eq!(retry.status, JobStatus::Queued);
-        assert!(retry.run_after > now_ms() + 50_000, "backoff");
+        assert!(retry.run_after > crate::storage::now_ms() + 50_000, "backoff");
         assert!(claim(&mut conn, "A", 60_000).await.expect("claim").is_none(), "not before its retry time");
         sqlx::query("UPDATE jobs SET run_after = 0").execute(&mut *conn).await.expect("time passes");
         claim(&mut conn, "A", 60_000).await.expect("claim").expect("retried");

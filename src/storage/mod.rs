@@ -74,6 +74,69 @@ pub enum StorageError {
     },
 }
 
+impl StorageError {
+    /// Whether PostgreSQL aborted the transaction to break a deadlock (40P01) or because it
+    /// could not be serialised with another (40001): nothing of it was written, and running
+    /// it again from its beginning may well succeed.
+    pub fn is_conflict(&self) -> bool {
+        match self {
+            StorageError::Database(error) => is_conflict(error),
+            _ => false,
+        }
+    }
+}
+
+/// [`StorageError::is_conflict`] of a driver error.
+pub fn is_conflict(error: &sqlx::Error) -> bool {
+    matches!(error, sqlx::Error::Database(e) if matches!(e.code().as_deref(), Some("40P01" | "40001")))
+}
+
+/// An error that may be a transaction conflict ([`StorageError::is_conflict`]).
+pub trait Conflict {
+    /// Whether it is one.
+    fn is_conflict(&self) -> bool;
+}
+
+impl Conflict for StorageError {
+    fn is_conflict(&self) -> bool {
+        StorageError::is_conflict(self)
+    }
+}
+
+impl Conflict for sqlx::Error {
+    fn is_conflict(&self) -> bool {
+        is_conflict(self)
+    }
+}
+
+/// How many times [`retry_conflicts`] runs a transaction in all.
+pub const CONFLICT_ATTEMPTS: u32 = 4;
+
+/// Runs `attempt`, a whole transaction from its begin to its commit, again while PostgreSQL
+/// aborts it as a deadlock's victim or for a serialization failure, at most
+/// [`CONFLICT_ATTEMPTS`] times in all, after 10, 20, 40 ms: the transaction it lost to has
+/// then usually committed. A deadlock aborts one side only, so the pause lets the other
+/// finish rather than meet the retry in the same embrace. Any other error, or the last
+/// conflict, is returned as it is. (SQLite reports neither: its one writer cannot deadlock.)
+pub async fn retry_conflicts<T, E, F, Fut>(mut attempt: F) -> Result<T, E>
+where
+    E: Conflict + std::fmt::Display,
+    F: FnMut() -> Fut,
+    Fut: std::future::Future<Output = Result<T, E>>,
+{
+    let mut tries = 1;
+    loop {
+        match attempt().await {
+            Err(error) if error.is_conflict() && tries < CONFLICT_ATTEMPTS => {
+                tracing::warn!(%error, attempt = tries, "transaction aborted by a conflict; running it again");
+                tokio::time::sleep(Duration::from_millis(10 << (tries - 1))).await;
+                tries += 1;
+            }
+            other => return other,
+        }
+    }
+}
+
 /// The service's database.
 #[derive(Debug, Clone)]
 pub struct Database {
@@ -143,6 +206,13 @@ impl Database {
         dialect::lock(tx, self.backend, lock).await
     }
 
+    /// The database's clock, in ms since the epoch: what leases and job times are in (on
+    /// PostgreSQL the server's, shared by every process; see `dialect::clock_ms`).
+    pub async fn clock_ms(&self) -> Result<i64, StorageError> {
+        let mut conn = self.pool.acquire().await?;
+        dialect::clock_ms(&mut conn).await
+    }
+
     /// Closes every connection.
     pub async fn close(&self) {
         self.pool.close().await;
@@ -186,4 +256,69 @@ pub(crate) async fn test_database(dir: &std::path::Path) -> Database {
         }
     };
     Database::open(&address).await.expect("opens")
+}
+
+#[cfg(test)]
+mod tests {
+    use std::sync::atomic::{AtomicU32, Ordering};
+
+    use super::*;
+    use crate::learning::LearningConfig;
+    use crate::world::AgentSpec;
+
+    /// Two transactions that update two learners' rows in opposite orders deadlock; the one
+    /// PostgreSQL aborts is run again, and both commit: each row is updated twice.
+    #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+    #[ignore = "needs PostgreSQL: scripts/test runs it on a throwaway cluster (IMITATE_TEST_POSTGRES)"]
+    async fn a_deadlock_victim_is_run_again_and_both_transactions_commit() {
+        assert!(
+            std::env::var("IMITATE_TEST_POSTGRES").is_ok_and(|url| !url.is_empty()),
+            "IMITATE_TEST_POSTGRES must name a PostgreSQL server"
+        );
+        let dir = tempfile::tempdir().expect("temp dir");
+        let db = test_database(dir.path()).await;
+        assert_eq!(db.backend(), Backend::Postgres);
+        let mut ids = Vec::new();
+        let mut tx = db.write().await.expect("tx");
+        for name in ["a", "b"] {
+            let learner = learners::insert(&mut tx, name, &AgentSpec::imitator(), &LearningConfig::default(), 1)
+                .await
+                .expect("learner");
+            ids.push(learner.id);
+        }
+        tx.commit().await.expect("commit");
+        let attempts = AtomicU32::new(0);
+        let run = |first: i64, second: i64| {
+            let (db, attempts) = (db.clone(), &attempts);
+            retry_conflicts(move || {
+                let db = db.clone();
+                async move {
+                    attempts.fetch_add(1, Ordering::SeqCst);
+                    let mut tx = db.write().await?;
+                    for (i, id) in [first, second].into_iter().enumerate() {
+                        if i == 1 {
+                            // Both hold their first row by now: the second update closes the circle.
+                            tokio::time::sleep(Duration::from_millis(300)).await;
+                        }
+                        sqlx::query("UPDATE learners SET explorations = explorations + 1 WHERE id = $1")
+                            .bind(id)
+                            .execute(&mut *tx)
+                            .await?;
+                    }
+                    tx.commit().await?;
+                    Ok::<_, StorageError>(())
+                }
+            })
+        };
+        let (a, b) = tokio::join!(run(ids[0], ids[1]), run(ids[1], ids[0]));
+        a.expect("the first commits");
+        b.expect("the second commits");
+        assert_eq!(attempts.load(Ordering::SeqCst), 3, "one of the two ran again");
+        let mut conn = db.pool().acquire().await.expect("connection");
+        let counts: Vec<i64> = sqlx::query_scalar("SELECT explorations FROM learners ORDER BY id")
+            .fetch_all(&mut *conn)
+            .await
+            .expect("read");
+        assert_eq!(counts, [2, 2]);
+    }
 }

@@ -17,4 +17,5 @@ mod migrations;
 mod net_cli;
 mod openapi;
 mod reference;
+mod schema;
 mod service_learning;

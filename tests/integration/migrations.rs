@@ -127,3 +127,90 @@ async fn the_history_counts_are_filled_from_the_episodes_stored_before_them() {
         progress.iter().map(|p| (p.task_id, p.episodes, p.expected_reward)).collect();
     assert_eq!(progress, [(1, 3, Some(7.0)), (2, 1, None)], "R̄ of the latest greedy policy, per task");
 }
+
+/// A database written before tasks had ordinals (migration 0007) and before SQLite's jobs
+/// table had PostgreSQL's constraints (0008): each learner's tasks are numbered in the order
+/// of their first episodes, whatever their ids, and the jobs are kept as they were.
+#[tokio::test]
+async fn task_ordinals_follow_each_learners_first_episodes_and_jobs_survive_the_rebuild() {
+    use sqlx::Connection;
+    let dir = tempfile::tempdir().expect("temp dir");
+    let earlier = dir.path().join("migrations");
+    std::fs::create_dir(&earlier).expect("dir");
+    for name in
+        ["0001_initial.sql", "0002_learning_config_fields.sql", "0003_name_free_input.sql", "0004_job_takeovers.sql"]
+    {
+        std::fs::copy(format!("{}/migrations/sqlite/{name}", env!("CARGO_MANIFEST_DIR")), earlier.join(name))
+            .expect("copy");
+    }
+    let path = dir.path().join("imitate.db");
+    let url = format!("sqlite://{}?mode=rwc", path.display());
+    let mut conn = sqlx::SqliteConnection::connect(&url).await.expect("connects");
+    sqlx::migrate::Migrator::new(earlier.as_path()).await.expect("migrations").run(&mut conn).await.expect("0001-0004");
+    let config = serde_json::to_string(&LearningConfig::default()).expect("json");
+    let agent = serde_json::to_string(&AgentSpec::imitator()).expect("json");
+    let counters = serde_json::to_string(&imitate::learning::Counters::default()).expect("json");
+    // Learner 1 practised task 3 first, then 1, then 2; learner 2 only task 2.
+    let episode = |id: i64, learner: i64, task: i64| {
+        format!("({id}, {learner}, {task}, 'exploit', 0, 0, 0, '[]', '[]', '[]', 1, 1, NULL, 0)")
+    };
+    let episodes =
+        [episode(1, 1, 3), episode(2, 2, 2), episode(3, 1, 1), episode(4, 1, 3), episode(5, 1, 2)].join(", ");
+    sqlx::raw_sql(&format!(
+        "INSERT INTO learners VALUES (1, 'l', '{agent}', '{config}', 1, 0, '{counters}', 0, 0),
+                                     (2, 'm', '{agent}', '{config}', 1, 0, '{counters}', 0, 0);
+         INSERT INTO tasks VALUES (1, 'a', NULL, '{{}}', 0), (2, 'b', NULL, '{{}}', 0), (3, 'c', NULL, '{{}}', 0);
+         INSERT INTO episodes (id, learner_id, task_id, mode, network_version, sigma, search_seed, actions, path,
+                               greedy_actions, total_cost, nodes_expanded, reward, created_at) VALUES {episodes};
+         INSERT INTO jobs (id, learner_id, kind, subject, status, payload, attempts, max_attempts, run_after,
+                           lease_owner, lease_until, created_at, takeovers) VALUES
+           (7, 1, 'practice', NULL, 'running', '{{}}', 1, 3, 0, 'w', 99, 0, 2),
+           (9, 2, 'derivation', 'task:2', 'queued', '{{}}', 0, 3, 0, NULL, NULL, 0, 0);"
+    ))
+    .execute(&mut conn)
+    .await
+    .expect("a history");
+    conn.close().await.expect("closed");
+
+    let db = Database::open(path.to_str().expect("utf-8 path")).await.expect("0005-0008 apply");
+    let mut conn = db.pool().acquire().await.expect("connection");
+    let ordinals = |m: std::collections::HashMap<i64, i64>| {
+        let mut v: Vec<(i64, i64)> = m.into_iter().collect();
+        v.sort();
+        v
+    };
+    let first = imitate::storage::episodes::task_ordinals(&mut conn, 1).await.expect("read");
+    assert_eq!(ordinals(first), [(1, 1), (2, 2), (3, 0)], "task id → place in learner 1's first practice");
+    let second = imitate::storage::episodes::task_ordinals(&mut conn, 2).await.expect("read");
+    assert_eq!(ordinals(second), [(2, 0)]);
+    let jobs: Vec<(i64, String, Option<String>, i64)> =
+        sqlx::query_as("SELECT id, status, lease_owner, takeovers FROM jobs ORDER BY id")
+            .fetch_all(&mut *conn)
+            .await
+            .expect("jobs");
+    assert_eq!(jobs, [(7, "running".into(), Some("w".into()), 2), (9, "queued".into(), None, 0)]);
+    // The constraints are there now: a running job without a lease is refused.
+    let refused = sqlx::query("UPDATE jobs SET lease_owner = NULL WHERE id = 7").execute(&mut *conn).await;
+    assert!(refused.is_err(), "a running job must keep its lease: {refused:?}");
+    // And the next first episode of a task takes the next place.
+    let mut tx = db.write().await.expect("tx");
+    let new = imitate::storage::episodes::NewEpisode {
+        learner_id: 2,
+        task_id: 3,
+        mode: imitate::storage::episodes::EpisodeMode::Exploit,
+        network_version: 0,
+        sigma: 0.0,
+        search_seed: 0,
+        actions: Vec::new(),
+        path: Vec::new(),
+        greedy_actions: Vec::new(),
+        total_cost: 0.0,
+        nodes_expanded: 0,
+        job_id: None,
+    };
+    imitate::storage::episodes::insert(&mut tx, &new).await.expect("inserted");
+    imitate::storage::episodes::insert(&mut tx, &new).await.expect("inserted");
+    tx.commit().await.expect("commit");
+    let second = imitate::storage::episodes::task_ordinals(&mut conn, 2).await.expect("read");
+    assert_eq!(ordinals(second), [(2, 0), (3, 1)], "a second episode of task 3 keeps its place");
+}
