@@ -7,8 +7,10 @@
 //! process that holds it with SIGKILL, starts a replacement on the same database and waits
 //! until the job is taken over (its lease is 2 s), then a few seconds more. At the end the
 //! servers are stopped with SIGTERM and the database itself is checked: every
-//! acknowledged reward stored once and unchanged, no job failed, the network versions a
-//! line, and the counts the service keeps equal to what the history says.
+//! acknowledged reward stored and unchanged, nothing done twice (one derivation per
+//! rewarded episode, one retraining per derivation, one network version and one event per
+//! retraining), no job failed, the network versions a line, and the counts the service
+//! keeps equal to what the history says.
 //!
 //! Needs a PostgreSQL server: `IMITATE_BENCH_POSTGRES` (`scripts/postgres start DIR` prints
 //! such a URL). Knobs: `IMITATE_SOAK_CYCLES` (default 30), `IMITATE_SOAK_TRAINERS` (6),
@@ -389,12 +391,38 @@ async fn check_database(db_url: &str, learner: i64, acknowledged: &HashMap<i64, 
     for line in lost.iter().take(20) {
         println!("VIOLATION lost or changed reward: {line}");
     }
-    let (duplicates,): (i64,) =
-        sqlx::query_as("SELECT COUNT(*) FROM (SELECT id FROM episodes GROUP BY id HAVING COUNT(*) > 1) d")
-            .fetch_one(pool)
-            .await
-            .expect("duplicates");
-    v.duplicates = duplicates;
+    // What a crash or a takeover could really write twice (episode ids are a primary key, so
+    // no episode row can be): a reward accepted twice queues a second derivation of its
+    // episode; a derivation finished by two workers queues two retrainings; a retraining
+    // finished twice writes two network versions and two progress events.
+    for (what, query) in [
+        (
+            "derivation jobs of one episode",
+            "SELECT COUNT(*) FROM (SELECT payload::jsonb->>'episode_id' FROM jobs WHERE kind = 'derivation'
+             GROUP BY 1 HAVING COUNT(*) > 1) d",
+        ),
+        (
+            "retraining jobs of one derivation job",
+            "SELECT COUNT(*) FROM (SELECT payload::jsonb->>'derivation_job_id' FROM jobs WHERE kind = 'retraining'
+             GROUP BY 1 HAVING COUNT(*) > 1) d",
+        ),
+        (
+            "network versions written by one retraining job",
+            "SELECT COUNT(*) FROM (SELECT job_id FROM network_versions WHERE job_id IS NOT NULL
+             GROUP BY job_id HAVING COUNT(*) > 1) d",
+        ),
+        (
+            "retraining events of one job",
+            "SELECT COUNT(*) FROM (SELECT data::jsonb->>'job_id' FROM progress_events WHERE kind = 'retraining'
+             GROUP BY 1 HAVING COUNT(*) > 1) d",
+        ),
+    ] {
+        let (n,): (i64,) = sqlx::query_as(query).fetch_one(pool).await.expect("duplicates");
+        if n > 0 {
+            println!("VIOLATION duplicates: {n} {what}");
+        }
+        v.duplicates += n;
+    }
     let (trainer_episodes, unrewarded): (i64, i64) = sqlx::query_as(
         "SELECT COUNT(*) FILTER (WHERE job_id IS NULL), COUNT(*) FILTER (WHERE reward IS NULL)
          FROM episodes WHERE learner_id = $1",
@@ -746,7 +774,10 @@ async fn soak(server: &str, cycles: usize, trainers: usize, pause: Duration, hid
         s.rewards_acknowledged.load(Ordering::Relaxed)
     );
     println!("lost or changed rewards: {}", v.lost_or_changed);
-    println!("duplicate rows: {}", v.duplicates);
+    println!(
+        "duplicates (derivations per episode, retrainings per derivation, versions and events per retraining): {}",
+        v.duplicates
+    );
     println!("episodes stored: {} (by trainers {}, without reward {})", v.episodes.0, v.episodes.1, v.episodes.2);
     println!(
         "failed jobs: {} ({} given up after takeovers, {} other)",
@@ -787,7 +818,7 @@ async fn soak(server: &str, cycles: usize, trainers: usize, pause: Duration, hid
     for (bad, what) in [
         (kills < cycles, "fewer kills than cycles"),
         (v.lost_or_changed > 0, "acknowledged rewards lost or changed"),
-        (v.duplicates > 0, "duplicate episode rows"),
+        (v.duplicates > 0, "work done twice (duplicate derivations, retrainings, versions or events)"),
         (v.failed > 0, "failed jobs"),
         (!v.line_ok, "network versions not a line"),
         (v.constraints > 0, "constraint violations"),

@@ -1,6 +1,8 @@
 //! Load on the real `imitate serve` binary: 50 concurrent trainers plan episodes and post
 //! rewards while both workers retrain heavy networks. Prints the request rate, request
-//! latency percentiles and `/healthz` latency while every worker is busy.
+//! latency percentiles and `/healthz` latency while every worker is busy, then reads the
+//! stored episodes back: each one handed out stored once, each accepted reward as posted
+//! (exit 1 otherwise).
 //!
 //! `cargo bench --bench service_load` (a plain binary: criterion's repetition makes no sense
 //! for a server under load). Rounds per trainer: `IMITATE_LOAD_ROUNDS` (default 40). On
@@ -15,7 +17,8 @@ use common::load::{self, quantile};
 use common::service::{ServerProcess, create_catalog_task, create_learner, new_postgres_database};
 use serde_json::json;
 
-async fn run_on(backend: &str, dir: &std::path::Path, db: &str, rounds: usize) {
+/// Runs the load on one backend; returns what reading the stored episodes back found wrong.
+async fn run_on(backend: &str, dir: &std::path::Path, db: &str, rounds: usize) -> Vec<String> {
     let server = ServerProcess::start(dir, db, &["--workers", "2"]);
     let c = server.client();
     let learner = create_learner(&c, json!({ "hidden_units": 200, "check_every": 500, "training_goal": 0.0 })).await;
@@ -40,19 +43,34 @@ async fn run_on(backend: &str, dir: &std::path::Path, db: &str, rounds: usize) {
         println!("healthz p{:<2}, all busy        {:.2?}", (q * 100.0) as u32, quantile(&report.healthz_busy, q));
     }
     println!("healthz samples, otherwise   {}", report.healthz_other.len());
+    // What the README says of every run: each episode and accepted reward stored once.
+    let wrong = load::stored_discrepancies(&c, learner, &report).await;
+    println!("episodes handed out          {}", report.created);
+    println!("stored, read back: wrong     {}", wrong.len());
+    for line in &wrong {
+        println!("VIOLATION {line}");
+    }
     server.terminate(std::time::Duration::from_secs(30));
+    wrong
 }
 
 fn main() {
     let rounds: usize = std::env::var("IMITATE_LOAD_ROUNDS").ok().and_then(|v| v.parse().ok()).unwrap_or(40);
     let postgres = std::env::var("IMITATE_BENCH_POSTGRES").ok().filter(|u| !u.is_empty());
     let runtime = tokio::runtime::Builder::new_multi_thread().worker_threads(2).enable_all().build().expect("runtime");
-    runtime.block_on(async {
+    let wrong = runtime.block_on(async {
         let dir = tempfile::tempdir().expect("temp dir");
-        run_on("sqlite", dir.path(), &dir.path().join("imitate.db").display().to_string(), rounds).await;
+        let mut wrong =
+            run_on("sqlite", dir.path(), &dir.path().join("imitate.db").display().to_string(), rounds).await;
         if let Some(server) = &postgres {
             println!();
-            run_on("postgres", dir.path(), &new_postgres_database(server, "imitate_bench_load"), rounds).await;
+            wrong.extend(
+                run_on("postgres", dir.path(), &new_postgres_database(server, "imitate_bench_load"), rounds).await,
+            );
         }
+        wrong
     });
+    if !wrong.is_empty() {
+        std::process::exit(1);
+    }
 }

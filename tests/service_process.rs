@@ -339,7 +339,23 @@ async fn three_servers_on_one_postgres_database_survive_a_kill_9_during_retraini
     let finished = wait_for(c, &job_path, Duration::from_secs(300), |j| j["status"] == "succeeded").await;
     assert!(finished["takeovers"].as_i64().is_some_and(|t| t >= 1), "taken over after the kill: {finished}");
     assert_eq!(finished["attempts"], 1, "the kill is no failed attempt: {finished}");
-    assert_ne!(finished["lease_owner"], json!(owner));
+    // Success clears the lease; the worker that finished the job is named in a survivor's log.
+    assert!(finished["lease_owner"].is_null(), "a succeeded job holds no lease: {finished}");
+    // (The worker logs it just after its commit: wait a moment for the line.)
+    let succeeded = format!("job={}", retraining["id"]);
+    let mut finisher: Vec<String> = Vec::new();
+    let deadline = Instant::now() + Duration::from_secs(10);
+    while finisher.is_empty() && Instant::now() < deadline {
+        finisher.extend(
+            alive
+                .iter()
+                .flat_map(|&k| servers[k].as_ref().map(|s| s.log.try_iter().collect::<Vec<_>>()).unwrap_or_default())
+                .filter(|l| l.contains("job succeeded") && l.split_whitespace().any(|w| w == succeeded)),
+        );
+        tokio::time::sleep(Duration::from_millis(100)).await;
+    }
+    assert_eq!(finisher.len(), 1, "one survivor's worker finished the retraining: {finisher:#?}");
+    assert!(!finisher[0].contains(&owner), "finished by another worker than the killed one ({owner}): {finisher:#?}");
 
     // Every acknowledged reward, once, seen by both survivors alike.
     let seen: Vec<BTreeMap<i64, f64>> = {

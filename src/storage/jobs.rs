@@ -613,11 +613,11 @@ mod tests {
     /// transaction holds a learner's lock, a claim leaves that learner's derivation for later
     /// and takes its practice job, instead of claiming nothing.
     #[tokio::test]
+    #[ignore = "needs PostgreSQL: scripts/test runs it on a throwaway cluster (IMITATE_TEST_POSTGRES)"]
     async fn a_claim_that_finds_the_learner_locked_takes_a_practice_job_instead() {
         let (_dir, db, learner) = db_with_learner().await;
-        if db.backend() != crate::storage::Backend::Postgres {
-            return;
-        }
+        // Run where it means nothing, it says so rather than pass.
+        assert_eq!(db.backend(), crate::storage::Backend::Postgres, "IMITATE_TEST_POSTGRES must name a server");
         let mut tx = db.write().await.expect("tx");
         let derivation = enqueue(&mut tx, learner, JobKind::Derivation, None, &json!({}), 3).await.expect("queued");
         let practice = enqueue(&mut tx, learner, JobKind::Practice, None, &json!({}), 3).await.expect("queued");

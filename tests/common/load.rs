@@ -21,6 +21,8 @@ pub struct LoadReport {
     pub server_errors: usize,
     /// Responses with another unexpected status.
     pub other_errors: Vec<String>,
+    /// Episodes the server handed out (201).
+    pub created: usize,
     /// Rewards the server accepted (first posts), by episode.
     pub accepted: BTreeMap<i64, f64>,
     /// Wall time of the trainers' phase.
@@ -81,6 +83,7 @@ pub async fn run(
     for t in trainers {
         let part = t.await.expect("a trainer finished");
         report.requests += part.requests;
+        report.created += part.created;
         report.server_errors += part.server_errors;
         report.other_errors.extend(part.other_errors);
         report.latencies.extend(part.latencies);
@@ -94,6 +97,50 @@ pub async fn run(
     report.healthz_busy = busy;
     report.healthz_other = other;
     report
+}
+
+/// What reading the learner's stored episodes back finds wrong with what the trainers were
+/// answered: every episode handed out is stored once, and every accepted reward is stored
+/// as it was posted, and no other. One line per discrepancy (at most 20, then a count).
+pub async fn stored_discrepancies(client: &Client, learner: i64, report: &LoadReport) -> Vec<String> {
+    let episodes = super::service::all_episodes(client, learner).await;
+    let mut wrong = Vec::new();
+    let mut ids = std::collections::BTreeSet::new();
+    let mut stored = BTreeMap::new();
+    for e in &episodes {
+        let Some(id) = e["id"].as_i64() else {
+            wrong.push(format!("an episode without an id: {e}"));
+            continue;
+        };
+        if !ids.insert(id) {
+            wrong.push(format!("episode {id} is listed twice"));
+        }
+        if let Some(reward) = e["reward"].as_f64() {
+            stored.insert(id, reward);
+        }
+    }
+    // The learner's own episodes besides the trainers': those `occupy_workers` made are
+    // other learners', so every stored episode is one of the trainers'.
+    if episodes.len() != report.created {
+        wrong.push(format!("{} episodes stored, {} handed out", episodes.len(), report.created));
+    }
+    for (id, reward) in &report.accepted {
+        match stored.get(id) {
+            Some(r) if r.to_bits() == reward.to_bits() => {}
+            other => wrong.push(format!("episode {id}: accepted {reward}, stored {other:?}")),
+        }
+    }
+    for (id, reward) in &stored {
+        if !report.accepted.contains_key(id) {
+            wrong.push(format!("episode {id}: stored reward {reward} that no post was answered for"));
+        }
+    }
+    if wrong.len() > 20 {
+        let more = wrong.len() - 20;
+        wrong.truncate(20);
+        wrong.push(format!("… and {more} more"));
+    }
+    wrong
 }
 
 async fn workers_busy(client: &Client) -> usize {
@@ -126,6 +173,7 @@ async fn trainer(client: &Client, learner: i64, tasks: &[(String, i64)], n: usiz
         if status != 201 {
             continue;
         }
+        report.created += 1;
         let id = episode["id"].as_i64().expect("an episode id");
         let reward = simulate(catalog_id, &episode);
         // Every third episode's reward is posted twice, as a client retrying would.
