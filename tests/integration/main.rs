@@ -19,4 +19,5 @@ mod net_cli;
 mod observability;
 mod openapi;
 mod reference;
+mod schema;
 mod service_learning;
