@@ -22,6 +22,10 @@
 //!   derivation (§4.5) works on that tree.
 //! * At most [`PlannerConfig::node_budget`] nodes are expanded; past that the search ends
 //!   with [`PlanError::NodeBudgetExceeded`], never a hang.
+//! * [`search_until`] also ends, with [`PlanError::GaveUp`], when its [`Stop`] says so (the
+//!   caller cancelled, or a deadline passed), checked every [`STOP_CHECK_INTERVAL`]
+//!   expansions. Until then it does exactly what [`search`] does: the check changes no
+//!   successor, order or tie, only where the search may end.
 //!
 //! # Example: the worked example of §4.1
 //!
@@ -52,6 +56,9 @@
 use std::cmp::Ordering;
 use std::collections::{BinaryHeap, HashMap};
 use std::hash::Hash;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering as AtomicOrdering};
+use std::time::Instant;
 
 use serde::Serialize;
 
@@ -114,6 +121,76 @@ impl Default for PlannerConfig {
     }
 }
 
+/// How often (in expansions) [`search_until`] asks its [`Stop`] whether to go on. One
+/// household expansion computes tens of scenes and distances (tens of µs at least), so
+/// one atomic load and one clock read per 64 of them cost nothing measurable, while a
+/// cancelled search stops within milliseconds.
+pub const STOP_CHECK_INTERVAL: usize = 64;
+
+/// When a search should give up before its budget runs out: when a shared flag is set
+/// (the one who asked for the plan has gone) or a deadline has passed. Not part of
+/// [`PlannerConfig`], which stays `Copy` and describes the search itself; a `Stop` describes
+/// the circumstances of one call. The default never stops.
+#[derive(Debug, Clone, Default)]
+pub struct Stop {
+    cancelled: Option<Arc<AtomicBool>>,
+    deadline: Option<Instant>,
+}
+
+impl Stop {
+    /// A stop that never fires: [`search`] uses it.
+    pub fn never() -> Self {
+        Self::default()
+    }
+
+    /// Stops once `flag` is set (by another thread, any time).
+    pub fn when_set(flag: Arc<AtomicBool>) -> Self {
+        Self { cancelled: Some(flag), deadline: None }
+    }
+
+    /// Also stops at `deadline`.
+    #[must_use]
+    pub fn with_deadline(self, deadline: Instant) -> Self {
+        Self { deadline: Some(deadline), ..self }
+    }
+
+    /// The deadline, if any.
+    pub fn deadline(&self) -> Option<Instant> {
+        self.deadline
+    }
+
+    /// Why to stop now, if at all; cancellation first, as it is the cheaper check and the
+    /// one nobody waits for an answer to.
+    pub fn reason(&self) -> Option<StopReason> {
+        if self.cancelled.as_ref().is_some_and(|flag| flag.load(AtomicOrdering::Relaxed)) {
+            return Some(StopReason::Cancelled);
+        }
+        if self.deadline.is_some_and(|deadline| Instant::now() >= deadline) {
+            return Some(StopReason::TimeLimit);
+        }
+        None
+    }
+}
+
+/// Why a search gave up before its budget ran out.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum StopReason {
+    /// Whoever asked for it no longer wants it.
+    Cancelled,
+    /// Its deadline passed.
+    TimeLimit,
+}
+
+impl std::fmt::Display for StopReason {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            StopReason::Cancelled => "it was cancelled",
+            StopReason::TimeLimit => "its time limit passed",
+        })
+    }
+}
+
 /// Why a search found no policy.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum PlanError {
@@ -122,6 +199,14 @@ pub enum PlanError {
     NodeBudgetExceeded {
         /// The budget.
         budget: usize,
+    },
+    /// The [`Stop`] of [`search_until`] fired before a goal was popped.
+    #[error("the search gave up after {expanded} expansions without reaching the last observed state: {reason}")]
+    GaveUp {
+        /// Why.
+        reason: StopReason,
+        /// How many expansions it made.
+        expanded: usize,
     },
     /// The demonstration is empty.
     #[error("the demonstration has no observed states")]
@@ -237,6 +322,23 @@ where
     D: PairDistance<P::State>,
     H: Heuristic<P::State>,
 {
+    search_until(space, distance, heuristic, config, &Stop::never())
+}
+
+/// [`search`] that also gives up ([`PlanError::GaveUp`]) when `stop` fires, checked before
+/// the first expansion and every [`STOP_CHECK_INTERVAL`] expansions after.
+pub fn search_until<P, D, H>(
+    space: &P,
+    distance: &mut D,
+    heuristic: &H,
+    config: &PlannerConfig,
+    stop: &Stop,
+) -> Result<Search<P::State, P::Action>, PlanError>
+where
+    P: StatePairSpace,
+    D: PairDistance<P::State>,
+    H: Heuristic<P::State>,
+{
     let n = space.n_observed();
     if n == 0 {
         return Err(PlanError::EmptyDemonstration);
@@ -271,6 +373,11 @@ where
         }
         if expanded >= config.node_budget {
             return Err(PlanError::NodeBudgetExceeded { budget: config.node_budget });
+        }
+        if expanded % STOP_CHECK_INTERVAL == 0 {
+            if let Some(reason) = stop.reason() {
+                return Err(PlanError::GaveUp { reason, expanded });
+            }
         }
         expanded += 1;
         nodes[node].expanded = true;
@@ -496,6 +603,98 @@ mod tests {
         }
         let config = PlannerConfig { node_budget: 50 };
         let result = search(&Endless, &mut Unreachable, &ZeroHeuristic, &config);
+        assert_eq!(result.err(), Some(PlanError::NodeBudgetExceeded { budget: 50 }));
+    }
+
+    /// An endless line of states whose goal is never cheap, and a distance that sets a flag
+    /// on its `at`-th call: a stand-in for a client that leaves while its search runs.
+    struct Endless;
+    impl StatePairSpace for Endless {
+        type State = u64;
+        type Action = ();
+        fn start(&self) -> u64 {
+            0
+        }
+        fn n_observed(&self) -> usize {
+            2
+        }
+        fn successors(&self, s: &u64, out: &mut Vec<((), u64, f64)>) {
+            out.push(((), s + 1, 0.0));
+        }
+    }
+    struct CancelsAt {
+        calls: usize,
+        at: usize,
+        flag: Arc<AtomicBool>,
+    }
+    impl PairDistance<u64> for CancelsAt {
+        fn distances(&mut self, j: usize, states: &[&u64]) -> Vec<f64> {
+            self.calls += 1;
+            if self.calls == self.at {
+                self.flag.store(true, AtomicOrdering::Relaxed);
+            }
+            states.iter().map(|_| if j == 1 { 1e9 } else { 0.0 }).collect()
+        }
+    }
+
+    #[test]
+    fn a_search_stops_soon_after_its_flag_is_set() {
+        let flag = Arc::new(AtomicBool::new(false));
+        // Two distance calls per expansion: the flag is set during expansion 500.
+        let mut distances = CancelsAt { calls: 0, at: 1000, flag: Arc::clone(&flag) };
+        let config = PlannerConfig { node_budget: 1_000_000 };
+        let result = search_until(&Endless, &mut distances, &ZeroHeuristic, &config, &Stop::when_set(flag));
+        let Err(PlanError::GaveUp { reason, expanded }) = result else { panic!("gave up, not {result:?}") };
+        assert_eq!(reason, StopReason::Cancelled);
+        assert!((500..500 + STOP_CHECK_INTERVAL).contains(&expanded), "stopped after {expanded} expansions");
+        assert_eq!(distances.calls, 2 * expanded, "no expansion after the stop");
+    }
+
+    #[test]
+    fn a_search_already_cancelled_or_past_its_deadline_expands_nothing() {
+        let flag = Arc::new(AtomicBool::new(true));
+        let mut distances = Figure41Distances { calls: 0 };
+        let result =
+            search_until(&Figure41, &mut distances, &ZeroHeuristic, &PlannerConfig::default(), &Stop::when_set(flag));
+        assert_eq!(result.err(), Some(PlanError::GaveUp { reason: StopReason::Cancelled, expanded: 0 }));
+        let past = Stop::never().with_deadline(Instant::now());
+        let result = search_until(&Figure41, &mut distances, &ZeroHeuristic, &PlannerConfig::default(), &past);
+        assert_eq!(result.err(), Some(PlanError::GaveUp { reason: StopReason::TimeLimit, expanded: 0 }));
+        assert_eq!(distances.calls, 0);
+    }
+
+    #[test]
+    fn a_deadline_ends_a_search_that_would_run_to_its_budget() {
+        let never = Arc::new(AtomicBool::new(false));
+        let mut distances = CancelsAt { calls: 0, at: 0, flag: Arc::clone(&never) };
+        let config = PlannerConfig { node_budget: usize::MAX };
+        let stop = Stop::when_set(never).with_deadline(Instant::now() + std::time::Duration::from_millis(50));
+        let started = Instant::now();
+        let result = search_until(&Endless, &mut distances, &ZeroHeuristic, &config, &stop);
+        assert!(
+            matches!(result, Err(PlanError::GaveUp { reason: StopReason::TimeLimit, expanded }) if expanded > 0),
+            "{result:?}"
+        );
+        assert!(started.elapsed() < std::time::Duration::from_secs(5), "took {:?}", started.elapsed());
+    }
+
+    #[test]
+    fn a_stop_that_does_not_fire_changes_nothing() {
+        let stop = Stop::when_set(Arc::new(AtomicBool::new(false)))
+            .with_deadline(Instant::now() + std::time::Duration::from_secs(3600));
+        let plain = search(&Figure41, &mut Figure41Distances { calls: 0 }, &ZeroHeuristic, &PlannerConfig::default());
+        let until = search_until(
+            &Figure41,
+            &mut Figure41Distances { calls: 0 },
+            &ZeroHeuristic,
+            &PlannerConfig::default(),
+            &stop,
+        );
+        let (plain, until) = (plain.expect("found"), until.expect("found"));
+        assert_eq!((plain.nodes, plain.goal, plain.expanded), (until.nodes, until.goal, until.expanded));
+        // The budget is still the budget, not a stop.
+        let mut distances = CancelsAt { calls: 0, at: 0, flag: Arc::new(AtomicBool::new(false)) };
+        let result = search_until(&Endless, &mut distances, &ZeroHeuristic, &PlannerConfig { node_budget: 50 }, &stop);
         assert_eq!(result.err(), Some(PlanError::NodeBudgetExceeded { budget: 50 }));
     }
 

@@ -5,7 +5,7 @@ use std::collections::HashMap;
 
 use serde::Serialize;
 
-use super::astar::{self, PairDistance, PlanError, PlannerConfig, Search, StatePairSpace, ZeroHeuristic};
+use super::astar::{self, PairDistance, PlanError, PlannerConfig, Search, StatePairSpace, Stop, ZeroHeuristic};
 use crate::distance::DistanceFunction;
 use crate::task::Task;
 use crate::task::best::{BestError, best_reward};
@@ -245,13 +245,34 @@ impl<'a> Imitation<'a> {
         self.plan_with(&mut pairs, config)
     }
 
+    /// [`Imitation::plan`] that gives up when `stop` fires ([`astar::search_until`]).
+    pub fn plan_until<D: DistanceFunction + ?Sized>(
+        &self,
+        distance: &D,
+        config: &PlannerConfig,
+        stop: &Stop,
+    ) -> Result<Plan, ImitationError> {
+        let mut pairs = ObservedDistance::new(self.task, distance);
+        self.plan_with_until(&mut pairs, config, stop)
+    }
+
     /// Plans with any state-pair distance (exploration samples its own).
     pub fn plan_with<P: PairDistance<WorldState>>(
         &self,
         pairs: &mut P,
         config: &PlannerConfig,
     ) -> Result<Plan, ImitationError> {
-        let search = astar::search(&self.space(), pairs, &ZeroHeuristic, config)
+        self.plan_with_until(pairs, config, &Stop::never())
+    }
+
+    /// [`Imitation::plan_with`] that gives up when `stop` fires ([`astar::search_until`]).
+    pub fn plan_with_until<P: PairDistance<WorldState>>(
+        &self,
+        pairs: &mut P,
+        config: &PlannerConfig,
+        stop: &Stop,
+    ) -> Result<Plan, ImitationError> {
+        let search = astar::search_until(&self.space(), pairs, &ZeroHeuristic, config, stop)
             .map_err(|source| ImitationError::Plan { task: self.task.id.clone(), source })?;
         let env = &self.task.environment;
         let path = search.policy();

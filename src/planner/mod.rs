@@ -8,5 +8,7 @@
 pub mod astar;
 pub mod household;
 
-pub use astar::{NodeId, PairDistance, PlanError, PlannerConfig, Search, SearchNode, StatePairSpace, ZeroHeuristic};
+pub use astar::{
+    NodeId, PairDistance, PlanError, PlannerConfig, Search, SearchNode, StatePairSpace, Stop, StopReason, ZeroHeuristic,
+};
 pub use household::{Imitation, ImitationError, Plan, PolicyStep};
