@@ -38,6 +38,22 @@ pub struct ServeArgs {
     /// Seconds shutdown waits for running jobs before handing them back.
     #[arg(long, env = "IMITATE_GRACE_SECS", default_value_t = 20.0)]
     grace_secs: f64,
+    /// Seconds an episode request may plan before its search gives up (422
+    /// `search_gave_up`); below the 60 s request time limit.
+    #[arg(long, env = "IMITATE_PLANNING_SECS", default_value_t = imitate::service::PLANNING_TIME_LIMIT.as_secs_f64())]
+    planning_secs: f64,
+}
+
+/// The planning time limit: at least a tenth of a second (the search checks its clock every
+/// few milliseconds), and below the request time limit, or the client would get a 408
+/// instead of the reason.
+fn planning_time_limit(value: f64) -> Result<Duration, CliError> {
+    let request = imitate::server::REQUEST_TIMEOUT.as_secs_f64();
+    if value.is_finite() && value >= 0.1 && value < request {
+        Ok(Duration::from_secs_f64(value))
+    } else {
+        Err(format!("--planning-secs must be a number of seconds from 0.1 to below {request}, not {value}").into())
+    }
 }
 
 fn seconds(name: &str, value: f64) -> Result<Duration, CliError> {
@@ -142,7 +158,8 @@ fn worker_config(workers: Option<usize>, lease_secs: f64, grace_secs: f64) -> Re
 pub fn run(args: ServeArgs) -> Result<(), CliError> {
     let token = args.token_file.as_deref().map(read_token_file).transpose()?;
     let workers = worker_config(args.workers, args.lease_secs, args.grace_secs)?;
-    let config = ServerConfig { bind: args.bind, db: args.db, token, workers, ..ServerConfig::default() };
+    let limits = Limits { planning_time_limit: planning_time_limit(args.planning_secs)?, ..Limits::default() };
+    let config = ServerConfig { bind: args.bind, db: args.db, token, workers, limits, ..ServerConfig::default() };
     let runtime = tokio::runtime::Builder::new_multi_thread().enable_all().build()?;
     let served = runtime.block_on(async {
         let app = Application::build(config.clone()).await?;

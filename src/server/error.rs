@@ -43,6 +43,11 @@ pub enum ApiError {
     /// Well-formed but refused content.
     #[error("{0}")]
     Unprocessable(String),
+    /// Well-formed content for which the search gave up (node budget, time limit): 422
+    /// like [`ApiError::Unprocessable`], as the same request on the same learner would fail
+    /// again, but with its own code, since nothing in the request is wrong.
+    #[error("{0}")]
+    SearchGaveUp(String),
     /// Anything unexpected: the details go to the log, not to the client.
     #[error("internal error")]
     Internal(String),
@@ -57,7 +62,7 @@ impl ApiError {
             ApiError::MethodNotAllowed => StatusCode::METHOD_NOT_ALLOWED,
             ApiError::MisdirectedRequest(_) => StatusCode::MISDIRECTED_REQUEST,
             ApiError::Conflict(_) => StatusCode::CONFLICT,
-            ApiError::Unprocessable(_) => StatusCode::UNPROCESSABLE_ENTITY,
+            ApiError::Unprocessable(_) | ApiError::SearchGaveUp(_) => StatusCode::UNPROCESSABLE_ENTITY,
             ApiError::Internal(_) => StatusCode::INTERNAL_SERVER_ERROR,
         }
     }
@@ -72,6 +77,7 @@ impl ApiError {
             ApiError::MisdirectedRequest(_) => "misdirected_request",
             ApiError::Conflict(_) => "conflict",
             ApiError::Unprocessable(_) => "invalid",
+            ApiError::SearchGaveUp(_) => "search_gave_up",
             ApiError::Internal(_) => "internal",
         }
     }
@@ -88,6 +94,7 @@ impl From<ServiceError> for ApiError {
             ServiceError::NotFound(m) => ApiError::NotFound(m),
             ServiceError::Invalid(m) | ServiceError::Planning(m) => ApiError::Unprocessable(m),
             ServiceError::Conflict(m) => ApiError::Conflict(m),
+            ServiceError::SearchGaveUp(m) => ApiError::SearchGaveUp(m),
             other @ (ServiceError::Storage(_) | ServiceError::Learning(_) | ServiceError::Background(_)) => {
                 ApiError::Internal(other.to_string())
             }

@@ -168,6 +168,24 @@ async fn metrics(State(state): State<AppState>) -> Result<Response, ApiError> {
         "Workers running a job now.",
         &[(String::new(), state.busy_workers() as f64)],
     );
+    let searches = state.service().search_stats();
+    metric(
+        "imitate_episode_searches_running",
+        "gauge",
+        "Episode searches (requests and practice jobs) running in this process now.",
+        &[(String::new(), searches.running as f64)],
+    );
+    let gave_up: Vec<(String, f64)> =
+        [("cancelled", searches.cancelled), ("time_limit", searches.time_limit), ("node_budget", searches.node_budget)]
+            .iter()
+            .map(|(reason, n)| (format!("{{reason=\"{reason}\"}}"), *n as f64))
+            .collect();
+    metric(
+        "imitate_episode_searches_given_up_total",
+        "counter",
+        "Episode searches of this process that gave up: their client disconnected (cancelled), the planning time limit passed, or the node budget ran out.",
+        &gave_up,
+    );
     let requests: Vec<(String, f64)> =
         state.request_counts().into_iter().map(|(class, n)| (format!("{{status=\"{class}\"}}"), n as f64)).collect();
     metric("imitate_http_requests_total", "counter", "HTTP requests answered, by status class.", &requests);

@@ -1,6 +1,10 @@
 //! Episodes: planning a policy for a task (greedy or exploratory) and accepting the reward a
 //! trainer posts for it, which may set off a derivation job.
 
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Instant;
+
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
@@ -10,7 +14,7 @@ use super::{Service, ServiceError, views};
 use crate::learning::derivation::policy_path;
 use crate::learning::exploration::SampledDistance;
 use crate::planner::household::ObservedDistance;
-use crate::planner::{Imitation, Plan};
+use crate::planner::{Imitation, ImitationError, Plan, Stop};
 use crate::storage::episodes::{self, EpisodeMode, NewEpisode};
 use crate::storage::jobs::{self, JobKind, JobRow};
 use crate::storage::learners::LearnerRow;
@@ -70,7 +74,42 @@ fn search_seed(learner_seed: u64, n: i64) -> u64 {
     z.wrapping_add(1) & ((1 << 53) - 1)
 }
 
+/// Sets its flag when dropped: held by [`Service::create_episode`]'s future, which hyper
+/// drops when the client disconnects (and the server's time limit when it expires), so the
+/// searches it started on blocking threads, which nothing else can interrupt, see the flag
+/// and give up instead of running on for a response nobody reads.
+struct CancelOnDrop(Arc<AtomicBool>);
+
+impl Drop for CancelOnDrop {
+    fn drop(&mut self) {
+        // Also set after a normal return, when every search is over: harmless.
+        self.0.store(true, Ordering::Relaxed);
+    }
+}
+
 impl Service {
+    /// Runs an episode's search on a blocking thread, counted for `/metrics` while it runs
+    /// and by how it gave up, if it did.
+    async fn plan_blocking(
+        &self,
+        search: impl FnOnce() -> Result<Plan, ImitationError> + Send + 'static,
+    ) -> Result<Plan, ServiceError> {
+        let service = self.clone();
+        let plan = tokio::task::spawn_blocking(move || {
+            let _running = service.searches().start();
+            let result = search();
+            // Counted before `_running` drops, so whoever sees no search running also sees
+            // how the last one ended.
+            if let Err(error) = &result {
+                service.searches().record(error);
+                tracing::info!(%error, "an episode's search gave up or failed");
+            }
+            result
+        })
+        .await??;
+        Ok(plan)
+    }
+
     /// The best reward of a task for a learner (unknown for a task too large to search
     /// exhaustively), checking once that it can finish the task.
     async fn checked_best(&self, learner: &LearnerRow, task: &TaskRow) -> Result<Option<f64>, ServiceError> {
@@ -90,6 +129,15 @@ impl Service {
         request: CreateEpisode,
         practice_job: Option<i64>,
     ) -> Result<(views::Episode, TaskRow), ServiceError> {
+        // Every search below gives up once this future is dropped; a request's also at its
+        // time limit, counted from here (a practice job's outcome must not depend on how
+        // busy the machine is, so it has none: its node budget bounds it, as before).
+        let cancelled = Arc::new(AtomicBool::new(false));
+        let _cancel_on_drop = CancelOnDrop(Arc::clone(&cancelled));
+        let stop = match practice_job {
+            None => Stop::when_set(cancelled).with_deadline(Instant::now() + self.limits().planning_time_limit),
+            Some(_) => Stop::when_set(cancelled),
+        };
         let learner = self.learner(learner_id).await?;
         let task = match self.task(request.task_id).await {
             Err(ServiceError::NotFound(m)) => return Err(ServiceError::Invalid(m)),
@@ -101,9 +149,9 @@ impl Service {
         let (agent, planner, t) = (learner.agent.clone(), learner.config.planner(), task.learning_task());
         let greedy: Plan = {
             let network = network.clone();
-            let (agent, t) = (agent.clone(), t.clone());
-            tokio::task::spawn_blocking(move || Imitation::checked(&t, &agent, best).plan(&*network, &planner))
-                .await??
+            let (agent, t, stop) = (agent.clone(), t.clone(), stop.clone());
+            self.plan_blocking(move || Imitation::checked(&t, &agent, best).plan_until(&*network, &planner, &stop))
+                .await?
         };
         let mode = match request.mode {
             RequestedMode::Exploit => EpisodeMode::Exploit,
@@ -128,14 +176,15 @@ impl Service {
                 let exploration = learner.config.exploration(n as u64);
                 let sigma = exploration.sigma;
                 let seed = search_seed(learner.seed, n);
-                let plan = tokio::task::spawn_blocking(move || {
-                    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-                    let (search_sigma, weights) = exploration.draw(t.demonstration.len(), &mut rng);
-                    let mut mean = ObservedDistance::new(&t, &*network);
-                    let mut sampled = SampledDistance::new(&mut mean, search_sigma, &mut rng).with_weights(weights);
-                    Imitation::checked(&t, &agent, best).plan_with(&mut sampled, &planner)
-                })
-                .await??;
+                let plan = self
+                    .plan_blocking(move || {
+                        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+                        let (search_sigma, weights) = exploration.draw(t.demonstration.len(), &mut rng);
+                        let mut mean = ObservedDistance::new(&t, &*network);
+                        let mut sampled = SampledDistance::new(&mut mean, search_sigma, &mut rng).with_weights(weights);
+                        Imitation::checked(&t, &agent, best).plan_with_until(&mut sampled, &planner, &stop)
+                    })
+                    .await?;
                 (plan, sigma, seed)
             }
         };

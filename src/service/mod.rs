@@ -19,6 +19,8 @@ pub mod views;
 pub mod worker;
 
 use std::sync::Arc;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::time::Duration;
 
 use serde::Deserialize;
 
@@ -26,7 +28,7 @@ use cache::BoundedCache;
 
 use crate::learning::{LearningConfig, LearningError};
 use crate::network::DistanceNetwork;
-use crate::planner::ImitationError;
+use crate::planner::{ImitationError, PlanError, StopReason};
 use crate::storage::{Database, StorageError, learners, networks, tasks};
 use crate::task::catalog::Catalog;
 use crate::task::{Task, TaskSpec};
@@ -44,9 +46,14 @@ pub enum ServiceError {
     /// The request contradicts what is stored (a second, different reward).
     #[error("{0}")]
     Conflict(String),
-    /// The learner cannot imitate the task, or planning ran out of budget.
+    /// The learner cannot imitate the task.
     #[error("{0}")]
     Planning(String),
+    /// The search gave up: its node budget ran out, or its time limit passed, or it was
+    /// cancelled. Not the request's fault, and not a failure of the server either: the
+    /// task is too hard for the learner's current network within these limits.
+    #[error("{0}")]
+    SearchGaveUp(String),
     /// Storage failed.
     #[error(transparent)]
     Storage(#[from] StorageError),
@@ -76,7 +83,12 @@ impl From<sqlx::Error> for ServiceError {
 
 impl From<ImitationError> for ServiceError {
     fn from(error: ImitationError) -> Self {
-        ServiceError::Planning(error.to_string())
+        match &error {
+            ImitationError::Plan {
+                source: PlanError::NodeBudgetExceeded { .. } | PlanError::GaveUp { .. }, ..
+            } => ServiceError::SearchGaveUp(error.to_string()),
+            _ => ServiceError::Planning(error.to_string()),
+        }
     }
 }
 
@@ -107,6 +119,13 @@ pub struct Limits {
     pub max_input_width: usize,
     /// The most weights a learner's network may have: each version is stored whole.
     pub max_network_weights: u64,
+    /// The longest an episode request may plan, from the moment it reaches the service
+    /// (the capability check and both searches, greedy and exploratory, together); then
+    /// the search gives up. Below the server's request time limit
+    /// ([`crate::server::REQUEST_TIMEOUT`]), so that the client hears why rather than a 408,
+    /// and no search outlives its request. Practice jobs are not bound by it: their
+    /// outcome must not depend on how busy the machine is.
+    pub planning_time_limit: Duration,
 }
 
 impl Default for Limits {
@@ -121,7 +140,71 @@ impl Default for Limits {
             max_practice_episodes: 10_000,
             max_input_width: 4_096,
             max_network_weights: 1_000_000,
+            planning_time_limit: PLANNING_TIME_LIMIT,
         }
+    }
+}
+
+/// The default [`Limits::planning_time_limit`]: half the request time limit, leaving the
+/// other half for reading the request, storage and a server under load; the report's tasks
+/// plan in well under a second.
+pub const PLANNING_TIME_LIMIT: Duration = Duration::from_secs(30);
+
+/// What episode searches have done in this process, for `/metrics`.
+#[derive(Debug, Default)]
+pub(crate) struct SearchCounters {
+    running: AtomicU64,
+    /// Gave up by reason: cancelled, time limit, node budget.
+    gave_up: [AtomicU64; 3],
+}
+
+/// A snapshot of [`SearchCounters`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct SearchStats {
+    /// Episode searches running now.
+    pub running: u64,
+    /// Searches stopped because their request went away (the client disconnected).
+    pub cancelled: u64,
+    /// Searches stopped by [`Limits::planning_time_limit`].
+    pub time_limit: u64,
+    /// Searches that expanded their whole node budget.
+    pub node_budget: u64,
+}
+
+/// Counts an episode search as running while it lives.
+pub(crate) struct RunningSearch<'a>(&'a SearchCounters);
+
+impl SearchCounters {
+    pub(crate) fn start(&self) -> RunningSearch<'_> {
+        self.running.fetch_add(1, Ordering::Relaxed);
+        RunningSearch(self)
+    }
+
+    /// Counts how a search that gave up ended.
+    pub(crate) fn record(&self, error: &ImitationError) {
+        let slot = match error {
+            ImitationError::Plan { source: PlanError::GaveUp { reason: StopReason::Cancelled, .. }, .. } => 0,
+            ImitationError::Plan { source: PlanError::GaveUp { reason: StopReason::TimeLimit, .. }, .. } => 1,
+            ImitationError::Plan { source: PlanError::NodeBudgetExceeded { .. }, .. } => 2,
+            ImitationError::Plan { .. } | ImitationError::Incapable { .. } => return,
+        };
+        self.gave_up[slot].fetch_add(1, Ordering::Relaxed);
+    }
+
+    fn stats(&self) -> SearchStats {
+        let gave_up = |i: usize| self.gave_up[i].load(Ordering::Relaxed);
+        SearchStats {
+            running: self.running.load(Ordering::Relaxed),
+            cancelled: gave_up(0),
+            time_limit: gave_up(1),
+            node_budget: gave_up(2),
+        }
+    }
+}
+
+impl Drop for RunningSearch<'_> {
+    fn drop(&mut self) {
+        self.0.running.fetch_sub(1, Ordering::Relaxed);
     }
 }
 
@@ -180,6 +263,8 @@ struct Inner {
     tasks: BoundedCache<i64, Arc<tasks::TaskRow>>,
     /// Wakes idle workers when a job is queued.
     job_queued: tokio::sync::Notify,
+    /// Episode searches running and given up.
+    searches: SearchCounters,
 }
 
 impl Service {
@@ -194,6 +279,7 @@ impl Service {
                 best_rewards: BoundedCache::new(BEST_REWARD_CACHE),
                 tasks: BoundedCache::new(TASK_CACHE),
                 job_queued: tokio::sync::Notify::new(),
+                searches: SearchCounters::default(),
             }),
         }
     }
@@ -211,6 +297,15 @@ impl Service {
     /// The limits.
     pub fn limits(&self) -> &Limits {
         &self.inner.limits
+    }
+
+    /// Episode searches of this process: running now, and how many gave up, by reason.
+    pub fn search_stats(&self) -> SearchStats {
+        self.inner.searches.stats()
+    }
+
+    pub(crate) fn searches(&self) -> &SearchCounters {
+        &self.inner.searches
     }
 
     /// Tells idle workers that a job is waiting.

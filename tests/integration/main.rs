@@ -17,5 +17,6 @@ mod learner;
 mod migrations;
 mod net_cli;
 mod openapi;
+mod planning;
 mod reference;
 mod service_learning;

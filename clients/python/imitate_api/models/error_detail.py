@@ -16,7 +16,8 @@ class ErrorDetail:
             names a key twice), `invalid_json` (JSON of the wrong shape: a missing, unknown or mistyped field), `bad_path`,
             `bad_query`, `unsupported_media_type`, `too_large`, `unauthorized`, `not_found`, `no_route`,
             `method_not_allowed`, `misdirected_request` (a server without a token asked under a non-loopback `Host`),
-            `conflict`, `invalid` (well-formed but refused content), `internal`.
+            `conflict`, `invalid` (well-formed but refused content), `search_gave_up` (planning an episode, the search ran
+            out of node budget or time: nothing in the request is wrong), `internal`.
         message (str): What went wrong, for people.
     """
 

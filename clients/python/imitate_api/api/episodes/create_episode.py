@@ -103,8 +103,12 @@ def sync_detailed(
 ) -> Response[Episode | Error]:
     """Plan an episode
 
-     404 when the learner does not exist; 422 when the task does not exist, has more objects than the
-    learner distinguishes, or the learner cannot finish it.
+     404 when the learner does not exist; 422 `invalid` when the task does not exist, has more objects
+    than the learner distinguishes, or the learner cannot finish it; 422 `search_gave_up` when the
+    search for the policy gave up: it expanded the learner's `node_budget`, or the server's planning
+    time limit passed (30 s by default, `serve --planning-secs`). Nothing is stored then; the same
+    request may succeed with a larger budget, a better-trained network or, for a time limit, on a less
+    busy server. A client that disconnects while its episode is planned stops the search.
 
     Args:
         id (int):
@@ -138,8 +142,12 @@ def sync(
 ) -> Episode | Error | None:
     """Plan an episode
 
-     404 when the learner does not exist; 422 when the task does not exist, has more objects than the
-    learner distinguishes, or the learner cannot finish it.
+     404 when the learner does not exist; 422 `invalid` when the task does not exist, has more objects
+    than the learner distinguishes, or the learner cannot finish it; 422 `search_gave_up` when the
+    search for the policy gave up: it expanded the learner's `node_budget`, or the server's planning
+    time limit passed (30 s by default, `serve --planning-secs`). Nothing is stored then; the same
+    request may succeed with a larger budget, a better-trained network or, for a time limit, on a less
+    busy server. A client that disconnects while its episode is planned stops the search.
 
     Args:
         id (int):
@@ -168,8 +176,12 @@ async def asyncio_detailed(
 ) -> Response[Episode | Error]:
     """Plan an episode
 
-     404 when the learner does not exist; 422 when the task does not exist, has more objects than the
-    learner distinguishes, or the learner cannot finish it.
+     404 when the learner does not exist; 422 `invalid` when the task does not exist, has more objects
+    than the learner distinguishes, or the learner cannot finish it; 422 `search_gave_up` when the
+    search for the policy gave up: it expanded the learner's `node_budget`, or the server's planning
+    time limit passed (30 s by default, `serve --planning-secs`). Nothing is stored then; the same
+    request may succeed with a larger budget, a better-trained network or, for a time limit, on a less
+    busy server. A client that disconnects while its episode is planned stops the search.
 
     Args:
         id (int):
@@ -201,8 +213,12 @@ async def asyncio(
 ) -> Episode | Error | None:
     """Plan an episode
 
-     404 when the learner does not exist; 422 when the task does not exist, has more objects than the
-    learner distinguishes, or the learner cannot finish it.
+     404 when the learner does not exist; 422 `invalid` when the task does not exist, has more objects
+    than the learner distinguishes, or the learner cannot finish it; 422 `search_gave_up` when the
+    search for the policy gave up: it expanded the learner's `node_budget`, or the server's planning
+    time limit passed (30 s by default, `serve --planning-secs`). Nothing is stored then; the same
+    request may succeed with a larger budget, a better-trained network or, for a time limit, on a less
+    busy server. A client that disconnects while its episode is planned stops the search.
 
     Args:
         id (int):
