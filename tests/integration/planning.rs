@@ -44,8 +44,9 @@ async fn hard_episode(client: &Client) -> (i64, i64) {
     (learner, task["id"].as_i64().expect("a task id"))
 }
 
-/// A sample of `/metrics`, by its name and labels as written (`name{label="value"}`).
-async fn metric(client: &Client, series: &str) -> f64 {
+/// A sample of `/metrics`, by its name and labels as written (`name{label="value"}`): a
+/// count, which the exposition writes as a whole number.
+async fn metric(client: &Client, series: &str) -> u64 {
     let response = client.http().get(format!("{}/metrics", client.base)).send().await.expect("answered");
     let text = response.text().await.expect("text");
     text.lines()
@@ -74,9 +75,9 @@ async fn a_search_past_the_planning_time_limit_gives_up_with_its_own_code_and_st
     // The capability check (bounded by its own state count) plus half a second of search,
     // against tens of seconds to the node budget.
     assert!(took < Duration::from_secs(15), "the request took {took:?}");
-    assert_eq!(metric(c, TIME_LIMIT).await, 1.0);
-    assert_eq!(metric(c, NODE_BUDGET).await, 0.0);
-    assert_eq!(metric(c, RUNNING).await, 0.0);
+    assert_eq!(metric(c, TIME_LIMIT).await, 1);
+    assert_eq!(metric(c, NODE_BUDGET).await, 0);
+    assert_eq!(metric(c, RUNNING).await, 0);
     let episodes = c.get_ok(&format!("/v1/learners/{learner}/episodes")).await;
     assert_eq!(episodes.as_array().map(Vec::len), Some(0), "{episodes}");
 }
@@ -92,7 +93,7 @@ async fn a_spent_node_budget_is_search_gave_up_and_malformed_input_stays_invalid
     let (status, body) = c.post(&path, &json!({ "task_id": task })).await;
     assert_eq!((status, body["error"]["code"].as_str()), (422, Some("search_gave_up")), "{body}");
     assert!(body["error"]["message"].as_str().unwrap_or_default().contains("budget of 3 nodes"), "{body}");
-    assert_eq!(metric(c, NODE_BUDGET).await, 1.0);
+    assert_eq!(metric(c, NODE_BUDGET).await, 1);
     // Input the server refuses keeps `invalid`: a task that does not exist.
     let (status, body) = c.post(&path, &json!({ "task_id": task + 1000 })).await;
     assert_eq!((status, body["error"]["code"].as_str()), (422, Some("invalid")), "{body}");
@@ -114,7 +115,7 @@ async fn a_client_that_disconnects_stops_its_search() {
     };
     // Past the capability check, the search is running.
     let deadline = Instant::now() + Duration::from_secs(60);
-    while metric(&c, RUNNING).await < 1.0 {
+    while metric(&c, RUNNING).await < 1 {
         assert!(!request.is_finished(), "the request ended before its search ran: {:?}", request.await);
         assert!(Instant::now() < deadline, "the search never started");
         tokio::time::sleep(Duration::from_millis(50)).await;
@@ -122,12 +123,12 @@ async fn a_client_that_disconnects_stops_its_search() {
     // Into the exploratory search, which runs for seconds more (the greedy one before it
     // ends within a second): still running, and still unanswered.
     tokio::time::sleep(Duration::from_millis(1500)).await;
-    assert_eq!(metric(&c, RUNNING).await, 1.0);
+    assert_eq!(metric(&c, RUNNING).await, 1);
     assert!(!request.is_finished(), "the request ended too soon: {:?}", request.await);
     // The client gives up: its connection closes with the aborted task.
     request.abort();
     let left = Instant::now();
-    while metric(&c, RUNNING).await > 0.0 {
+    while metric(&c, RUNNING).await > 0 {
         assert!(
             left.elapsed() < Duration::from_secs(5),
             "the search still runs {:?} after its client left",
@@ -136,8 +137,8 @@ async fn a_client_that_disconnects_stops_its_search() {
         tokio::time::sleep(Duration::from_millis(20)).await;
     }
     eprintln!("the search stopped {:?} after its client disconnected", left.elapsed());
-    assert_eq!(metric(&c, CANCELLED).await, 1.0);
-    assert_eq!(metric(&c, TIME_LIMIT).await, 0.0);
+    assert_eq!(metric(&c, CANCELLED).await, 1);
+    assert_eq!(metric(&c, TIME_LIMIT).await, 0);
     let episodes = c.get_ok(&format!("/v1/learners/{learner}/episodes")).await;
     assert_eq!(episodes.as_array().map(Vec::len), Some(0), "nothing stored: {episodes}");
 }
