@@ -49,6 +49,22 @@ pub struct ServeArgs {
     /// Seconds a request may take, reading its body included (then 408).
     #[arg(long, env = "IMITATE_REQUEST_TIMEOUT_SECS", default_value_t = 60.0)]
     request_timeout_secs: f64,
+    /// Seconds an episode request may plan before its search gives up (422
+    /// `search_gave_up`); below the request time limit.
+    #[arg(long, env = "IMITATE_PLANNING_SECS", default_value_t = imitate::service::PLANNING_TIME_LIMIT.as_secs_f64())]
+    planning_secs: f64,
+}
+
+/// The planning time limit: at least a tenth of a second (the search checks its clock every
+/// few milliseconds), and below the request time limit, or the client would get a 408
+/// instead of the reason.
+fn planning_time_limit(value: f64, request: Duration) -> Result<Duration, CliError> {
+    let request = request.as_secs_f64();
+    if value.is_finite() && value >= 0.1 && value < request {
+        Ok(Duration::from_secs_f64(value))
+    } else {
+        Err(format!("--planning-secs must be a number of seconds from 0.1 to below the request time limit of {request} s, not {value}").into())
+    }
 }
 
 /// The database connection pool, for `serve` and `work`.
@@ -169,6 +185,9 @@ fn worker_config(workers: Option<usize>, lease_secs: f64, grace_secs: f64) -> Re
 pub fn run(args: ServeArgs) -> Result<(), CliError> {
     let token = args.token_file.as_deref().map(read_token_file).transpose()?;
     let workers = worker_config(args.workers, args.lease_secs, args.grace_secs)?;
+    let request_timeout = seconds("request-timeout-secs", args.request_timeout_secs)?;
+    let limits =
+        Limits { planning_time_limit: planning_time_limit(args.planning_secs, request_timeout)?, ..Limits::default() };
     let config = ServerConfig {
         bind: args.bind,
         db: args.db,
@@ -177,7 +196,8 @@ pub fn run(args: ServeArgs) -> Result<(), CliError> {
         pool: args.pool.config(),
         header_read_timeout: seconds("header-read-timeout-secs", args.header_read_timeout_secs)?,
         idle_timeout: seconds("idle-timeout-secs", args.idle_timeout_secs)?,
-        request_timeout: seconds("request-timeout-secs", args.request_timeout_secs)?,
+        request_timeout,
+        limits,
         ..ServerConfig::default()
     };
     let runtime = tokio::runtime::Builder::new_multi_thread().enable_all().build()?;

@@ -46,6 +46,11 @@ pub enum ApiError {
     /// Well-formed but refused content.
     #[error("{0}")]
     Unprocessable(String),
+    /// Well-formed content for which the search gave up (node budget, time limit): 422
+    /// like [`ApiError::Unprocessable`], as the same request on the same learner would fail
+    /// again, but with its own code, since nothing in the request is wrong.
+    #[error("{0}")]
+    SearchGaveUp(String),
     /// Anything unexpected: the details go to the log, not to the client.
     #[error("internal error")]
     Internal(String),
@@ -61,7 +66,7 @@ impl ApiError {
             ApiError::UnsupportedEncoding(_) => StatusCode::UNSUPPORTED_MEDIA_TYPE,
             ApiError::MisdirectedRequest(_) => StatusCode::MISDIRECTED_REQUEST,
             ApiError::Conflict(_) => StatusCode::CONFLICT,
-            ApiError::Unprocessable(_) => StatusCode::UNPROCESSABLE_ENTITY,
+            ApiError::Unprocessable(_) | ApiError::SearchGaveUp(_) => StatusCode::UNPROCESSABLE_ENTITY,
             ApiError::Internal(_) => StatusCode::INTERNAL_SERVER_ERROR,
         }
     }
@@ -77,6 +82,7 @@ impl ApiError {
             ApiError::MisdirectedRequest(_) => "misdirected_request",
             ApiError::Conflict(_) => "conflict",
             ApiError::Unprocessable(_) => "invalid",
+            ApiError::SearchGaveUp(_) => "search_gave_up",
             ApiError::Internal(_) => "internal",
         }
     }
@@ -93,6 +99,7 @@ impl From<ServiceError> for ApiError {
             ServiceError::NotFound(m) => ApiError::NotFound(m),
             ServiceError::Invalid(m) | ServiceError::Planning(m) => ApiError::Unprocessable(m),
             ServiceError::Conflict(m) => ApiError::Conflict(m),
+            ServiceError::SearchGaveUp(m) => ApiError::SearchGaveUp(m),
             other @ (ServiceError::Storage(_) | ServiceError::Learning(_) | ServiceError::Background(_)) => {
                 ApiError::Internal(other.to_string())
             }

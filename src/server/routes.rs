@@ -187,6 +187,26 @@ async fn metrics(State(state): State<AppState>) -> Result<Response, ApiError> {
         "Workers of this process running a job now.",
         &[(process.clone(), state.busy_workers() as f64)],
     );
+    let searches = state.service().search_stats();
+    metric(
+        "imitate_episode_searches_running",
+        "gauge",
+        "Episode searches (requests and practice jobs) running in this process now.",
+        &[(process.clone(), searches.running as f64)],
+    );
+    let gave_up: Vec<(String, f64)> =
+        [("cancelled", searches.cancelled), ("time_limit", searches.time_limit), ("node_budget", searches.node_budget)]
+            .iter()
+            .map(|(reason, n)| {
+                (format!("{{process=\"{}\",reason=\"{reason}\"}}", super::telemetry::process_name()), *n as f64)
+            })
+            .collect();
+    metric(
+        "imitate_episode_searches_given_up_total",
+        "counter",
+        "Episode searches of this process that gave up: their client disconnected (cancelled), the planning time limit passed, or the node budget ran out.",
+        &gave_up,
+    );
     metric(
         "imitate_metrics_scrape_seconds",
         "gauge",

@@ -18,6 +18,7 @@ mod migrations;
 mod net_cli;
 mod observability;
 mod openapi;
+mod planning;
 mod reference;
 mod schema;
 mod service_learning;
