@@ -44,13 +44,21 @@ async fn hard_episode(client: &Client) -> (i64, i64) {
     (learner, task["id"].as_i64().expect("a task id"))
 }
 
-/// A sample of `/metrics`, by its name and labels as written (`name{label="value"}`): a
-/// count, which the exposition writes as a whole number.
+/// A sample of `/metrics`, by its name and labels as written (`name{label="value"}`) less
+/// the `process` label every series of this process carries: a count, which the exposition
+/// writes as a whole number.
 async fn metric(client: &Client, series: &str) -> u64 {
     let response = client.http().get(format!("{}/metrics", client.base)).send().await.expect("answered");
     let text = response.text().await.expect("text");
+    let without_process = |line: &str| -> String {
+        let Some(start) = line.find("process=\"") else { return line.to_owned() };
+        let end = line[start + 9..].find('"').map_or(line.len(), |i| start + 9 + i + 1);
+        let rest = line[end..].strip_prefix(',').unwrap_or(&line[end..]);
+        format!("{}{rest}", &line[..start]).replace("{}", "")
+    };
     text.lines()
-        .find_map(|line| line.strip_prefix(series).and_then(|rest| rest.strip_prefix(' ')))
+        .map(without_process)
+        .find_map(|line| line.strip_prefix(series).and_then(|rest| rest.strip_prefix(' ')).map(str::to_owned))
         .and_then(|value| value.parse().ok())
         .unwrap_or_else(|| panic!("no sample {series} in {text}"))
 }
