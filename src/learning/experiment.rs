@@ -403,19 +403,30 @@ fn group_scores(
     distance: &dyn DistanceFunction,
     agent: &AgentSpec,
     config: &LearningConfig,
-) -> Result<(GroupScores, BTreeMap<String, f64>), ExperimentError> {
+) -> Result<Scored, ExperimentError> {
     let mut scores = GroupScores::new();
     let mut instances = BTreeMap::new();
+    let mut ambiguous = Vec::new();
     for (group, tasks) in groups {
         let refs: Vec<&Task> = tasks.iter().collect();
         let summary = evaluate_tasks(&refs, agent, distance, &config.planner())?;
         scores.insert(group.name().to_owned(), summary.normalized_mean);
         // Ambiguous instances are a coin flip for every distance: reported apart, never
         // counted as learned or failed.
-        instances.extend(summary.instances.into_iter().filter(|i| !i.ambiguous).map(|i| (i.id, i.normalized)));
+        for instance in summary.instances {
+            if instance.ambiguous {
+                ambiguous.push(instance.id);
+            } else {
+                instances.insert(instance.id, instance.normalized);
+            }
+        }
     }
-    Ok((scores, instances))
+    Ok((scores, instances, ambiguous))
 }
+
+/// One distance's group means, its unambiguous instances' reward/best, and the ambiguous
+/// instances' ids.
+type Scored = (GroupScores, BTreeMap<String, f64>, Vec<String>);
 
 /// Salt that gives a run's naming of training scenarios a stream of its own.
 const TRAINING_NAMES: u64 = 0x6e61_6d65_7472_6169;
@@ -439,9 +450,12 @@ pub fn run_once(
     let groups = evaluation_groups(catalog, &tasks.new_group, config.names, seed)?;
     let mut scores = BTreeMap::new();
     let mut instances = BTreeMap::new();
-    let mut record = |name: &str, (groups, each): (GroupScores, BTreeMap<String, f64>)| {
+    let mut ambiguous = Vec::new();
+    let mut record = |name: &str, (groups, each, left_out): Scored| {
         scores.insert(name.to_owned(), groups);
         instances.insert(name.to_owned(), each);
+        // Ambiguity is the instance's, whatever the distance: every evaluation finds the same.
+        ambiguous = left_out;
     };
     record("random", group_scores(&groups, &RandomDistance::new(seed), &agent, &config.learning)?);
     record("hand-coded", group_scores(&groups, &HandCodedDistance::new(), &agent, &config.learning)?);
@@ -470,13 +484,6 @@ pub fn run_once(
     let phase2 = run_phase(&mut learner, &training, &config.phase2, &mut rng, |_, l| recorder.observe(l, 2))?;
     let curve = recorder.finish(&learner)?;
     record("2nd", group_scores(&groups, learner.network(), &agent, &config.learning)?);
-    let ambiguous = groups
-        .iter()
-        .flat_map(|(_, tasks)| tasks)
-        .filter(|t| crate::evaluate::ambiguous(t, &agent))
-        .map(|t| t.id.clone())
-        .collect();
-
     Ok(RunResult {
         case: case.id,
         run,
