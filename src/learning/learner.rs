@@ -42,7 +42,7 @@ use crate::network::{
 use crate::planner::household::ObservedDistance;
 use crate::planner::{Imitation, ImitationError, PairDistance, Plan};
 use crate::task::{ExecuteError, Task};
-use crate::world::{Action, AgentSpec, Observation, Scene, WorldState};
+use crate::world::{Action, AgentSpec, Observation, WorldState};
 
 /// Why learning stopped with an error.
 #[derive(Debug, thiserror::Error)]
@@ -114,7 +114,8 @@ pub struct KnownReward {
     pub reward: f64,
 }
 
-/// An improvement that failed verification at a network version: not tried again there.
+/// An improvement that failed verification at a network version: not tried again there,
+/// and after repeated failures not for a number of versions that doubles each time.
 #[derive(Debug, Clone, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub struct FailedAttempt {
     /// The task id.
@@ -185,8 +186,13 @@ impl ImprovementRun {
 pub enum Begun {
     /// The policy earns no more than the task's best: nothing to learn.
     NotBetter,
-    /// Learning this policy already failed at this network version.
+    /// Learning this policy already failed at this network version, or failed repeatedly
+    /// and is not tried again yet.
     KnownFailure,
+    /// The policy passes through the state pairs of the network's own policy, seen alike
+    /// (the same scenes matched to the same observed states: the futon instead of the sofa
+    /// that looks and started alike), so no distance can make A* prefer it: nothing to learn.
+    Indistinguishable,
     /// The policy is now the task's best, to be learned.
     Started(Box<Improvement>),
 }
@@ -284,8 +290,11 @@ pub struct StepOutcome {
     /// Whether a better policy was found and learning it was tried.
     pub improved: bool,
     /// Whether the better policy found is one whose learning already failed on this network
-    /// version: found, but not tried again.
+    /// version (or failed repeatedly, not long ago): found, but not tried again.
     pub known_failure: bool,
+    /// Whether the better policy found passes through state pairs seen alike with the
+    /// network's own policy ([`Begun::Indistinguishable`]): found, but nothing to learn.
+    pub indistinguishable: bool,
     /// Whether, having found one, the retrained network yields it (and every earlier one).
     pub verified: bool,
     /// σ used for exploration.
@@ -399,6 +408,26 @@ impl TargetSet {
     }
 }
 
+/// The network's distances of `task`'s pairs computed so far at network `version` (none if
+/// they were computed at another): greedy, margin-checked, sampled and derivation searches of
+/// one version all ask for largely the same pairs.
+fn take_cache(means: &mut HashMap<String, (u64, PairCache)>, task: &Task, version: u64) -> PairCache {
+    match means.remove(&task.id) {
+        Some((cached, cache)) if cached == version => cache,
+        _ => HashMap::new(),
+    }
+}
+
+/// Whether two policies pass through state pairs that every distance sees alike: the same
+/// scenes of the task's imitator, matched to the same observed states, in the same order.
+fn seen_alike(task: &Task, a: &[PathPair], b: &[PathPair]) -> bool {
+    a.len() == b.len()
+        && a.iter().zip(b).all(|(x, y)| {
+            x.observed_idx == y.observed_idx
+                && (x.state == y.state || task.internal_scene(&x.state) == task.internal_scene(&y.state))
+        })
+}
+
 /// The task as an imitation, checked once per task (the check is an exhaustive search).
 fn checked_imitation<'a>(
     best_rewards: &mut HashMap<String, Option<f64>>,
@@ -428,13 +457,19 @@ pub struct Learner {
     /// learned policy checked and what stood against it.
     rivals: HashMap<String, (u64, Vec<Action>, Option<Plan>)>,
     /// Per task, the network's distances of the pairs seen so far, valid for one version:
-    /// exploration asks for the same pairs step after step while the network is unchanged.
+    /// exploration asks for the same pairs step after step while the network is unchanged,
+    /// and the greedy, margin and derivation searches for most of them again.
     means: HashMap<String, (u64, PairCache)>,
+    /// The task whose policy the last check of [`Learner::yields_every_policy`] found lost:
+    /// checked first next time, since a retraining chunk rarely wins it back, which saves
+    /// the searches of every task before it.
+    last_lost: Option<String>,
     /// The best reward of each task practised so far: the capability check of
     /// [`Imitation::new`] is an exhaustive search, done once per task, not once per step.
     best_rewards: HashMap<String, Option<f64>>,
-    /// Improvements that failed verification: (task, policy, network version).
-    failed_attempts: HashSet<(String, Vec<Action>, u64)>,
+    /// Improvements that failed verification, per (task, policy): how many times, and the
+    /// network version of the last time.
+    failed_attempts: HashMap<(String, Vec<Action>), (u32, u64)>,
     /// Tasks whose best a trade lowered, with the best they had before the first such trade:
     /// what storage must replace rather than keep (it otherwise keeps the higher reward).
     lowered: BTreeMap<String, f64>,
@@ -461,8 +496,9 @@ impl Learner {
             greedy: HashMap::new(),
             rivals: HashMap::new(),
             means: HashMap::new(),
+            last_lost: None,
             best_rewards: HashMap::new(),
-            failed_attempts: HashSet::new(),
+            failed_attempts: HashMap::new(),
             lowered: BTreeMap::new(),
             counters: Counters::default(),
             reward_source: RewardSource::Simulator,
@@ -487,8 +523,9 @@ impl Learner {
         learner.targets.clean();
         learner.learned = memory.learned.into_iter().map(|l| (l.task.id.clone(), l)).collect();
         learner.rewards = memory.rewards.into_iter().map(|r| ((r.task_id, r.actions), r.reward)).collect();
-        learner.failed_attempts =
-            memory.failed_attempts.into_iter().map(|f| (f.task_id, f.actions, f.version)).collect();
+        for failed in memory.failed_attempts {
+            learner.record_failure(failed.task_id, failed.actions, failed.version);
+        }
         learner.counters = memory.counters;
         learner.reward_source = reward_source;
         Ok(learner)
@@ -527,11 +564,16 @@ impl Learner {
         if !self.beats_best(&task.id, reward) {
             return Ok(Begun::NotBetter);
         }
-        if self.failed_attempts.contains(&(task.id.clone(), actions.clone(), self.version)) {
+        if self.retry_from(&task.id, &actions).is_some_and(|version| self.version < version) {
             if count {
                 self.counters.known_failures += 1;
             }
             return Ok(Begun::KnownFailure);
+        }
+        let greedy = self.policy(task)?;
+        if seen_alike(task, &policy_path(&greedy.search), &path) {
+            tracing::debug!(task = %task.id, reward, "a better policy that no distance tells from the network's own");
+            return Ok(Begun::Indistinguishable);
         }
         let run = self.improvement_run(&task.id, reward);
         let before = self.before();
@@ -623,7 +665,25 @@ impl Learner {
         // The restored network's cached policies are those of its own version again.
         self.greedy.retain(|_, (version, _)| *version <= self.version);
         self.rivals.retain(|_, (version, _, _)| *version <= self.version);
-        self.failed_attempts.insert((run.task_id, actions, self.version));
+        self.record_failure(run.task_id, actions, self.version);
+    }
+
+    fn record_failure(&mut self, task_id: String, actions: Vec<Action>, version: u64) {
+        let (times, last) = self.failed_attempts.entry((task_id, actions)).or_insert((0, version));
+        if *times == 0 || version != *last {
+            *times += 1;
+            *last = (*last).max(version);
+        }
+    }
+
+    /// The first network version at which learning a policy that failed before is tried
+    /// again: the next version after one failure, and twice as many versions later after
+    /// each further one. A policy that keeps failing (the do-nothing that would beat moving
+    /// to the wrong one of two look-alikes, against every task that needs the move) was
+    /// otherwise retrained after every improvement: a third of a run's epochs on case 2.
+    fn retry_from(&self, task_id: &str, actions: &[Action]) -> Option<u64> {
+        let &(times, last) = self.failed_attempts.get(&(task_id.to_owned(), actions.to_vec()))?;
+        Some(last.saturating_add(1u64 << (times.saturating_sub(1)).min(32)))
     }
 
     /// Whether `reward` beats the task's best learned policy (or it has none).
@@ -680,7 +740,11 @@ impl Learner {
             }
         }
         let imitation = checked_imitation(&mut self.best_rewards, task, &self.agent)?;
-        let plan = imitation.plan(&self.network, &self.config.planner())?;
+        let mut pairs =
+            ObservedDistance::with_cache(task, &self.network, take_cache(&mut self.means, task, self.version));
+        let plan = imitation.plan_with(&mut pairs, &self.config.planner());
+        self.means.insert(task.id.clone(), (self.version, pairs.into_cache()));
+        let plan = plan?;
         self.greedy.insert(task.id.clone(), (self.version, plan.clone()));
         Ok(plan)
     }
@@ -692,7 +756,13 @@ impl Learner {
     fn rival(&mut self, task: &Task, actions: &[Action]) -> Result<Option<Plan>, LearningError> {
         let plan = self.policy(task)?;
         if plan.actions != actions {
-            return Ok(Some(plan));
+            // A policy seen alike with the learned one is yielded as far as any distance can
+            // yield it: the tie is the task's (see `Begun::Indistinguishable`).
+            let alike = self
+                .learned
+                .get(&task.id)
+                .is_some_and(|l| l.actions == actions && seen_alike(task, &l.path, &policy_path(&plan.search)));
+            return Ok((!alike).then_some(plan));
         }
         if let Some((version, checked, rival)) = self.rivals.get(&task.id)
             && *version == self.version
@@ -704,17 +774,19 @@ impl Learner {
             policy_path(&plan.search).into_iter().skip(1).map(|p| (p.state, p.observed_idx)).collect();
         let penalty = (VERIFICATION_SHARE * self.config.margin).max(LEAST_VERIFICATION_MARGIN);
         let imitation = checked_imitation(&mut self.best_rewards, task, &self.agent)?;
-        let mut contested = Contested { inner: ObservedDistance::new(task, &self.network), pairs: &pairs, penalty };
-        let contested = imitation.plan_with(&mut contested, &self.config.planner())?;
+        let inner = ObservedDistance::with_cache(task, &self.network, take_cache(&mut self.means, task, self.version));
+        let mut contested = Contested { inner, pairs: &pairs, penalty };
+        let searched = imitation.plan_with(&mut contested, &self.config.planner());
+        self.means.insert(task.id.clone(), (self.version, contested.inner.into_cache()));
+        let contested = searched?;
         // A rival that passes through state pairs every distance sees alike (the same scenes,
         // matched to the same observed states: the futon instead of the sofa that looks and
         // started alike) cannot be beaten by any margin: no distance tells the two apart, so
         // the tie is the task's, not the network's, and insisting would fail every later
         // verification.
-        let seen = |plan: &Plan| -> Vec<(Scene, usize)> {
-            policy_path(&plan.search).iter().map(|p| (task.internal_scene(&p.state), p.observed_idx)).collect()
-        };
-        let rival = (contested.actions != actions && seen(&contested) != seen(&plan)).then_some(contested);
+        let rival = (contested.actions != actions
+            && !seen_alike(task, &policy_path(&contested.search), &policy_path(&plan.search)))
+        .then_some(contested);
         self.rivals.insert(task.id.clone(), (self.version, actions.to_vec(), rival.clone()));
         Ok(rival)
     }
@@ -747,11 +819,8 @@ impl Learner {
         }
 
         let imitation = checked_imitation(&mut self.best_rewards, task, &self.agent)?;
-        let cache = match self.means.remove(&task.id) {
-            Some((version, cache)) if version == self.version => cache,
-            _ => HashMap::new(),
-        };
-        let mut mean = ObservedDistance::with_cache(task, &self.network, cache);
+        let mut mean =
+            ObservedDistance::with_cache(task, &self.network, take_cache(&mut self.means, task, self.version));
         let (search_sigma, weights) = exploration.draw(task.demonstration.len(), &mut self.rng);
         let mut sampled = SampledDistance::new(&mut mean, search_sigma, &mut self.rng).with_weights(weights);
         let explored = imitation.plan_with(&mut sampled, &self.config.planner());
@@ -768,6 +837,7 @@ impl Learner {
             explored_reward,
             improved: false,
             known_failure: false,
+            indistinguishable: false,
             verified: false,
             sigma,
         };
@@ -775,6 +845,7 @@ impl Learner {
             match self.begin_improvement(task, explored_reward, policy_path(&explored.search), true)? {
                 Begun::NotBetter => {}
                 Begun::KnownFailure => outcome.known_failure = true,
+                Begun::Indistinguishable => outcome.indistinguishable = true,
                 Begun::Started(mut improvement) => {
                     outcome.improved = true;
                     outcome.verified = self.complete(&mut improvement)?;
@@ -839,13 +910,23 @@ impl Learner {
     /// Whether the network's policy for every learned task is its best policy, or one known
     /// (already executed) to earn as much. Unlike [`Learner::failing`], it executes nothing.
     fn yields_every_policy(&mut self) -> Result<bool, LearningError> {
-        let learned: Vec<(Task, Vec<Action>, f64)> =
-            self.learned.values().map(|l| (l.task.clone(), l.actions.clone(), l.reward)).collect();
-        for (task, actions, reward) in learned {
+        let mut ids: Vec<String> = self.learned.keys().cloned().collect();
+        // The verdict is the same in any order; only how soon a lost policy is found changes.
+        if let Some(lost) = self.last_lost.as_ref().and_then(|id| ids.iter().position(|t| t == id)) {
+            ids[..=lost].rotate_right(1);
+        }
+        for id in ids {
+            let (task, actions, reward) = {
+                let learned = &self.learned[&id];
+                (learned.task.clone(), learned.actions.clone(), learned.reward)
+            };
             let Some(plan) = self.rival(&task, &actions)? else { continue };
             match self.rewards.get(&(task.id.clone(), plan.actions.clone())) {
                 Some(&known) if known + 1e-9 >= reward => {}
-                _ => return Ok(false),
+                _ => {
+                    self.last_lost = Some(task.id);
+                    return Ok(false);
+                }
             }
         }
         Ok(true)
@@ -897,9 +978,11 @@ impl Learner {
             let mut trees = vec![&current.search];
             trees.extend(rival.as_ref().map(|r| &r.search));
             let imitation = checked_imitation(&mut self.best_rewards, &learned.task, &self.agent)?;
-            let mut pairs = ObservedDistance::new(&learned.task, &self.network);
-            let derivation = derive(&imitation.space(), &mut pairs, &trees, &learned.path, &derivation_config)
-                .map_err(|source| ImitationError::Plan { task: id.clone(), source })?;
+            let cache = take_cache(&mut self.means, &learned.task, self.version);
+            let mut pairs = ObservedDistance::with_cache(&learned.task, &self.network, cache);
+            let derivation = derive(&imitation.space(), &mut pairs, &trees, &learned.path, &derivation_config);
+            self.means.insert(id.clone(), (self.version, pairs.into_cache()));
+            let derivation = derivation.map_err(|source| ImitationError::Plan { task: id.clone(), source })?;
             let demo = learned.task.demonstration.scenes();
             let start = learned.task.start_observation();
             for target in &derivation.targets {
@@ -1003,5 +1086,39 @@ impl Learner {
         } else {
             self.counters.failed += 1;
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::task::catalog::Catalog;
+    use crate::world::simulator;
+
+    /// simple-15's Futon1 and Sofa1 look alike and start alike; Futon2 does not. Going to
+    /// either of the first two is the same to every distance, so a policy that goes to one
+    /// is not something the network can learn to prefer over the policy that goes to the
+    /// other ([`Begun::Indistinguishable`]); nor is a policy that stops earlier.
+    #[test]
+    fn policies_through_look_alikes_are_seen_alike_and_others_are_not() {
+        let catalog = Catalog::builtin();
+        let task = catalog.get("simple-15").expect("catalog task");
+        let env = &task.environment;
+        let pair = |state: &WorldState, observed_idx: usize, action: Option<Action>| -> PathPair {
+            let pair = serde_json::json!({ "state": state, "observed_idx": observed_idx, "action": action,
+                                           "action_cost_milli": 6000 });
+            serde_json::from_value(pair).expect("a path pair")
+        };
+        let path_to = |name: &str| {
+            let action = Action::Move(env.index_of(name).expect("an object of the task"));
+            let state = simulator::step(env, env.start(), &action).expect("a move that applies");
+            vec![pair(env.start(), 0, None), pair(&state, 1, Some(action))]
+        };
+        assert!(seen_alike(task, &path_to("Futon1"), &path_to("Sofa1")));
+        assert!(!seen_alike(task, &path_to("Futon1"), &path_to("Futon2")));
+        assert!(!seen_alike(task, &path_to("Futon1"), &path_to("Futon1")[..1]));
+        let mut later = path_to("Sofa1");
+        later[1].observed_idx = 0;
+        assert!(!seen_alike(task, &path_to("Futon1"), &later));
     }
 }

@@ -105,6 +105,8 @@ enum DerivationResult {
     NotBetter,
     /// Learning it already failed at this network version.
     KnownFailure,
+    /// No distance tells it from the network's own policy (see `Begun::Indistinguishable`).
+    Indistinguishable,
     /// No targets make A* choose it.
     GaveUp,
     /// The network already yields it: stored as the task's best.
@@ -207,6 +209,8 @@ enum Derivation {
     NotBetter,
     /// Learning it already failed at this network version.
     KnownFailure,
+    /// No distance tells it from the network's own policy.
+    Indistinguishable,
     /// The network already yields it (and every learned policy).
     AlreadyYielded,
     /// Verification gave up before any retraining.
@@ -417,6 +421,7 @@ async fn derivation(ctx: &JobContext) -> Result<(), JobError> {
         let outcome = match learner.begin_improvement(&task, reward, path, true)? {
             Begun::NotBetter => Derivation::NotBetter,
             Begun::KnownFailure => Derivation::KnownFailure,
+            Begun::Indistinguishable => Derivation::Indistinguishable,
             Begun::Started(mut improvement) => match learner.advance(&mut improvement)? {
                 Some(verified) => {
                     learner.conclude(improvement, verified);
@@ -433,6 +438,7 @@ async fn derivation(ctx: &JobContext) -> Result<(), JobError> {
     let result = match outcome {
         Derivation::NotBetter => DerivationResult::NotBetter,
         Derivation::KnownFailure => DerivationResult::KnownFailure,
+        Derivation::Indistinguishable => DerivationResult::Indistinguishable,
         Derivation::GaveUp => DerivationResult::GaveUp,
         Derivation::AlreadyYielded => {
             write_learned(&mut tx, &learner, &loaded.keys, loaded.learner.id, version).await?;
@@ -483,7 +489,7 @@ async fn retraining(ctx: &JobContext) -> Result<(), JobError> {
             // Another improvement landed since the derivation: begin again on the new version.
             match learner.begin_improvement(&task, reward, path, false)? {
                 Begun::Started(improvement) => Some(improvement),
-                Begun::NotBetter | Begun::KnownFailure => None,
+                Begun::NotBetter | Begun::KnownFailure | Begun::Indistinguishable => None,
             }
         } else {
             learner.resume_improvement(&task, reward, path, payload.run.clone(), &payload.targets)

@@ -173,3 +173,48 @@ fn the_input_tells_simple_14s_carried_toy_from_its_grabbed_toy() {
     // than grab, move and drop. Comparing every object with every other tells them apart.
     assert_ne!(encode(0, &carried), encode(1, &grabbed));
 }
+
+/// A better policy whose learning fails is tried again on the next network version, then
+/// only after twice as many versions each time: the counters show it as a known failure.
+#[test]
+fn a_policy_that_keeps_failing_waits_longer_each_time() {
+    use imitate::learning::{FailedAttempt, LearnerMemory, RewardSource};
+    let catalog = Catalog::builtin();
+    let task = catalog.get("simple-01").expect("catalog task").clone();
+    let fresh = Learner::new(AgentSpec::imitator(), LearningConfig::default(), 1).expect("valid configuration");
+    let explored = {
+        let mut probe = Learner::new(AgentSpec::imitator(), LearningConfig::default(), 1).expect("valid");
+        let plan = probe.policy(&task).expect("plan");
+        (plan.actions.clone(), imitate::learning::derivation::policy_path(&plan.search))
+    };
+    let memory = |version: u64, failed_at: &[u64]| LearnerMemory {
+        version,
+        network: fresh.network().clone(),
+        targets: vec![],
+        learned: vec![],
+        rewards: vec![],
+        failed_attempts: failed_at
+            .iter()
+            .map(|&v| FailedAttempt { task_id: task.id.clone(), actions: explored.0.clone(), version: v })
+            .collect(),
+        counters: Default::default(),
+    };
+    let begins = |version: u64, failed_at: &[u64]| {
+        let mut learner = Learner::restore(
+            AgentSpec::imitator(),
+            LearningConfig::default(),
+            1,
+            memory(version, failed_at),
+            RewardSource::Simulator,
+        )
+        .expect("restore");
+        let begun = learner.begin_improvement(&task, 1_000.0, explored.1.clone(), true).expect("begin");
+        !matches!(begun, imitate::learning::Begun::KnownFailure)
+    };
+    // Once at version 4: not again at 4, again at 5.
+    assert!(!begins(4, &[4]));
+    assert!(begins(5, &[4]));
+    // Three times, last at 6: not before 6 + 4.
+    assert!(!begins(9, &[2, 4, 6]));
+    assert!(begins(10, &[2, 4, 6]));
+}
