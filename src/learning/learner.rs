@@ -32,6 +32,7 @@ use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
+use super::comparison::{Comparison, Verdict};
 use super::config::{ConfigError, LearningConfig};
 use super::derivation::{DerivationConfig, PathPair, derive, policy_path};
 use super::exploration::SampledDistance;
@@ -814,7 +815,15 @@ impl Learner {
         let current = self.policy(task)?;
         let expected_reward = self.reward_of(task, &current.actions)?;
         // The greedy policy may beat the recorded best by generalising from other tasks.
-        if self.learned.get(&task.id).is_none_or(|best| expected_reward > best.reward) {
+        let best = |learner: &Self| learner.learned.get(&task.id).map(|l| l.reward);
+        let greedy = Comparison {
+            exploratory: false,
+            reward: expected_reward,
+            expected: Some(expected_reward),
+            best: best(self),
+            current_version: true,
+        };
+        if greedy.verdict() == Verdict::NewBest {
             self.remember(task, expected_reward, &current);
         }
 
@@ -841,7 +850,14 @@ impl Learner {
             verified: false,
             sigma,
         };
-        if explored_reward > expected_reward + 1e-9 {
+        let explored_comparison = Comparison {
+            exploratory: true,
+            reward: explored_reward,
+            expected: Some(expected_reward),
+            best: best(self),
+            current_version: true,
+        };
+        if explored_comparison.verdict() == Verdict::Improvement {
             match self.begin_improvement(task, explored_reward, policy_path(&explored.search), true)? {
                 Begun::NotBetter => {}
                 Begun::KnownFailure => outcome.known_failure = true,

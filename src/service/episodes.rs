@@ -11,6 +11,7 @@ use serde::{Deserialize, Serialize};
 
 use super::jobs::DerivationPayload;
 use super::{Service, ServiceError, views};
+use crate::learning::comparison::{Comparison, Verdict};
 use crate::learning::derivation::policy_path;
 use crate::learning::exploration::SampledDistance;
 use crate::planner::household::ObservedDistance;
@@ -342,12 +343,16 @@ impl Service {
         let best = networks::learned_reward(&mut tx, p.learner_id, p.task_id).await?;
         let current_version = learners::get(&mut tx, p.learner_id).await?.map(|l| l.network_version);
         let mut job = None;
-        let beats = |known: Option<f64>| known.is_none_or(|k| reward > k + 1e-9);
-        match p.mode {
+        let comparison = Comparison {
+            exploratory: p.mode == EpisodeMode::Explore,
+            reward,
+            expected,
+            best,
+            current_version: current_version == Some(p.network_version),
+        };
+        match comparison.verdict() {
             // Only a greedy policy of the current version: the network is known to yield it.
-            EpisodeMode::Exploit
-                if best.is_none_or(|b| reward > b + 1e-9) && current_version == Some(p.network_version) =>
-            {
+            Verdict::NewBest => {
                 let learned = networks::LearnedRow {
                     task_id: p.task_id,
                     reward,
@@ -357,8 +362,7 @@ impl Service {
                 };
                 networks::upsert_learned(&mut tx, p.learner_id, &learned, None).await?;
             }
-            // Something must be known to beat: the greedy policy's reward or the task's best.
-            EpisodeMode::Explore if (expected.is_some() || best.is_some()) && beats(expected) && beats(best) => {
+            Verdict::Improvement => {
                 // Derivations of one task that wait in the queue coalesce: only the best
                 // episode is worth deriving from, and the queue stays as long as the tasks.
                 let payload = DerivationPayload { episode_id, reward };
@@ -378,7 +382,7 @@ impl Service {
                     job = Some(queued.await?);
                 }
             }
-            _ => {}
+            Verdict::Nothing => {}
         }
         tx.commit().await?;
         if job.is_some() {
