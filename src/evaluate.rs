@@ -28,6 +28,10 @@ pub enum Group {
     New,
     /// Our scenarios that only features decide ([`Catalog::decided_group`]).
     Decided,
+    /// Our scenarios of generalisation across contexts ([`Catalog::generalise_group`]).
+    /// Not in [`Group::ALL`]: the experiment's runs do not evaluate it; `imitate evaluate`
+    /// does (see [`generalisation_group`]).
+    Generalise,
 }
 
 impl Group {
@@ -41,6 +45,7 @@ impl Group {
             Group::Complex => "complex",
             Group::New => "new",
             Group::Decided => "decided",
+            Group::Generalise => "generalise",
         }
     }
 
@@ -51,6 +56,7 @@ impl Group {
             Group::Complex => catalog.set(TaskSet::Complex),
             Group::New => catalog.new_group(case),
             Group::Decided => catalog.decided_group(),
+            Group::Generalise => catalog.generalise_group(),
         }
     }
 }
@@ -100,6 +106,18 @@ pub fn evaluation_groups(
         (Group::New, present(new_group.iter().collect())?),
         (Group::Decided, catalog.decided_group().into_iter().cloned().collect()),
     ])
+}
+
+/// Salt that gives the naming of the generalisation scenarios a stream of their own, so
+/// that adding them changes no other group's names.
+const GENERALISATION_NAMES: u64 = 0x6e61_6d65_6765_6e65;
+
+/// The generalisation scenarios ([`Group::Generalise`]), presented as `names` says from a
+/// generator of their own seeded by `seed`: under fresh names and a shuffled order by
+/// default, so that what decides is what the demonstration shows, not how a world is written.
+pub fn generalisation_group(catalog: &Catalog, names: Names, seed: u64) -> Result<Vec<Task>, TaskError> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ GENERALISATION_NAMES);
+    catalog.generalise_group().into_iter().map(|t| names.present(t, &mut rng)).collect()
 }
 
 /// How one instance went.
@@ -298,7 +316,9 @@ mod tests {
         let agent = AgentSpec::imitator();
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
         for _ in 0..10 {
-            for task in catalog.tasks() {
+            // The generalisation scenarios include some that Hand-coded's rules cannot do
+            // (tests/integration/generalise.rs says which and why).
+            for task in catalog.tasks().iter().filter(|t| t.set != TaskSet::EvalGeneralise) {
                 let renamed = task.with_fresh_names(&mut rng).expect("renamed");
                 let result = evaluate_task(&renamed, &agent, &HandCodedDistance::new(), &PlannerConfig::default())
                     .expect("plans");

@@ -113,11 +113,13 @@ impl From<NamesChoice> for imitate::evaluate::Names {
     }
 }
 
-/// How `plan` and `evaluate` choose their distance: a baseline, or a saved network.
+/// How `plan` and `evaluate` choose their distance: a baseline, or a saved network. (Each
+/// command requires one of them with an argument group of its own, since `evaluate` has a
+/// third choice, `--networks DIR`.)
 #[derive(Debug, clap::Args)]
 pub struct DistanceArgs {
     /// The distance function.
-    #[arg(long, value_enum, required_unless_present = "network", conflicts_with = "network")]
+    #[arg(long, value_enum, conflicts_with = "network")]
     distance: Option<DistanceChoice>,
     /// A saved distance network (from `imitate experiment --out`) instead of a baseline.
     #[arg(long)]

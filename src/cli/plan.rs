@@ -12,6 +12,7 @@ use imitate::task::Score;
 use super::{CliError, DistanceArgs, load_agent, load_task, print_json};
 
 #[derive(Debug, Args)]
+#[command(group(clap::ArgGroup::new("distance_choice").args(["distance", "network"]).required(true)))]
 pub struct PlanArgs {
     /// A catalog task id (see `imitate tasks`).
     #[arg(long, conflicts_with = "task_file")]

@@ -15,6 +15,7 @@ enum SetChoice {
     EvalComplex,
     EvalNew,
     EvalDecided,
+    EvalGeneralise,
     All,
 }
 
@@ -37,6 +38,7 @@ pub fn run(args: &TasksArgs) -> Result<(), CliError> {
         SetChoice::EvalComplex => Some(TaskSet::EvalComplex),
         SetChoice::EvalNew => Some(TaskSet::EvalNew),
         SetChoice::EvalDecided => Some(TaskSet::EvalDecided),
+        SetChoice::EvalGeneralise => Some(TaskSet::EvalGeneralise),
         SetChoice::All => None,
     };
     let tasks: Vec<&Task> = catalog.tasks().iter().filter(|t| wanted.is_none_or(|s| t.set == s)).collect();
@@ -44,12 +46,12 @@ pub fn run(args: &TasksArgs) -> Result<(), CliError> {
         let rows: Vec<TaskSummary> = tasks.iter().map(|t| TaskSummary::from(*t)).collect();
         return print_json(&rows);
     }
-    say!("{:<28} {:<13} {:<22} {:>6}  objects (imitator's features)", "id", "set", "kind", "states");
+    say!("{:<38} {:<15} {:<22} {:>6}  objects (imitator's features)", "id", "set", "kind", "states");
     for t in &tasks {
         let objects: Vec<String> =
             t.environment.objects().iter().map(|o| format!("{} {}", o.name, o.features)).collect();
         say!(
-            "{:<28} {:<13} {:<22} {:>6}  {}",
+            "{:<38} {:<15} {:<22} {:>6}  {}",
             t.id,
             t.set.name(),
             t.kind.name(),

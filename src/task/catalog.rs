@@ -186,6 +186,14 @@ impl Catalog {
         self.set(TaskSet::EvalDecided)
     }
 
+    /// Scenarios of ours that ask whether what identifies a part in one family carries to
+    /// other demonstrations of it ([`GeneraliseKind`] says the four kinds). No training
+    /// uses them: the experiment trains on the simple set and on the complex families its
+    /// configuration varies, and evaluates this group only through `imitate evaluate`.
+    pub fn generalise_group(&self) -> Vec<&Task> {
+        self.set(TaskSet::EvalGeneralise)
+    }
+
     /// The report's seven evaluation instances for one case of Tables 5.1/5.2: the three new
     /// simple instances, trash cleaning and toy collection with that case's held-out
     /// features, and the two new tasks. Case 1 is `TESTING.txt` of the original.
@@ -198,6 +206,55 @@ impl Catalog {
                 _ => false,
             })
             .collect()
+    }
+}
+
+/// The four kinds of scenario of the generalisation group (`eval-generalise`), each named
+/// in its scenarios' ids (`generalise-<kind>-…`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum GeneraliseKind {
+    /// A look-alike beside the trash in the report's own world: a RED object of the trash's
+    /// texture, in the demonstration as in the imitator's world.
+    Lookalike,
+    /// What identifies the trash, carried to another demonstration of it: a single action,
+    /// the imitator's trash of a texture never seen, a carriable object with the obstacle's
+    /// features beside it.
+    Context,
+    /// Look-alikes on one attribute: the part agrees with the demonstrated one on the
+    /// attribute that identifies it (the trash's colour, the toy's texture), a decoy on the
+    /// other one.
+    OneAttribute,
+    /// A part known only by its relation to another object of its side: the futon that
+    /// matches the sofa, where the sofa and its futon took the other object's features.
+    Relation,
+}
+
+impl GeneraliseKind {
+    /// Every kind, in the order the issue lists them.
+    pub const ALL: [GeneraliseKind; 4] =
+        [GeneraliseKind::Lookalike, GeneraliseKind::Context, GeneraliseKind::OneAttribute, GeneraliseKind::Relation];
+
+    /// The kind's name, as in its scenarios' ids.
+    pub const fn name(self) -> &'static str {
+        match self {
+            GeneraliseKind::Lookalike => "lookalike",
+            GeneraliseKind::Context => "context",
+            GeneraliseKind::OneAttribute => "one-attribute",
+            GeneraliseKind::Relation => "relation",
+        }
+    }
+
+    /// The kind of a generalisation scenario, from its id; `None` for any other task.
+    pub fn of(id: &str) -> Option<GeneraliseKind> {
+        let rest = id.strip_prefix("generalise-")?;
+        GeneraliseKind::ALL.into_iter().find(|kind| rest.strip_prefix(kind.name()).is_some_and(|r| r.starts_with('-')))
+    }
+}
+
+impl std::fmt::Display for GeneraliseKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
     }
 }
 
@@ -214,9 +271,32 @@ mod tests {
         assert_eq!(catalog.set(TaskSet::EvalComplex).len(), 6);
         assert_eq!(catalog.set(TaskSet::EvalNew).len(), 2);
         assert_eq!(catalog.decided_group().len(), 7);
+        assert_eq!(catalog.generalise_group().len(), 18);
         for case in 1..=3 {
             assert_eq!(catalog.new_group(case).len(), 7, "case {case}");
         }
+    }
+
+    #[test]
+    fn every_generalisation_scenario_has_a_kind_and_every_kind_has_several() {
+        let catalog = Catalog::builtin();
+        for task in catalog.generalise_group() {
+            assert!(GeneraliseKind::of(&task.id).is_some(), "{} names no kind", task.id);
+        }
+        for kind in GeneraliseKind::ALL {
+            let n = catalog.generalise_group().iter().filter(|t| GeneraliseKind::of(&t.id) == Some(kind)).count();
+            assert!(n >= 3, "{kind}: {n} scenarios");
+        }
+        // Only that set's ids name a kind.
+        assert!(
+            catalog
+                .tasks()
+                .iter()
+                .filter(|t| t.set != TaskSet::EvalGeneralise)
+                .all(|t| GeneraliseKind::of(&t.id).is_none())
+        );
+        assert_eq!(GeneraliseKind::of("generalise-one-attribute-toy-orange"), Some(GeneraliseKind::OneAttribute));
+        assert_eq!(GeneraliseKind::of("generalise-lookalikes"), None);
     }
 
     #[test]

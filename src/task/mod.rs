@@ -51,6 +51,11 @@ pub enum TaskSet {
     /// Scenarios of ours that only features decide (misleading names, distractors, values
     /// outside the vocabulary).
     EvalDecided,
+    /// Scenarios of ours that ask whether what identifies a part in one family carries to
+    /// other demonstrations of it: a look-alike beside the trash, a single action in another
+    /// context with a value never seen, look-alikes on one attribute, and a part known only
+    /// by its relation to another object of its side. Evaluation only: no training uses them.
+    EvalGeneralise,
     /// A task that a user supplied.
     Custom,
 }
@@ -65,6 +70,7 @@ impl TaskSet {
             TaskSet::EvalComplex => "eval-complex",
             TaskSet::EvalNew => "eval-new",
             TaskSet::EvalDecided => "eval-decided",
+            TaskSet::EvalGeneralise => "eval-generalise",
             TaskSet::Custom => "custom",
         }
     }

@@ -11,8 +11,8 @@ async fn healthz_and_the_catalog_answer() {
     let c = &server.client;
     assert_eq!(c.get_ok("/healthz").await["status"], "ok");
     let list = c.get_ok("/v1/catalog").await;
-    // The report's 52 instances and our 7 feature-decided scenarios.
-    assert_eq!(list.as_array().map(Vec::len), Some(59));
+    // The report's 52 instances, our 7 feature-decided scenarios and 18 of generalisation.
+    assert_eq!(list.as_array().map(Vec::len), Some(77));
     let toy = c.get_ok("/v1/catalog/toy-blue").await;
     assert_eq!(toy["kind"], "toy-collection");
     let (status, body) = c.get("/v1/catalog/nope").await;

@@ -8,7 +8,7 @@ use serde_json::Value;
 fn tasks_lists_every_set_with_the_documented_fields() {
     let all = json(&["tasks", "--json"]);
     let rows = all.as_array().expect("an array");
-    assert_eq!(rows.len(), 59);
+    assert_eq!(rows.len(), 77);
     let count = |set: &str| rows.iter().filter(|r| r["set"] == set).count();
     assert_eq!(
         (
@@ -17,9 +17,10 @@ fn tasks_lists_every_set_with_the_documented_fields() {
             count("eval-simple"),
             count("eval-complex"),
             count("eval-new"),
-            count("eval-decided")
+            count("eval-decided"),
+            count("eval-generalise")
         ),
-        (27, 14, 3, 6, 2, 7)
+        (27, 14, 3, 6, 2, 7, 18)
     );
     let toy = rows.iter().find(|r| r["id"] == "toy-blue").expect("listed");
     assert_eq!(toy["kind"], "toy-collection");
@@ -61,7 +62,9 @@ fn the_hand_coded_distance_earns_the_best_reward_whatever_the_names() {
     // ambiguous, whichever way A*'s tie falls.
     for seed in ["1", "2", "3"] {
         let fresh = json(&["evaluate", "--distance", "hand-coded", "--names-seed", seed, "--json"]);
-        for group in fresh["groups"].as_object().expect("groups").values() {
+        // The generalisation group holds scenarios Hand-coded cannot do (tests/integration/generalise.rs).
+        let groups = fresh["groups"].as_object().expect("groups");
+        for group in groups.iter().filter(|(name, _)| *name != "generalise").map(|(_, group)| group) {
             for instance in group["instances"].as_array().expect("instances") {
                 let id = instance["id"].as_str().expect("an id");
                 let ambiguous = ["simple-15", "simple-16", "simple-20"].contains(&id);

@@ -6,6 +6,7 @@ class TaskSet(StrEnum):
     CUSTOM = "custom"
     EVAL_COMPLEX = "eval-complex"
     EVAL_DECIDED = "eval-decided"
+    EVAL_GENERALISE = "eval-generalise"
     EVAL_NEW = "eval-new"
     EVAL_SIMPLE = "eval-simple"
     SIMPLE = "simple"
