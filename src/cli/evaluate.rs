@@ -27,9 +27,9 @@ pub struct EvaluateArgs {
     /// earn at least 0.95 of the best reward, and the share of (scenario, network) pairs.
     #[arg(long, conflicts_with_all = ["distance", "network"])]
     networks: Option<PathBuf>,
-    /// The group `--networks` scores.
-    #[arg(long, value_enum, default_value_t = GroupChoice::Generalise, requires = "networks")]
-    group: GroupChoice,
+    /// The group `--networks` scores [default: generalise].
+    #[arg(long, value_enum)]
+    group: Option<GroupChoice>,
     /// Which case of Tables 5.1/5.2 the `new` group tests (1 is the original's TESTING set).
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u8).range(1..=3))]
     case: u8,
@@ -108,6 +108,11 @@ pub fn run(args: &EvaluateArgs) -> Result<(), CliError> {
     let names = Names::from(args.names);
     if let Some(dir) = &args.networks {
         return run_networks(args, dir, catalog, &agent, names);
+    }
+    if args.group.is_some() {
+        return Err(
+            "--group chooses the group that --networks DIR scores; without --networks every group is evaluated".into(),
+        );
     }
     let distance = args.distance.build()?;
     let mut summaries = BTreeMap::new();
@@ -234,7 +239,7 @@ fn run_networks(
     names: Names,
 ) -> Result<(), CliError> {
     let files = network_files(dir)?;
-    let wanted = args.group.group();
+    let wanted = args.group.unwrap_or(GroupChoice::Generalise).group();
     let tasks = groups(catalog, args.case, names, args.names_seed)?
         .into_iter()
         .find(|(group, _)| *group == wanted)

@@ -11,6 +11,7 @@ mod common;
 mod api;
 mod cli;
 mod experiment;
+mod generalise;
 mod healthcheck;
 mod jobs;
 mod learner;
