@@ -62,7 +62,7 @@ enum Command {
     Tasks(tasks::TasksArgs),
     /// Plan one task with a distance function and execute the policy in the simulator.
     Plan(plan::PlanArgs),
-    /// Evaluate a distance function on the report's groups of instances.
+    /// Evaluate a distance function on the evaluation groups, or every network of a directory on one.
     Evaluate(evaluate::EvaluateArgs),
     /// Reproduce the report's experiments (Figures 5.5–5.8) and print the table.
     Experiment(experiment::ExperimentArgs),

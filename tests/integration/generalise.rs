@@ -204,3 +204,26 @@ fn a_directory_without_networks_and_a_missing_choice_are_clear_errors() {
         assert_eq!(out.status.code(), Some(2), "{args:?}: {}", String::from_utf8_lossy(&out.stderr));
     }
 }
+
+#[test]
+fn no_training_scenario_of_the_default_protocol_is_a_generalisation_scenario() {
+    use imitate::learning::experiment::{ExperimentConfig, case_tasks};
+    use imitate::task::TaskSet;
+    use imitate::task::catalog::Catalog;
+    let catalog = Catalog::builtin();
+    let held: Vec<_> = catalog.generalise_group();
+    assert_eq!(held.len(), 18);
+    for case in &ExperimentConfig::report().cases {
+        let tasks = case_tasks(catalog, case).expect("the report's cases build");
+        // Phase 1 trains on the simple set, phase 2 on the families' scenarios.
+        let training: Vec<_> =
+            catalog.set(TaskSet::Simple).into_iter().chain(tasks.training.iter().flatten()).collect();
+        for task in training.iter().chain(tasks.new_group.iter().collect::<Vec<_>>().iter()) {
+            assert_ne!(task.set, TaskSet::EvalGeneralise, "case {}: {}", case.id, task.id);
+            for scenario in &held {
+                let same = task.demonstration == scenario.demonstration && task.environment == scenario.environment;
+                assert!(!same, "case {}: {} is {}", case.id, task.id, scenario.id);
+            }
+        }
+    }
+}
