@@ -163,6 +163,46 @@ async fn throughput(clients: &[Client], learners: &[i64], task: i64, secs: u64) 
     (pairs.load(Ordering::Relaxed) as f64 / started.elapsed().as_secs_f64(), errors.load(Ordering::Relaxed))
 }
 
+/// The share of `secs` seconds during which some transaction holds a learner's advisory
+/// lock (PostgreSQL), sampled from `pg_locks` on a connection of its own, one sample every
+/// 5 ms.
+async fn lock_share(db: &str, secs: u64) -> f64 {
+    use sqlx::Connection;
+    sqlx::any::install_default_drivers();
+    let mut conn = sqlx::AnyConnection::connect(db).await.expect("a sampling connection");
+    let deadline = Instant::now() + Duration::from_secs(secs);
+    let (mut held, mut samples) = (0_u64, 0_u64);
+    while Instant::now() < deadline {
+        let n: i64 = sqlx::query_scalar(
+            "SELECT COUNT(*) FROM pg_locks WHERE locktype = 'advisory' AND granted AND database =
+                 (SELECT oid FROM pg_database WHERE datname = current_database())",
+        )
+        .fetch_one(&mut conn)
+        .await
+        .expect("pg_locks");
+        samples += 1;
+        if n > 0 {
+            held += 1;
+        }
+        tokio::time::sleep(Duration::from_millis(5)).await;
+    }
+    held as f64 / samples.max(1) as f64
+}
+
+/// The SQLite committer's counters on a server's `/metrics`: (groups, writes).
+async fn group_commits(c: &Client) -> (f64, f64) {
+    let response = c.http().get(format!("{}/metrics", c.base)).send().await.expect("metrics");
+    let text = response.text().await.expect("metrics text");
+    let value = |name: &str| {
+        text.lines()
+            .find(|l| l.starts_with(&format!("{name}{{")))
+            .and_then(|l| l.rsplit(' ').next())
+            .and_then(|v| v.parse::<f64>().ok())
+            .unwrap_or(0.0)
+    };
+    (value("imitate_sqlite_group_commits_total"), value("imitate_sqlite_group_commit_writes_total"))
+}
+
 /// `n` new learners and the trash-metal task.
 async fn learners_and_task(c: &Client, n: usize) -> (Vec<i64>, i64) {
     let mut learners = Vec::new();
@@ -172,7 +212,8 @@ async fn learners_and_task(c: &Client, n: usize) -> (Vec<i64>, i64) {
     (learners, create_catalog_task(c, "trash-metal").await)
 }
 
-async fn history_figures(backend: &str, dir: &std::path::Path, db: &str, samples: usize, total: u64) {
+/// Returns the p50 of an exploit pair (create plus reward) on a new learner.
+async fn history_figures(backend: &str, dir: &std::path::Path, db: &str, samples: usize, total: u64) -> Duration {
     let server = ServerProcess::start(dir, db, &["--workers", "0"]);
     let c = server.client();
     let learner = create_learner(&c, json!({})).await;
@@ -195,6 +236,7 @@ async fn history_figures(backend: &str, dir: &std::path::Path, db: &str, samples
         ratio(reward_old, reward_new)
     );
     server.terminate(Duration::from_secs(30));
+    create_new + reward_new
 }
 
 fn main() {
@@ -206,18 +248,34 @@ fn main() {
     runtime.block_on(async {
         let dir = tempfile::tempdir().expect("temp dir");
         let sqlite = dir.path().join("history.db").display().to_string();
-        history_figures("sqlite", dir.path(), &sqlite, samples, total).await;
-        if let Some(server) = &postgres {
-            let db = new_postgres_database(server, "imitate_bench_history");
-            history_figures("postgres", dir.path(), &db, samples, total).await;
-        }
+        let sqlite_pair = history_figures("sqlite", dir.path(), &sqlite, samples, total).await;
+        let postgres_pair = match &postgres {
+            Some(server) => {
+                let db = new_postgres_database(server, "imitate_bench_history");
+                Some(history_figures("postgres", dir.path(), &db, samples, total).await)
+            }
+            None => None,
+        };
 
         println!("throughput: 50 trainers for {secs} s, episode (mode auto) + reward pairs, --workers 0");
         let raw = raw_commits(&dir.path().join("raw.db").display().to_string(), 2000).await;
         println!("  sqlite raw commits       {raw:>8.0} /s   (one-row transactions, one after another)");
+        let pair_ratio = |pair: Duration, raw: f64| pair.as_secs_f64() / (2.0 / raw);
+        println!(
+            "  sqlite exploit pair p50 (new learner) {sqlite_pair:.3?} = {:.2} x two sequential commits ({:.3} ms)",
+            pair_ratio(sqlite_pair, raw),
+            2000.0 / raw
+        );
         if let Some(server) = &postgres {
             let raw = raw_commits(&new_postgres_database(server, "imitate_bench_raw"), 2000).await;
             println!("  postgres raw commits     {raw:>8.0} /s   (one-row transactions, one after another)");
+            if let Some(pair) = postgres_pair {
+                println!(
+                    "  postgres exploit pair p50 (new learner) {pair:.3?} = {:.2} x two sequential commits ({:.3} ms)",
+                    pair_ratio(pair, raw),
+                    2000.0 / raw
+                );
+            }
         }
         for shared in [true, false] {
             let who = if shared { "one learner shared by all" } else { "a learner per trainer" };
@@ -225,8 +283,14 @@ fn main() {
             let server = ServerProcess::start(dir.path(), &db, &["--workers", "0"]);
             let c = server.client();
             let (learners, task) = learners_and_task(&c, if shared { 1 } else { 50 }).await;
-            let (rate, errors) = throughput(&[c], &learners, task, secs).await;
-            println!("  sqlite, 1 process        {rate:>8.0} pairs/s   5xx {errors}   ({who})");
+            let (groups_before, writes_before) = group_commits(&c).await;
+            let (rate, errors) = throughput(std::slice::from_ref(&c), &learners, task, secs).await;
+            let (groups, writes) = group_commits(&c).await;
+            let (groups, writes) = (groups - groups_before, writes - writes_before);
+            println!(
+                "  sqlite, 1 process        {rate:>8.0} pairs/s   5xx {errors}   ({who}; {groups:.0} group commits, {:.1} writes each)",
+                writes / groups.max(1.0)
+            );
             server.terminate(Duration::from_secs(30));
             if let Some(server) = &postgres {
                 for processes in 1..=3 {
@@ -236,9 +300,17 @@ fn main() {
                         (0..processes).map(|_| ServerProcess::start(dir.path(), &db, &["--workers", "0"])).collect();
                     let clients: Vec<Client> = servers.iter().map(ServerProcess::client).collect();
                     let (learners, task) = learners_and_task(&clients[0], if shared { 1 } else { 50 }).await;
+                    let sampler = tokio::spawn({
+                        let db = db.clone();
+                        async move { lock_share(&db, secs).await }
+                    });
                     let (rate, errors) = throughput(&clients, &learners, task, secs).await;
+                    let share = sampler.await.expect("sampler");
                     let plural = if processes == 1 { " " } else { "es" };
-                    println!("  postgres, {processes} process{plural}   {rate:>8.0} pairs/s   5xx {errors}   ({who})");
+                    println!(
+                        "  postgres, {processes} process{plural}   {rate:>8.0} pairs/s   5xx {errors}   ({who}; a learner's lock held {:.0} % of the time)",
+                        share * 100.0
+                    );
                     for s in servers {
                         s.terminate(Duration::from_secs(30));
                     }

@@ -207,6 +207,20 @@ async fn metrics(State(state): State<AppState>) -> Result<Response, ApiError> {
         "Episode searches of this process that gave up: their client disconnected (cancelled), the planning time limit passed, or the node budget ran out.",
         &gave_up,
     );
+    if let Some((groups, writes)) = state.service().db().group_stats() {
+        metric(
+            "imitate_sqlite_group_commits_total",
+            "counter",
+            "SQLite: transactions the committer of this process committed, each holding the writes of the requests that arrived meanwhile.",
+            &[(process.clone(), groups as f64)],
+        );
+        metric(
+            "imitate_sqlite_group_commit_writes_total",
+            "counter",
+            "SQLite: request writes (episodes, rewards) those transactions held; over imitate_sqlite_group_commits_total, the mean group.",
+            &[(process.clone(), writes as f64)],
+        );
+    }
     metric(
         "imitate_metrics_scrape_seconds",
         "gauge",

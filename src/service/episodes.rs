@@ -67,6 +67,10 @@ pub struct RewardOutcome {
     pub job: Option<JobRow>,
 }
 
+/// How many times an exploratory episode is planned again when the exploration n it planned
+/// with was taken meanwhile, before the request is refused.
+const EXPLORATION_CONFLICTS: u32 = 8;
+
 /// The seed of the `n`-th exploratory search of a learner.
 /// Kept below 2^53 so that JSON readers with IEEE doubles (browsers) read it exactly.
 fn search_seed(learner_seed: u64, n: i64) -> u64 {
@@ -164,54 +168,73 @@ impl Service {
                 }
             }
         };
-        let (plan, sigma, seed) = match mode {
-            EpisodeMode::Exploit => (greedy.clone(), 0.0, 0),
-            EpisodeMode::Explore => {
-                let n = {
-                    let mut tx = self.db().write().await?;
-                    let n = learners::count_exploration(&mut tx, learner.id).await?;
-                    tx.commit().await?;
-                    n
-                };
-                let exploration = learner.config.exploration(n as u64);
-                let sigma = exploration.sigma;
-                let seed = search_seed(learner.seed, n);
-                let plan = self
-                    .plan_blocking(move || {
-                        let mut rng = ChaCha8Rng::seed_from_u64(seed);
-                        let (search_sigma, weights) = exploration.draw(t.demonstration.len(), &mut rng);
-                        let mut mean = ObservedDistance::new(&t, &*network);
-                        let mut sampled = SampledDistance::new(&mut mean, search_sigma, &mut rng).with_weights(weights);
-                        Imitation::checked(&t, &agent, best).plan_with_until(&mut sampled, &planner, &stop)
-                    })
-                    .await?;
-                (plan, sigma, seed)
+        // An exploratory episode's n (its seed's) is the count read, or the next this process
+        // hands out; it is stored with the episode only if no other episode took it
+        // meanwhile (another process on PostgreSQL): then it is planned again with a later
+        // n. One write per request: the count moves in the episode's own transaction.
+        let mut stored_count = learner.explorations;
+        let mut conflicts = 0;
+        let row = loop {
+            let (plan, sigma, seed, exploration) = match mode {
+                EpisodeMode::Exploit => (greedy.clone(), 0.0, 0, None),
+                EpisodeMode::Explore => {
+                    let n = self.explorations().reserve(learner.id, stored_count);
+                    let exploration = learner.config.exploration(n as u64);
+                    let sigma = exploration.sigma;
+                    let seed = search_seed(learner.seed, n);
+                    let (agent, planner, t, network, stop) =
+                        (agent.clone(), planner, t.clone(), network.clone(), stop.clone());
+                    let plan = self
+                        .plan_blocking(move || {
+                            let mut rng = ChaCha8Rng::seed_from_u64(seed);
+                            let (search_sigma, weights) = exploration.draw(t.demonstration.len(), &mut rng);
+                            let mut mean = ObservedDistance::new(&t, &*network);
+                            let mut sampled =
+                                SampledDistance::new(&mut mean, search_sigma, &mut rng).with_weights(weights);
+                            Imitation::checked(&t, &agent, best).plan_with_until(&mut sampled, &planner, &stop)
+                        })
+                        .await?;
+                    (plan, sigma, seed, Some(n))
+                }
+            };
+            let new = Arc::new(NewEpisode {
+                learner_id: learner.id,
+                task_id: task.id,
+                mode,
+                network_version: version,
+                sigma,
+                search_seed: seed,
+                exploration,
+                path: policy_path(&plan.search),
+                actions: plan.actions,
+                greedy_actions: greedy.actions.clone(),
+                total_cost: plan.total_cost,
+                nodes_expanded: plan.search.expanded as u64,
+                job_id: practice_job,
+            });
+            let stored = self
+                .db()
+                .transact(move |conn| {
+                    let new = Arc::clone(&new);
+                    Box::pin(async move { episodes::insert(conn, &new).await })
+                })
+                .await?;
+            match stored {
+                Some(row) => break row,
+                None if conflicts < EXPLORATION_CONFLICTS => {
+                    conflicts += 1;
+                    tracing::info!(learner = learner.id, ?exploration, "exploration taken meanwhile; planning again");
+                    stored_count = self.learner(learner.id).await?.explorations;
+                }
+                None => {
+                    return Err(ServiceError::Conflict(format!(
+                        "learner {}'s explorations were taken by other requests {conflicts} times in a row while \
+                         this one planned; try again",
+                        learner.id
+                    )));
+                }
             }
         };
-        let new = NewEpisode {
-            learner_id: learner.id,
-            task_id: task.id,
-            mode,
-            network_version: version,
-            sigma,
-            search_seed: seed,
-            path: policy_path(&plan.search),
-            actions: plan.actions,
-            greedy_actions: greedy.actions,
-            total_cost: plan.total_cost,
-            nodes_expanded: plan.search.expanded as u64,
-            job_id: practice_job,
-        };
-        // A deadlock's victim on PostgreSQL (the learner's row against a reward post's) is
-        // written again rather than answered 500: nothing of it was written.
-        let (db, planned) = (self.db(), &new);
-        let row = crate::storage::retry_conflicts(|| async move {
-            let mut tx = db.write().await?;
-            let row = episodes::insert(&mut tx, planned).await?;
-            tx.commit().await?;
-            Ok::<_, crate::storage::StorageError>(row)
-        })
-        .await?;
         Ok((views::Episode::new(&row, &task.task), task))
     }
 
@@ -279,70 +302,101 @@ impl Service {
     }
 
     /// Accepts the reward of an episode, once: the same reward again is answered as before,
-    /// a different one is a conflict. The reward is committed before this returns. An
-    /// exploratory episode that beat the expected reward (and the task's best) queues a
-    /// derivation job; a greedy one that beat the task's best becomes its best policy. On
-    /// PostgreSQL a post that a deadlock or a serialization failure aborted (nothing of it
-    /// written) is posted again, a bounded number of times (`storage::retry_conflicts`).
+    /// a different one is a conflict. The reward is committed before this returns: on SQLite
+    /// in the group commit of the rewards and episodes posted meanwhile, one transaction with
+    /// one savepoint per request (`storage::group`). An exploratory episode that beat the
+    /// expected reward (and the task's best) queues a derivation job; a greedy one that beat
+    /// the task's best becomes its best policy. On PostgreSQL a post that a deadlock or a
+    /// serialization failure aborted (nothing of it written) is posted again, a bounded
+    /// number of times (`storage::retry_conflicts`).
     pub async fn post_reward(&self, episode_id: i64, request: PostReward) -> Result<RewardOutcome, ServiceError> {
-        crate::storage::retry_conflicts(move || self.post_reward_once(episode_id, request.clone())).await
-    }
-
-    /// One try of [`Service::post_reward`]: one transaction.
-    async fn post_reward_once(&self, episode_id: i64, request: PostReward) -> Result<RewardOutcome, ServiceError> {
         let reward = request.reward;
         if !reward.is_finite() || reward.abs() > 1e12 {
             return Err(ServiceError::Invalid(format!(
                 "a reward must be a finite number of at most 1e12, not {reward}"
             )));
         }
-        let mut tx = self.db().write().await?;
-        let row = episodes::get(&mut tx, episode_id)
+        // Another post of this episode's reward may commit between this one's read and its
+        // write (PostgreSQL: reads take no lock; never on SQLite, whose writes are one at a
+        // time). Posted again, this one reads that reward and is answered as a post after it:
+        // a duplicate, or a conflict. The reward it lost to is committed, so the second read
+        // sees it; a third try is a defence only.
+        for _ in 0..3 {
+            let service = self.clone();
+            let posted = self
+                .db()
+                .transact(move |conn| {
+                    let service = service.clone();
+                    Box::pin(async move { service.record_reward(conn, episode_id, reward).await })
+                })
+                .await?;
+            if let Some(outcome) = posted {
+                if outcome.job.is_some() {
+                    self.notify_job();
+                }
+                return Ok(outcome);
+            }
+        }
+        Err(ServiceError::Conflict(format!(
+            "episode {episode_id}'s reward was being posted by other requests; try again"
+        )))
+    }
+
+    /// The writes of [`Service::post_reward`], on the connection of its transaction: `None`
+    /// (nothing written) if another post of the episode's reward committed between this
+    /// one's read and its write.
+    async fn record_reward(
+        &self,
+        tx: &mut sqlx::AnyConnection,
+        episode_id: i64,
+        reward: f64,
+    ) -> Result<Option<RewardOutcome>, ServiceError> {
+        let row = episodes::get(&mut *tx, episode_id)
             .await?
             .ok_or_else(|| ServiceError::NotFound(format!("no episode {episode_id}")))?;
         let task = self
-            .task_on(&mut tx, row.planned.task_id)
+            .task_on(&mut *tx, row.planned.task_id)
             .await?
             .ok_or_else(|| ServiceError::NotFound(format!("episode {episode_id}'s task is gone")))?;
         if let Some(accepted) = row.reward {
-            tx.rollback().await?;
             // Equal up to the last bit a JSON round trip may change.
             if (accepted - reward).abs() <= 1e-9 * accepted.abs().max(1.0) {
-                return Ok(RewardOutcome {
+                return Ok(Some(RewardOutcome {
                     episode: views::Episode::new(&row, &task.task),
                     duplicate: true,
                     expected_reward: None,
                     job: None,
-                });
+                }));
             }
             return Err(ServiceError::Conflict(format!(
                 "episode {episode_id} already has reward {accepted}; a reward is accepted once"
             )));
         }
-        // An exploratory episode's reward may queue a derivation, merged into those queued:
-        // under the learner's lock (PostgreSQL; SQLite's write transaction is one), or two
-        // such rewards posted to two processes at once would each find none queued and queue
-        // one. Taken before this transaction locks any row (a job's final write takes the
-        // lock, then the learner's row), and only for exploratory episodes, so that greedy
-        // ones do not wait for it.
-        if row.planned.mode == EpisodeMode::Explore {
-            self.db().lock(&mut tx, Lock::Learner(row.planned.learner_id)).await?;
-        }
-        if !episodes::set_reward(&mut tx, episode_id, reward).await? {
-            // Another post of this episode's reward committed between the read above and this
-            // write (PostgreSQL: reads take no lock; never on SQLite, whose write transaction
-            // admits one writer). Posted again, this one reads that reward and is answered as
-            // a post after it: a duplicate, or a conflict. Once: the reward it lost to is
-            // committed, so the second read sees it.
-            tx.rollback().await?;
-            return Box::pin(self.post_reward_once(episode_id, request)).await;
+        if !episodes::set_reward(&mut *tx, episode_id, reward).await? {
+            return Ok(None);
         }
         let p = &row.planned;
-        let expected = episodes::known_reward(&mut tx, p.learner_id, p.task_id, &p.greedy_actions).await?;
-        let best = networks::learned_reward(&mut tx, p.learner_id, p.task_id).await?;
-        let current_version = learners::get(&mut tx, p.learner_id).await?.map(|l| l.network_version);
+        let mut expected = episodes::known_reward(&mut *tx, p.learner_id, p.task_id, &p.greedy_actions).await?;
+        let mut best = networks::learned_reward(&mut *tx, p.learner_id, p.task_id).await?;
+        let current_version = learners::get(&mut *tx, p.learner_id).await?.map(|l| l.network_version);
         let mut job = None;
         let beats = |known: Option<f64>| known.is_none_or(|k| reward > k + 1e-9);
+        let queues = |expected: Option<f64>, best: Option<f64>| {
+            p.mode == EpisodeMode::Explore && (expected.is_some() || best.is_some()) && beats(expected) && beats(best)
+        };
+        // A reward that queues a derivation merges it into those queued: under the learner's
+        // lock (PostgreSQL; SQLite's writes are one at a time), or two such rewards posted to
+        // two processes at once would each find none queued and queue one. Taken only by a
+        // reward that queues one (most exploratory rewards do not beat R̄ₖ), so that the
+        // others never wait for it; and after this transaction's reads and its writes of the
+        // episode and the policy's reward, rows no holder of the lock writes, but before the
+        // learner's row (a job's final write takes the lock, then that row). What decided was
+        // read without the lock: read again under it.
+        if queues(expected, best) {
+            self.db().lock(&mut *tx, Lock::Learner(p.learner_id)).await?;
+            expected = episodes::known_reward(&mut *tx, p.learner_id, p.task_id, &p.greedy_actions).await?;
+            best = networks::learned_reward(&mut *tx, p.learner_id, p.task_id).await?;
+        }
         match p.mode {
             // Only a greedy policy of the current version: the network is known to yield it.
             EpisodeMode::Exploit
@@ -355,43 +409,41 @@ impl Service {
                     path: p.path.clone(),
                     network_version: p.network_version,
                 };
-                networks::upsert_learned(&mut tx, p.learner_id, &learned, None).await?;
+                networks::upsert_learned(&mut *tx, p.learner_id, &learned, None).await?;
             }
             // Something must be known to beat: the greedy policy's reward or the task's best.
-            EpisodeMode::Explore if (expected.is_some() || best.is_some()) && beats(expected) && beats(best) => {
+            EpisodeMode::Explore if queues(expected, best) => {
                 // Derivations of one task that wait in the queue coalesce: only the best
                 // episode is worth deriving from, and the queue stays as long as the tasks.
                 let payload = DerivationPayload { episode_id, reward };
                 let payload = serde_json::to_value(payload).map_err(|e| ServiceError::Background(e.to_string()))?;
                 let subject = format!("task:{}", p.task_id);
-                job = match jobs::find_queued(&mut tx, p.learner_id, JobKind::Derivation, &subject).await? {
+                job = match jobs::find_queued(&mut *tx, p.learner_id, JobKind::Derivation, &subject).await? {
                     Some(queued)
                         if DerivationPayload::deserialize(&queued.payload).is_ok_and(|q| q.reward >= reward) =>
                     {
                         Some(queued)
                     }
-                    Some(queued) => jobs::replace_queued_payload(&mut tx, queued.id, &payload).await?,
+                    Some(queued) => jobs::replace_queued_payload(&mut *tx, queued.id, &payload).await?,
                     None => None,
                 };
                 if job.is_none() {
-                    let queued = jobs::enqueue(&mut tx, p.learner_id, JobKind::Derivation, Some(&subject), &payload, 3);
+                    let queued =
+                        jobs::enqueue(&mut *tx, p.learner_id, JobKind::Derivation, Some(&subject), &payload, 3);
                     job = Some(queued.await?);
                 }
             }
             _ => {}
         }
-        tx.commit().await?;
-        if job.is_some() {
-            self.notify_job();
-        }
+        episodes::count_reward(&mut *tx, p.learner_id).await?;
         let mut row = row;
         row.reward = Some(reward);
         row.rewarded_at = Some(crate::storage::now_ms());
-        Ok(RewardOutcome {
+        Ok(Some(RewardOutcome {
             episode: views::Episode::new(&row, &task.task),
             duplicate: false,
             expected_reward: expected,
             job,
-        })
+        }))
     }
 }

@@ -271,6 +271,33 @@ struct Inner {
     job_queued: tokio::sync::Notify,
     /// Episode searches running and given up.
     searches: SearchCounters,
+    /// The next exploration n this process hands out per learner.
+    explorations: Explorations,
+}
+
+/// The exploration counts a process hands out, so that its concurrent exploratory episodes
+/// of one learner plan with different n (each is stored only if its n is still free:
+/// `storage::episodes::insert`). Bounded: a learner forgotten starts again from its stored
+/// count.
+#[derive(Debug, Default)]
+pub(crate) struct Explorations(std::sync::Mutex<std::collections::HashMap<i64, i64>>);
+
+/// Learners whose next exploration n a process keeps.
+const EXPLORATIONS: usize = 65_536;
+
+impl Explorations {
+    /// The n for the next exploratory episode of `learner`, whose stored count is `stored`:
+    /// the larger of that and the n after the last one this process handed out.
+    pub(crate) fn reserve(&self, learner: i64, stored: i64) -> i64 {
+        let mut next = self.0.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+        if next.len() >= EXPLORATIONS && !next.contains_key(&learner) {
+            next.clear();
+        }
+        let slot = next.entry(learner).or_insert(stored);
+        let n = (*slot).max(stored);
+        *slot = n + 1;
+        n
+    }
 }
 
 impl Service {
@@ -286,6 +313,7 @@ impl Service {
                 tasks: BoundedCache::new(TASK_CACHE),
                 job_queued: tokio::sync::Notify::new(),
                 searches: SearchCounters::default(),
+                explorations: Explorations::default(),
             }),
         }
     }
@@ -312,6 +340,10 @@ impl Service {
 
     pub(crate) fn searches(&self) -> &SearchCounters {
         &self.inner.searches
+    }
+
+    pub(crate) fn explorations(&self) -> &Explorations {
+        &self.inner.explorations
     }
 
     /// Tells idle workers that a job is waiting.

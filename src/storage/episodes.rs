@@ -48,6 +48,9 @@ pub struct NewEpisode {
     pub sigma: f64,
     /// The seed of the sampled distances.
     pub search_seed: u64,
+    /// Which of the learner's explorations this is (the n its seed was derived from), for an
+    /// exploratory episode: at most one episode of a learner has each n ([`insert`]).
+    pub exploration: Option<i64>,
     /// The policy.
     pub actions: Vec<Action>,
     /// Its state pairs.
@@ -87,6 +90,7 @@ fn row(row: &AnyRow) -> Result<EpisodeRow, StorageError> {
             network_version: row.try_get("network_version")?,
             sigma: row.try_get("sigma")?,
             search_seed: row.try_get::<i64, _>("search_seed")? as u64,
+            exploration: row.try_get("exploration")?,
             actions: from_json("episode actions", row.try_get("actions")?)?,
             path: from_json("episode path", row.try_get("path")?)?,
             greedy_actions: from_json("episode greedy actions", row.try_get("greedy_actions")?)?,
@@ -100,12 +104,17 @@ fn row(row: &AnyRow) -> Result<EpisodeRow, StorageError> {
     })
 }
 
-/// Stores a planned episode.
-pub async fn insert(conn: &mut AnyConnection, e: &NewEpisode) -> Result<EpisodeRow, StorageError> {
+/// Stores a planned episode, with the learner's counts: one more episode handed out and,
+/// for an exploratory one, its exploration counted (the count becomes one more than the
+/// largest n taken). `None` (and nothing written) if the learner already has an episode of
+/// that exploration n: another request took it while this one planned, and this one must
+/// plan again with another n.
+pub async fn insert(conn: &mut AnyConnection, e: &NewEpisode) -> Result<Option<EpisodeRow>, StorageError> {
     let r = sqlx::query(
         "INSERT INTO episodes (learner_id, task_id, mode, network_version, sigma, search_seed, actions, path,
-                               greedy_actions, total_cost, nodes_expanded, job_id, created_at)
-         VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9, $10, $11, $12, $13) RETURNING *",
+                               greedy_actions, total_cost, nodes_expanded, job_id, created_at, exploration)
+         VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9, $10, $11, $12, $13, $14)
+         ON CONFLICT (learner_id, exploration) DO NOTHING RETURNING *",
     )
     .bind(e.learner_id)
     .bind(e.task_id)
@@ -120,13 +129,21 @@ pub async fn insert(conn: &mut AnyConnection, e: &NewEpisode) -> Result<EpisodeR
     .bind(e.nodes_expanded as i64)
     .bind(e.job_id)
     .bind(now_ms())
-    .fetch_one(&mut *conn)
+    .bind(e.exploration)
+    .fetch_optional(&mut *conn)
     .await?;
+    let Some(r) = r else { return Ok(None) };
     let episode = row(&r)?;
-    sqlx::query("UPDATE learners SET episodes_handed_out = episodes_handed_out + 1 WHERE id = $1")
-        .bind(e.learner_id)
-        .execute(&mut *conn)
-        .await?;
+    sqlx::query(
+        "UPDATE learners SET episodes_handed_out = episodes_handed_out + 1,
+             explorations = CASE WHEN $2 >= explorations THEN $2 + 1 ELSE explorations END
+         WHERE id = $1",
+    )
+    .bind(e.learner_id)
+    // No exploration: -1, below every count.
+    .bind(e.exploration.unwrap_or(-1))
+    .execute(&mut *conn)
+    .await?;
     // Ids are handed out before commit, so on PostgreSQL two inserts may reach this row in
     // either order: keep the larger.
     let counted = sqlx::query(
@@ -154,7 +171,7 @@ pub async fn insert(conn: &mut AnyConnection, e: &NewEpisode) -> Result<EpisodeR
         .execute(&mut *conn)
         .await?;
     }
-    Ok(episode)
+    Ok(Some(episode))
 }
 
 /// One episode.
@@ -195,22 +212,19 @@ pub async fn unrewarded_of_job(
 }
 
 /// Records the reward of an episode that has none yet; false if it already had one. The
-/// learner's count and the policy's best reward move with it, in the same transaction.
+/// policy's best reward moves with it; the learner's count of rewards is [`count_reward`]'s,
+/// in the same transaction (apart, so that a caller can write the learner's row last: on
+/// PostgreSQL it stays locked until the transaction ends).
 pub async fn set_reward(conn: &mut AnyConnection, id: i64, reward: f64) -> Result<bool, StorageError> {
-    let done = sqlx::query(
-        "UPDATE episodes SET reward = $2, rewarded_at = $3 WHERE id = $1 AND reward IS NULL RETURNING learner_id",
-    )
-    .bind(id)
-    .bind(reward)
-    .bind(now_ms())
-    .fetch_optional(&mut *conn)
-    .await?;
-    let Some(done) = done else { return Ok(false) };
-    let learner_id: i64 = done.try_get("learner_id")?;
-    sqlx::query("UPDATE learners SET episodes_rewarded = episodes_rewarded + 1 WHERE id = $1")
-        .bind(learner_id)
+    let done = sqlx::query("UPDATE episodes SET reward = $2, rewarded_at = $3 WHERE id = $1 AND reward IS NULL")
+        .bind(id)
+        .bind(reward)
+        .bind(now_ms())
         .execute(&mut *conn)
         .await?;
+    if done.rows_affected() == 0 {
+        return Ok(false);
+    }
     sqlx::query(
         "INSERT INTO policy_rewards (learner_id, task_id, actions, reward)
          SELECT learner_id, task_id, actions, reward FROM episodes WHERE id = $1
@@ -221,6 +235,15 @@ pub async fn set_reward(conn: &mut AnyConnection, id: i64, reward: f64) -> Resul
     .execute(&mut *conn)
     .await?;
     Ok(true)
+}
+
+/// Counts one more rewarded episode of the learner (with [`set_reward`]).
+pub async fn count_reward(conn: &mut AnyConnection, learner_id: i64) -> Result<(), StorageError> {
+    sqlx::query("UPDATE learners SET episodes_rewarded = episodes_rewarded + 1 WHERE id = $1")
+        .bind(learner_id)
+        .execute(&mut *conn)
+        .await?;
+    Ok(())
 }
 
 /// The best known reward of one policy on one task, if it was ever rewarded.

@@ -96,17 +96,6 @@ pub async fn count(conn: &mut AnyConnection) -> Result<i64, StorageError> {
     Ok(sqlx::query_scalar("SELECT COUNT(*) FROM learners").fetch_one(conn).await?)
 }
 
-/// Counts one more exploratory episode; returns how many there were before.
-pub async fn count_exploration(conn: &mut AnyConnection, id: i64) -> Result<i64, StorageError> {
-    let before: i64 = sqlx::query_scalar(
-        "UPDATE learners SET explorations = explorations + 1 WHERE id = $1 RETURNING explorations - 1",
-    )
-    .bind(id)
-    .fetch_one(conn)
-    .await?;
-    Ok(before)
-}
-
 /// Sets the counters (a job that writes no version).
 pub async fn set_counters(conn: &mut AnyConnection, id: i64, counters: &Counters) -> Result<(), StorageError> {
     sqlx::query("UPDATE learners SET counters = $2 WHERE id = $1")

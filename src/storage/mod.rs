@@ -26,6 +26,7 @@
 
 pub mod dialect;
 pub mod episodes;
+pub mod group;
 pub mod jobs;
 pub mod learners;
 pub mod networks;
@@ -33,14 +34,55 @@ pub mod tasks;
 
 use std::time::{Duration, SystemTime, UNIX_EPOCH};
 
+use std::sync::Arc;
+
 use sqlx::any::{AnyPoolOptions, install_default_drivers};
-use sqlx::{Any, AnyPool, Transaction};
+use sqlx::{Any, AnyConnection, AnyPool, Transaction};
 
 pub use dialect::{Backend, Lock};
+pub use group::{BoxFuture, GroupStats};
 
-/// A write transaction: begun with `BEGIN IMMEDIATE` on SQLite, with its lock taken on
-/// PostgreSQL.
-pub type WriteTx = Transaction<'static, Any>;
+/// A write transaction: begun with `BEGIN IMMEDIATE` on SQLite (after its turn among the
+/// process's writers: see [`group`]), with its lock taken on PostgreSQL. It reads and writes
+/// as the connection it dereferences to; [`WriteTx::commit`] ends it, and dropping it rolls
+/// it back.
+pub struct WriteTx {
+    tx: Transaction<'static, Any>,
+    /// SQLite: this process's write turn, given up when the transaction ends.
+    _turn: Option<tokio::sync::OwnedMutexGuard<()>>,
+}
+
+impl std::fmt::Debug for WriteTx {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("WriteTx").finish_non_exhaustive()
+    }
+}
+
+impl std::ops::Deref for WriteTx {
+    type Target = AnyConnection;
+
+    fn deref(&self) -> &AnyConnection {
+        &self.tx
+    }
+}
+
+impl std::ops::DerefMut for WriteTx {
+    fn deref_mut(&mut self) -> &mut AnyConnection {
+        &mut self.tx
+    }
+}
+
+impl WriteTx {
+    /// Commits.
+    pub async fn commit(self) -> Result<(), sqlx::Error> {
+        self.tx.commit().await
+    }
+
+    /// Rolls back.
+    pub async fn rollback(self) -> Result<(), sqlx::Error> {
+        self.tx.rollback().await
+    }
+}
 
 /// Why a storage operation failed.
 #[derive(Debug, thiserror::Error)]
@@ -63,6 +105,10 @@ pub enum StorageError {
         /// Why.
         source: serde_json::Error,
     },
+    /// The group commit that held this write failed, or the write was abandoned (see
+    /// [`group`]): nothing of it was written.
+    #[error("the write's group commit failed: {0}")]
+    GroupCommit(String),
     /// A stored network was trained on a state-pair encoding this release does not build
     /// (version 1 tied objects across the two sides by name).
     #[error("stored network was trained on state-pair encoding version {found}; this release reads version {expected}")]
@@ -142,6 +188,16 @@ where
 pub struct Database {
     pool: AnyPool,
     backend: Backend,
+    /// SQLite: the turn every writer of this process waits for, and the committer that
+    /// groups the writes of [`Database::transact`].
+    sqlite: Option<SqliteWriters>,
+}
+
+#[derive(Debug, Clone)]
+struct SqliteWriters {
+    turn: group::Turn,
+    committer: group::Committer,
+    stats: Arc<GroupStats>,
 }
 
 impl Database {
@@ -171,7 +227,13 @@ impl Database {
             Backend::Sqlite => sqlx::migrate!("./migrations/sqlite").run(&pool).await?,
             Backend::Postgres => sqlx::migrate!("./migrations/postgres").run(&pool).await?,
         }
-        Ok(Self { pool, backend })
+        let sqlite = (backend == Backend::Sqlite).then(|| {
+            let turn = group::Turn::default();
+            let stats = Arc::new(GroupStats::default());
+            let committer = group::Committer::start(pool.clone(), Arc::clone(&turn), Arc::clone(&stats));
+            SqliteWriters { turn, committer, stats }
+        });
+        Ok(Self { pool, backend, sqlite })
     }
 
     /// Which backend this is.
@@ -189,7 +251,47 @@ impl Database {
     /// relies on, as a lease or a version does): `BEGIN IMMEDIATE` on SQLite, `BEGIN` on
     /// PostgreSQL.
     pub async fn write(&self) -> Result<WriteTx, StorageError> {
-        Ok(self.pool.begin_with(dialect::begin_statement(self.backend)).await?)
+        let turn = match &self.sqlite {
+            Some(w) => Some(Arc::clone(&w.turn).lock_owned().await),
+            None => None,
+        };
+        let tx = self.pool.begin_with(dialect::begin_statement(self.backend)).await?;
+        Ok(WriteTx { tx, _turn: turn })
+    }
+
+    /// Runs `work`, a request's whole write, in a write transaction, and returns its result
+    /// once that transaction has committed. On SQLite the writes of concurrent callers share
+    /// one transaction and one commit ([`group`]): `work` runs inside a savepoint of its
+    /// own, so that its error rolls back its writes only. On PostgreSQL, whose concurrent
+    /// commits already share their WAL flushes, it is a transaction of its own, run again
+    /// (`work` is called anew) when a deadlock or a serialization failure aborted it
+    /// ([`retry_conflicts`]). `work` takes what it locks itself ([`Database::lock`]); it
+    /// must not begin, commit or roll back.
+    pub async fn transact<T, E, F>(&self, work: F) -> Result<T, E>
+    where
+        T: Send + 'static,
+        E: From<StorageError> + Conflict + std::fmt::Display + Send + 'static,
+        F: for<'c> Fn(&'c mut AnyConnection) -> BoxFuture<'c, Result<T, E>> + Send + Sync + 'static,
+    {
+        match &self.sqlite {
+            Some(w) => w.committer.submit(work).await,
+            None => {
+                let work = &work;
+                retry_conflicts(|| async move {
+                    let mut tx = self.write().await?;
+                    let value = work(&mut tx).await?;
+                    tx.commit().await.map_err(StorageError::from)?;
+                    Ok(value)
+                })
+                .await
+            }
+        }
+    }
+
+    /// SQLite: how many groups the committer has committed and how many writes they held.
+    pub fn group_stats(&self) -> Option<(u64, u64)> {
+        use std::sync::atomic::Ordering::Relaxed;
+        self.sqlite.as_ref().map(|w| (w.stats.groups.load(Relaxed), w.stats.jobs.load(Relaxed)))
     }
 
     /// Begins a write transaction that has `lock` to itself until it ends, across every
@@ -202,7 +304,7 @@ impl Database {
 
     /// Takes `lock` for the rest of transaction `tx`, as [`Database::write_for`] does at its
     /// start: for a step that turns out to need it only after what the transaction read.
-    pub async fn lock(&self, tx: &mut WriteTx, lock: Lock) -> Result<(), StorageError> {
+    pub async fn lock(&self, tx: &mut AnyConnection, lock: Lock) -> Result<(), StorageError> {
         dialect::lock(tx, self.backend, lock).await
     }
 

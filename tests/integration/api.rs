@@ -354,3 +354,91 @@ async fn concurrent_posts_of_one_reward_accept_it_once_and_answer_the_rest_as_du
         assert_eq!(accepted, 1, "{mode}: accepted once");
     }
 }
+
+/// Forty trainers at once on ten learners, five episodes each, every one planned and its
+/// reward posted, and among them writes that fail (a second, different reward: 409; a reward
+/// for an episode that does not exist: 404), which on SQLite share their group commits with
+/// the others. Each episode and each accepted reward is in the database, read on a
+/// connection of the test's own, the moment its answer arrives: a write is answered only
+/// after its commit. The failing writes fail alone: every other answer is a success, and the
+/// database holds exactly the rewards accepted.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn concurrent_writes_are_answered_after_their_commit_and_a_failing_one_fails_alone() {
+    let server = spawn(0).await;
+    let c = &server.client;
+    let db = imitate::storage::Database::open(&server.db).await.expect("the test's own connections");
+    let mut learners = Vec::new();
+    for _ in 0..10 {
+        learners.push(create_learner(c, json!({})).await);
+    }
+    let task = create_catalog_task(c, "trash-metal").await;
+    let trainers: Vec<_> = (0..40)
+        .map(|n| {
+            let (c, db, learner) = (c.clone(), db.clone(), learners[n % learners.len()]);
+            tokio::spawn(async move {
+                let mut accepted = Vec::new();
+                for round in 0..5 {
+                    let (status, e) =
+                        c.post(&format!("/v1/learners/{learner}/episodes"), &json!({ "task_id": task })).await;
+                    assert_eq!(status, 201, "{e}");
+                    let id = e["id"].as_i64().expect("an id");
+                    let stored: i64 = sqlx::query_scalar("SELECT COUNT(*) FROM episodes WHERE id = $1")
+                        .bind(id)
+                        .fetch_one(db.pool())
+                        .await
+                        .expect("read");
+                    assert_eq!(stored, 1, "episode {id} is stored when answered");
+                    let reward = simulate("trash-metal", &e);
+                    let path = format!("/v1/episodes/{id}/reward");
+                    let (status, body) = c.post(&path, &json!({ "reward": reward })).await;
+                    assert_eq!(status, 200, "{body}");
+                    let stored: Option<f64> = sqlx::query_scalar("SELECT reward FROM episodes WHERE id = $1")
+                        .bind(id)
+                        .fetch_one(db.pool())
+                        .await
+                        .expect("read");
+                    assert_eq!(stored, Some(reward), "episode {id}'s reward is stored when answered");
+                    accepted.push((id, reward));
+                    if (n + round) % 3 == 0 {
+                        let (status, body) = c.post(&path, &json!({ "reward": reward + 1.0 })).await;
+                        assert_eq!(status, 409, "a second, different reward: {body}");
+                        let (status, body) = c.post("/v1/episodes/987654321/reward", &json!({ "reward": 1.0 })).await;
+                        assert_eq!(status, 404, "no such episode: {body}");
+                    }
+                }
+                accepted
+            })
+        })
+        .collect();
+    let mut accepted = Vec::new();
+    for trainer in trainers {
+        accepted.extend(trainer.await.expect("a trainer"));
+    }
+    accepted.sort_by_key(|(id, _)| *id);
+    let stored: Vec<(i64, f64)> =
+        sqlx::query_as("SELECT id, reward FROM episodes WHERE reward IS NOT NULL ORDER BY id")
+            .fetch_all(db.pool())
+            .await
+            .expect("read");
+    assert_eq!(stored, accepted, "the database holds the accepted rewards, as posted, and no other");
+    let (episodes, rewarded): (i64, i64) = sqlx::query_as(
+        "SELECT CAST(SUM(episodes_handed_out) AS BIGINT), CAST(SUM(episodes_rewarded) AS BIGINT) FROM learners",
+    )
+    .fetch_one(db.pool())
+    .await
+    .expect("counts");
+    assert_eq!((episodes, rewarded), (200, 200), "the kept counts moved with each write");
+    // Concurrent exploratory episodes of one learner each took an exploration n of their
+    // own, counted with their episode.
+    let explored: Vec<(i64, i64, i64, i64, i64)> = sqlx::query_as(
+        "SELECT e.learner_id, COUNT(*), COUNT(DISTINCT e.exploration), MAX(e.exploration), MAX(l.explorations)
+         FROM episodes e JOIN learners l ON l.id = e.learner_id WHERE e.mode = 'explore' GROUP BY e.learner_id",
+    )
+    .fetch_all(db.pool())
+    .await
+    .expect("explorations");
+    assert!(!explored.is_empty(), "auto mode explores once the greedy reward is known");
+    for (learner, n, distinct, max, count) in explored {
+        assert_eq!((distinct, count), (n, max + 1), "learner {learner}: one n per exploratory episode, counted");
+    }
+}

@@ -201,6 +201,7 @@ async fn task_ordinals_follow_each_learners_first_episodes_and_jobs_survive_the_
         network_version: 0,
         sigma: 0.0,
         search_seed: 0,
+        exploration: None,
         actions: Vec::new(),
         path: Vec::new(),
         greedy_actions: Vec::new(),

@@ -1,0 +1,348 @@
+//! Group commit on SQLite: the writes of concurrent requests share one transaction and one
+//! fsync.
+//!
+//! SQLite has one writer, and with `synchronous = FULL` every commit is an fsync. A request
+//! that commits on its own therefore waits behind every other request's fsync. Here one task,
+//! the committer, owns a write connection: requests hand it their write as a job
+//! ([`super::Database::transact`]); it takes every job waiting, begins one `BEGIN IMMEDIATE`
+//! transaction, runs each job inside a savepoint of its own (a job that fails is rolled back
+//! to its savepoint, and the others' writes stay), commits once, and only then answers each
+//! job: a caller hears of its write only after the commit that holds it, and a commit that
+//! fails fails every job of its group (nothing of them was written). While one group commits
+//! the next one gathers, so a group is as large as the writes that arrived during the last
+//! fsync: one alone when the service is quiet (no delay is added), dozens under load.
+//!
+//! The committer and every other writer of the process ([`super::Database::write`]) take
+//! turns through one fair queue (`Turn`), so that a job's final write waits its turn rather
+//! than polling SQLite's busy handler while the committer writes group after group. Other
+//! processes on the same file still meet SQLite's busy timeout, as before.
+
+use std::future::Future;
+use std::panic::AssertUnwindSafe;
+use std::pin::Pin;
+use std::sync::Arc;
+use std::task::{Context, Poll};
+
+use sqlx::{AnyConnection, AnyPool, Executor};
+use tokio::sync::{Mutex, mpsc, oneshot};
+
+use super::StorageError;
+
+/// A boxed future that borrows for `'a`: what a write job's closure returns.
+pub type BoxFuture<'a, T> = Pin<Box<dyn Future<Output = T> + Send + 'a>>;
+
+/// The process's queue of SQLite writers: held by a [`super::WriteTx`] while it lives, and by
+/// the committer while it runs a group.
+pub(crate) type Turn = Arc<Mutex<()>>;
+
+/// The most jobs of one group: a bound on how long the write lock is held at a time.
+const MAX_GROUP: usize = 256;
+
+/// What a job did: whether its writes stay, and how to answer its caller once the group's
+/// commit is known (an error message if it failed).
+struct Ran {
+    keep: bool,
+    answer: Box<dyn FnOnce(Result<(), String>) + Send>,
+}
+
+type Job = Box<dyn for<'c> FnOnce(&'c mut AnyConnection) -> BoxFuture<'c, Ran> + Send>;
+
+/// The handle requests submit their writes through.
+#[derive(Debug, Clone)]
+pub(crate) struct Committer {
+    jobs: mpsc::UnboundedSender<Job>,
+    /// Writes submitted so far.
+    submitted: Arc<std::sync::atomic::AtomicU64>,
+}
+
+impl std::fmt::Debug for Ran {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Ran").field("keep", &self.keep).finish()
+    }
+}
+
+/// The observed size of the groups committed, for `/metrics` and the benchmarks.
+#[derive(Debug, Default)]
+pub struct GroupStats {
+    /// Groups committed.
+    pub groups: std::sync::atomic::AtomicU64,
+    /// Jobs in them.
+    pub jobs: std::sync::atomic::AtomicU64,
+}
+
+impl Committer {
+    /// Starts the committer on the current runtime, writing through connections of `pool`.
+    pub(crate) fn start(pool: AnyPool, turn: Turn, stats: Arc<GroupStats>) -> Self {
+        let (jobs, queue) = mpsc::unbounded_channel();
+        tokio::spawn(run(queue, pool, turn, stats));
+        Self { jobs, submitted: Arc::default() }
+    }
+
+    /// How many writes were submitted so far.
+    #[cfg(test)]
+    fn submitted(&self) -> u64 {
+        self.submitted.load(std::sync::atomic::Ordering::SeqCst)
+    }
+
+    /// Runs `work` in the next group and answers once its group committed: `work`'s result
+    /// if it succeeded and the group committed, its error if it failed (its writes rolled
+    /// back to its savepoint), the commit's error if the group could not commit.
+    pub(crate) async fn submit<T, E, F>(&self, work: F) -> Result<T, E>
+    where
+        T: Send + 'static,
+        E: From<StorageError> + Send + 'static,
+        F: for<'c> FnOnce(&'c mut AnyConnection) -> BoxFuture<'c, Result<T, E>> + Send + 'static,
+    {
+        let (send, receive) = oneshot::channel::<Result<T, E>>();
+        let job: Job = Box::new(move |conn| {
+            Box::pin(async move {
+                let result = work(conn).await;
+                let keep = result.is_ok();
+                let answer = Box::new(move |committed: Result<(), String>| {
+                    let out = match (result, committed) {
+                        (Ok(value), Ok(())) => Ok(value),
+                        (Ok(_), Err(why)) => Err(E::from(StorageError::GroupCommit(why))),
+                        (Err(error), _) => Err(error),
+                    };
+                    // The caller may have gone (its client disconnected): its write stands.
+                    let _ = send.send(out);
+                });
+                Ran { keep, answer }
+            })
+        });
+        self.submitted.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
+        if self.jobs.send(job).is_err() {
+            return Err(E::from(StorageError::GroupCommit("the database is closed".to_owned())));
+        }
+        match receive.await {
+            Ok(out) => out,
+            // The job panicked (its writes were rolled back) or the committer stopped.
+            Err(_) => Err(E::from(StorageError::GroupCommit("the write was abandoned".to_owned()))),
+        }
+    }
+}
+
+/// Catches a panic of a job's future, so that one bad job does not stop the committer.
+struct CatchUnwind<F>(F);
+
+impl<F: Future + Unpin> Future for CatchUnwind<F> {
+    type Output = Option<F::Output>;
+
+    fn poll(mut self: Pin<&mut Self>, cx: &mut Context<'_>) -> Poll<Self::Output> {
+        let inner = &mut self.0;
+        match std::panic::catch_unwind(AssertUnwindSafe(|| Pin::new(&mut *inner).poll(cx))) {
+            Ok(Poll::Pending) => Poll::Pending,
+            Ok(Poll::Ready(out)) => Poll::Ready(Some(out)),
+            Err(_) => Poll::Ready(None),
+        }
+    }
+}
+
+async fn run(mut queue: mpsc::UnboundedReceiver<Job>, pool: AnyPool, turn: Turn, stats: Arc<GroupStats>) {
+    let mut conn: Option<AnyConnection> = None;
+    let mut batch: Vec<Job> = Vec::new();
+    loop {
+        if batch.is_empty() {
+            match queue.recv().await {
+                Some(job) => batch.push(job),
+                None => break,
+            }
+        }
+        let _turn = turn.lock().await;
+        // What arrived while the last group committed, or while this one waited its turn.
+        while batch.len() < MAX_GROUP {
+            match queue.try_recv() {
+                Ok(job) => batch.push(job),
+                Err(_) => break,
+            }
+        }
+        if conn.is_none() {
+            match pool.acquire().await {
+                // Its own connection, outside the pool's count: reads keep the whole pool.
+                Ok(c) => conn = Some(c.detach()),
+                Err(error) => {
+                    fail_all(&mut batch, &error.to_string());
+                    continue;
+                }
+            }
+        }
+        let Some(c) = conn.as_mut() else { continue };
+        if !run_group(c, &mut batch, &stats).await {
+            // The connection may be in any state: a fresh one for the next group.
+            conn = None;
+        }
+    }
+    if let Some(c) = conn {
+        let _ = sqlx::Connection::close(c).await;
+    }
+}
+
+/// Answers every job of `batch` with an error, without running it.
+fn fail_all(batch: &mut Vec<Job>, why: &str) {
+    tracing::error!(error = why, jobs = batch.len(), "a group of writes could not begin");
+    // A job answers only once it has run; dropping it drops its answer, which its caller
+    // hears as an abandoned write.
+    batch.clear();
+}
+
+/// Runs the jobs of `batch` in one transaction and commits it. Jobs not run because the
+/// transaction broke stay in `batch` for the next group. False if the connection should be
+/// replaced.
+async fn run_group(conn: &mut AnyConnection, batch: &mut Vec<Job>, stats: &GroupStats) -> bool {
+    if let Err(error) = conn.execute("BEGIN IMMEDIATE").await {
+        fail_all(batch, &error.to_string());
+        return false;
+    }
+    let mut answers = Vec::with_capacity(batch.len());
+    let mut broken: Option<String> = None;
+    let jobs: Vec<Job> = std::mem::take(batch);
+    let mut jobs = jobs.into_iter();
+    for job in jobs.by_ref() {
+        if let Err(error) = conn.execute("SAVEPOINT job").await {
+            broken = Some(error.to_string());
+            // Not run: it goes to the next group.
+            batch.push(job);
+            break;
+        }
+        match CatchUnwind(job(conn)).await {
+            Some(Ran { keep: true, answer }) => {
+                answers.push(answer);
+                if let Err(error) = conn.execute("RELEASE job").await {
+                    broken = Some(error.to_string());
+                    break;
+                }
+            }
+            Some(Ran { keep: false, answer }) => {
+                // A failed job's answer (its error) does not wait for the commit.
+                answer(Ok(()));
+                if let Err(error) = conn.execute("ROLLBACK TO job; RELEASE job").await {
+                    broken = Some(error.to_string());
+                    break;
+                }
+            }
+            None => {
+                tracing::error!("a write job panicked; its writes are rolled back");
+                if let Err(error) = conn.execute("ROLLBACK TO job; RELEASE job").await {
+                    broken = Some(error.to_string());
+                    break;
+                }
+            }
+        }
+    }
+    batch.extend(jobs);
+    let n = answers.len() as u64;
+    let committed = match broken {
+        Some(why) => {
+            let _ = conn.execute("ROLLBACK").await;
+            Err(why)
+        }
+        None => match conn.execute("COMMIT").await {
+            Ok(_) => Ok(()),
+            Err(error) => {
+                let _ = conn.execute("ROLLBACK").await;
+                Err(error.to_string())
+            }
+        },
+    };
+    if let Err(why) = &committed {
+        tracing::error!(error = %why, jobs = n, "a group of writes failed to commit");
+    } else {
+        stats.groups.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        stats.jobs.fetch_add(n, std::sync::atomic::Ordering::Relaxed);
+    }
+    let ok = committed.is_ok();
+    for answer in answers {
+        answer(committed.clone());
+    }
+    ok
+}
+
+#[cfg(test)]
+mod tests {
+    use std::sync::atomic::{AtomicUsize, Ordering};
+
+    use sqlx::Row;
+
+    use super::super::{Database, StorageError};
+
+    /// Twelve writes submitted while another writer holds the turn form one group when it
+    /// lets go. The fifth writes its row and then fails: its row is rolled back, it hears its
+    /// own error, and the eleven others commit. Inside the group no caller has been answered
+    /// and no row of it is visible to another connection (nothing is committed yet); each
+    /// caller, once answered, finds its row on another connection: a write is answered only
+    /// after the commit that holds it. (A failed write is answered at once: its error does
+    /// not depend on the commit.)
+    #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+    async fn a_group_commits_once_answers_after_its_commit_and_one_failing_write_fails_alone() {
+        let dir = tempfile::tempdir().expect("temp dir");
+        let db = Database::open(&dir.path().join("group.db").display().to_string()).await.expect("opens");
+        sqlx::raw_sql("CREATE TABLE marks (id BIGINT PRIMARY KEY)").execute(db.pool()).await.expect("table");
+        let (groups_before, _) = db.group_stats().expect("SQLite groups its writes");
+        // Another writer of the process holds the turn: the committer waits for it, and
+        // every write below is queued meanwhile.
+        let holder = db.write().await.expect("the turn");
+        let answered = std::sync::Arc::new(AtomicUsize::new(0));
+        let writes: Vec<_> = (0..12_i64)
+            .map(|i| {
+                let (db, answered) = (db.clone(), std::sync::Arc::clone(&answered));
+                tokio::spawn(async move {
+                    let reader = db.pool().clone();
+                    let seen_answered = std::sync::Arc::clone(&answered);
+                    let result = db
+                        .transact(move |conn| {
+                            let (reader, seen_answered) = (reader.clone(), std::sync::Arc::clone(&seen_answered));
+                            Box::pin(async move {
+                                sqlx::query("INSERT INTO marks (id) VALUES ($1)").bind(i).execute(&mut *conn).await?;
+                                // Within the group: nothing committed, nobody answered.
+                                let visible: i64 =
+                                    sqlx::query_scalar("SELECT COUNT(*) FROM marks").fetch_one(&reader).await?;
+                                let answered_yet = seen_answered.load(Ordering::SeqCst);
+                                if i == 4 {
+                                    return Err(StorageError::Address("the fifth write fails".to_owned()));
+                                }
+                                Ok((visible, answered_yet))
+                            })
+                        })
+                        .await;
+                    if result.is_ok() {
+                        answered.fetch_add(1, Ordering::SeqCst);
+                    }
+                    let after: Option<i64> = match &result {
+                        Ok(_) => Some(
+                            sqlx::query("SELECT COUNT(*) AS n FROM marks WHERE id = $1")
+                                .bind(i)
+                                .fetch_one(db.pool())
+                                .await
+                                .expect("read")
+                                .get("n"),
+                        ),
+                        Err(_) => None,
+                    };
+                    (i, result.map_err(|e| e.to_string()), after)
+                })
+            })
+            .collect();
+        // Every write is queued before the turn is let go (the committer reads its queue
+        // only then).
+        let committer = db.sqlite.as_ref().map(|w| w.committer.clone()).expect("a committer");
+        while committer.submitted() < 12 {
+            tokio::task::yield_now().await;
+        }
+        holder.commit().await.expect("the turn let go");
+        for write in writes {
+            let (i, result, after) = write.await.expect("a write");
+            if i == 4 {
+                assert_eq!(result, Err("the fifth write fails".to_owned()));
+                continue;
+            }
+            let (visible, answered_yet) = result.expect("the others commit");
+            assert_eq!((visible, answered_yet), (0, 0), "write {i} saw a commit or an answer inside its group");
+            assert_eq!(after, Some(1), "write {i} is on disk when answered");
+        }
+        let rows: Vec<i64> =
+            sqlx::query_scalar("SELECT id FROM marks ORDER BY id").fetch_all(db.pool()).await.expect("read");
+        assert_eq!(rows, [0, 1, 2, 3, 5, 6, 7, 8, 9, 10, 11], "the failed write's row is rolled back, no other");
+        let (groups, _) = db.group_stats().expect("stats");
+        assert_eq!(groups - groups_before, 1, "one group, one commit");
+    }
+}
