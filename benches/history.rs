@@ -12,7 +12,10 @@
 //!    `--workers 0` (no background job): one server on SQLite; 1, 2 and 3 servers on one
 //!    PostgreSQL database, the trainers spread over them; all on one learner, then each on
 //!    its own. Beside them, the databases' own sequential commit rate, which bounds a
-//!    writer that commits once per request.
+//!    writer that commits once per request; on SQLite the committer's groups (how many
+//!    writes each, how much of its time their statements and their commits took), on
+//!    PostgreSQL the share of time some transaction held a learner's lock (sampled from
+//!    `pg_locks`). `IMITATE_BENCH_PG_POOL` sets the PostgreSQL servers' `--db-pool-size`.
 //!
 //! `cargo bench --bench history` (a plain binary; it prints its figures).
 
@@ -189,8 +192,9 @@ async fn lock_share(db: &str, secs: u64) -> f64 {
     held as f64 / samples.max(1) as f64
 }
 
-/// The SQLite committer's counters on a server's `/metrics`: (groups, writes).
-async fn group_commits(c: &Client) -> (f64, f64) {
+/// The SQLite committer's counters on a server's `/metrics`: (groups, writes, seconds
+/// running statements, seconds committing).
+async fn group_commits(c: &Client) -> (f64, f64, f64, f64) {
     let response = c.http().get(format!("{}/metrics", c.base)).send().await.expect("metrics");
     let text = response.text().await.expect("metrics text");
     let value = |name: &str| {
@@ -200,7 +204,22 @@ async fn group_commits(c: &Client) -> (f64, f64) {
             .and_then(|v| v.parse::<f64>().ok())
             .unwrap_or(0.0)
     };
-    (value("imitate_sqlite_group_commits_total"), value("imitate_sqlite_group_commit_writes_total"))
+    (
+        value("imitate_sqlite_group_commits_total"),
+        value("imitate_sqlite_group_commit_writes_total"),
+        phase(&text, "statements"),
+        phase(&text, "commit"),
+    )
+}
+
+fn phase(text: &str, phase: &str) -> f64 {
+    text.lines()
+        .find(|l| {
+            l.starts_with("imitate_sqlite_group_commit_seconds_total{") && l.contains(&format!("phase=\"{phase}\""))
+        })
+        .and_then(|l| l.rsplit(' ').next())
+        .and_then(|v| v.parse::<f64>().ok())
+        .unwrap_or(0.0)
 }
 
 /// `n` new learners and the trash-metal task.
@@ -277,19 +296,32 @@ fn main() {
                 );
             }
         }
+        // IMITATE_BENCH_PG_POOL: the PostgreSQL servers' --db-pool-size (their default, 8,
+        // without it): how many of a process's transactions can share one WAL flush.
+        let pool = std::env::var("IMITATE_BENCH_PG_POOL").ok().filter(|p| !p.is_empty());
+        let mut postgres_args = vec!["--workers", "0"];
+        if let Some(pool) = &pool {
+            postgres_args.extend(["--db-pool-size", pool.as_str()]);
+            println!("  (PostgreSQL servers with --db-pool-size {pool})");
+        }
         for shared in [true, false] {
             let who = if shared { "one learner shared by all" } else { "a learner per trainer" };
             let db = dir.path().join(format!("throughput-{shared}.db")).display().to_string();
             let server = ServerProcess::start(dir.path(), &db, &["--workers", "0"]);
             let c = server.client();
             let (learners, task) = learners_and_task(&c, if shared { 1 } else { 50 }).await;
-            let (groups_before, writes_before) = group_commits(&c).await;
+            let before = group_commits(&c).await;
             let (rate, errors) = throughput(std::slice::from_ref(&c), &learners, task, secs).await;
-            let (groups, writes) = group_commits(&c).await;
-            let (groups, writes) = (groups - groups_before, writes - writes_before);
+            let after = group_commits(&c).await;
+            let (groups, writes) = (after.0 - before.0, after.1 - before.1);
+            let (running, committing) = (after.2 - before.2, after.3 - before.3);
             println!(
-                "  sqlite, 1 process        {rate:>8.0} pairs/s   5xx {errors}   ({who}; {groups:.0} group commits, {:.1} writes each)",
-                writes / groups.max(1.0)
+                "  sqlite, 1 process        {rate:>8.0} pairs/s   5xx {errors}   ({who}; {groups:.0} group commits, \
+                 {:.1} writes each; committer busy {:.0} % of the time: statements {:.0} %, commits {:.0} %)",
+                writes / groups.max(1.0),
+                (running + committing) / secs as f64 * 100.0,
+                running / secs as f64 * 100.0,
+                committing / secs as f64 * 100.0
             );
             server.terminate(Duration::from_secs(30));
             if let Some(server) = &postgres {
@@ -297,7 +329,7 @@ fn main() {
                     let name = format!("imitate_bench_throughput_{processes}_{shared}");
                     let db = new_postgres_database(server, &name);
                     let servers: Vec<ServerProcess> =
-                        (0..processes).map(|_| ServerProcess::start(dir.path(), &db, &["--workers", "0"])).collect();
+                        (0..processes).map(|_| ServerProcess::start(dir.path(), &db, &postgres_args)).collect();
                     let clients: Vec<Client> = servers.iter().map(ServerProcess::client).collect();
                     let (learners, task) = learners_and_task(&clients[0], if shared { 1 } else { 50 }).await;
                     let sampler = tokio::spawn({

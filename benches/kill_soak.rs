@@ -13,7 +13,8 @@
 //! keeps equal to what the history says.
 //!
 //! Needs a PostgreSQL server: `IMITATE_BENCH_POSTGRES` (`scripts/postgres start DIR` prints
-//! such a URL). Knobs: `IMITATE_SOAK_CYCLES` (default 30), `IMITATE_SOAK_TRAINERS` (6),
+//! such a URL); or, with `IMITATE_SOAK_SQLITE=1` instead, the three processes share one
+//! SQLite file in a temp dir (the lock sampling then finds nothing to sample). Knobs: `IMITATE_SOAK_CYCLES` (default 30), `IMITATE_SOAK_TRAINERS` (6),
 //! `IMITATE_SOAK_PAUSE_SECS` (seconds from the killed job's takeover to the next cycle, 6:
 //! time for a retraining of about 4 s to finish), `IMITATE_SOAK_HIDDEN` (hidden units, 300),
 //! `IMITATE_SOAK_UPDATES` (max updates, 2000), `IMITATE_SOAK_LOG` (a file to write every
@@ -605,7 +606,10 @@ struct Violations {
 }
 
 fn main() {
-    let Some(server) = std::env::var("IMITATE_BENCH_POSTGRES").ok().filter(|u| !u.is_empty()) else {
+    let sqlite = std::env::var("IMITATE_SOAK_SQLITE").is_ok_and(|v| v == "1");
+    let postgres = std::env::var("IMITATE_BENCH_POSTGRES").ok().filter(|u| !u.is_empty());
+    // An empty server URL: the SQLite file.
+    let Some(server) = (if sqlite { Some(String::new()) } else { postgres }) else {
         eprintln!(
             "kill_soak needs a PostgreSQL server: set IMITATE_BENCH_POSTGRES to the URL of a database on it, as a user \
              who may CREATE DATABASE.\n`scripts/postgres start DIR` (DIR must not exist) starts a throwaway one and \
@@ -631,9 +635,14 @@ fn main() {
 async fn soak(server: &str, cycles: usize, trainers: usize, pause: Duration, hidden: u64, updates: u64) -> usize {
     let started = Instant::now();
     let dir = tempfile::tempdir().expect("temp dir");
-    let db = new_postgres_database(server, "imitate_bench_kill_soak");
+    // An empty server: a SQLite file of the temp dir.
+    let (db, backend) = if server.is_empty() {
+        (dir.path().join("soak.db").display().to_string(), "SQLite file")
+    } else {
+        (new_postgres_database(server, "imitate_bench_kill_soak"), "PostgreSQL database")
+    };
     let heavy = json!({ "hidden_units": hidden, "max_updates": updates, "check_every": updates, "training_goal": 0.0 });
-    println!("kill_soak: 3 x `imitate serve --workers 1 --lease-secs 2` on one PostgreSQL database");
+    println!("kill_soak: 3 x `imitate serve --workers 1 --lease-secs 2` on one {backend}");
     println!("config: {heavy}; {trainers} trainers; {cycles} cycles; {} s after each takeover", pause.as_secs());
 
     let mut servers = Vec::new();

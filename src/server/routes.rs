@@ -207,7 +207,7 @@ async fn metrics(State(state): State<AppState>) -> Result<Response, ApiError> {
         "Episode searches of this process that gave up: their client disconnected (cancelled), the planning time limit passed, or the node budget ran out.",
         &gave_up,
     );
-    if let Some((groups, writes)) = state.service().db().group_stats() {
+    if let Some((groups, writes, running, committing)) = state.service().db().group_stats() {
         metric(
             "imitate_sqlite_group_commits_total",
             "counter",
@@ -219,6 +219,15 @@ async fn metrics(State(state): State<AppState>) -> Result<Response, ApiError> {
             "counter",
             "SQLite: request writes (episodes, rewards) those transactions held; over imitate_sqlite_group_commits_total, the mean group.",
             &[(process.clone(), writes as f64)],
+        );
+        metric(
+            "imitate_sqlite_group_commit_seconds_total",
+            "counter",
+            "SQLite: seconds the committer of this process spent, by phase: running the writes' statements, committing (the fsync).",
+            &[
+                (format!("{{process=\"{}\",phase=\"statements\"}}", super::telemetry::process_name()), running),
+                (format!("{{process=\"{}\",phase=\"commit\"}}", super::telemetry::process_name()), committing),
+            ],
         );
     }
     metric(

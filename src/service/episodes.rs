@@ -19,7 +19,7 @@ use crate::storage::episodes::{self, EpisodeMode, NewEpisode};
 use crate::storage::jobs::{self, JobKind, JobRow};
 use crate::storage::learners::LearnerRow;
 use crate::storage::tasks::TaskRow;
-use crate::storage::{Lock, learners, networks, tasks};
+use crate::storage::{Lock, networks, tasks};
 
 /// How to plan an episode.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -376,9 +376,8 @@ impl Service {
             return Ok(None);
         }
         let p = &row.planned;
-        let mut expected = episodes::known_reward(&mut *tx, p.learner_id, p.task_id, &p.greedy_actions).await?;
-        let mut best = networks::learned_reward(&mut *tx, p.learner_id, p.task_id).await?;
-        let current_version = learners::get(&mut *tx, p.learner_id).await?.map(|l| l.network_version);
+        let (mut expected, mut best, current_version) =
+            episodes::reward_context(&mut *tx, p.learner_id, p.task_id, &p.greedy_actions).await?;
         let mut job = None;
         let beats = |known: Option<f64>| known.is_none_or(|k| reward > k + 1e-9);
         let queues = |expected: Option<f64>, best: Option<f64>| {
@@ -394,8 +393,8 @@ impl Service {
         // read without the lock: read again under it.
         if queues(expected, best) {
             self.db().lock(&mut *tx, Lock::Learner(p.learner_id)).await?;
-            expected = episodes::known_reward(&mut *tx, p.learner_id, p.task_id, &p.greedy_actions).await?;
-            best = networks::learned_reward(&mut *tx, p.learner_id, p.task_id).await?;
+            (expected, best, _) =
+                episodes::reward_context(&mut *tx, p.learner_id, p.task_id, &p.greedy_actions).await?;
         }
         match p.mode {
             // Only a greedy policy of the current version: the network is known to yield it.

@@ -110,11 +110,12 @@ fn row(row: &AnyRow) -> Result<EpisodeRow, StorageError> {
 /// that exploration n: another request took it while this one planned, and this one must
 /// plan again with another n.
 pub async fn insert(conn: &mut AnyConnection, e: &NewEpisode) -> Result<Option<EpisodeRow>, StorageError> {
+    let created_at = now_ms();
     let r = sqlx::query(
         "INSERT INTO episodes (learner_id, task_id, mode, network_version, sigma, search_seed, actions, path,
                                greedy_actions, total_cost, nodes_expanded, job_id, created_at, exploration)
          VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9, $10, $11, $12, $13, $14)
-         ON CONFLICT (learner_id, exploration) DO NOTHING RETURNING *",
+         ON CONFLICT (learner_id, exploration) DO NOTHING RETURNING id",
     )
     .bind(e.learner_id)
     .bind(e.task_id)
@@ -128,12 +129,13 @@ pub async fn insert(conn: &mut AnyConnection, e: &NewEpisode) -> Result<Option<E
     .bind(e.total_cost)
     .bind(e.nodes_expanded as i64)
     .bind(e.job_id)
-    .bind(now_ms())
+    .bind(created_at)
     .bind(e.exploration)
     .fetch_optional(&mut *conn)
     .await?;
     let Some(r) = r else { return Ok(None) };
-    let episode = row(&r)?;
+    // Built from what was written rather than read back: its JSON need not be parsed again.
+    let episode = EpisodeRow { id: r.try_get("id")?, planned: e.clone(), reward: None, rewarded_at: None, created_at };
     sqlx::query(
         "UPDATE learners SET episodes_handed_out = episodes_handed_out + 1,
              explorations = CASE WHEN $2 >= explorations THEN $2 + 1 ELSE explorations END
@@ -261,6 +263,27 @@ pub async fn known_reward(
             .fetch_optional(conn)
             .await?;
     Ok(reward)
+}
+
+/// What a reward post compares its reward with, in one query: the greedy policy's known
+/// reward (R̄ₖ), the task's learned best, and the learner's current network version.
+pub async fn reward_context(
+    conn: &mut AnyConnection,
+    learner_id: i64,
+    task_id: i64,
+    greedy_actions: &[Action],
+) -> Result<(Option<f64>, Option<f64>, Option<i64>), StorageError> {
+    let r = sqlx::query(
+        "SELECT (SELECT reward FROM policy_rewards WHERE learner_id = $1 AND task_id = $2 AND actions = $3) AS expected,
+                (SELECT reward FROM learned_policies WHERE learner_id = $1 AND task_id = $2) AS best,
+                (SELECT network_version FROM learners WHERE id = $1) AS version",
+    )
+    .bind(learner_id)
+    .bind(task_id)
+    .bind(to_json(&greedy_actions))
+    .fetch_one(conn)
+    .await?;
+    Ok((r.try_get("expected")?, r.try_get("best")?, r.try_get("version")?))
 }
 
 /// The best reward posted for one policy of a task.

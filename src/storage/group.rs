@@ -68,14 +68,31 @@ pub struct GroupStats {
     pub groups: std::sync::atomic::AtomicU64,
     /// Jobs in them.
     pub jobs: std::sync::atomic::AtomicU64,
+    /// Nanoseconds spent running the jobs (their statements, from `BEGIN` to the last one).
+    pub running_ns: std::sync::atomic::AtomicU64,
+    /// Nanoseconds spent in `COMMIT` (the fsyncs).
+    pub commit_ns: std::sync::atomic::AtomicU64,
 }
 
 impl Committer {
-    /// Starts the committer on the current runtime, writing through connections of `pool`.
-    pub(crate) fn start(pool: AnyPool, turn: Turn, stats: Arc<GroupStats>) -> Self {
+    /// Starts the committer on a thread of its own, writing through a connection of `pool`.
+    ///
+    /// A thread, not a task of the server's runtime: every statement of a group is a round
+    /// trip to the connection's SQLite thread, and a task woken by each answer waits behind
+    /// every request task ready to run (with 50 trainers, `cargo bench --bench history`
+    /// measured 85-87 % of the committer's time in its statements and 12-13 % in its commits
+    /// that way). Alone on its runtime it resumes as soon as the answer arrives.
+    pub(crate) fn start(pool: AnyPool, turn: Turn, stats: Arc<GroupStats>) -> Result<Self, StorageError> {
         let (jobs, queue) = mpsc::unbounded_channel();
-        tokio::spawn(run(queue, pool, turn, stats));
-        Self { jobs, submitted: Arc::default() }
+        let runtime = tokio::runtime::Builder::new_current_thread()
+            .enable_all()
+            .build()
+            .map_err(|e| StorageError::GroupCommit(format!("cannot start the committer's runtime: {e}")))?;
+        std::thread::Builder::new()
+            .name("sqlite-committer".to_owned())
+            .spawn(move || runtime.block_on(run(queue, pool, turn, stats)))
+            .map_err(|e| StorageError::GroupCommit(format!("cannot start the committer's thread: {e}")))?;
+        Ok(Self { jobs, submitted: Arc::default() })
     }
 
     /// How many writes were submitted so far.
@@ -189,48 +206,44 @@ fn fail_all(batch: &mut Vec<Job>, why: &str) {
 /// transaction broke stay in `batch` for the next group. False if the connection should be
 /// replaced.
 async fn run_group(conn: &mut AnyConnection, batch: &mut Vec<Job>, stats: &GroupStats) -> bool {
-    if let Err(error) = conn.execute("BEGIN IMMEDIATE").await {
+    let started = std::time::Instant::now();
+    // Each statement is a round trip to the connection's thread: a job's savepoint is
+    // released (or rolled back to) in the same round trip that opens the next one's.
+    if let Err(error) = conn.execute("BEGIN IMMEDIATE; SAVEPOINT job").await {
+        let _ = conn.execute("ROLLBACK").await;
         fail_all(batch, &error.to_string());
         return false;
     }
     let mut answers = Vec::with_capacity(batch.len());
     let mut broken: Option<String> = None;
     let jobs: Vec<Job> = std::mem::take(batch);
-    let mut jobs = jobs.into_iter();
-    for job in jobs.by_ref() {
-        if let Err(error) = conn.execute("SAVEPOINT job").await {
-            broken = Some(error.to_string());
-            // Not run: it goes to the next group.
-            batch.push(job);
-            break;
-        }
-        match CatchUnwind(job(conn)).await {
+    let mut jobs = jobs.into_iter().peekable();
+    while let Some(job) = jobs.next() {
+        let close = match CatchUnwind(job(conn)).await {
             Some(Ran { keep: true, answer }) => {
                 answers.push(answer);
-                if let Err(error) = conn.execute("RELEASE job").await {
-                    broken = Some(error.to_string());
-                    break;
-                }
+                "RELEASE job"
             }
             Some(Ran { keep: false, answer }) => {
                 // A failed job's answer (its error) does not wait for the commit.
                 answer(Ok(()));
-                if let Err(error) = conn.execute("ROLLBACK TO job; RELEASE job").await {
-                    broken = Some(error.to_string());
-                    break;
-                }
+                "ROLLBACK TO job; RELEASE job"
             }
             None => {
                 tracing::error!("a write job panicked; its writes are rolled back");
-                if let Err(error) = conn.execute("ROLLBACK TO job; RELEASE job").await {
-                    broken = Some(error.to_string());
-                    break;
-                }
+                "ROLLBACK TO job; RELEASE job"
             }
+        };
+        let statement = if jobs.peek().is_some() { format!("{close}; SAVEPOINT job") } else { close.to_owned() };
+        if let Err(error) = conn.execute(statement.as_str()).await {
+            // The jobs not run yet go to the next group.
+            broken = Some(error.to_string());
+            break;
         }
     }
     batch.extend(jobs);
     let n = answers.len() as u64;
+    let ran = started.elapsed();
     let committed = match broken {
         Some(why) => {
             let _ = conn.execute("ROLLBACK").await;
@@ -249,6 +262,9 @@ async fn run_group(conn: &mut AnyConnection, batch: &mut Vec<Job>, stats: &Group
     } else {
         stats.groups.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
         stats.jobs.fetch_add(n, std::sync::atomic::Ordering::Relaxed);
+        let nanos = |d: std::time::Duration| u64::try_from(d.as_nanos()).unwrap_or(u64::MAX);
+        stats.running_ns.fetch_add(nanos(ran), std::sync::atomic::Ordering::Relaxed);
+        stats.commit_ns.fetch_add(nanos(started.elapsed() - ran), std::sync::atomic::Ordering::Relaxed);
     }
     let ok = committed.is_ok();
     for answer in answers {
@@ -277,7 +293,7 @@ mod tests {
         let dir = tempfile::tempdir().expect("temp dir");
         let db = Database::open(&dir.path().join("group.db").display().to_string()).await.expect("opens");
         sqlx::raw_sql("CREATE TABLE marks (id BIGINT PRIMARY KEY)").execute(db.pool()).await.expect("table");
-        let (groups_before, _) = db.group_stats().expect("SQLite groups its writes");
+        let (groups_before, ..) = db.group_stats().expect("SQLite groups its writes");
         // Another writer of the process holds the turn: the committer waits for it, and
         // every write below is queued meanwhile.
         let holder = db.write().await.expect("the turn");
@@ -342,7 +358,7 @@ mod tests {
         let rows: Vec<i64> =
             sqlx::query_scalar("SELECT id FROM marks ORDER BY id").fetch_all(db.pool()).await.expect("read");
         assert_eq!(rows, [0, 1, 2, 3, 5, 6, 7, 8, 9, 10, 11], "the failed write's row is rolled back, no other");
-        let (groups, _) = db.group_stats().expect("stats");
+        let (groups, ..) = db.group_stats().expect("stats");
         assert_eq!(groups - groups_before, 1, "one group, one commit");
     }
 }

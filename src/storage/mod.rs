@@ -227,12 +227,15 @@ impl Database {
             Backend::Sqlite => sqlx::migrate!("./migrations/sqlite").run(&pool).await?,
             Backend::Postgres => sqlx::migrate!("./migrations/postgres").run(&pool).await?,
         }
-        let sqlite = (backend == Backend::Sqlite).then(|| {
-            let turn = group::Turn::default();
-            let stats = Arc::new(GroupStats::default());
-            let committer = group::Committer::start(pool.clone(), Arc::clone(&turn), Arc::clone(&stats));
-            SqliteWriters { turn, committer, stats }
-        });
+        let sqlite = match backend {
+            Backend::Sqlite => {
+                let turn = group::Turn::default();
+                let stats = Arc::new(GroupStats::default());
+                let committer = group::Committer::start(pool.clone(), Arc::clone(&turn), Arc::clone(&stats))?;
+                Some(SqliteWriters { turn, committer, stats })
+            }
+            Backend::Postgres => None,
+        };
         Ok(Self { pool, backend, sqlite })
     }
 
@@ -288,10 +291,15 @@ impl Database {
         }
     }
 
-    /// SQLite: how many groups the committer has committed and how many writes they held.
-    pub fn group_stats(&self) -> Option<(u64, u64)> {
+    /// SQLite: how many groups the committer has committed, how many writes they held, and
+    /// the seconds it spent running their statements and committing them.
+    pub fn group_stats(&self) -> Option<(u64, u64, f64, f64)> {
         use std::sync::atomic::Ordering::Relaxed;
-        self.sqlite.as_ref().map(|w| (w.stats.groups.load(Relaxed), w.stats.jobs.load(Relaxed)))
+        self.sqlite.as_ref().map(|w| {
+            let s = &w.stats;
+            let secs = |ns: &std::sync::atomic::AtomicU64| ns.load(Relaxed) as f64 / 1e9;
+            (s.groups.load(Relaxed), s.jobs.load(Relaxed), secs(&s.running_ns), secs(&s.commit_ns))
+        })
     }
 
     /// Begins a write transaction that has `lock` to itself until it ends, across every
