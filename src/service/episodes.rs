@@ -15,7 +15,7 @@ use crate::learning::derivation::policy_path;
 use crate::learning::exploration::SampledDistance;
 use crate::planner::household::ObservedDistance;
 use crate::planner::{Imitation, ImitationError, Plan, Stop};
-use crate::storage::episodes::{self, EpisodeMode, NewEpisode};
+use crate::storage::episodes::{self, EpisodeMode, NewEpisode, PreparedEpisode};
 use crate::storage::jobs::{self, JobKind, JobRow};
 use crate::storage::learners::LearnerRow;
 use crate::storage::tasks::TaskRow;
@@ -197,7 +197,7 @@ impl Service {
                     (plan, sigma, seed, Some(n))
                 }
             };
-            let new = Arc::new(NewEpisode {
+            let new = Arc::new(PreparedEpisode::new(NewEpisode {
                 learner_id: learner.id,
                 task_id: task.id,
                 mode,
@@ -211,12 +211,12 @@ impl Service {
                 total_cost: plan.total_cost,
                 nodes_expanded: plan.search.expanded as u64,
                 job_id: practice_job,
-            });
+            }));
             let stored = self
                 .db()
                 .transact(move |conn| {
                     let new = Arc::clone(&new);
-                    Box::pin(async move { episodes::insert(conn, &new).await })
+                    Box::pin(async move { episodes::insert_prepared(conn, &new).await })
                 })
                 .await?;
             match stored {
@@ -355,7 +355,7 @@ impl Service {
             .await?
             .ok_or_else(|| ServiceError::NotFound(format!("no episode {episode_id}")))?;
         let task = self
-            .task_on(&mut *tx, row.planned.task_id)
+            .shared_task_on(&mut *tx, row.planned.task_id)
             .await?
             .ok_or_else(|| ServiceError::NotFound(format!("episode {episode_id}'s task is gone")))?;
         if let Some(accepted) = row.reward {

@@ -476,14 +476,22 @@ impl Service {
         conn: &mut sqlx::AnyConnection,
         id: i64,
     ) -> Result<Option<tasks::TaskRow>, ServiceError> {
+        Ok(self.shared_task_on(conn, id).await?.map(|task| (*task).clone()))
+    }
+
+    /// [`Service::task_on`] without copying the task out of the cache.
+    pub(crate) async fn shared_task_on(
+        &self,
+        conn: &mut sqlx::AnyConnection,
+        id: i64,
+    ) -> Result<Option<Arc<tasks::TaskRow>>, ServiceError> {
         if let Some(task) = self.inner.tasks.get(&id) {
-            return Ok(Some((*task).clone()));
+            return Ok(Some(task));
         }
-        let task = tasks::get(conn, id).await?;
-        if let Some(task) = &task {
-            self.inner.tasks.insert(id, Arc::new(task.clone()));
-        }
-        Ok(task)
+        let Some(task) = tasks::get(conn, id).await? else { return Ok(None) };
+        let task = Arc::new(task);
+        self.inner.tasks.insert(id, Arc::clone(&task));
+        Ok(Some(task))
     }
 
     /// A page of tasks.

@@ -110,6 +110,34 @@ fn row(row: &AnyRow) -> Result<EpisodeRow, StorageError> {
 /// that exploration n: another request took it while this one planned, and this one must
 /// plan again with another n.
 pub async fn insert(conn: &mut AnyConnection, e: &NewEpisode) -> Result<Option<EpisodeRow>, StorageError> {
+    insert_prepared(conn, &PreparedEpisode::new(e.clone())).await
+}
+
+/// A planned episode with its JSON documents serialised, ready for [`insert_prepared`]: so
+/// that a write that may wait its turn (SQLite's committer) does no more than write.
+#[derive(Debug, Clone)]
+pub struct PreparedEpisode {
+    episode: NewEpisode,
+    actions: String,
+    path: String,
+    greedy_actions: String,
+}
+
+impl PreparedEpisode {
+    /// Serialises the episode's policy, path and greedy policy.
+    pub fn new(episode: NewEpisode) -> Self {
+        let (actions, path, greedy_actions) =
+            (to_json(&episode.actions), to_json(&episode.path), to_json(&episode.greedy_actions));
+        Self { episode, actions, path, greedy_actions }
+    }
+}
+
+/// [`insert`] of a prepared episode.
+pub async fn insert_prepared(
+    conn: &mut AnyConnection,
+    prepared: &PreparedEpisode,
+) -> Result<Option<EpisodeRow>, StorageError> {
+    let e = &prepared.episode;
     let created_at = now_ms();
     let r = sqlx::query(
         "INSERT INTO episodes (learner_id, task_id, mode, network_version, sigma, search_seed, actions, path,
@@ -123,9 +151,9 @@ pub async fn insert(conn: &mut AnyConnection, e: &NewEpisode) -> Result<Option<E
     .bind(e.network_version)
     .bind(e.sigma)
     .bind(e.search_seed as i64)
-    .bind(to_json(&e.actions))
-    .bind(to_json(&e.path))
-    .bind(to_json(&e.greedy_actions))
+    .bind(&prepared.actions)
+    .bind(&prepared.path)
+    .bind(&prepared.greedy_actions)
     .bind(e.total_cost)
     .bind(e.nodes_expanded as i64)
     .bind(e.job_id)
