@@ -367,6 +367,27 @@ async fn start_server(dir: &std::path::Path, db: &str) -> ServerProcess {
         .expect("a server starts")
 }
 
+/// `query` with each `JSON_FIELD(column, key)` written in the backend's SQL: PostgreSQL's
+/// `column::jsonb->>'key'`, SQLite's `json_extract(column, '$.key')`.
+fn json_fields(query: &str, backend: imitate::storage::Backend) -> String {
+    let mut out = String::new();
+    let mut rest = query;
+    while let Some(at) = rest.find("JSON_FIELD(") {
+        out.push_str(&rest[..at]);
+        let inner = &rest[at + "JSON_FIELD(".len()..];
+        let end = inner.find(')').expect("JSON_FIELD(column, key)");
+        let (column, key) = inner[..end].split_once(',').expect("JSON_FIELD(column, key)");
+        let (column, key) = (column.trim(), key.trim());
+        out.push_str(&match backend {
+            imitate::storage::Backend::Postgres => format!("{column}::jsonb->>'{key}'"),
+            imitate::storage::Backend::Sqlite => format!("json_extract({column}, '$.{key}')"),
+        });
+        rest = &inner[end + 1..];
+    }
+    out.push_str(rest);
+    out
+}
+
 /// The database checks; returns the number of violated invariants, having printed each.
 async fn check_database(db_url: &str, learner: i64, acknowledged: &HashMap<i64, f64>) -> Violations {
     let db = Database::open(db_url).await.expect("the database opens");
@@ -399,12 +420,12 @@ async fn check_database(db_url: &str, learner: i64, acknowledged: &HashMap<i64, 
     for (what, query) in [
         (
             "derivation jobs of one episode",
-            "SELECT COUNT(*) FROM (SELECT payload::jsonb->>'episode_id' FROM jobs WHERE kind = 'derivation'
+            "SELECT COUNT(*) FROM (SELECT JSON_FIELD(payload, episode_id) FROM jobs WHERE kind = 'derivation'
              GROUP BY 1 HAVING COUNT(*) > 1) d",
         ),
         (
             "retraining jobs of one derivation job",
-            "SELECT COUNT(*) FROM (SELECT payload::jsonb->>'derivation_job_id' FROM jobs WHERE kind = 'retraining'
+            "SELECT COUNT(*) FROM (SELECT JSON_FIELD(payload, derivation_job_id) FROM jobs WHERE kind = 'retraining'
              GROUP BY 1 HAVING COUNT(*) > 1) d",
         ),
         (
@@ -414,11 +435,12 @@ async fn check_database(db_url: &str, learner: i64, acknowledged: &HashMap<i64, 
         ),
         (
             "retraining events of one job",
-            "SELECT COUNT(*) FROM (SELECT data::jsonb->>'job_id' FROM progress_events WHERE kind = 'retraining'
+            "SELECT COUNT(*) FROM (SELECT JSON_FIELD(data, job_id) FROM progress_events WHERE kind = 'retraining'
              GROUP BY 1 HAVING COUNT(*) > 1) d",
         ),
     ] {
-        let (n,): (i64,) = sqlx::query_as(query).fetch_one(pool).await.expect("duplicates");
+        let query = json_fields(query, db.backend());
+        let (n,): (i64,) = sqlx::query_as(&query).fetch_one(pool).await.expect("duplicates");
         if n > 0 {
             println!("VIOLATION duplicates: {n} {what}");
         }
