@@ -69,7 +69,17 @@ pub struct RewardOutcome {
 
 /// How many times an exploratory episode is planned again when the exploration n it planned
 /// with was taken meanwhile, before the request is refused.
-const EXPLORATION_CONFLICTS: u32 = 8;
+const EXPLORATION_CONFLICTS: u32 = 16;
+
+/// How far past the stored exploration count a request that lost its n `conflicts` times
+/// reserves: at random in 0 .. 4 × conflicts.
+fn skip_after_conflict(conflicts: u32) -> i64 {
+    use std::hash::{BuildHasher, Hasher};
+    // Each RandomState has keys of its own: a random number without a generator to seed.
+    let mut hasher = std::collections::hash_map::RandomState::new().build_hasher();
+    hasher.write_u32(conflicts);
+    (hasher.finish() % (4 * u64::from(conflicts.max(1)))) as i64
+}
 
 /// The seed of the `n`-th exploratory search of a learner.
 /// Kept below 2^53 so that JSON readers with IEEE doubles (browsers) read it exactly.
@@ -224,7 +234,11 @@ impl Service {
                 None if conflicts < EXPLORATION_CONFLICTS => {
                     conflicts += 1;
                     tracing::info!(learner = learner.id, ?exploration, "exploration taken meanwhile; planning again");
-                    stored_count = self.learner(learner.id).await?.explorations;
+                    // Every process reserves from the stored count: skipped ahead by a random
+                    // amount that grows with the conflicts, so that the processes planning for
+                    // one learner at once stop meeting at the same n (a gap in the n taken is
+                    // harmless: each still has a seed of its own).
+                    stored_count = self.learner(learner.id).await?.explorations + skip_after_conflict(conflicts);
                 }
                 None => {
                     return Err(ServiceError::Conflict(format!(
