@@ -215,6 +215,15 @@ pub enum ExperimentError {
         /// The base task id.
         base: String,
     },
+    /// A variation bases a training family on a generalisation scenario, which no training
+    /// may see (`eval-generalise` measures what carries to contexts never practised).
+    #[error("case {case}: {base} is a generalisation scenario, held out of every training")]
+    HeldOutBase {
+        /// The case.
+        case: u8,
+        /// The base task id.
+        base: String,
+    },
     /// A variation names an object its base task does not have.
     #[error("case {case}: task {base} has no object {object:?}")]
     UnknownObject {
@@ -268,6 +277,9 @@ fn vary(
     set: TaskSet,
 ) -> Result<Task, ExperimentError> {
     let base = catalog.get(&v.base).ok_or_else(|| ExperimentError::UnknownBase { case, base: v.base.clone() })?;
+    if base.set == TaskSet::EvalGeneralise {
+        return Err(ExperimentError::HeldOutBase { case, base: v.base.clone() });
+    }
     let changes: BTreeMap<String, Features> =
         v.objects.iter().map(|o| (o.clone(), Features::new([(v.attribute.clone(), value.to_owned())]))).collect();
     let environment = base.environment.with_features(&changes).map_err(|_| ExperimentError::UnknownObject {
@@ -735,5 +747,10 @@ mod tests {
         let mut unknown = ExperimentConfig::quick();
         unknown.cases[0].variations[0].objects = vec!["Lamp".into()];
         assert!(matches!(unknown.validate(catalog), Err(ExperimentError::UnknownObject { .. })));
+        let held_out = *catalog.set(TaskSet::EvalGeneralise).first().expect("a generalisation scenario");
+        let mut generalise = ExperimentConfig::quick();
+        generalise.cases[0].variations[0].base = held_out.id.clone();
+        generalise.cases[0].variations[0].objects = vec![];
+        assert!(matches!(generalise.validate(catalog), Err(ExperimentError::HeldOutBase { .. })));
     }
 }
