@@ -2,6 +2,8 @@
 //! per example, and for mostly-zero inputs such as one-hot state-pair encodings a sparse view
 //! of the same inputs ([`SparseInputs`]) that lets training skip the zeros.
 
+use std::sync::atomic::{AtomicU64, Ordering};
+
 use nalgebra::{DMatrix, DVector};
 
 /// Why a set of examples was refused.
@@ -42,8 +44,11 @@ pub enum DatasetError {
 /// Examples for supervised training: `inputs` has one row per example, `targets` one entry.
 ///
 /// Invariant: at least one example, at least one input, every value finite.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct Dataset {
+    /// Unique to the examples built together (a clone keeps it, its examples being the
+    /// same): a model that prepares a data set once for many epochs recognises it by this.
+    id: u64,
     inputs: DMatrix<f64>,
     /// `inputs` transposed, kept because every gradient needs Xᵀ·δ and a matrix product with
     /// a stored transpose is several times faster than one that transposes on the fly.
@@ -158,7 +163,15 @@ impl Dataset {
         }
         let inputs_transposed = inputs.transpose();
         let sparse = SparseInputs::of_sparse(&inputs, &inputs_transposed);
-        Ok(Self { inputs, inputs_transposed, sparse, targets })
+        static NEXT_ID: AtomicU64 = AtomicU64::new(0);
+        let id = NEXT_ID.fetch_add(1, Ordering::Relaxed);
+        Ok(Self { id, inputs, inputs_transposed, sparse, targets })
+    }
+
+    /// An identity shared only by clones of this data set: examples built again from the same
+    /// rows get another.
+    pub(crate) fn id(&self) -> u64 {
+        self.id
     }
 
     /// Examples from rows of inputs and their targets.
@@ -213,6 +226,13 @@ impl Dataset {
         let inputs = self.inputs.select_rows(indices);
         let targets = self.targets.select_rows(indices);
         Self::new(inputs, targets)
+    }
+}
+
+/// Data sets are equal when their examples are, whatever their identity.
+impl PartialEq for Dataset {
+    fn eq(&self, other: &Self) -> bool {
+        self.inputs == other.inputs && self.targets == other.targets
     }
 }
 

@@ -7,12 +7,18 @@
 //!
 //! ```text
 //! C(M)    = Σ_{(o,i) ∈ M} c(φ(o, i))  +  Σ_{x unmatched by M} u(ψ(x))
-//! D(O, I) = max(0, −τ · ln Σ_M e^(−C(M)/τ))          ∈ [min C − τ·ln(number of matchings), min C]
+//! S(O, I) = −τ · ln Σ_M e^(−C(M)/τ)                   ∈ [min C − τ·ln(number of matchings), min C]
+//! D(O, I) = ln(1 + e^S)                                 (≥ 0, and ≈ S once S is a few units)
 //! ```
 //!
 //! `c` (how unlike it is that `o` and `i` play the same part, in the relations they are in)
 //! and `u` (what an object without a partner costs) are small perceptrons with softplus
-//! outputs, so every term and the distance are ≥ 0. Nothing fixes the pairing beforehand:
+//! outputs, so every term is ≥ 0. The soft minimum S can still fall below 0 (many matchings
+//! nearly tie, the more the more objects), and a distance cut at 0 there passed no gradient:
+//! a fresh network whose every state pair fell below 0 never trained at all (the learner saw
+//! 0 epochs and "saturated" again at every round). The smooth positive part keeps a gradient
+//! everywhere and reaches 0 only as S falls, so a goal state's target 0 is still reachable.
+//! Nothing fixes the pairing beforehand:
 //! the matching is the one the learned costs make cheapest, so raising the cost of a wrong
 //! pairing is how a wrong pairing is unlearned, and every object of every state, settled or
 //! not, takes part. The minimum does not depend on the order either side lists its objects
@@ -41,6 +47,7 @@
 //! perceptron once per distinct description, not once per pair of every example.
 
 use std::collections::HashMap;
+use std::sync::{Arc, Mutex};
 
 use nalgebra::{DMatrix, DVector};
 use rand::{Rng, RngExt};
@@ -240,6 +247,53 @@ struct Problem {
     singles: Vec<Active>,
 }
 
+/// A state pair with its terms replaced by their indices among a data set's distinct ones.
+#[derive(Debug, Clone, PartialEq, Eq, Hash)]
+struct Interned {
+    n_observed: usize,
+    pairs: Vec<usize>,
+    singles: Vec<usize>,
+}
+
+/// A data set as [`Matched::evaluate`] reads it: each distinct cost term once, each
+/// distinct state pair once, and which state pair each row reads back to.
+#[derive(Debug, Default)]
+struct Prepared {
+    pair_terms: Vec<Active>,
+    single_terms: Vec<Active>,
+    problems: Vec<Interned>,
+    row_problem: Vec<usize>,
+    /// Per state pair: how many rows read back to it, and the sum of their targets.
+    counts: Vec<usize>,
+    target_sums: Vec<f64>,
+}
+
+/// The index of `active` among `terms`, added at the end when new.
+fn intern(active: Active, index: &mut HashMap<Active, usize>, terms: &mut Vec<Active>) -> usize {
+    *index.entry(active).or_insert_with(|| {
+        terms.push(active);
+        terms.len() - 1
+    })
+}
+
+/// The last data set a network read, by [`Dataset::id`]: what a state pair's description
+/// is does not depend on the weights, so training reads its data set once, not every epoch.
+/// Not part of the network: a clone starts empty and every two caches are equal.
+#[derive(Debug, Default)]
+struct PreparedCache(Mutex<Option<(u64, Arc<Prepared>)>>);
+
+impl Clone for PreparedCache {
+    fn clone(&self) -> Self {
+        Self::default()
+    }
+}
+
+impl PartialEq for PreparedCache {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
+}
+
 /// The matched network; see the module documentation.
 ///
 /// Parameter order: the pair cost's input weights (hidden unit by hidden unit), hidden
@@ -250,6 +304,7 @@ pub struct Matched {
     attributes: usize,
     pair: Cost,
     single: Cost,
+    prepared: PreparedCache,
 }
 
 #[derive(Serialize, Deserialize)]
@@ -272,7 +327,12 @@ impl TryFrom<MatchedFile> for Matched {
         if file.pair.hidden_biases.len() != file.n_hidden || file.single.hidden_biases.len() != file.n_hidden {
             return Err(ModelError::Shape(format!("both costs need {} hidden units", file.n_hidden)));
         }
-        Ok(Self { attributes: file.attributes, pair: file.pair, single: file.single })
+        Ok(Self {
+            attributes: file.attributes,
+            pair: file.pair,
+            single: file.single,
+            prepared: PreparedCache::default(),
+        })
     }
 }
 
@@ -304,7 +364,7 @@ impl Matched {
         let layout = MatchedLayout::new(attributes);
         let pair = Cost::new(layout.pair_inputs(), n_hidden, rng);
         let single = Cost::new(layout.single_inputs(), n_hidden, rng);
-        Ok(Self { attributes, pair, single })
+        Ok(Self { attributes, pair, single, prepared: PreparedCache::default() })
     }
 
     /// Hidden units of each cost.
@@ -364,8 +424,35 @@ impl Matched {
     /// `pairs` is row-major `n_observed × n_internal`; `singles` the unmatched costs of the
     /// observed objects, then of the internal ones. The soft minimum lies between the
     /// cheapest matching's cost less τ·ln(number of matchings) and that cost; a distance is
-    /// its positive part ([`Matched::evaluate`] passes no gradient where it is cut at 0).
+    /// its smooth positive part ([`positive`]).
     fn soft_cheapest(pairs: &[f64], singles: &[f64], n_observed: usize) -> (f64, Vec<f64>, Vec<f64>) {
+        Self::soft_cheapest_scaled(pairs, singles, n_observed, &mut SoftMin::default())
+            .unwrap_or_else(|| Self::soft_cheapest_in_logs(pairs, singles, n_observed))
+    }
+
+    /// [`Matched::soft_cheapest`] by [`SoftMin`], `None` where its sums underflow.
+    fn soft_cheapest_scaled(
+        pairs: &[f64],
+        singles: &[f64],
+        n_observed: usize,
+        soft: &mut SoftMin,
+    ) -> Option<(f64, Vec<f64>, Vec<f64>)> {
+        let n_internal = singles.len() - n_observed;
+        let distance = soft.solve(
+            n_observed,
+            n_internal,
+            |a, b| (-pairs[a * n_internal + b] / TEMPERATURE).exp(),
+            |x| (singles[x] / TEMPERATURE).exp(),
+            singles.iter().sum(),
+        )?;
+        let mut paired = vec![0.0; n_observed * n_internal];
+        let mut unmatched = vec![0.0; singles.len()];
+        soft.weights(|a, b, p| paired[a * n_internal + b] = p, |x, p| unmatched[x] = p);
+        Some((distance, paired, unmatched))
+    }
+
+    /// [`Matched::soft_cheapest`] in logarithms, which nothing overflows or underflows.
+    fn soft_cheapest_in_logs(pairs: &[f64], singles: &[f64], n_observed: usize) -> (f64, Vec<f64>, Vec<f64>) {
         let n_internal = singles.len() - n_observed;
         let states = 1usize << n_internal;
         // Pairing a with b saves their unmatched costs: in log space, each matching weighs
@@ -423,61 +510,126 @@ impl Matched {
     fn distance(&self, problem: &Problem) -> f64 {
         let pairs: Vec<f64> = problem.pairs.iter().map(|&a| self.pair.cost(a)).collect();
         let singles: Vec<f64> = problem.singles.iter().map(|&a| self.single.cost(a)).collect();
-        Self::soft_cheapest(&pairs, &singles, problem.n_observed).0.max(0.0)
+        positive(Self::soft_cheapest(&pairs, &singles, problem.n_observed).0).0
+    }
+
+    /// A data set read back into its distinct cost terms and distinct state pairs, kept
+    /// for the next evaluation of the same data set (training evaluates it every epoch).
+    fn prepared(&self, data: &Dataset) -> Arc<Prepared> {
+        let mut cache = self.prepared.0.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+        if let Some((id, prepared)) = cache.as_ref()
+            && *id == data.id()
+        {
+            return Arc::clone(prepared);
+        }
+        let prepared = Arc::new(self.prepare(data));
+        *cache = Some((data.id(), Arc::clone(&prepared)));
+        prepared
+    }
+
+    fn prepare(&self, data: &Dataset) -> Prepared {
+        let mut pair_index: HashMap<Active, usize> = HashMap::new();
+        let mut single_index: HashMap<Active, usize> = HashMap::new();
+        let mut problem_index: HashMap<Interned, usize> = HashMap::new();
+        let mut prepared = Prepared::default();
+        let read: Vec<Problem> = match data.sparse_inputs() {
+            Some(sparse) => {
+                sparse.by_row().rows().map(|(columns, _)| self.problem(|c| columns.binary_search(&c).is_ok())).collect()
+            }
+            None => (0..data.n_examples()).map(|r| self.row_problem(data.inputs(), r)).collect(),
+        };
+        for problem in read {
+            let pairs = problem.pairs.iter().map(|&a| intern(a, &mut pair_index, &mut prepared.pair_terms)).collect();
+            let singles =
+                problem.singles.iter().map(|&a| intern(a, &mut single_index, &mut prepared.single_terms)).collect();
+            let interned = Interned { n_observed: problem.n_observed, pairs, singles };
+            let k = *problem_index.entry(interned.clone()).or_insert_with(|| {
+                prepared.problems.push(interned);
+                prepared.problems.len() - 1
+            });
+            prepared.row_problem.push(k);
+        }
+        prepared.counts = vec![0; prepared.problems.len()];
+        prepared.target_sums = vec![0.0; prepared.problems.len()];
+        for (&k, target) in prepared.row_problem.iter().zip(data.targets().iter()) {
+            prepared.counts[k] += 1;
+            prepared.target_sums[k] += target;
+        }
+        let cells: usize = prepared
+            .problems
+            .iter()
+            .map(|p| {
+                let n_internal = p.singles.len() - p.n_observed;
+                p.n_observed.max(n_internal) << p.n_observed.min(n_internal)
+            })
+            .sum();
+        tracing::debug!(
+            rows = data.n_examples(),
+            state_pairs = prepared.problems.len(),
+            pair_terms = prepared.pair_terms.len(),
+            single_terms = prepared.single_terms.len(),
+            cells,
+            "matched network read a data set"
+        );
+        prepared
     }
 
     /// Predictions, and with `gradient` the gradient of the mean squared error.
     fn evaluate(&self, data: &Dataset, gradient: bool) -> (DVector<f64>, Option<DVector<f64>>) {
         let n = data.n_examples();
-        // Distinct descriptions, each evaluated once.
-        let mut pair_index: HashMap<Active, usize> = HashMap::new();
-        let mut single_index: HashMap<Active, usize> = HashMap::new();
-        let mut pair_terms: Vec<Active> = Vec::new();
-        let mut single_terms: Vec<Active> = Vec::new();
-        let intern = |active: Active, index: &mut HashMap<Active, usize>, terms: &mut Vec<Active>| {
-            *index.entry(active).or_insert_with(|| {
-                terms.push(active);
-                terms.len() - 1
-            })
-        };
-        let read: Vec<Problem> = match data.sparse_inputs() {
-            Some(sparse) => {
-                sparse.by_row().rows().map(|(columns, _)| self.problem(|c| columns.binary_search(&c).is_ok())).collect()
-            }
-            None => (0..n).map(|r| self.row_problem(data.inputs(), r)).collect(),
-        };
-        let problems: Vec<(usize, Vec<usize>, Vec<usize>)> = read
-            .into_iter()
-            .map(|problem| {
-                let pairs = problem.pairs.iter().map(|&a| intern(a, &mut pair_index, &mut pair_terms)).collect();
-                let singles =
-                    problem.singles.iter().map(|&a| intern(a, &mut single_index, &mut single_terms)).collect();
-                (problem.n_observed, pairs, singles)
-            })
-            .collect();
+        let prepared = self.prepared(data);
+        let Prepared { pair_terms, single_terms, problems, row_problem, .. } = &*prepared;
         let pair_forward: Vec<Forward> = pair_terms.iter().map(|&a| self.pair.forward(a)).collect();
         let single_forward: Vec<Forward> = single_terms.iter().map(|&a| self.single.forward(a)).collect();
         let pair_cost: Vec<f64> = pair_forward.iter().map(|f| softplus(f.z)).collect();
         let single_cost: Vec<f64> = single_forward.iter().map(|f| softplus(f.z)).collect();
-        let mut predictions = DVector::zeros(n);
         let mut pair_weight = vec![0.0; pair_terms.len()];
         let mut single_weight = vec![0.0; single_terms.len()];
-        for (r, (n_observed, pairs, singles)) in problems.iter().enumerate() {
-            let costs: Vec<f64> = pairs.iter().map(|&k| pair_cost[k]).collect();
-            let unmatched: Vec<f64> = singles.iter().map(|&k| single_cost[k]).collect();
-            let (soft, paired, alone) = Self::soft_cheapest(&costs, &unmatched, *n_observed);
-            let d = soft.max(0.0);
-            predictions[r] = d;
-            if gradient && soft > 0.0 {
-                let residual = 2.0 * (d - data.targets()[r]) / n as f64;
-                for (k, p) in pairs.iter().zip(&paired) {
-                    pair_weight[*k] += residual * p;
+        let pair_exp: Vec<f64> = pair_cost.iter().map(|c| (-c / TEMPERATURE).exp()).collect();
+        let single_exp: Vec<f64> = single_cost.iter().map(|u| (u / TEMPERATURE).exp()).collect();
+        let mut soft = SoftMin::default();
+        let mut distances = Vec::with_capacity(problems.len());
+        for (k, problem) in problems.iter().enumerate() {
+            let n_internal = problem.singles.len() - problem.n_observed;
+            let singles_total: f64 = problem.singles.iter().map(|&t| single_cost[t]).sum();
+            let solved = soft.solve(
+                problem.n_observed,
+                n_internal,
+                |a, b| pair_exp[problem.pairs[a * n_internal + b]],
+                |x| single_exp[problem.singles[x]],
+                singles_total,
+            );
+            let Some(distance) = solved else {
+                // Underflow: the same sums in logarithms, allocating, as rarely as it happens.
+                let costs: Vec<f64> = problem.pairs.iter().map(|&t| pair_cost[t]).collect();
+                let unmatched: Vec<f64> = problem.singles.iter().map(|&t| single_cost[t]).collect();
+                let (distance, paired, alone) = Self::soft_cheapest_in_logs(&costs, &unmatched, problem.n_observed);
+                let (value, slope) = positive(distance);
+                if gradient {
+                    let residual =
+                        2.0 * slope * (prepared.counts[k] as f64 * value - prepared.target_sums[k]) / n as f64;
+                    for (t, p) in problem.pairs.iter().zip(paired) {
+                        pair_weight[*t] += residual * p;
+                    }
+                    for (t, p) in problem.singles.iter().zip(alone) {
+                        single_weight[*t] += residual * p;
+                    }
                 }
-                for (k, p) in singles.iter().zip(&alone) {
-                    single_weight[*k] += residual * p;
-                }
+                distances.push(value);
+                continue;
+            };
+            // Rows that read back to the same state pair share its terms' weights.
+            let (value, slope) = positive(distance);
+            if gradient {
+                let residual = 2.0 * slope * (prepared.counts[k] as f64 * value - prepared.target_sums[k]) / n as f64;
+                soft.weights(
+                    |a, b, p| pair_weight[problem.pairs[a * n_internal + b]] += residual * p,
+                    |x, p| single_weight[problem.singles[x]] += residual * p,
+                );
             }
+            distances.push(value);
         }
+        let predictions = DVector::from_iterator(n, row_problem.iter().map(|&k| distances[k]));
         if !gradient {
             return (predictions, None);
         }
@@ -498,12 +650,152 @@ impl Matched {
     }
 }
 
+/// The soft minimum over matchings in plain sums of products, with its buffers kept from
+/// one state pair to the next (training solves hundreds of small ones per epoch).
+///
+/// The programme walks one side's objects (the *rows*) and keeps subsets of the other's (the
+/// *columns*): exponential in the columns only, so the smaller side is the one kept. Each
+/// row's factors e^(−(c − u_a − u_b)/τ) are divided by its largest (or by 1, staying
+/// unmatched), so that no sum overflows; [`SoftMin::solve`] says `None` when the total
+/// underflows all the same (below 1e-300), and [`Matched::soft_cheapest_in_logs`] answers.
+#[derive(Debug, Default)]
+struct SoftMin {
+    n_observed: usize,
+    n_internal: usize,
+    /// Whether the rows are the internal objects.
+    transposed: bool,
+    rows: usize,
+    columns: usize,
+    /// Row-major `rows × columns`, scaled.
+    factor: Vec<f64>,
+    /// Staying unmatched, per row, scaled.
+    alone: Vec<f64>,
+    forward: Vec<f64>,
+    backward: Vec<f64>,
+    z: f64,
+}
+
+impl SoftMin {
+    /// Solves one state pair: `pair_exp(a, b)` is e^(−c/τ) for observed a and internal b,
+    /// `single_exp(x)` e^(u/τ) for the observed objects, then the internal ones;
+    /// `singles_total` is Σu. The distance before its positive part, or `None` on underflow.
+    fn solve(
+        &mut self,
+        n_observed: usize,
+        n_internal: usize,
+        pair_exp: impl Fn(usize, usize) -> f64,
+        single_exp: impl Fn(usize) -> f64,
+        singles_total: f64,
+    ) -> Option<f64> {
+        self.n_observed = n_observed;
+        self.n_internal = n_internal;
+        self.transposed = n_internal > n_observed;
+        (self.rows, self.columns) = if self.transposed { (n_internal, n_observed) } else { (n_observed, n_internal) };
+        let (rows, columns) = (self.rows, self.columns);
+        let states = 1usize << columns;
+        self.factor.clear();
+        self.alone.clear();
+        let mut log_scale = 0.0;
+        for r in 0..rows {
+            let start = self.factor.len();
+            let mut largest: f64 = 1.0;
+            for c in 0..columns {
+                let (a, b) = if self.transposed { (c, r) } else { (r, c) };
+                let w = pair_exp(a, b) * single_exp(a) * single_exp(n_observed + b);
+                largest = largest.max(w);
+                self.factor.push(w);
+            }
+            if !largest.is_finite() {
+                return None;
+            }
+            self.factor[start..].iter_mut().for_each(|f| *f /= largest);
+            self.alone.push(1.0 / largest);
+            log_scale += largest.ln();
+        }
+        self.forward.clear();
+        self.forward.resize((rows + 1) * states, 0.0);
+        self.forward[0] = 1.0;
+        for r in 0..rows {
+            let (done, rest) = self.forward.split_at_mut((r + 1) * states);
+            let (from, here) = (&done[r * states..], &mut rest[..states]);
+            let factor = &self.factor[r * columns..(r + 1) * columns];
+            for (mask, &f) in from.iter().enumerate() {
+                if f == 0.0 {
+                    continue;
+                }
+                here[mask] += f * self.alone[r];
+                for (c, &w) in factor.iter().enumerate() {
+                    if mask & (1 << c) == 0 {
+                        here[mask | (1 << c)] += f * w;
+                    }
+                }
+            }
+        }
+        self.z = self.forward[rows * states..].iter().sum();
+        if !(self.z.is_finite() && self.z > 1e-300) {
+            return None;
+        }
+        Some(singles_total - TEMPERATURE * (self.z.ln() + log_scale))
+    }
+
+    /// After [`SoftMin::solve`]: calls `paired(a, b, p)` with the probability that observed a
+    /// and internal b are paired, for every pair, then `alone(x, p)` with the probability
+    /// that object x (observed first) is left unmatched.
+    fn weights(&mut self, mut paired: impl FnMut(usize, usize, f64), mut alone: impl FnMut(usize, f64)) {
+        let (rows, columns) = (self.rows, self.columns);
+        let states = 1usize << columns;
+        self.backward.clear();
+        self.backward.resize((rows + 1) * states, 0.0);
+        self.backward[rows * states..].fill(1.0);
+        let mut row_alone = [1.0; 2 * MAX_MATCHED_OBJECTS];
+        let mut column_alone = [1.0; 2 * MAX_MATCHED_OBJECTS];
+        for r in (0..rows).rev() {
+            let (head, next) = self.backward.split_at_mut((r + 1) * states);
+            let here = &mut head[r * states..];
+            let factor = &self.factor[r * columns..(r + 1) * columns];
+            let mut p_row = [0.0; 2 * MAX_MATCHED_OBJECTS];
+            for mask in 0..states {
+                let mut total = next[mask] * self.alone[r];
+                let f = self.forward[r * states + mask];
+                for (c, &w) in factor.iter().enumerate() {
+                    if mask & (1 << c) == 0 {
+                        let via = w * next[mask | (1 << c)];
+                        total += via;
+                        p_row[c] += f * via;
+                    }
+                }
+                here[mask] = total;
+            }
+            for (c, p) in p_row.iter().take(columns).enumerate() {
+                let p = p / self.z;
+                row_alone[r] -= p;
+                column_alone[c] -= p;
+                let (a, b) = if self.transposed { (c, r) } else { (r, c) };
+                paired(a, b, p);
+            }
+        }
+        let (observed, internal) =
+            if self.transposed { (&column_alone, &row_alone) } else { (&row_alone, &column_alone) };
+        for (x, p) in observed.iter().take(self.n_observed).enumerate() {
+            alone(x, *p);
+        }
+        for (x, p) in internal.iter().take(self.n_internal).enumerate() {
+            alone(self.n_observed + x, *p);
+        }
+    }
+}
+
 /// τ, the temperature of the soft minimum over matchings: how far apart (in distance units)
 /// two matchings' costs must be before the cheaper one alone decides. A hard minimum passes
 /// its gradient through one matching only, and training stalled where two tied (the look-
 /// alike held and nothing held settled halfway between their targets); against the
 /// derivation margin ε (8 by default) one unit still lets the cheapest matching decide.
 pub const TEMPERATURE: f64 = 1.0;
+
+/// The distance of a soft minimum `s`, ln(1 + e^s), and its slope, the logistic of `s`.
+fn positive(s: f64) -> (f64, f64) {
+    (softplus(s), sigmoid(s))
+}
 
 /// log(e^x + e^y), exact for −∞.
 fn log_add(x: f64, y: f64) -> f64 {
@@ -649,6 +941,42 @@ mod tests {
     }
 
     #[test]
+    fn plain_sums_and_logarithms_give_the_same_soft_minimum() {
+        let mut rng = ChaCha8Rng::seed_from_u64(7);
+        for (n_observed, n_internal, spread) in [(1, 1, 5.0), (3, 4, 20.0), (5, 3, 40.0), (6, 6, 80.0), (0, 2, 1.0)] {
+            let pairs: Vec<f64> = (0..n_observed * n_internal).map(|_| rng.random_range(0.0..spread)).collect();
+            let singles: Vec<f64> = (0..n_observed + n_internal).map(|_| rng.random_range(0.0..spread)).collect();
+            let (d, p, u) = Matched::soft_cheapest_scaled(&pairs, &singles, n_observed, &mut SoftMin::default())
+                .expect("no underflow");
+            let (dl, pl, ul) = Matched::soft_cheapest_in_logs(&pairs, &singles, n_observed);
+            assert!((d - dl).abs() < 1e-9 * dl.abs().max(1.0), "{d} against {dl}");
+            for (x, y) in p.iter().zip(&pl).chain(u.iter().zip(&ul)) {
+                assert!((x - y).abs() < 1e-9, "{x} against {y}");
+            }
+        }
+        // More internal objects than observed: the walk goes over the internal ones.
+        for (n_observed, n_internal) in [(2, 7), (1, 8), (3, 5)] {
+            let pairs: Vec<f64> = (0..n_observed * n_internal).map(|_| rng.random_range(0.0..30.0)).collect();
+            let singles: Vec<f64> = (0..n_observed + n_internal).map(|_| rng.random_range(0.0..30.0)).collect();
+            let (d, p, u) = Matched::soft_cheapest(&pairs, &singles, n_observed);
+            let (dl, pl, ul) = Matched::soft_cheapest_in_logs(&pairs, &singles, n_observed);
+            assert!((d - dl).abs() < 1e-9 * dl.abs().max(1.0), "{d} against {dl}");
+            for (x, y) in p.iter().zip(&pl).chain(u.iter().zip(&ul)) {
+                assert!((x - y).abs() < 1e-9, "{x} against {y}");
+            }
+        }
+        // Eight observed objects that all pair best with the one internal object, and each
+        // costs far more unmatched: every matching leaves seven of them alone, a factor of
+        // e^-800 each after scaling, so the plain sum underflows and the logarithms answer.
+        let pairs = vec![0.0; 8];
+        let singles = vec![400.0; 9];
+        assert!(Matched::soft_cheapest_scaled(&pairs, &singles, 8, &mut SoftMin::default()).is_none());
+        let (d, p, u) = Matched::soft_cheapest(&pairs, &singles, 8);
+        assert!((d - (9.0 * 400.0 - 800.0 - 8f64.ln())).abs() < 1e-6, "{d}");
+        assert!(p.iter().all(|x| (x - 0.125).abs() < 1e-9) && u[8].abs() < 1e-9, "{p:?} {u:?}");
+    }
+
+    #[test]
     fn loss_is_the_error_of_the_predictions_bit_for_bit() {
         let (observed, holding_trash, holding_decoy) = trash_pairs();
         let data = data(&[(&observed, &holding_trash, 1.0), (&observed, &holding_decoy, 6.0)]);
@@ -679,6 +1007,30 @@ mod tests {
         train(&mut net, &data, &mut Scg::new(ScgConfig::default()), &stop, &mut NoObserver).expect("trains");
         let d = net.predict(data.inputs());
         assert!(d[0] < 1.0 && d[1] > 8.0 && (d[2] - 6.0).abs() < 1.0, "{d:?}");
+    }
+
+    #[test]
+    fn a_fresh_network_trains_on_scenes_whose_soft_minimum_starts_below_zero() {
+        // Six alike objects a side: so many matchings nearly tie that a fresh network's soft
+        // minimum is below 0 for every pair. A distance cut at 0 passed no gradient there and
+        // training stopped at once; the smooth positive part trains.
+        let six = |relation: Relation| Scene::new((0..6).map(|_| object("RED", "WOOD", relation, Away)).collect());
+        let (observed, away, next) = (six(Held), six(Away), six(Next));
+        let data = data(&[(&observed, &away, 12.0), (&observed, &next, 6.0)]);
+        let net = network(6);
+        let soft = |m: &Matched, r: usize| {
+            let problem = m.row_problem(data.inputs(), r);
+            let pairs: Vec<f64> = problem.pairs.iter().map(|&a| m.pair.cost(a)).collect();
+            let singles: Vec<f64> = problem.singles.iter().map(|&a| m.single.cost(a)).collect();
+            Matched::soft_cheapest(&pairs, &singles, problem.n_observed).0
+        };
+        assert!(soft(&net, 0) < 0.0 && soft(&net, 1) < 0.0, "{} {}", soft(&net, 0), soft(&net, 1));
+        let before = net.loss(&data);
+        let mut model = Model::from(net);
+        let stop = StopConditions { max_epochs: 200, ..StopConditions::default() };
+        let report =
+            train(&mut model, &data, &mut Scg::new(ScgConfig::default()), &stop, &mut NoObserver).expect("trains");
+        assert!(report.epochs > 0 && report.final_error < before / 100.0, "{report:?} from {before}");
     }
 
     #[test]
