@@ -51,6 +51,8 @@ type Job = Box<dyn for<'c> FnOnce(&'c mut AnyConnection) -> BoxFuture<'c, Ran> +
 #[derive(Debug, Clone)]
 pub(crate) struct Committer {
     jobs: mpsc::UnboundedSender<Job>,
+    /// Asks the committer to finish what it was given, close its connection and end.
+    stop: mpsc::UnboundedSender<oneshot::Sender<()>>,
     /// Writes submitted so far.
     submitted: Arc<std::sync::atomic::AtomicU64>,
 }
@@ -84,15 +86,26 @@ impl Committer {
     /// that way). Alone on its runtime it resumes as soon as the answer arrives.
     pub(crate) fn start(pool: AnyPool, turn: Turn, stats: Arc<GroupStats>) -> Result<Self, StorageError> {
         let (jobs, queue) = mpsc::unbounded_channel();
+        let (stop, stops) = mpsc::unbounded_channel();
         let runtime = tokio::runtime::Builder::new_current_thread()
             .enable_all()
             .build()
             .map_err(|e| StorageError::GroupCommit(format!("cannot start the committer's runtime: {e}")))?;
         std::thread::Builder::new()
             .name("sqlite-committer".to_owned())
-            .spawn(move || runtime.block_on(run(queue, pool, turn, stats)))
+            .spawn(move || runtime.block_on(run(queue, stops, pool, turn, stats)))
             .map_err(|e| StorageError::GroupCommit(format!("cannot start the committer's thread: {e}")))?;
-        Ok(Self { jobs, submitted: Arc::default() })
+        Ok(Self { jobs, stop, submitted: Arc::default() })
+    }
+
+    /// Commits every write submitted before, closes the committer's connection and ends its
+    /// thread; a write submitted once this has returned is refused ("the database is
+    /// closed"). Returns once that is done, at once if it already was.
+    pub(crate) async fn close(&self) {
+        let (done, wait) = oneshot::channel();
+        if self.stop.send(done).is_ok() {
+            let _ = wait.await;
+        }
     }
 
     /// How many writes were submitted so far.
@@ -155,14 +168,39 @@ impl<F: Future + Unpin> Future for CatchUnwind<F> {
     }
 }
 
-async fn run(mut queue: mpsc::UnboundedReceiver<Job>, pool: AnyPool, turn: Turn, stats: Arc<GroupStats>) {
+async fn run(
+    mut queue: mpsc::UnboundedReceiver<Job>,
+    mut stops: mpsc::UnboundedReceiver<oneshot::Sender<()>>,
+    pool: AnyPool,
+    turn: Turn,
+    stats: Arc<GroupStats>,
+) {
     let mut conn: Option<AnyConnection> = None;
     let mut batch: Vec<Job> = Vec::new();
+    // Who asked the committer to stop: answered once what was queued before is committed.
+    let mut stopping: Vec<oneshot::Sender<()>> = Vec::new();
     loop {
         if batch.is_empty() {
-            match queue.recv().await {
-                Some(job) => batch.push(job),
-                None => break,
+            if stopping.is_empty() {
+                tokio::select! {
+                    biased;
+                    job = queue.recv() => match job {
+                        Some(job) => batch.push(job),
+                        None => break,
+                    },
+                    Some(done) = stops.recv() => {
+                        stopping.push(done);
+                        continue;
+                    }
+                }
+            } else {
+                while let Ok(done) = stops.try_recv() {
+                    stopping.push(done);
+                }
+                match queue.try_recv() {
+                    Ok(job) => batch.push(job),
+                    Err(_) => break,
+                }
             }
         }
         let _turn = turn.lock().await;
@@ -189,8 +227,17 @@ async fn run(mut queue: mpsc::UnboundedReceiver<Job>, pool: AnyPool, turn: Turn,
             conn = None;
         }
     }
+    // Later writes find the queue gone and are refused.
+    queue.close();
+    while let Ok(job) = queue.try_recv() {
+        batch.push(job);
+    }
+    fail_all(&mut batch, "the database is closed");
     if let Some(c) = conn {
         let _ = sqlx::Connection::close(c).await;
+    }
+    for done in stopping {
+        let _ = done.send(());
     }
 }
 
@@ -360,5 +407,50 @@ mod tests {
         assert_eq!(rows, [0, 1, 2, 3, 5, 6, 7, 8, 9, 10, 11], "the failed write's row is rolled back, no other");
         let (groups, ..) = db.group_stats().expect("stats");
         assert_eq!(groups - groups_before, 1, "one group, one commit");
+    }
+
+    /// Closing commits what was submitted before, then refuses: the writes queued behind
+    /// another writer are on disk when `close` returns (read back from a fresh open), and
+    /// a write after it is refused on every clone of the database.
+    #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+    async fn close_commits_what_was_queued_and_refuses_later_writes() {
+        let dir = tempfile::tempdir().expect("temp dir");
+        let path = dir.path().join("close.db").display().to_string();
+        let db = Database::open(&path).await.expect("opens");
+        sqlx::raw_sql("CREATE TABLE marks (id BIGINT PRIMARY KEY)").execute(db.pool()).await.expect("table");
+        let insert = |db: &Database, i: i64| {
+            let db = db.clone();
+            async move {
+                db.transact(move |conn| {
+                    Box::pin(async move {
+                        sqlx::query("INSERT INTO marks (id) VALUES ($1)").bind(i).execute(&mut *conn).await?;
+                        Ok::<_, StorageError>(())
+                    })
+                })
+                .await
+            }
+        };
+        let holder = db.write().await.expect("the turn");
+        let queued: Vec<_> = (0..3).map(|i| tokio::spawn(insert(&db, i))).collect();
+        let committer = db.sqlite.as_ref().map(|w| w.committer.clone()).expect("a committer");
+        while committer.submitted() < 3 {
+            tokio::task::yield_now().await;
+        }
+        let closing = tokio::spawn({
+            let db = db.clone();
+            async move { db.close().await }
+        });
+        holder.commit().await.expect("the turn let go");
+        closing.await.expect("closed");
+        for write in queued {
+            write.await.expect("a write").expect("queued before the close: committed");
+        }
+        let after = insert(&db.clone(), 9).await.expect_err("refused after the close");
+        assert!(after.to_string().contains("closed"), "{after}");
+        let reopened = Database::open(&path).await.expect("reopens");
+        let rows: Vec<i64> =
+            sqlx::query_scalar("SELECT id FROM marks ORDER BY id").fetch_all(reopened.pool()).await.expect("read");
+        assert_eq!(rows, [0, 1, 2]);
+        reopened.close().await;
     }
 }

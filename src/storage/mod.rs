@@ -323,8 +323,13 @@ impl Database {
         dialect::clock_ms(&mut conn).await
     }
 
-    /// Closes every connection.
+    /// Commits the writes already submitted, then closes every connection (SQLite: the
+    /// committer's too, and its thread ends). Every clone shares the closing: a write after
+    /// it is refused.
     pub async fn close(&self) {
+        if let Some(w) = &self.sqlite {
+            w.committer.close().await;
+        }
         self.pool.close().await;
     }
 }
