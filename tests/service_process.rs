@@ -185,6 +185,26 @@ async fn a_slow_client_cannot_hold_shutdown_up() {
     drop(slow);
 }
 
+/// A clean stop after writes logs no error: the database closes after the workers and the
+/// SQLite committer stop (an earlier close logged "a group of writes could not begin" at
+/// every shutdown).
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_clean_stop_after_writes_logs_no_error() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let server = ServerProcess::start(dir.path(), fresh_database(dir.path()), &["--workers", "1"]);
+    let c = server.client();
+    let learner = create_learner(&c, json!({})).await;
+    let task = create_catalog_task(&c, "trash-metal").await;
+    let e = c.post_ok(&format!("/v1/learners/{learner}/episodes"), &json!({ "task_id": task }), 201).await;
+    c.post_ok(&format!("/v1/episodes/{}/reward", e["id"]), &json!({ "reward": simulate("trash-metal", &e) }), 200)
+        .await;
+    let (status, log) = server.terminate_logged(Duration::from_secs(60));
+    assert!(status.success(), "{status:?}");
+    let errors: Vec<&String> = log.iter().filter(|l| l.contains(" ERROR ")).collect();
+    assert!(errors.is_empty(), "a clean stop logged errors: {errors:?}");
+    assert!(log.iter().any(|l| l.contains("stopped")), "the log ends with the stop: {log:?}");
+}
+
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn idle_and_silent_connections_do_not_hold_shutdown_up() {
     use common::raw::Connection;

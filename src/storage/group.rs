@@ -227,12 +227,17 @@ async fn run(
             conn = None;
         }
     }
-    // Later writes find the queue gone and are refused.
+    // Later writes find the queue gone and are refused; one that slipped in while the
+    // queue was read for the last time is dropped unrun, which its caller hears as an
+    // abandoned write.
     queue.close();
-    while let Ok(job) = queue.try_recv() {
-        batch.push(job);
+    let mut late = 0;
+    while queue.try_recv().is_ok() {
+        late += 1;
     }
-    fail_all(&mut batch, "the database is closed");
+    if late > 0 {
+        tracing::warn!(writes = late, "writes submitted while the database closed were not run");
+    }
     if let Some(c) = conn {
         let _ = sqlx::Connection::close(c).await;
     }
