@@ -425,12 +425,14 @@ impl Matched {
     /// observed objects, then of the internal ones. The soft minimum lies between the
     /// cheapest matching's cost less τ·ln(number of matchings) and that cost; a distance is
     /// its smooth positive part ([`positive`]).
+    #[cfg(test)]
     fn soft_cheapest(pairs: &[f64], singles: &[f64], n_observed: usize) -> (f64, Vec<f64>, Vec<f64>) {
         Self::soft_cheapest_scaled(pairs, singles, n_observed, &mut SoftMin::default())
             .unwrap_or_else(|| Self::soft_cheapest_in_logs(pairs, singles, n_observed))
     }
 
     /// [`Matched::soft_cheapest`] by [`SoftMin`], `None` where its sums underflow.
+    #[cfg(test)]
     fn soft_cheapest_scaled(
         pairs: &[f64],
         singles: &[f64],
@@ -507,10 +509,22 @@ impl Matched {
         (distance, paired, unmatched)
     }
 
+    /// One state pair's distance, as the planner asks for it: the soft minimum alone, with
+    /// no term's weight (which only training needs).
     fn distance(&self, problem: &Problem) -> f64 {
         let pairs: Vec<f64> = problem.pairs.iter().map(|&a| self.pair.cost(a)).collect();
         let singles: Vec<f64> = problem.singles.iter().map(|&a| self.single.cost(a)).collect();
-        positive(Self::soft_cheapest(&pairs, &singles, problem.n_observed).0).0
+        let n_internal = singles.len() - problem.n_observed;
+        let soft = SoftMin::default()
+            .solve(
+                problem.n_observed,
+                n_internal,
+                |a, b| (-pairs[a * n_internal + b] / TEMPERATURE).exp(),
+                |x| (singles[x] / TEMPERATURE).exp(),
+                singles.iter().sum(),
+            )
+            .unwrap_or_else(|| Self::soft_cheapest_in_logs(&pairs, &singles, problem.n_observed).0);
+        positive(soft).0
     }
 
     /// A data set read back into its distinct cost terms and distinct state pairs, kept
@@ -555,20 +569,11 @@ impl Matched {
             prepared.counts[k] += 1;
             prepared.target_sums[k] += target;
         }
-        let cells: usize = prepared
-            .problems
-            .iter()
-            .map(|p| {
-                let n_internal = p.singles.len() - p.n_observed;
-                p.n_observed.max(n_internal) << p.n_observed.min(n_internal)
-            })
-            .sum();
         tracing::debug!(
             rows = data.n_examples(),
             state_pairs = prepared.problems.len(),
             pair_terms = prepared.pair_terms.len(),
             single_terms = prepared.single_terms.len(),
-            cells,
             "matched network read a data set"
         );
         prepared
@@ -599,35 +604,37 @@ impl Matched {
                 |x| single_exp[problem.singles[x]],
                 singles_total,
             );
-            let Some(distance) = solved else {
-                // Underflow: the same sums in logarithms, allocating, as rarely as it happens.
-                let costs: Vec<f64> = problem.pairs.iter().map(|&t| pair_cost[t]).collect();
-                let unmatched: Vec<f64> = problem.singles.iter().map(|&t| single_cost[t]).collect();
-                let (distance, paired, alone) = Self::soft_cheapest_in_logs(&costs, &unmatched, problem.n_observed);
-                let (value, slope) = positive(distance);
-                if gradient {
-                    let residual =
-                        2.0 * slope * (prepared.counts[k] as f64 * value - prepared.target_sums[k]) / n as f64;
-                    for (t, p) in problem.pairs.iter().zip(paired) {
-                        pair_weight[*t] += residual * p;
+            // On underflow, the same sums in logarithms, allocating, as rarely as it happens.
+            let (distance, in_logs) = match solved {
+                Some(distance) => (distance, None),
+                None => {
+                    let costs: Vec<f64> = problem.pairs.iter().map(|&t| pair_cost[t]).collect();
+                    let unmatched: Vec<f64> = problem.singles.iter().map(|&t| single_cost[t]).collect();
+                    let (distance, paired, alone) = Self::soft_cheapest_in_logs(&costs, &unmatched, problem.n_observed);
+                    (distance, Some((paired, alone)))
+                }
+            };
+            let (value, slope) = positive(distance);
+            distances.push(value);
+            if !gradient {
+                continue;
+            }
+            // Rows that read back to the same state pair share its terms' weights.
+            let residual = 2.0 * slope * (prepared.counts[k] as f64 * value - prepared.target_sums[k]) / n as f64;
+            let mut add_pair =
+                |a: usize, b: usize, p: f64| pair_weight[problem.pairs[a * n_internal + b]] += residual * p;
+            let mut add_alone = |x: usize, p: f64| single_weight[problem.singles[x]] += residual * p;
+            match in_logs {
+                None => soft.weights(&mut add_pair, &mut add_alone),
+                Some((paired, alone)) => {
+                    for (i, p) in paired.into_iter().enumerate() {
+                        add_pair(i / n_internal, i % n_internal, p);
                     }
-                    for (t, p) in problem.singles.iter().zip(alone) {
-                        single_weight[*t] += residual * p;
+                    for (x, p) in alone.into_iter().enumerate() {
+                        add_alone(x, p);
                     }
                 }
-                distances.push(value);
-                continue;
-            };
-            // Rows that read back to the same state pair share its terms' weights.
-            let (value, slope) = positive(distance);
-            if gradient {
-                let residual = 2.0 * slope * (prepared.counts[k] as f64 * value - prepared.target_sums[k]) / n as f64;
-                soft.weights(
-                    |a, b, p| pair_weight[problem.pairs[a * n_internal + b]] += residual * p,
-                    |x, p| single_weight[problem.singles[x]] += residual * p,
-                );
             }
-            distances.push(value);
         }
         let predictions = DVector::from_iterator(n, row_problem.iter().map(|&k| distances[k]));
         if !gradient {
@@ -662,10 +669,6 @@ impl Matched {
 struct SoftMin {
     n_observed: usize,
     n_internal: usize,
-    /// Whether the rows are the internal objects.
-    transposed: bool,
-    rows: usize,
-    columns: usize,
     /// Row-major `rows × columns`, scaled.
     factor: Vec<f64>,
     /// Staying unmatched, per row, scaled.
@@ -676,6 +679,16 @@ struct SoftMin {
 }
 
 impl SoftMin {
+    /// Whether the rows are the internal objects (there are more of them).
+    fn transposed(&self) -> bool {
+        self.n_internal > self.n_observed
+    }
+
+    /// (rows, columns) of the programme.
+    fn shape(&self) -> (usize, usize) {
+        if self.transposed() { (self.n_internal, self.n_observed) } else { (self.n_observed, self.n_internal) }
+    }
+
     /// Solves one state pair: `pair_exp(a, b)` is e^(−c/τ) for observed a and internal b,
     /// `single_exp(x)` e^(u/τ) for the observed objects, then the internal ones;
     /// `singles_total` is Σu. The distance before its positive part, or `None` on underflow.
@@ -689,9 +702,7 @@ impl SoftMin {
     ) -> Option<f64> {
         self.n_observed = n_observed;
         self.n_internal = n_internal;
-        self.transposed = n_internal > n_observed;
-        (self.rows, self.columns) = if self.transposed { (n_internal, n_observed) } else { (n_observed, n_internal) };
-        let (rows, columns) = (self.rows, self.columns);
+        let (transposed, (rows, columns)) = (self.transposed(), self.shape());
         let states = 1usize << columns;
         self.factor.clear();
         self.alone.clear();
@@ -700,7 +711,7 @@ impl SoftMin {
             let start = self.factor.len();
             let mut largest: f64 = 1.0;
             for c in 0..columns {
-                let (a, b) = if self.transposed { (c, r) } else { (r, c) };
+                let (a, b) = if transposed { (c, r) } else { (r, c) };
                 let w = pair_exp(a, b) * single_exp(a) * single_exp(n_observed + b);
                 largest = largest.max(w);
                 self.factor.push(w);
@@ -742,18 +753,18 @@ impl SoftMin {
     /// and internal b are paired, for every pair, then `alone(x, p)` with the probability
     /// that object x (observed first) is left unmatched.
     fn weights(&mut self, mut paired: impl FnMut(usize, usize, f64), mut alone: impl FnMut(usize, f64)) {
-        let (rows, columns) = (self.rows, self.columns);
+        let (transposed, (rows, columns)) = (self.transposed(), self.shape());
         let states = 1usize << columns;
         self.backward.clear();
         self.backward.resize((rows + 1) * states, 0.0);
         self.backward[rows * states..].fill(1.0);
-        let mut row_alone = [1.0; 2 * MAX_MATCHED_OBJECTS];
-        let mut column_alone = [1.0; 2 * MAX_MATCHED_OBJECTS];
+        let mut row_alone = [1.0; MAX_MATCHED_OBJECTS];
+        let mut column_alone = [1.0; MAX_MATCHED_OBJECTS];
         for r in (0..rows).rev() {
             let (head, next) = self.backward.split_at_mut((r + 1) * states);
             let here = &mut head[r * states..];
             let factor = &self.factor[r * columns..(r + 1) * columns];
-            let mut p_row = [0.0; 2 * MAX_MATCHED_OBJECTS];
+            let mut p_row = [0.0; MAX_MATCHED_OBJECTS];
             for mask in 0..states {
                 let mut total = next[mask] * self.alone[r];
                 let f = self.forward[r * states + mask];
@@ -770,12 +781,11 @@ impl SoftMin {
                 let p = p / self.z;
                 row_alone[r] -= p;
                 column_alone[c] -= p;
-                let (a, b) = if self.transposed { (c, r) } else { (r, c) };
+                let (a, b) = if transposed { (c, r) } else { (r, c) };
                 paired(a, b, p);
             }
         }
-        let (observed, internal) =
-            if self.transposed { (&column_alone, &row_alone) } else { (&row_alone, &column_alone) };
+        let (observed, internal) = if transposed { (&column_alone, &row_alone) } else { (&row_alone, &column_alone) };
         for (x, p) in observed.iter().take(self.n_observed).enumerate() {
             alone(x, *p);
         }
