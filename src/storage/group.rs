@@ -47,12 +47,18 @@ struct Ran {
 
 type Job = Box<dyn for<'c> FnOnce(&'c mut AnyConnection) -> BoxFuture<'c, Ran> + Send>;
 
+/// What the committer's queue carries. A close comes in the same queue as the writes, so
+/// the writes it commits before it ends are exactly those submitted before it.
+enum Message {
+    Write(Job),
+    /// Commit what came before, close the connection, end, then answer.
+    Close(oneshot::Sender<()>),
+}
+
 /// The handle requests submit their writes through.
 #[derive(Debug, Clone)]
 pub(crate) struct Committer {
-    jobs: mpsc::UnboundedSender<Job>,
-    /// Asks the committer to finish what it was given, close its connection and end.
-    stop: mpsc::UnboundedSender<oneshot::Sender<()>>,
+    jobs: mpsc::UnboundedSender<Message>,
     /// Writes submitted so far.
     submitted: Arc<std::sync::atomic::AtomicU64>,
 }
@@ -86,24 +92,23 @@ impl Committer {
     /// that way). Alone on its runtime it resumes as soon as the answer arrives.
     pub(crate) fn start(pool: AnyPool, turn: Turn, stats: Arc<GroupStats>) -> Result<Self, StorageError> {
         let (jobs, queue) = mpsc::unbounded_channel();
-        let (stop, stops) = mpsc::unbounded_channel();
         let runtime = tokio::runtime::Builder::new_current_thread()
             .enable_all()
             .build()
             .map_err(|e| StorageError::GroupCommit(format!("cannot start the committer's runtime: {e}")))?;
         std::thread::Builder::new()
             .name("sqlite-committer".to_owned())
-            .spawn(move || runtime.block_on(run(queue, stops, pool, turn, stats)))
+            .spawn(move || runtime.block_on(run(queue, pool, turn, stats)))
             .map_err(|e| StorageError::GroupCommit(format!("cannot start the committer's thread: {e}")))?;
-        Ok(Self { jobs, stop, submitted: Arc::default() })
+        Ok(Self { jobs, submitted: Arc::default() })
     }
 
     /// Commits every write submitted before, closes the committer's connection and ends its
-    /// thread; a write submitted once this has returned is refused ("the database is
-    /// closed"). Returns once that is done, at once if it already was.
+    /// thread; a write submitted after is not run (refused, "the database is closed", once
+    /// the thread has ended). Returns once that is done, at once if it already was.
     pub(crate) async fn close(&self) {
         let (done, wait) = oneshot::channel();
-        if self.stop.send(done).is_ok() {
+        if self.jobs.send(Message::Close(done)).is_ok() {
             let _ = wait.await;
         }
     }
@@ -141,7 +146,7 @@ impl Committer {
             })
         });
         self.submitted.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
-        if self.jobs.send(job).is_err() {
+        if self.jobs.send(Message::Write(job)).is_err() {
             return Err(E::from(StorageError::GroupCommit("the database is closed".to_owned())));
         }
         match receive.await {
@@ -168,46 +173,28 @@ impl<F: Future + Unpin> Future for CatchUnwind<F> {
     }
 }
 
-async fn run(
-    mut queue: mpsc::UnboundedReceiver<Job>,
-    mut stops: mpsc::UnboundedReceiver<oneshot::Sender<()>>,
-    pool: AnyPool,
-    turn: Turn,
-    stats: Arc<GroupStats>,
-) {
+async fn run(mut queue: mpsc::UnboundedReceiver<Message>, pool: AnyPool, turn: Turn, stats: Arc<GroupStats>) {
     let mut conn: Option<AnyConnection> = None;
     let mut batch: Vec<Job> = Vec::new();
-    // Who asked the committer to stop: answered once what was queued before is committed.
-    let mut stopping: Vec<oneshot::Sender<()>> = Vec::new();
-    loop {
+    // Who asked the committer to close: answered once what came before it is committed.
+    let mut closing: Option<oneshot::Sender<()>> = None;
+    while closing.is_none() || !batch.is_empty() {
         if batch.is_empty() {
-            if stopping.is_empty() {
-                tokio::select! {
-                    biased;
-                    job = queue.recv() => match job {
-                        Some(job) => batch.push(job),
-                        None => break,
-                    },
-                    Some(done) = stops.recv() => {
-                        stopping.push(done);
-                        continue;
-                    }
+            match queue.recv().await {
+                Some(Message::Write(job)) => batch.push(job),
+                Some(Message::Close(done)) => {
+                    closing = Some(done);
+                    continue;
                 }
-            } else {
-                while let Ok(done) = stops.try_recv() {
-                    stopping.push(done);
-                }
-                match queue.try_recv() {
-                    Ok(job) => batch.push(job),
-                    Err(_) => break,
-                }
+                None => break,
             }
         }
         let _turn = turn.lock().await;
         // What arrived while the last group committed, or while this one waited its turn.
-        while batch.len() < MAX_GROUP {
+        while closing.is_none() && batch.len() < MAX_GROUP {
             match queue.try_recv() {
-                Ok(job) => batch.push(job),
+                Ok(Message::Write(job)) => batch.push(job),
+                Ok(Message::Close(done)) => closing = Some(done),
                 Err(_) => break,
             }
         }
@@ -227,13 +214,16 @@ async fn run(
             conn = None;
         }
     }
-    // Later writes find the queue gone and are refused; one that slipped in while the
-    // queue was read for the last time is dropped unrun, which its caller hears as an
-    // abandoned write.
+    // Later writes find the queue gone and are refused; one submitted after the close but
+    // before this point is dropped unrun, which its caller hears as an abandoned write.
     queue.close();
     let mut late = 0;
-    while queue.try_recv().is_ok() {
-        late += 1;
+    let mut answers: Vec<oneshot::Sender<()>> = closing.into_iter().collect();
+    while let Ok(message) = queue.try_recv() {
+        match message {
+            Message::Write(_) => late += 1,
+            Message::Close(done) => answers.push(done),
+        }
     }
     if late > 0 {
         tracing::warn!(writes = late, "writes submitted while the database closed were not run");
@@ -241,7 +231,7 @@ async fn run(
     if let Some(c) = conn {
         let _ = sqlx::Connection::close(c).await;
     }
-    for done in stopping {
+    for done in answers {
         let _ = done.send(());
     }
 }
