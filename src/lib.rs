@@ -6,6 +6,7 @@
 //! `ARCHITECTURE.md` for a map of the modules and which way their dependencies point.
 
 pub mod distance;
+pub mod domain;
 pub mod evaluate;
 pub mod learning;
 pub mod network;

@@ -1,0 +1,585 @@
+//! A domain file checked and compiled: names resolved to indices, variables to slots, and
+//! every fault that can be seen without a world refused with a message that names it.
+
+use std::collections::BTreeSet;
+
+use super::file::{ActionFile, ConditionFile, DomainFile, EffectFile, RuleFile};
+
+/// The most arguments a predicate may have: states are bit sets over every grounding, so a
+/// predicate of arity k over N things takes N^k bits.
+pub const MAX_ARITY: usize = 2;
+
+/// Why a domain file is refused. Each message names the part at fault.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum DomainError {
+    /// The JSON does not have the domain file's shape.
+    #[error("not a domain file: {0}")]
+    Parse(String),
+    /// A name is empty, or used twice among kinds, constants, predicates, actions or
+    /// relation values.
+    #[error("{what} {name:?} is declared twice (or is empty)")]
+    Duplicate {
+        /// What kind of name.
+        what: &'static str,
+        /// The name.
+        name: String,
+    },
+    /// A kind, predicate, constant, relation value or action is used but not declared.
+    #[error("{place}: {what} {name:?} is not declared")]
+    Undeclared {
+        /// Where it is used.
+        place: String,
+        /// What kind of name.
+        what: &'static str,
+        /// The name.
+        name: String,
+    },
+    /// A fact has the wrong number of arguments, or a predicate an arity out of range.
+    #[error("{place}: {predicate} takes {expected} argument(s), not {given}")]
+    Arity {
+        /// Where.
+        place: String,
+        /// The predicate.
+        predicate: String,
+        /// Its arity (for a declaration: the largest allowed).
+        expected: usize,
+        /// What was given.
+        given: usize,
+    },
+    /// A variable is used where it has no value yet.
+    #[error("{place}: variable {variable} is used before anything binds it")]
+    Unbound {
+        /// Where.
+        place: String,
+        /// The variable.
+        variable: String,
+    },
+    /// An argument is neither a variable (`?x`) nor a constant.
+    #[error("{place}: {argument:?} is neither a variable (?name) nor a constant of the domain")]
+    BadArgument {
+        /// Where.
+        place: String,
+        /// The argument.
+        argument: String,
+    },
+    /// A cost is negative, NaN or infinite (A* needs costs ≥ 0).
+    #[error("action {action}: the cost must be a finite number ≥ 0, not {cost}")]
+    BadCost {
+        /// The action.
+        action: String,
+        /// The cost given.
+        cost: f64,
+    },
+    /// An action's conditions ask for a fact and for its absence: it can never apply.
+    #[error("action {action}: it requires {fact} and its absence, so it can never apply")]
+    NeverApplies {
+        /// The action.
+        action: String,
+        /// The fact.
+        fact: String,
+    },
+    /// An action both adds and deletes the same fact.
+    #[error("action {action}: its effects both add and delete {fact}")]
+    ContradictoryEffects {
+        /// The action.
+        action: String,
+        /// The fact.
+        fact: String,
+    },
+    /// The agent relation's rules do not end in a rule without conditions.
+    #[error("agent_relation: the last rule must have no condition, so that every object has a relation")]
+    NoDefaultRelation,
+    /// A parameter accepts only kinds no object can have (the kinds are not observed).
+    #[error("action {action}: parameter {parameter} accepts no kind an object of a world can have")]
+    EmptyParameter {
+        /// The action.
+        action: String,
+        /// The parameter.
+        parameter: String,
+    },
+    /// A side has no action, or lists one twice.
+    #[error("{side}: {message}")]
+    BadSide {
+        /// `imitator` or `demonstrator`.
+        side: &'static str,
+        /// What is wrong.
+        message: String,
+    },
+    /// The domain has no observed kind: no world of it could show anything.
+    #[error("the domain has no observed kind")]
+    NothingObserved,
+    /// A rule of the agent relation tests the agent relation itself.
+    #[error("{place}: a rule of the agent relation cannot test a relation value (it would define itself)")]
+    CircularRule {
+        /// Which rule.
+        place: String,
+    },
+}
+
+/// Index of a kind in [`Domain::kinds`].
+pub type KindId = u16;
+/// Index of an action in [`Domain::actions`].
+pub type ActionId = usize;
+
+/// A checked kind.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Kind {
+    /// Its name.
+    pub name: String,
+    /// Whether its objects are observed.
+    pub observed: bool,
+}
+
+/// A checked predicate.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Predicate {
+    /// Its name.
+    pub name: String,
+    /// Its number of arguments.
+    pub arity: usize,
+}
+
+/// An argument of a fact or condition.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Term {
+    /// A variable slot of the action or rule.
+    Var(usize),
+    /// A constant, by its index in [`Domain::constants`].
+    Constant(usize),
+}
+
+/// A fact pattern: a predicate and its arguments.
+#[derive(Debug, Clone, PartialEq, Eq, Hash)]
+pub struct Atom {
+    /// Index in [`Domain::predicates`].
+    pub predicate: usize,
+    /// One term per argument.
+    pub args: Vec<Term>,
+}
+
+/// A checked condition.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Condition {
+    /// The fact holds; the listed variable slots are bound by it (unbound before).
+    Fact(Atom),
+    /// The object's relation to the agent has the value (index in the relation's values).
+    Relation(Term, u8),
+    /// The thing is of the kind.
+    Kind(Term, KindId),
+    /// Two things differ.
+    Distinct(Term, Term),
+    /// The inner condition cannot be made to hold.
+    Not(Box<Condition>),
+}
+
+/// A checked effect.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Effect {
+    /// The fact holds after.
+    Add(Atom),
+    /// The fact no longer holds.
+    Delete(Atom),
+    /// The object leaves the world.
+    Remove(Term),
+    /// A conditional effect.
+    When {
+        /// Conditions, read in the state before.
+        conditions: Vec<Condition>,
+        /// Effects when they hold.
+        then: Vec<Effect>,
+        /// Effects when they do not.
+        otherwise: Vec<Effect>,
+    },
+}
+
+/// One parameter of a checked action: the kinds it accepts.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Parameter {
+    /// Its variable's name, for messages.
+    pub name: String,
+    /// The kinds accepted.
+    pub kinds: Vec<KindId>,
+}
+
+/// A checked action schema. Its first `parameters.len()` variable slots are the parameters.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ActionSchema {
+    /// The action's name.
+    pub name: String,
+    /// Its parameters.
+    pub parameters: Vec<Parameter>,
+    /// How many variable slots it has in all (parameters first).
+    pub slots: usize,
+    /// Its default cost.
+    pub cost: f64,
+    /// Its preconditions, in order.
+    pub require: Vec<Condition>,
+    /// Its effects.
+    pub effects: Vec<Effect>,
+}
+
+/// A checked rule of the agent relation; slot 0 is `?object`.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Rule {
+    /// The value it gives (index in the values).
+    pub value: u8,
+    /// How many variable slots it has.
+    pub slots: usize,
+    /// Its conditions.
+    pub when: Vec<Condition>,
+}
+
+/// A checked domain, ready to ground over a world's objects.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Domain {
+    /// The domain's name.
+    pub name: String,
+    /// The file it was checked from, kept to be stored and served as written.
+    pub file: DomainFile,
+    /// The kinds.
+    pub kinds: Vec<Kind>,
+    /// The constants: name and kind.
+    pub constants: Vec<(String, KindId)>,
+    /// The predicates.
+    pub predicates: Vec<Predicate>,
+    /// The agent relation's values.
+    pub relation_values: Vec<String>,
+    /// The agent relation's rules.
+    pub rules: Vec<Rule>,
+    /// The actions, in the file's order.
+    pub actions: Vec<ActionSchema>,
+    /// The imitator's actions.
+    pub imitator: Vec<ActionId>,
+    /// The demonstrator's actions.
+    pub demonstrator: Vec<ActionId>,
+}
+
+impl Domain {
+    /// Parses and checks a domain file.
+    pub fn parse(json: &str) -> Result<Self, DomainError> {
+        let file: DomainFile = serde_json::from_str(json).map_err(|e| DomainError::Parse(e.to_string()))?;
+        Self::new(file)
+    }
+
+    /// Checks a domain file.
+    pub fn new(file: DomainFile) -> Result<Self, DomainError> {
+        unique("kind", file.kinds.iter().map(|k| k.name.as_str()))?;
+        unique("predicate", file.predicates.iter().map(|p| p.name.as_str()))?;
+        unique("action", file.actions.iter().map(|a| a.name.as_str()))?;
+        unique("relation value", file.agent_relation.values.iter().map(String::as_str))?;
+        unique("constant", file.constants.iter().map(|c| c.name.as_str()))?;
+        if let Some(c) = file.constants.iter().find(|c| c.name.starts_with('?')) {
+            return Err(DomainError::Duplicate { what: "constant (a name starting with ?)", name: c.name.clone() });
+        }
+        let kinds: Vec<Kind> = file.kinds.iter().map(|k| Kind { name: k.name.clone(), observed: k.observed }).collect();
+        if !kinds.iter().any(|k| k.observed) {
+            return Err(DomainError::NothingObserved);
+        }
+        let mut predicates = Vec::new();
+        for p in &file.predicates {
+            if p.arity == 0 || p.arity > MAX_ARITY {
+                return Err(DomainError::Arity {
+                    place: format!("predicate {}", p.name),
+                    predicate: p.name.clone(),
+                    expected: MAX_ARITY,
+                    given: p.arity,
+                });
+            }
+            predicates.push(Predicate { name: p.name.clone(), arity: p.arity });
+        }
+        let mut names = Names { file: &file, kinds: &kinds, predicates: &predicates, constants: Vec::new() };
+        let mut constants = Vec::new();
+        for c in &file.constants {
+            let kind = names.kind(&format!("constant {}", c.name), &c.kind)?;
+            constants.push((c.name.clone(), kind));
+        }
+        names.constants = constants.iter().map(|(n, _)| n.clone()).collect();
+
+        let rules = rules(&names, &file.agent_relation.rules)?;
+        let actions = file.actions.iter().map(|a| action(&names, a)).collect::<Result<Vec<_>, _>>()?;
+        let side = |side: &'static str, list: &[String]| -> Result<Vec<ActionId>, DomainError> {
+            if list.is_empty() {
+                return Err(DomainError::BadSide { side, message: "it has no action".into() });
+            }
+            let mut ids = Vec::new();
+            for name in list {
+                let id = actions.iter().position(|a| &a.name == name).ok_or_else(|| DomainError::Undeclared {
+                    place: side.into(),
+                    what: "action",
+                    name: name.clone(),
+                })?;
+                if ids.contains(&id) {
+                    return Err(DomainError::BadSide { side, message: format!("it lists {name} twice") });
+                }
+                ids.push(id);
+            }
+            ids.sort_unstable();
+            Ok(ids)
+        };
+        let imitator = side("imitator", &file.imitator)?;
+        let demonstrator = side("demonstrator", &file.demonstrator)?;
+        Ok(Self {
+            name: file.domain.clone(),
+            kinds,
+            constants,
+            predicates,
+            relation_values: file.agent_relation.values.clone(),
+            rules,
+            actions,
+            imitator,
+            demonstrator,
+            file,
+        })
+    }
+
+    /// The kind with this name.
+    pub fn kind(&self, name: &str) -> Option<KindId> {
+        self.kinds.iter().position(|k| k.name == name).map(|i| i as KindId)
+    }
+
+    /// The action with this name.
+    pub fn action(&self, name: &str) -> Option<ActionId> {
+        self.actions.iter().position(|a| a.name == name)
+    }
+
+    /// The relation value with this name.
+    pub fn relation_value(&self, name: &str) -> Option<u8> {
+        self.relation_values.iter().position(|v| v == name).map(|i| i as u8)
+    }
+}
+
+fn unique<'a>(what: &'static str, names: impl Iterator<Item = &'a str>) -> Result<(), DomainError> {
+    let mut seen = BTreeSet::new();
+    for name in names {
+        if name.trim().is_empty() || !seen.insert(name) {
+            return Err(DomainError::Duplicate { what, name: name.to_owned() });
+        }
+    }
+    Ok(())
+}
+
+/// Name resolution shared by rules and actions.
+struct Names<'a> {
+    file: &'a DomainFile,
+    kinds: &'a [Kind],
+    predicates: &'a [Predicate],
+    constants: Vec<String>,
+}
+
+impl Names<'_> {
+    fn kind(&self, place: &str, name: &str) -> Result<KindId, DomainError> {
+        self.kinds.iter().position(|k| k.name == name).map(|i| i as KindId).ok_or_else(|| DomainError::Undeclared {
+            place: place.into(),
+            what: "kind",
+            name: name.into(),
+        })
+    }
+
+    fn value(&self, place: &str, name: &str) -> Result<u8, DomainError> {
+        let values = &self.file.agent_relation.values;
+        values.iter().position(|v| v == name).map(|i| i as u8).ok_or_else(|| DomainError::Undeclared {
+            place: place.into(),
+            what: "relation value",
+            name: name.into(),
+        })
+    }
+}
+
+/// The variables of one action or rule while it is checked: names by slot, and which slots
+/// are bound at the current point of the condition list.
+struct Scope<'a> {
+    names: &'a Names<'a>,
+    place: String,
+    slots: Vec<String>,
+    bound: Vec<bool>,
+}
+
+impl Scope<'_> {
+    /// A term; `binds`: an unbound variable gets a slot and is bound (fact and kind
+    /// conditions), otherwise it must already be bound.
+    fn term(&mut self, argument: &str, binds: bool) -> Result<Term, DomainError> {
+        if argument.starts_with('?') && argument.len() > 1 {
+            let slot = match self.slots.iter().position(|s| s == argument) {
+                Some(slot) => slot,
+                None => {
+                    self.slots.push(argument.to_owned());
+                    self.bound.push(false);
+                    self.slots.len() - 1
+                }
+            };
+            if !self.bound[slot] {
+                if !binds {
+                    return Err(DomainError::Unbound { place: self.place.clone(), variable: argument.into() });
+                }
+                self.bound[slot] = true;
+            }
+            return Ok(Term::Var(slot));
+        }
+        match self.names.constants.iter().position(|c| c == argument) {
+            Some(i) => Ok(Term::Constant(i)),
+            None => Err(DomainError::BadArgument { place: self.place.clone(), argument: argument.into() }),
+        }
+    }
+
+    fn atom(&mut self, fact: &[String], binds: bool) -> Result<Atom, DomainError> {
+        let Some((name, args)) = fact.split_first() else {
+            return Err(DomainError::Arity {
+                place: self.place.clone(),
+                predicate: "a fact".into(),
+                expected: 1,
+                given: 0,
+            });
+        };
+        let predicate = self.names.predicates.iter().position(|p| &p.name == name).ok_or_else(|| {
+            DomainError::Undeclared { place: self.place.clone(), what: "predicate", name: name.clone() }
+        })?;
+        let arity = self.names.predicates[predicate].arity;
+        if args.len() != arity {
+            return Err(DomainError::Arity {
+                place: self.place.clone(),
+                predicate: name.clone(),
+                expected: arity,
+                given: args.len(),
+            });
+        }
+        let args = args.iter().map(|a| self.term(a, binds)).collect::<Result<Vec<_>, _>>()?;
+        Ok(Atom { predicate, args })
+    }
+
+    fn condition(&mut self, condition: &ConditionFile) -> Result<Condition, DomainError> {
+        Ok(match condition {
+            ConditionFile::Fact(fact) => Condition::Fact(self.atom(fact, true)?),
+            ConditionFile::Relation([object, value]) => {
+                let term = self.term(object, false)?;
+                Condition::Relation(term, self.names.value(&self.place, value)?)
+            }
+            ConditionFile::Kind([object, kind]) => {
+                let kind = self.names.kind(&self.place, kind)?;
+                Condition::Kind(self.term(object, true)?, kind)
+            }
+            ConditionFile::Distinct([a, b]) => Condition::Distinct(self.term(a, false)?, self.term(b, false)?),
+            ConditionFile::Not(inner) => {
+                // What the inner condition binds stays inside it.
+                let bound = self.bound.clone();
+                let inner = self.condition(inner)?;
+                self.bound = bound;
+                self.bound.resize(self.slots.len(), false);
+                Condition::Not(Box::new(inner))
+            }
+        })
+    }
+
+    fn conditions(&mut self, conditions: &[ConditionFile]) -> Result<Vec<Condition>, DomainError> {
+        conditions.iter().map(|c| self.condition(c)).collect()
+    }
+
+    fn effect(&mut self, effect: &EffectFile) -> Result<Effect, DomainError> {
+        Ok(match effect {
+            EffectFile::Add(fact) => Effect::Add(self.atom(fact, false)?),
+            EffectFile::Delete(fact) => Effect::Delete(self.atom(fact, false)?),
+            EffectFile::Remove(object) => match self.term(object, false)? {
+                Term::Constant(_) => {
+                    // Constants are part of every world of the domain; none can leave it.
+                    return Err(DomainError::BadArgument { place: self.place.clone(), argument: object.clone() });
+                }
+                term => Effect::Remove(term),
+            },
+            EffectFile::When(when) => {
+                let bound = self.bound.clone();
+                let conditions = self.conditions(&when.conditions)?;
+                // The condition's own variables do not reach its effects.
+                self.bound = bound;
+                self.bound.resize(self.slots.len(), false);
+                let then = when.then.iter().map(|e| self.effect(e)).collect::<Result<_, _>>()?;
+                let otherwise = when.otherwise.iter().map(|e| self.effect(e)).collect::<Result<_, _>>()?;
+                Effect::When { conditions, then, otherwise }
+            }
+        })
+    }
+}
+
+fn rules(names: &Names<'_>, rules: &[RuleFile]) -> Result<Vec<Rule>, DomainError> {
+    if rules.last().is_none_or(|r| !r.when.is_empty()) {
+        return Err(DomainError::NoDefaultRelation);
+    }
+    let mut out = Vec::new();
+    for (i, rule) in rules.iter().enumerate() {
+        let place = format!("agent_relation rule {} ({})", i + 1, rule.value);
+        let value = names.value(&place, &rule.value)?;
+        let mut scope = Scope { names, place, slots: vec!["?object".into()], bound: vec![true] };
+        let when = scope.conditions(&rule.when)?;
+        if when.iter().any(tests_relation) {
+            return Err(DomainError::CircularRule { place: scope.place });
+        }
+        out.push(Rule { value, slots: scope.slots.len(), when });
+    }
+    Ok(out)
+}
+
+fn tests_relation(condition: &Condition) -> bool {
+    match condition {
+        Condition::Relation(..) => true,
+        Condition::Not(inner) => tests_relation(inner),
+        _ => false,
+    }
+}
+
+fn action(names: &Names<'_>, action: &ActionFile) -> Result<ActionSchema, DomainError> {
+    let place = format!("action {}", action.name);
+    if !action.cost.is_finite() || action.cost < 0.0 {
+        return Err(DomainError::BadCost { action: action.name.clone(), cost: action.cost });
+    }
+    let mut scope = Scope { names, place: place.clone(), slots: Vec::new(), bound: Vec::new() };
+    let mut parameters = Vec::new();
+    for p in &action.parameters {
+        if !p.name.starts_with('?') || p.name.len() < 2 || scope.slots.contains(&p.name) {
+            return Err(DomainError::Duplicate { what: "parameter (each is ?name, once)", name: p.name.clone() });
+        }
+        let kinds: Vec<KindId> = if p.kinds.is_empty() {
+            (0..names.kinds.len()).filter(|&k| names.kinds[k].observed).map(|k| k as KindId).collect()
+        } else {
+            p.kinds.iter().map(|k| names.kind(&place, k)).collect::<Result<_, _>>()?
+        };
+        if !kinds.iter().any(|&k| names.kinds[k as usize].observed) {
+            return Err(DomainError::EmptyParameter { action: action.name.clone(), parameter: p.name.clone() });
+        }
+        scope.slots.push(p.name.clone());
+        scope.bound.push(true);
+        parameters.push(Parameter { name: p.name.clone(), kinds });
+    }
+    let require = scope.conditions(&action.require)?;
+    let effects = action.effects.iter().map(|e| scope.effect(e)).collect::<Result<Vec<_>, _>>()?;
+    let show = |atom: &Atom| {
+        let args: Vec<&str> = atom
+            .args
+            .iter()
+            .map(|t| match *t {
+                Term::Var(s) => scope.slots[s].as_str(),
+                Term::Constant(c) => names.constants[c].as_str(),
+            })
+            .collect();
+        format!("{}({})", names.predicates[atom.predicate].name, args.join(", "))
+    };
+    for c in &require {
+        if let Condition::Fact(atom) = c {
+            if require.contains(&Condition::Not(Box::new(Condition::Fact(atom.clone())))) {
+                return Err(DomainError::NeverApplies { action: action.name.clone(), fact: show(atom) });
+            }
+        }
+    }
+    for e in &effects {
+        if let Effect::Add(atom) = e {
+            if effects.contains(&Effect::Delete(atom.clone())) {
+                return Err(DomainError::ContradictoryEffects { action: action.name.clone(), fact: show(atom) });
+            }
+        }
+    }
+    Ok(ActionSchema {
+        name: action.name.clone(),
+        slots: scope.slots.len(),
+        parameters,
+        cost: action.cost,
+        require,
+        effects,
+    })
+}

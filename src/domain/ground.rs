@@ -1,0 +1,403 @@
+//! A domain grounded over one world's objects: states as bit sets of facts, which actions
+//! apply, what they change, and each object's relation to the agent.
+//!
+//! The *universe* of a world is its objects (in the world's order) followed by the domain's
+//! constants. A state holds one bit per object (present or removed) and one per ground fact.
+//! Everything is enumerated in a fixed order (actions in the domain's order, parameters over
+//! objects in the world's order, then bound variables over the universe), so that a search
+//! over these successors is as deterministic as one over the built-in simulator's; where the
+//! world's order must not decide, the planner orders successors itself.
+
+use super::check::{ActionId, Atom, Condition, Domain, Effect, KindId, Term};
+
+/// A state of a grounded world: which objects are present and which facts hold.
+#[derive(Debug, Clone, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct FactState {
+    bits: Box<[u64]>,
+}
+
+impl FactState {
+    fn get(&self, bit: usize) -> bool {
+        self.bits[bit / 64] >> (bit % 64) & 1 == 1
+    }
+
+    fn set(&mut self, bit: usize, on: bool) {
+        let mask = 1u64 << (bit % 64);
+        if on {
+            self.bits[bit / 64] |= mask;
+        } else {
+            self.bits[bit / 64] &= !mask;
+        }
+    }
+}
+
+/// One grounded action: the schema and the objects its parameters stand for.
+#[derive(Debug, Clone, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct GroundAction {
+    /// The schema, by its index in the domain.
+    pub action: ActionId,
+    /// The universe index of each parameter.
+    pub args: Vec<usize>,
+}
+
+/// Why a world cannot be grounded in a domain.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum GroundError {
+    /// An object's kind is not one of the domain's, or not an observed one.
+    #[error("object {object}: kind {kind:?} is not an observed kind of domain {domain}")]
+    UnknownKind {
+        /// The object's index.
+        object: usize,
+        /// The kind given.
+        kind: String,
+        /// The domain.
+        domain: String,
+    },
+    /// A fact names something the world does not have, or has the wrong arity.
+    #[error("fact {fact}: {reason}")]
+    BadFact {
+        /// The fact as given.
+        fact: String,
+        /// What is wrong.
+        reason: String,
+    },
+}
+
+/// A domain over one world's objects.
+#[derive(Debug, Clone)]
+pub struct GroundWorld<'d> {
+    domain: &'d Domain,
+    /// The kind of each universe element.
+    kinds: Vec<KindId>,
+    n_objects: usize,
+    /// The first bit of each predicate's facts.
+    offsets: Vec<usize>,
+    words: usize,
+}
+
+/// Variable values while conditions are solved: a universe index per slot, once bound.
+type Binding = Vec<Option<usize>>;
+
+impl<'d> GroundWorld<'d> {
+    /// Grounds `domain` over objects of the given kinds (by name), in the world's order.
+    pub fn new(domain: &'d Domain, object_kinds: &[&str]) -> Result<Self, GroundError> {
+        let mut kinds = Vec::with_capacity(object_kinds.len() + domain.constants.len());
+        for (object, name) in object_kinds.iter().enumerate() {
+            match domain.kind(name) {
+                Some(k) if domain.kinds[k as usize].observed => kinds.push(k),
+                _ => {
+                    return Err(GroundError::UnknownKind {
+                        object,
+                        kind: (*name).to_owned(),
+                        domain: domain.name.clone(),
+                    });
+                }
+            }
+        }
+        kinds.extend(domain.constants.iter().map(|(_, k)| *k));
+        let universe = kinds.len();
+        let mut offsets = Vec::with_capacity(domain.predicates.len());
+        let mut bit = object_kinds.len();
+        for p in &domain.predicates {
+            offsets.push(bit);
+            bit += universe.pow(p.arity as u32);
+        }
+        Ok(Self { domain, kinds, n_objects: object_kinds.len(), offsets, words: bit.div_ceil(64) })
+    }
+
+    /// The domain.
+    pub fn domain(&self) -> &'d Domain {
+        self.domain
+    }
+
+    /// How many objects the world has (constants not counted).
+    pub fn n_objects(&self) -> usize {
+        self.n_objects
+    }
+
+    /// The universe index of the domain's constant with this name.
+    pub fn constant(&self, name: &str) -> Option<usize> {
+        self.domain.constants.iter().position(|(n, _)| n == name).map(|c| self.n_objects + c)
+    }
+
+    /// A state with every object present and exactly the given facts, each a predicate
+    /// name and universe indices.
+    pub fn state(&self, facts: &[(&str, Vec<usize>)]) -> Result<FactState, GroundError> {
+        let mut state = FactState { bits: vec![0; self.words].into_boxed_slice() };
+        for object in 0..self.n_objects {
+            state.set(object, true);
+        }
+        for (name, args) in facts {
+            let shown = format!("{name}{args:?}");
+            let Some(p) = self.domain.predicates.iter().position(|p| &p.name == name) else {
+                return Err(GroundError::BadFact { fact: shown, reason: "no such predicate".into() });
+            };
+            if args.len() != self.domain.predicates[p].arity || args.iter().any(|&a| a >= self.kinds.len()) {
+                return Err(GroundError::BadFact { fact: shown, reason: "wrong arguments".into() });
+            }
+            state.set(self.bit(p, args), true);
+        }
+        Ok(state)
+    }
+
+    /// The state with `object` removed from the world (its facts stay, as after a removal).
+    pub fn without(&self, state: &FactState, object: usize) -> FactState {
+        self.apply(state, &Change { remove: vec![object], ..Change::default() })
+    }
+
+    /// Whether object `object` is present (not removed).
+    pub fn present(&self, state: &FactState, object: usize) -> bool {
+        object < self.n_objects && state.get(object)
+    }
+
+    /// Whether the fact `predicate(args)` holds.
+    pub fn holds(&self, state: &FactState, predicate: usize, args: &[usize]) -> bool {
+        state.get(self.bit(predicate, args))
+    }
+
+    fn bit(&self, predicate: usize, args: &[usize]) -> usize {
+        let universe = self.kinds.len();
+        self.offsets[predicate] + args.iter().rev().fold(0, |acc, &a| acc * universe + a)
+    }
+
+    /// Each object's relation to the agent (index in the domain's values), `None` for an
+    /// object that is removed. Constants are not observed and not listed.
+    pub fn relations(&self, state: &FactState) -> Vec<Option<u8>> {
+        (0..self.n_objects)
+            .map(|object| {
+                if !self.present(state, object) {
+                    return None;
+                }
+                self.domain.rules.iter().find_map(|rule| {
+                    let mut binding: Binding = vec![None; rule.slots];
+                    binding[0] = Some(object);
+                    let holds = self.exists(state, &[], &rule.when, &mut binding);
+                    holds.then_some(rule.value)
+                })
+            })
+            .collect()
+    }
+
+    /// Every grounded action of `actions` (schema and cost) that applies in `state`, with
+    /// the state it leads to and its cost, in the fixed order of the module documentation.
+    pub fn successors(
+        &self,
+        actions: &[(ActionId, f64)],
+        state: &FactState,
+        out: &mut Vec<(GroundAction, FactState, f64)>,
+    ) {
+        let relations = self.relations(state);
+        for &(id, cost) in actions {
+            let schema = &self.domain.actions[id];
+            let mut binding: Binding = vec![None; schema.slots];
+            self.parameters(state, &relations, id, 0, &mut binding, &mut |binding| {
+                let mut change = Change::default();
+                self.effects(state, &relations, &schema.effects, &mut binding.clone(), &mut change);
+                let args = binding[..schema.parameters.len()].iter().map(|b| b.unwrap_or(usize::MAX)).collect();
+                out.push((GroundAction { action: id, args }, self.apply(state, &change), cost));
+            });
+        }
+    }
+
+    fn parameters(
+        &self,
+        state: &FactState,
+        relations: &[Option<u8>],
+        id: ActionId,
+        i: usize,
+        binding: &mut Binding,
+        visit: &mut dyn FnMut(&Binding),
+    ) {
+        let schema = &self.domain.actions[id];
+        if i == schema.parameters.len() {
+            self.solve(state, relations, &schema.require, 0, binding, &mut |b| {
+                visit(b);
+                true
+            });
+            return;
+        }
+        for object in 0..self.n_objects {
+            if self.present(state, object) && schema.parameters[i].kinds.contains(&self.kinds[object]) {
+                binding[i] = Some(object);
+                self.parameters(state, relations, id, i + 1, binding, visit);
+            }
+        }
+        binding[i] = None;
+    }
+
+    /// Whether `conditions` can be made to hold from `binding` (restored afterwards).
+    fn exists(
+        &self,
+        state: &FactState,
+        relations: &[Option<u8>],
+        conditions: &[Condition],
+        binding: &mut Binding,
+    ) -> bool {
+        let mut found = false;
+        self.solve(state, relations, conditions, 0, binding, &mut |_| {
+            found = true;
+            false
+        });
+        found
+    }
+
+    /// Calls `visit` with every binding that makes `conditions[i..]` hold, in enumeration
+    /// order, while it returns `true`; returns `false` once a visit asked to stop. Leaves
+    /// `binding` as it found it.
+    fn solve(
+        &self,
+        state: &FactState,
+        relations: &[Option<u8>],
+        conditions: &[Condition],
+        i: usize,
+        binding: &mut Binding,
+        visit: &mut dyn FnMut(&Binding) -> bool,
+    ) -> bool {
+        let Some(condition) = conditions.get(i) else {
+            return visit(binding);
+        };
+        let value = |binding: &Binding, t: &Term| match *t {
+            Term::Var(s) => binding[s],
+            Term::Constant(c) => Some(self.n_objects + c),
+        };
+        match condition {
+            Condition::Fact(atom) => {
+                let unbound = atom.args.iter().find_map(|t| match *t {
+                    Term::Var(s) if binding[s].is_none() => Some(s),
+                    _ => None,
+                });
+                match unbound {
+                    Some(slot) => {
+                        // Every element, removed objects too: a fact that still names one
+                        // (something standing at its spot) is a fact like any other.
+                        for u in 0..self.kinds.len() {
+                            binding[slot] = Some(u);
+                            // The same condition again: it may have a second unbound argument.
+                            let go_on = self.solve(state, relations, conditions, i, binding, visit);
+                            if !go_on {
+                                binding[slot] = None;
+                                return false;
+                            }
+                        }
+                        binding[slot] = None;
+                        true
+                    }
+                    None => {
+                        if self.atom_holds(state, atom, binding) {
+                            self.solve(state, relations, conditions, i + 1, binding, visit)
+                        } else {
+                            true
+                        }
+                    }
+                }
+            }
+            Condition::Kind(t, kind) => match (t, value(binding, t)) {
+                (Term::Var(slot), None) => {
+                    for u in 0..self.kinds.len() {
+                        if self.kinds[u] != *kind || (u < self.n_objects && !state.get(u)) {
+                            continue;
+                        }
+                        binding[*slot] = Some(u);
+                        if !self.solve(state, relations, conditions, i + 1, binding, visit) {
+                            binding[*slot] = None;
+                            return false;
+                        }
+                    }
+                    binding[*slot] = None;
+                    true
+                }
+                (_, Some(u)) if self.kinds[u] == *kind => {
+                    self.solve(state, relations, conditions, i + 1, binding, visit)
+                }
+                _ => true,
+            },
+            Condition::Relation(t, v) => match value(binding, t) {
+                Some(u) if relations.get(u).copied().flatten() == Some(*v) => {
+                    self.solve(state, relations, conditions, i + 1, binding, visit)
+                }
+                _ => true,
+            },
+            Condition::Distinct(a, b) => match (value(binding, a), value(binding, b)) {
+                (Some(x), Some(y)) if x != y => self.solve(state, relations, conditions, i + 1, binding, visit),
+                _ => true,
+            },
+            Condition::Not(inner) => {
+                if self.exists(state, relations, std::slice::from_ref(inner), binding) {
+                    true
+                } else {
+                    self.solve(state, relations, conditions, i + 1, binding, visit)
+                }
+            }
+        }
+    }
+
+    fn atom_holds(&self, state: &FactState, atom: &Atom, binding: &Binding) -> bool {
+        match self.ground(atom, binding) {
+            Some(bit) => state.get(bit),
+            None => false,
+        }
+    }
+
+    /// The bit of an atom whose arguments are all bound.
+    fn ground(&self, atom: &Atom, binding: &Binding) -> Option<usize> {
+        let universe = self.kinds.len();
+        let mut index = 0;
+        for t in atom.args.iter().rev() {
+            let u = match *t {
+                Term::Var(s) => binding[s]?,
+                Term::Constant(c) => self.n_objects + c,
+            };
+            index = index * universe + u;
+        }
+        Some(self.offsets[atom.predicate] + index)
+    }
+
+    fn effects(
+        &self,
+        state: &FactState,
+        relations: &[Option<u8>],
+        effects: &[Effect],
+        binding: &mut Binding,
+        change: &mut Change,
+    ) {
+        for effect in effects {
+            match effect {
+                Effect::Add(atom) => change.add.extend(self.ground(atom, binding)),
+                Effect::Delete(atom) => change.delete.extend(self.ground(atom, binding)),
+                Effect::Remove(Term::Var(s)) => change.remove.extend(binding[*s].filter(|&u| u < self.n_objects)),
+                // The checker lets no constant be removed: constants are part of every world.
+                Effect::Remove(Term::Constant(_)) => {}
+                Effect::When { conditions, then, otherwise } => {
+                    let branch = if self.exists(state, relations, conditions, binding) { then } else { otherwise };
+                    self.effects(state, relations, branch, binding, change);
+                }
+            }
+        }
+    }
+
+    /// The state after a change: deletions, then additions (an effect that adds wins, as
+    /// in PDDL), then removals. A removal deletes no fact: the effects that remove an object
+    /// say what else ends with it (the household's drop deletes `held`), and a fact that
+    /// names it as a place (a thing standing at a binned object's spot) keeps its meaning.
+    fn apply(&self, state: &FactState, change: &Change) -> FactState {
+        let mut next = state.clone();
+        for &bit in &change.delete {
+            next.set(bit, false);
+        }
+        for &bit in &change.add {
+            next.set(bit, true);
+        }
+        for &object in &change.remove {
+            next.set(object, false);
+        }
+        next
+    }
+}
+
+/// What one grounded action changes, collected before any of it is applied.
+#[derive(Debug, Default)]
+struct Change {
+    add: Vec<usize>,
+    delete: Vec<usize>,
+    remove: Vec<usize>,
+}

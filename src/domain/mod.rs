@@ -1,0 +1,43 @@
+//! Domains as data: the kinds of object a world has, the facts its states are made of, how
+//! an observer sees each object's relation to the agent, and the actions of the imitator and
+//! of the demonstrator, with what each requires and changes (issue 19).
+//!
+//! * [`file`] is the written form, `domains/*.json` (documented in `docs/domains.md`).
+//! * [`check`] turns a file into a [`Domain`], refusing what can be seen to be wrong
+//!   without a world: undeclared names, wrong arities, unbound variables, an action that
+//!   requires a fact and its absence or adds and deletes one, bad costs.
+//! * [`ground`] interprets a domain over one world's objects: states, successors, relations.
+//! * [`bridge`] maps the built-in household simulator's states into the household domain's,
+//!   so the two can be compared state by state (tests, `benches/planner.rs`) while the planner
+//!   still runs the built-in form.
+//!
+//! The household world of the report is the first domain file, `domains/household.json`.
+//!
+//! **Invariant:** nothing here knows about tasks, rewards, planning or storage, and nothing
+//! but [`bridge`] knows a word of the household's vocabulary.
+
+pub mod bridge;
+pub mod check;
+pub mod file;
+pub mod ground;
+
+use std::sync::OnceLock;
+
+pub use check::{ActionId, Domain, DomainError, KindId};
+pub use file::DomainFile;
+pub use ground::{FactState, GroundAction, GroundError, GroundWorld};
+
+/// The household domain file, compiled in.
+pub const HOUSEHOLD_JSON: &str = include_str!("../../domains/household.json");
+
+impl Domain {
+    /// The report's household world, `domains/household.json`, checked once.
+    pub fn household() -> &'static Domain {
+        static HOUSEHOLD: OnceLock<Domain> = OnceLock::new();
+        HOUSEHOLD.get_or_init(|| match Domain::parse(HOUSEHOLD_JSON) {
+            Ok(domain) => domain,
+            // The file is compiled in and a test checks it: failing here is a build defect.
+            Err(e) => panic!("domains/household.json is invalid: {e}"),
+        })
+    }
+}
