@@ -137,6 +137,8 @@ pub struct Predicate {
     pub name: String,
     /// Its number of arguments.
     pub arity: usize,
+    /// Whether observers see its facts.
+    pub observed: bool,
 }
 
 /// An argument of a fact or condition.
@@ -285,7 +287,7 @@ impl Domain {
                     given: p.arity,
                 });
             }
-            predicates.push(Predicate { name: p.name.clone(), arity: p.arity });
+            predicates.push(Predicate { name: p.name.clone(), arity: p.arity, observed: p.observed });
         }
         let mut names = Names { file: &file, kinds: &kinds, predicates: &predicates, constants: Vec::new() };
         let mut constants = Vec::new();
@@ -582,4 +584,129 @@ fn action(names: &Names<'_>, action: &ActionFile) -> Result<ActionSchema, Domain
         require,
         effects,
     })
+}
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use serde_json::{Value, json};
+
+    use super::*;
+    use crate::domain::HOUSEHOLD_JSON;
+
+    fn household() -> Value {
+        serde_json::from_str(HOUSEHOLD_JSON).expect("json")
+    }
+
+    fn check(file: Value) -> Result<Domain, DomainError> {
+        Domain::parse(&file.to_string())
+    }
+
+    fn action<'a>(file: &'a mut Value, name: &str) -> &'a mut Value {
+        let actions = file["actions"].as_array_mut().expect("actions");
+        actions.iter_mut().find(|a| a["name"] == name).expect("the action")
+    }
+
+    #[test]
+    fn the_household_file_is_valid_and_keeps_the_reports_sides() {
+        let domain = Domain::household();
+        let names = |ids: &[ActionId]| ids.iter().map(|&i| domain.actions[i].name.clone()).collect::<Vec<_>>();
+        assert_eq!(names(&domain.imitator), ["move", "grab", "drop"]);
+        assert_eq!(names(&domain.demonstrator), ["move", "grab", "drop", "push"]);
+        assert_eq!(domain.relation_values, ["NEXT", "AWAY", "HELD"]);
+    }
+
+    #[test]
+    fn an_undeclared_relation_value_is_refused_with_its_place() {
+        let mut file = household();
+        action(&mut file, "move")["require"][0] = json!({"relation": ["?target", "FAR"]});
+        let error = check(file).expect_err("refused");
+        assert_eq!(
+            error,
+            DomainError::Undeclared { place: "action move".into(), what: "relation value", name: "FAR".into() }
+        );
+        assert_eq!(error.to_string(), "action move: relation value \"FAR\" is not declared");
+    }
+
+    #[test]
+    fn a_parameter_kind_that_no_object_can_have_is_refused() {
+        let mut file = household();
+        action(&mut file, "grab")["parameters"][0]["kinds"] = json!(["liquid"]);
+        assert!(matches!(check(file), Err(DomainError::Undeclared { what: "kind", .. })));
+        let mut file = household();
+        action(&mut file, "grab")["parameters"][0]["kinds"] = json!(["floor"]);
+        assert_eq!(
+            check(file),
+            Err(DomainError::EmptyParameter { action: "grab".into(), parameter: "?object".into() })
+        );
+    }
+
+    #[test]
+    fn an_action_that_requires_a_fact_and_its_absence_is_refused() {
+        let mut file = household();
+        let require = action(&mut file, "drop")["require"].as_array_mut().expect("list");
+        require.push(json!({"not": {"fact": ["held", "?object"]}}));
+        assert_eq!(check(file), Err(DomainError::NeverApplies { action: "drop".into(), fact: "held(?object)".into() }));
+    }
+
+    #[test]
+    fn an_action_that_adds_and_deletes_one_fact_is_refused() {
+        let mut file = household();
+        let effects = action(&mut file, "grab")["effects"].as_array_mut().expect("list");
+        effects.push(json!({"delete": ["held", "?object"]}));
+        assert_eq!(
+            check(file),
+            Err(DomainError::ContradictoryEffects { action: "grab".into(), fact: "held(?object)".into() })
+        );
+    }
+
+    #[test]
+    fn unbound_variables_wrong_arities_and_unknown_predicates_are_refused() {
+        let mut file = household();
+        action(&mut file, "move")["effects"][1] = json!({"add": ["agent-at", "?nowhere"]});
+        assert_eq!(check(file), Err(DomainError::Unbound { place: "action move".into(), variable: "?nowhere".into() }));
+        let mut file = household();
+        action(&mut file, "move")["require"][1] = json!({"fact": ["at", "?target"]});
+        assert!(matches!(check(file), Err(DomainError::Arity { expected: 2, given: 1, .. })));
+        let mut file = household();
+        action(&mut file, "move")["require"][1] = json!({"fact": ["on", "?target", "?spot"]});
+        assert!(matches!(check(file), Err(DomainError::Undeclared { what: "predicate", .. })));
+        let mut file = household();
+        action(&mut file, "move")["require"][1] = json!({"fact": ["at", "?target", "ceiling"]});
+        assert!(matches!(check(file), Err(DomainError::BadArgument { .. })));
+        // A variable bound inside a negation or a conditional's test stays there.
+        let mut file = household();
+        action(&mut file, "grab")["effects"][1] = json!({"add": ["held", "?any"]});
+        assert!(matches!(check(file), Err(DomainError::Unbound { .. })));
+        let mut file = household();
+        action(&mut file, "drop")["effects"][1]["when"]["then"] = json!([{"remove": "?bin"}]);
+        assert!(matches!(check(file), Err(DomainError::Unbound { .. })));
+    }
+
+    #[test]
+    fn costs_sides_rules_and_names_are_checked() {
+        let mut file = household();
+        action(&mut file, "push")["cost"] = json!(-1);
+        assert!(matches!(check(file), Err(DomainError::BadCost { .. })));
+        let mut file = household();
+        file["demonstrator"] = json!(["move", "fly"]);
+        assert!(matches!(check(file), Err(DomainError::Undeclared { what: "action", .. })));
+        let mut file = household();
+        file["imitator"] = json!([]);
+        assert!(matches!(check(file), Err(DomainError::BadSide { side: "imitator", .. })));
+        let mut file = household();
+        file["agent_relation"]["rules"].as_array_mut().expect("rules").pop();
+        assert_eq!(check(file), Err(DomainError::NoDefaultRelation));
+        let mut file = household();
+        file["agent_relation"]["rules"][0]["when"] = json!([{"relation": ["?object", "NEXT"]}]);
+        assert!(matches!(check(file), Err(DomainError::CircularRule { .. })));
+        let mut file = household();
+        file["kinds"].as_array_mut().expect("kinds").push(json!({"name": "fixed"}));
+        assert!(matches!(check(file), Err(DomainError::Duplicate { what: "kind", .. })));
+        let mut file = household();
+        action(&mut file, "drop")["effects"][1]["when"]["then"] = json!([{"remove": "floor"}]);
+        assert!(matches!(check(file), Err(DomainError::BadArgument { .. })));
+        let mut file = household();
+        file["unknown_field"] = json!(1);
+        assert!(matches!(check(file), Err(DomainError::Parse(_))));
+    }
 }

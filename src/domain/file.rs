@@ -74,6 +74,11 @@ pub struct PredicateFile {
     /// What a fact of it means, for people.
     #[serde(default, skip_serializing_if = "String::is_empty")]
     pub doc: String,
+    /// Whether an observer sees its facts between observed objects (a cup IN a cupboard);
+    /// default: no, a fact of the world's mechanics (the household's spots). Observed facts
+    /// are part of what a distance may see; the household observes none.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub observed: bool,
 }
 
 /// The relation of each present, observed object to the agent: a closed set of values, and

@@ -21,6 +21,9 @@ pub mod check;
 pub mod file;
 pub mod ground;
 
+#[cfg(test)]
+mod fuzz;
+
 use std::sync::OnceLock;
 
 pub use check::{ActionId, Domain, DomainError, KindId};
