@@ -8,6 +8,7 @@ macro_rules! say {
     }};
 }
 
+mod domain;
 mod evaluate;
 mod experiment;
 mod healthcheck;
@@ -66,6 +67,9 @@ enum Command {
     Evaluate(evaluate::EvaluateArgs),
     /// Reproduce the report's experiments (Figures 5.5–5.8) and print the table.
     Experiment(experiment::ExperimentArgs),
+    /// Check a domain file (docs/domains.md) and summarise what it declares.
+    #[command(subcommand)]
+    Domain(domain::DomainCommand),
     /// Fit and apply distance networks on example files.
     #[command(subcommand)]
     Net(net::NetCommand),
@@ -147,6 +151,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Plan(args) => plan::run(&args),
         Command::Evaluate(args) => evaluate::run(&args),
         Command::Experiment(args) => experiment::run(&args),
+        Command::Domain(command) => domain::run(command),
         Command::Net(command) => net::run(command),
         Command::Serve(args) => serve::run(args),
         Command::Work(args) => serve::run_work(args),

@@ -218,6 +218,67 @@ pub struct ActionSchema {
     pub require: Vec<Condition>,
     /// Its effects.
     pub effects: Vec<Effect>,
+    /// The preconditions the interpreter tests as soon as the parameters they read are
+    /// bound: `early[k]` once the first `k` are (see [`early_filters`]).
+    pub early: Vec<Vec<Condition>>,
+    /// The other preconditions, in order, tested once every parameter is bound.
+    pub late: Vec<Condition>,
+}
+
+/// Splits an action's preconditions into filters tested early and the rest.
+///
+/// A *filter* binds no variable outside itself (a relation, a distinction, a kind or fact
+/// test whose variables are bound, a negation) and reads only parameters, so it holds or not
+/// whatever the other variables become: testing it as soon as its parameters are bound
+/// prunes the enumeration without changing which groundings come out, or their order. The
+/// household's "the gripper is empty" then costs one test per state instead of one per
+/// pair of parameters.
+pub fn early_filters(parameters: usize, require: &[Condition]) -> (Vec<Vec<Condition>>, Vec<Condition>) {
+    let mut early = vec![Vec::new(); parameters + 1];
+    let mut late = Vec::new();
+    let mut bound: BTreeSet<usize> = (0..parameters).collect();
+    for condition in require {
+        let mut reads = BTreeSet::new();
+        let mut binds = BTreeSet::new();
+        scan(condition, &bound, &mut reads, &mut binds, false);
+        if binds.is_empty() && reads.iter().all(|&s| s < parameters) {
+            let stage = reads.iter().next_back().map_or(0, |&s| s + 1);
+            early[stage].push(condition.clone());
+        } else {
+            late.push(condition.clone());
+        }
+        bound.extend(binds);
+    }
+    (early, late)
+}
+
+/// The slots a condition reads (bound before it) and binds (outside a negation).
+fn scan(
+    condition: &Condition,
+    bound: &BTreeSet<usize>,
+    reads: &mut BTreeSet<usize>,
+    binds: &mut BTreeSet<usize>,
+    inside_not: bool,
+) {
+    let mut term = |t: &Term, binding: bool| {
+        if let Term::Var(s) = *t {
+            if bound.contains(&s) {
+                reads.insert(s);
+            } else if binding && !inside_not {
+                binds.insert(s);
+            }
+        }
+    };
+    match condition {
+        Condition::Fact(atom) => atom.args.iter().for_each(|t| term(t, true)),
+        Condition::Kind(t, _) => term(t, true),
+        Condition::Relation(t, _) => term(t, false),
+        Condition::Distinct(a, b) => {
+            term(a, false);
+            term(b, false);
+        }
+        Condition::Not(inner) => scan(inner, bound, reads, binds, true),
+    }
 }
 
 /// A checked rule of the agent relation; slot 0 is `?object`.
@@ -576,6 +637,7 @@ fn action(names: &Names<'_>, action: &ActionFile) -> Result<ActionSchema, Domain
             }
         }
     }
+    let (early, late) = early_filters(parameters.len(), &require);
     Ok(ActionSchema {
         name: action.name.clone(),
         slots: scope.slots.len(),
@@ -583,6 +645,8 @@ fn action(names: &Names<'_>, action: &ActionFile) -> Result<ActionSchema, Domain
         cost: action.cost,
         require,
         effects,
+        early,
+        late,
     })
 }
 
@@ -613,6 +677,18 @@ pub(crate) mod tests {
         assert_eq!(names(&domain.imitator), ["move", "grab", "drop"]);
         assert_eq!(names(&domain.demonstrator), ["move", "grab", "drop", "push"]);
         assert_eq!(domain.relation_values, ["NEXT", "AWAY", "HELD"]);
+    }
+
+    #[test]
+    fn filters_on_parameters_are_tested_as_soon_as_their_parameters_are_bound() {
+        let domain = Domain::household();
+        let push = &domain.actions[domain.action("push").expect("push")];
+        let sizes: Vec<usize> = push.early.iter().map(Vec::len).collect();
+        // The empty gripper before any parameter, ?object NEXT after the first, ?target AWAY
+        // and the distinction after the second; where the two stand binds, so it stays late.
+        assert_eq!(sizes, [1, 1, 2]);
+        assert_eq!(push.late.len(), 2);
+        assert!(push.late.iter().all(|c| matches!(c, Condition::Fact(_))));
     }
 
     #[test]

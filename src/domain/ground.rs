@@ -13,20 +13,48 @@ use super::check::{ActionId, Atom, Condition, Domain, Effect, KindId, Term};
 /// A state of a grounded world: which objects are present and which facts hold.
 #[derive(Debug, Clone, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct FactState {
-    bits: Box<[u64]>,
+    bits: Bits,
+}
+
+/// How many 64-bit words a state keeps inline: the household's states up to 13 objects.
+const INLINE_WORDS: usize = 4;
+
+/// A state's bits, inline while they fit: the planner clones a state for every successor,
+/// and the built-in household state it stands beside costs one allocation, not two.
+#[derive(Debug, Clone, PartialEq, Eq, Hash, PartialOrd, Ord)]
+enum Bits {
+    Inline([u64; INLINE_WORDS]),
+    Heap(Box<[u64]>),
 }
 
 impl FactState {
+    fn empty(words: usize) -> Self {
+        let bits =
+            if words <= INLINE_WORDS { Bits::Inline([0; INLINE_WORDS]) } else { Bits::Heap(vec![0; words].into()) };
+        Self { bits }
+    }
+
+    fn words(&self) -> &[u64] {
+        match &self.bits {
+            Bits::Inline(words) => words,
+            Bits::Heap(words) => words,
+        }
+    }
+
     fn get(&self, bit: usize) -> bool {
-        self.bits[bit / 64] >> (bit % 64) & 1 == 1
+        self.words()[bit / 64] >> (bit % 64) & 1 == 1
     }
 
     fn set(&mut self, bit: usize, on: bool) {
         let mask = 1u64 << (bit % 64);
+        let words: &mut [u64] = match &mut self.bits {
+            Bits::Inline(words) => words,
+            Bits::Heap(words) => words,
+        };
         if on {
-            self.bits[bit / 64] |= mask;
+            words[bit / 64] |= mask;
         } else {
-            self.bits[bit / 64] &= !mask;
+            words[bit / 64] &= !mask;
         }
     }
 }
@@ -123,7 +151,7 @@ impl<'d> GroundWorld<'d> {
     /// A state with every object present and exactly the given facts, each a predicate
     /// name and universe indices.
     pub fn state(&self, facts: &[(&str, Vec<usize>)]) -> Result<FactState, GroundError> {
-        let mut state = FactState { bits: vec![0; self.words].into_boxed_slice() };
+        let mut state = FactState::empty(self.words);
         for object in 0..self.n_objects {
             state.set(object, true);
         }
@@ -163,13 +191,15 @@ impl<'d> GroundWorld<'d> {
     /// Each object's relation to the agent (index in the domain's values), `None` for an
     /// object that is removed. Constants are not observed and not listed.
     pub fn relations(&self, state: &FactState) -> Vec<Option<u8>> {
+        let slots = self.domain.rules.iter().map(|r| r.slots).max().unwrap_or(1);
+        let mut binding: Binding = vec![None; slots];
         (0..self.n_objects)
             .map(|object| {
                 if !self.present(state, object) {
                     return None;
                 }
                 self.domain.rules.iter().find_map(|rule| {
-                    let mut binding: Binding = vec![None; rule.slots];
+                    binding.fill(None);
                     binding[0] = Some(object);
                     let holds = self.exists(state, &[], &rule.when, &mut binding);
                     holds.then_some(rule.value)
@@ -187,12 +217,15 @@ impl<'d> GroundWorld<'d> {
         out: &mut Vec<(GroundAction, FactState, f64)>,
     ) {
         let relations = self.relations(state);
+        let mut change = Change::default();
         for &(id, cost) in actions {
             let schema = &self.domain.actions[id];
             let mut binding: Binding = vec![None; schema.slots];
             self.parameters(state, &relations, id, 0, &mut binding, &mut |binding| {
-                let mut change = Change::default();
-                self.effects(state, &relations, &schema.effects, &mut binding.clone(), &mut change);
+                change.add.clear();
+                change.delete.clear();
+                change.remove.clear();
+                self.effects(state, &relations, &schema.effects, binding, &mut change);
                 let args = binding[..schema.parameters.len()].iter().map(|b| b.unwrap_or(usize::MAX)).collect();
                 out.push((GroundAction { action: id, args }, self.apply(state, &change), cost));
             });
@@ -206,11 +239,14 @@ impl<'d> GroundWorld<'d> {
         id: ActionId,
         i: usize,
         binding: &mut Binding,
-        visit: &mut dyn FnMut(&Binding),
+        visit: &mut dyn FnMut(&mut Binding),
     ) {
         let schema = &self.domain.actions[id];
+        if !schema.early[i].is_empty() && !self.exists(state, relations, &schema.early[i], binding) {
+            return;
+        }
         if i == schema.parameters.len() {
-            self.solve(state, relations, &schema.require, 0, binding, &mut |b| {
+            self.solve(state, relations, &schema.late, 0, binding, &mut |b| {
                 visit(b);
                 true
             });
@@ -251,7 +287,7 @@ impl<'d> GroundWorld<'d> {
         conditions: &[Condition],
         i: usize,
         binding: &mut Binding,
-        visit: &mut dyn FnMut(&Binding) -> bool,
+        visit: &mut dyn FnMut(&mut Binding) -> bool,
     ) -> bool {
         let Some(condition) = conditions.get(i) else {
             return visit(binding);
@@ -266,8 +302,37 @@ impl<'d> GroundWorld<'d> {
                     Term::Var(s) if binding[s].is_none() => Some(s),
                     _ => None,
                 });
-                match unbound {
-                    Some(slot) => {
+                let only = unbound.filter(|&slot| {
+                    atom.args.iter().all(|t| matches!(*t, Term::Var(s) if s == slot) || !is_unbound(binding, t))
+                });
+                match (unbound, only) {
+                    (Some(slot), Some(_)) => {
+                        // One variable left: walk its facts' bits with a stride instead of
+                        // trying each value through the condition again.
+                        let universe = self.kinds.len();
+                        let (mut base, mut stride, mut place) = (self.offsets[atom.predicate], 0, 1);
+                        for t in &atom.args {
+                            match *t {
+                                Term::Var(s) if s == slot => stride += place,
+                                Term::Var(s) => base += place * binding[s].unwrap_or(0),
+                                Term::Constant(c) => base += place * (self.n_objects + c),
+                            }
+                            place *= universe;
+                        }
+                        for u in 0..universe {
+                            if !state.get(base + u * stride) {
+                                continue;
+                            }
+                            binding[slot] = Some(u);
+                            if !self.solve(state, relations, conditions, i + 1, binding, visit) {
+                                binding[slot] = None;
+                                return false;
+                            }
+                        }
+                        binding[slot] = None;
+                        true
+                    }
+                    (Some(slot), None) => {
                         // Every element, removed objects too: a fact that still names one
                         // (something standing at its spot) is a fact like any other.
                         for u in 0..self.kinds.len() {
@@ -282,7 +347,7 @@ impl<'d> GroundWorld<'d> {
                         binding[slot] = None;
                         true
                     }
-                    None => {
+                    (None, _) => {
                         if self.atom_holds(state, atom, binding) {
                             self.solve(state, relations, conditions, i + 1, binding, visit)
                         } else {
@@ -392,6 +457,10 @@ impl<'d> GroundWorld<'d> {
         }
         next
     }
+}
+
+fn is_unbound(binding: &Binding, t: &Term) -> bool {
+    matches!(*t, Term::Var(s) if binding[s].is_none())
 }
 
 /// What one grounded action changes, collected before any of it is applied.
