@@ -24,6 +24,7 @@ COPY src src
 COPY migrations migrations
 COPY benches benches
 COPY openapi openapi
+COPY domains domains
 RUN --mount=type=cache,target=/usr/local/cargo/registry \
     --mount=type=cache,target=/src/target \
     cargo build --release --locked --bin imitate \
