@@ -4,8 +4,8 @@
 //! with the hand-coded distance. Beyond three objects the exhaustive best-reward search
 //! gives up (more than 100,000 reachable states from 6 objects on) and A* plans anyway.
 //!
-//! The `successors` group measures successor generation alone: the built-in simulator beside
-//! the interpreter of `domains/household.json`, on the same states.
+//! The `successors` group measures successor generation alone: the household as it was
+//! written in Rust beside the simulator of `domains/household.json`, on the same states.
 //!
 //! `cargo bench --bench planner`. Criterion's "thrpt" line is expanded nodes per second; the
 //! benchmark names carry the nodes expanded and the reward earned.
@@ -15,11 +15,11 @@ use std::collections::HashSet;
 use std::hint::black_box;
 
 use imitate::distance::{HandCodedDistance, RandomDistance};
-use imitate::domain::bridge;
 use imitate::planner::{Imitation, PlannerConfig};
 use imitate::task::catalog::Catalog;
 use imitate::task::{Task, TaskSpec};
-use imitate::world::{AgentSpec, WorldState, simulator};
+use imitate::world::reference::{self, PlaceState};
+use imitate::world::{AgentSpec, WorldState, household, simulator};
 
 /// Trash cleaning with `pieces` pieces of trash, a bin and an obstacle.
 fn trash_task(pieces: usize) -> Task {
@@ -93,14 +93,16 @@ fn plan_complex(c: &mut Criterion) {
     group.finish();
 }
 
-/// Every state the imitator can reach in `task`'s world, up to `limit`.
-fn reachable(task: &Task, agent: &AgentSpec, limit: usize) -> Vec<WorldState> {
+/// Every state `agent` can reach in `task`'s world under the reference simulator, up to
+/// `limit`.
+fn reachable(task: &Task, agent: &AgentSpec, limit: usize) -> Vec<PlaceState> {
     let env = &task.environment;
-    let mut states = vec![env.start().clone()];
-    let mut seen: HashSet<WorldState> = states.iter().cloned().collect();
+    let start = reference::start(env.objects(), env.start_spec()).expect("a valid start");
+    let mut states = vec![start.clone()];
+    let mut seen: HashSet<PlaceState> = HashSet::from([start]);
     let mut i = 0;
     while i < states.len() && states.len() < limit {
-        for (_, next, _) in simulator::successors(env, agent, &states[i]) {
+        for (_, next, _) in reference::successors(env.objects(), agent, &states[i]) {
             if seen.insert(next.clone()) {
                 states.push(next);
             }
@@ -110,35 +112,27 @@ fn reachable(task: &Task, agent: &AgentSpec, limit: usize) -> Vec<WorldState> {
     states
 }
 
-/// Successor generation, the built-in household simulator beside the interpreter of
-/// `domains/household.json`, over every reachable state of a world (issue 19: planning on the
-/// domain file must be no slower). The names carry the states and successors per pass.
+/// Successor generation: the household as it was written in Rust (`world::reference`) beside
+/// the simulator the planner runs, which interprets `domains/household.json`, over every
+/// reachable state of a world (issue 19: planning on the domain file must be no slower). The
+/// names carry the states and successors per pass.
 fn successors_household(c: &mut Criterion) {
     let mut group = c.benchmark_group("successors");
     let agent = AgentSpec::demonstrator();
     for task in [trash_task(4), Catalog::builtin().get("new-double-trash").expect("in catalog").clone()] {
         let env = &task.environment;
-        let states = reachable(&task, &agent, 20_000);
-        let world = bridge::ground(env).expect("household kinds");
-        let facts: Vec<_> = states.iter().map(|s| bridge::state(&world, s).expect("a state")).collect();
-        let actions = bridge::actions(&agent);
-        let count: usize = states.iter().map(|s| simulator::successors(env, &agent, s).len()).sum();
-        let label = format!("{} ({} states, {count} successors)", task.id, states.len());
-        group.throughput(Throughput::Elements(states.len() as u64));
-        group.bench_function(format!("built-in/{label}"), |b| {
-            b.iter(|| states.iter().map(|s| simulator::successors(env, &agent, black_box(s)).len()).sum::<usize>())
+        let objects = env.objects();
+        let places = reachable(&task, &agent, 20_000);
+        let states: Vec<WorldState> =
+            places.iter().map(|s| env.start().with_facts(household::facts(env.world(), s).expect("a state"))).collect();
+        let count: usize = places.iter().map(|s| reference::successors(objects, &agent, s).len()).sum();
+        let label = format!("{} ({} states, {count} successors)", task.id, places.len());
+        group.throughput(Throughput::Elements(places.len() as u64));
+        group.bench_function(format!("reference/{label}"), |b| {
+            b.iter(|| places.iter().map(|s| reference::successors(objects, &agent, black_box(s)).len()).sum::<usize>())
         });
-        let mut out = Vec::new();
         group.bench_function(format!("household.json/{label}"), |b| {
-            b.iter(|| {
-                let mut n = 0;
-                for s in &facts {
-                    out.clear();
-                    world.successors(&actions, black_box(s), &mut out);
-                    n += out.len();
-                }
-                n
-            })
+            b.iter(|| states.iter().map(|s| simulator::successors(env, &agent, black_box(s)).len()).sum::<usize>())
         });
     }
     group.finish();

@@ -19,7 +19,7 @@ fn explore(domain: &Domain, rng: &mut impl Rng) -> usize {
     let observed: Vec<&str> = domain.kinds.iter().filter(|k| k.observed).map(|k| k.name.as_str()).collect();
     let n = rng.random_range(1..=4);
     let kinds: Vec<&str> = (0..n).map(|_| observed[rng.random_range(0..observed.len())]).collect();
-    let world = GroundWorld::new(domain, &kinds).expect("observed kinds ground");
+    let world = GroundWorld::new(std::sync::Arc::new(domain.clone()), &kinds).expect("observed kinds ground");
     let universe = n + domain.constants.len();
     let mut facts = Vec::new();
     for p in &domain.predicates {

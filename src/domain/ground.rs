@@ -8,6 +8,9 @@
 //! over these successors is as deterministic as one over the built-in simulator's; where the
 //! world's order must not decide, the planner orders successors itself.
 
+use std::fmt;
+use std::sync::Arc;
+
 use super::check::{ActionId, Atom, Condition, Domain, Effect, KindId, Term};
 
 /// A state of a grounded world: which objects are present and which facts hold.
@@ -92,9 +95,9 @@ pub enum GroundError {
 }
 
 /// A domain over one world's objects.
-#[derive(Debug, Clone)]
-pub struct GroundWorld<'d> {
-    domain: &'d Domain,
+#[derive(Clone)]
+pub struct GroundWorld {
+    domain: Arc<Domain>,
     /// The kind of each universe element.
     kinds: Vec<KindId>,
     n_objects: usize,
@@ -106,9 +109,15 @@ pub struct GroundWorld<'d> {
 /// Variable values while conditions are solved: a universe index per slot, once bound.
 type Binding = Vec<Option<usize>>;
 
-impl<'d> GroundWorld<'d> {
+impl fmt::Debug for GroundWorld {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("GroundWorld").field("domain", &self.domain.name).field("kinds", &self.kinds).finish()
+    }
+}
+
+impl GroundWorld {
     /// Grounds `domain` over objects of the given kinds (by name), in the world's order.
-    pub fn new(domain: &'d Domain, object_kinds: &[&str]) -> Result<Self, GroundError> {
+    pub fn new(domain: Arc<Domain>, object_kinds: &[&str]) -> Result<Self, GroundError> {
         let mut kinds = Vec::with_capacity(object_kinds.len() + domain.constants.len());
         for (object, name) in object_kinds.iter().enumerate() {
             match domain.kind(name) {
@@ -134,8 +143,8 @@ impl<'d> GroundWorld<'d> {
     }
 
     /// The domain.
-    pub fn domain(&self) -> &'d Domain {
-        self.domain
+    pub fn domain(&self) -> &Domain {
+        &self.domain
     }
 
     /// How many objects the world has (constants not counted).

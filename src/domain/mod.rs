@@ -7,16 +7,14 @@
 //!   without a world: undeclared names, wrong arities, unbound variables, an action that
 //!   requires a fact and its absence or adds and deletes one, bad costs.
 //! * [`ground`] interprets a domain over one world's objects: states, successors, relations.
-//! * [`bridge`] maps the built-in household simulator's states into the household domain's,
-//!   so the two can be compared state by state (tests, `benches/planner.rs`) while the planner
-//!   still runs the built-in form.
 //!
-//! The household world of the report is the first domain file, `domains/household.json`.
+//! The household world of the report is the first domain file, `domains/household.json`;
+//! `crate::world` grounds it over each environment and maps its actions and relations to
+//! the household's own types.
 //!
-//! **Invariant:** nothing here knows about tasks, rewards, planning or storage, and nothing
-//! but [`bridge`] knows a word of the household's vocabulary.
+//! **Invariant:** nothing here knows about tasks, rewards, planning or storage, nor a word of
+//! any domain's vocabulary.
 
-pub mod bridge;
 pub mod check;
 pub mod file;
 pub mod ground;
@@ -24,7 +22,7 @@ pub mod ground;
 #[cfg(test)]
 mod fuzz;
 
-use std::sync::OnceLock;
+use std::sync::{Arc, OnceLock};
 
 pub use check::{ActionId, Domain, DomainError, KindId};
 pub use file::DomainFile;
@@ -35,10 +33,10 @@ pub const HOUSEHOLD_JSON: &str = include_str!("../../domains/household.json");
 
 impl Domain {
     /// The report's household world, `domains/household.json`, checked once.
-    pub fn household() -> &'static Domain {
-        static HOUSEHOLD: OnceLock<Domain> = OnceLock::new();
+    pub fn household() -> &'static Arc<Domain> {
+        static HOUSEHOLD: OnceLock<Arc<Domain>> = OnceLock::new();
         HOUSEHOLD.get_or_init(|| match Domain::parse(HOUSEHOLD_JSON) {
-            Ok(domain) => domain,
+            Ok(domain) => Arc::new(domain),
             // The file is compiled in and a test checks it: failing here is a build defect.
             Err(e) => panic!("domains/household.json is invalid: {e}"),
         })

@@ -155,8 +155,12 @@ mod tests {
         }
     }
 
-    fn state(agent: u8) -> WorldState {
-        WorldState { agent: crate::world::Place(agent), positions: vec![] }
+    /// A distinct state for each `i`: which of 8 objects are gone, in `i`'s bits.
+    fn state(i: u8) -> WorldState {
+        let positions: Vec<serde_json::Value> = (0..8)
+            .map(|b| if i >> b & 1 == 1 { serde_json::json!("gone") } else { serde_json::json!({"at": b}) })
+            .collect();
+        serde_json::from_value(serde_json::json!({"agent": 8, "positions": positions})).expect("a household state")
     }
 
     #[test]

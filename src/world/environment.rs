@@ -4,7 +4,10 @@ use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
+use crate::domain::{FactState, GroundError, GroundWorld};
+
 use super::features::Features;
+use super::{household, reference};
 
 /// How an object may be handled.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -31,41 +34,64 @@ pub struct ObjectSpec {
     pub mobility: Mobility,
 }
 
-/// A spot in the world where the agent and objects can be.
+/// The physical state: which objects are present and which facts of the environment's
+/// domain hold (for the household: where the agent and every object are).
 ///
-/// Every object `i` of an environment has its own spot `Place(i)`; `Place(n)` is the open
-/// floor where an agent that is next to nothing stands. Two things are NEXT to each other
-/// exactly when they are at the same place.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
-pub struct Place(pub u8);
-
-/// Where one object is.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Position {
-    /// Standing at a place.
-    At(Place),
-    /// In the agent's gripper.
-    Held,
-    /// Removed from the world (dropped at a disposal place).
-    Gone,
-}
-
-/// The physical state: where the agent and every object are.
-///
-/// `positions[i]` is the position of the environment's object `i`.
-#[derive(Debug, Clone, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+/// Opaque outside the world: what anyone sees of it is its [`Observation`](super::Observation).
+/// It is stored (in policy paths) and ordered (derivation sorts its targets by state) in the
+/// household's place form, [`reference::PlaceState`], as before the household became a
+/// domain file: stored paths keep loading, and every figure stays what it was.
+#[derive(Debug, Clone, PartialEq, Eq, Hash)]
 pub struct WorldState {
-    /// Where the agent stands.
-    pub agent: Place,
-    /// Where each object is, in the environment's object order.
-    pub positions: Vec<Position>,
+    facts: FactState,
+    objects: u16,
 }
 
 impl WorldState {
-    /// The index of the held object, if any.
-    pub fn held(&self) -> Option<usize> {
-        self.positions.iter().position(|p| *p == Position::Held)
+    pub(super) fn new(facts: FactState, objects: usize) -> Self {
+        Self { facts, objects: objects as u16 }
+    }
+
+    /// The state's facts, as the environment's grounded domain reads them.
+    pub fn facts(&self) -> &FactState {
+        &self.facts
+    }
+
+    /// The same state with other facts of the same world.
+    pub fn with_facts(&self, facts: FactState) -> Self {
+        Self { facts, objects: self.objects }
+    }
+
+    /// The household's place form of this state.
+    pub fn places(&self) -> reference::PlaceState {
+        household::places(&self.facts, self.objects as usize)
+    }
+}
+
+impl PartialOrd for WorldState {
+    fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+impl Ord for WorldState {
+    fn cmp(&self, other: &Self) -> std::cmp::Ordering {
+        self.places().cmp(&other.places())
+    }
+}
+
+impl Serialize for WorldState {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        self.places().serialize(serializer)
+    }
+}
+
+impl<'de> Deserialize<'de> for WorldState {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        let places = reference::PlaceState::deserialize(deserializer)?;
+        let objects = places.positions.len();
+        let facts = household::facts_of(&places).map_err(serde::de::Error::custom)?;
+        Ok(Self::new(facts, objects))
     }
 }
 
@@ -96,7 +122,7 @@ pub struct EnvironmentSpec {
 }
 
 /// Why an environment is not valid.
-#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum EnvironmentError {
     /// The environment has no objects.
     #[error("the environment has no objects")]
@@ -116,16 +142,29 @@ pub enum EnvironmentError {
     /// An object name is empty.
     #[error("an object has an empty name")]
     EmptyName,
+    /// The objects cannot be grounded in the environment's domain.
+    #[error("{0}")]
+    Domain(#[from] GroundError),
 }
 
-/// A validated environment: its objects and its start state.
-#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+/// A validated environment: its objects, its domain grounded over them, and its start state.
+#[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(try_from = "EnvironmentSpec", into = "EnvironmentSpec")]
 pub struct Environment {
     objects: Vec<ObjectSpec>,
     start_spec: StartSpec,
+    world: GroundWorld,
     start: WorldState,
 }
+
+impl PartialEq for Environment {
+    /// Environments are equal when they are written the same: the rest follows from that.
+    fn eq(&self, other: &Self) -> bool {
+        self.objects == other.objects && self.start_spec == other.start_spec
+    }
+}
+
+impl Eq for Environment {}
 
 impl Environment {
     /// Validates a written environment and computes its start state.
@@ -145,45 +184,20 @@ impl Environment {
                 return Err(EnvironmentError::DuplicateName(object.name.clone()));
             }
         }
-        let index_of = |name: &str| {
-            objects.iter().position(|o| o.name == name).ok_or_else(|| EnvironmentError::UnknownObject(name.to_owned()))
-        };
-        let carriable = |i: usize| {
-            if objects[i].mobility == Mobility::Carriable {
-                Ok(i)
-            } else {
-                Err(EnvironmentError::NotCarriable(objects[i].name.clone()))
-            }
-        };
-        let floor = Place(objects.len() as u8);
-        let mut positions: Vec<Position> = (0..objects.len()).map(|i| Position::At(Place(i as u8))).collect();
-        for (object, beside) in &start_spec.beside {
-            let i = carriable(index_of(object)?)?;
-            let j = index_of(beside)?;
-            positions[i] = Position::At(Place(j as u8));
-        }
-        // Beside chains resolve to the final object's place, so "A beside B beside C" is one spot.
-        for _ in 0..objects.len() {
-            for i in 0..positions.len() {
-                if let Position::At(Place(p)) = positions[i] {
-                    if p as usize != i {
-                        positions[i] = positions[p as usize];
-                    }
-                }
-            }
-        }
-        let agent = match &start_spec.agent_next_to {
-            None => floor,
-            Some(name) => match positions[index_of(name)?] {
-                Position::At(place) => place,
-                _ => return Err(EnvironmentError::NotCarriable(name.clone())),
-            },
-        };
-        if let Some(name) = &start_spec.holding {
-            let i = carriable(index_of(name)?)?;
-            positions[i] = Position::Held;
-        }
-        Ok(Self { objects, start_spec, start: WorldState { agent, positions } })
+        let places = reference::start(&objects, &start_spec)?;
+        let world = household::ground(&objects)?;
+        let start = WorldState::new(household::facts(&world, &places)?, objects.len());
+        Ok(Self { objects, start_spec, world, start })
+    }
+
+    /// The environment's domain, grounded over its objects.
+    pub fn world(&self) -> &GroundWorld {
+        &self.world
+    }
+
+    /// The start as written.
+    pub fn start_spec(&self) -> &StartSpec {
+        &self.start_spec
     }
 
     /// The objects, in the environment's order.
@@ -262,10 +276,16 @@ mod tests {
 
     #[test]
     fn beside_puts_an_object_at_the_other_ones_place() {
-        let env = Environment::new(futon_spec()).expect("valid");
-        let start = env.start();
+        use reference::{Place, Position};
+        let spec = futon_spec();
+        let start = reference::start(&spec.objects, &spec.start).expect("valid");
         assert_eq!(start.agent, Place(2));
         assert_eq!(start.positions, vec![Position::At(Place(0)), Position::At(Place(2)), Position::At(Place(2))]);
+        let env = Environment::new(spec).expect("valid");
+        let seen = super::super::Observation::of(&env, env.start());
+        let relations: Vec<_> = ["Futon1", "Futon2", "Sofa1"].iter().map(|n| seen.relation(n)).collect();
+        use super::super::Relation::{Away, Next};
+        assert_eq!(relations, [Some(Away), Some(Next), Some(Next)]);
     }
 
     #[test]

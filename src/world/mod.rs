@@ -4,9 +4,12 @@
 //! The world is split the way the report splits it:
 //!
 //! * [`Environment`] says which objects exist, what they look like and how they may be
-//!   handled; [`WorldState`] says where everything is (the *physical* state).
+//!   handled, and grounds its domain (`domains/household.json`, [`crate::domain`]) over
+//!   them; [`WorldState`] holds the domain's facts (the *physical* state).
 //! * [`Action`] and [`AgentSpec`] say what an agent can do and what each action costs; the
-//!   [`simulator`] applies actions to physical states.
+//!   [`simulator`] applies actions to physical states as the domain says. [`household`]
+//!   maps the household's types to its domain file's words; [`reference`] is the Rust form
+//!   of the household the file replaced, kept to test and benchmark it against.
 //! * [`Observation`] is what anyone looking at a state sees: every present object NEXT to or
 //!   AWAY from the agent (or held), with its features, under its side's own name.
 //! * [`Scene`] is an observation without names or order: what a distance function sees.
@@ -17,14 +20,14 @@
 mod action;
 mod environment;
 mod features;
+pub mod household;
 mod observation;
+pub mod reference;
 mod scene;
 pub mod simulator;
 
 pub use action::{Action, ActionKind, AgentSpec, AgentSpecError, AgentSpecFile, NamedAction};
-pub use environment::{
-    Environment, EnvironmentError, EnvironmentSpec, Mobility, ObjectSpec, Place, Position, StartSpec, WorldState,
-};
+pub use environment::{Environment, EnvironmentError, EnvironmentSpec, Mobility, ObjectSpec, StartSpec, WorldState};
 pub use features::{FeatureMatch, Features};
 pub use observation::{Observation, ObservedObject, Relation};
 pub use scene::{Scene, SceneObject};

@@ -5,8 +5,9 @@ use std::fmt;
 
 use serde::{Deserialize, Serialize};
 
-use super::environment::{Environment, Position, WorldState};
+use super::environment::{Environment, WorldState};
 use super::features::Features;
+use super::household;
 use super::scene::Scene;
 
 /// How one present object relates to the agent.
@@ -68,14 +69,9 @@ impl Observation {
         let objects = env
             .objects()
             .iter()
-            .zip(&state.positions)
-            .filter_map(|(object, position)| {
-                let relation = match position {
-                    Position::Gone => return None,
-                    Position::Held => Relation::Held,
-                    Position::At(place) if *place == state.agent => Relation::Next,
-                    Position::At(_) => Relation::Away,
-                };
+            .zip(env.world().relations(state.facts()))
+            .filter_map(|(object, value)| {
+                let relation = household::relation(value?)?;
                 Some(ObservedObject { name: object.name.clone(), features: object.features.clone(), relation })
             })
             .collect();

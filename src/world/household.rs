@@ -1,0 +1,241 @@
+//! The household's own types in the terms of its domain file: the built-in action kinds and
+//! relations as the domain's actions and relation values, and the reference simulator's
+//! states as facts. This is where the words of `domains/household.json` meet the Rust types
+//! that still carry them (`Action`, `Relation`, `Mobility`), until those become the domain's.
+
+use std::sync::OnceLock;
+
+use crate::domain::{ActionId, Domain, FactState, GroundAction, GroundError, GroundWorld};
+
+use super::action::{Action, AgentSpec};
+use super::environment::{Mobility, ObjectSpec};
+use super::observation::Relation;
+use super::reference::{Place, PlaceState, Position};
+
+/// The domain's kind for a built-in mobility.
+pub fn kind(mobility: Mobility) -> &'static str {
+    match mobility {
+        Mobility::Fixed => "fixed",
+        Mobility::Carriable => "carriable",
+        Mobility::Disposal => "disposal",
+    }
+}
+
+/// The household domain grounded over an environment's objects.
+pub fn ground(objects: &[ObjectSpec]) -> Result<GroundWorld, GroundError> {
+    let kinds: Vec<&str> = objects.iter().map(|o| kind(o.mobility)).collect();
+    GroundWorld::new(Domain::household().clone(), &kinds)
+}
+
+/// A reference state as facts: `at(o, spot)` for every object standing somewhere (the floor
+/// for the spot past the last object), `held(o)`, `agent-at(spot)`; a gone object is absent.
+pub fn facts(world: &GroundWorld, state: &PlaceState) -> Result<FactState, GroundError> {
+    let n = world.n_objects();
+    let floor = world.constant("floor").unwrap_or(n);
+    let spot = |p: u8| if (p as usize) < n { p as usize } else { floor };
+    let mut facts = vec![("agent-at", vec![spot(state.agent.0)])];
+    for (object, position) in state.positions.iter().enumerate() {
+        match position {
+            Position::At(place) => facts.push(("at", vec![object, spot(place.0)])),
+            Position::Held => facts.push(("held", vec![object])),
+            Position::Gone => {}
+        }
+    }
+    let mut out = world.state(&facts)?;
+    for (object, position) in state.positions.iter().enumerate() {
+        if *position == Position::Gone {
+            out = world.without(&out, object);
+        }
+    }
+    Ok(out)
+}
+
+/// A place state as facts of the household over as many objects as it places (their kinds
+/// do not change how facts are laid out).
+pub fn facts_of(state: &PlaceState) -> Result<FactState, GroundError> {
+    let world = GroundWorld::new(Domain::household().clone(), &vec!["fixed"; state.positions.len()])?;
+    facts(&world, state)
+}
+
+/// Facts of the household over `n` objects in the place form: the inverse of [`facts`].
+pub fn places(state: &FactState, n: usize) -> PlaceState {
+    let Ok(world) = GroundWorld::new(Domain::household().clone(), &vec!["fixed"; n]) else {
+        return PlaceState { agent: Place(n as u8), positions: Vec::new() };
+    };
+    let domain = world.domain();
+    let predicate = |name: &str| domain.predicates.iter().position(|p| p.name == name);
+    let (at, agent_at, held) = (predicate("at"), predicate("agent-at"), predicate("held"));
+    let spots = n + domain.constants.len();
+    let place = |spot: usize| Place(spot.min(n) as u8);
+    let agent =
+        (0..spots).find(|&p| agent_at.is_some_and(|a| world.holds(state, a, &[p]))).map_or(Place(n as u8), place);
+    let positions = (0..n)
+        .map(|o| {
+            if !world.present(state, o) {
+                Position::Gone
+            } else if held.is_some_and(|h| world.holds(state, h, &[o])) {
+                Position::Held
+            } else {
+                let spot = (0..spots).find(|&p| at.is_some_and(|a| world.holds(state, a, &[o, p])));
+                spot.map_or(Position::Gone, |p| Position::At(place(p)))
+            }
+        })
+        .collect();
+    PlaceState { agent, positions }
+}
+
+/// The household's action schemas by kind: move, grab, drop, push.
+fn schemas() -> &'static [Option<ActionId>; 4] {
+    static IDS: OnceLock<[Option<ActionId>; 4]> = OnceLock::new();
+    IDS.get_or_init(|| {
+        let domain = Domain::household();
+        ["move", "grab", "drop", "push"].map(|name| domain.action(name))
+    })
+}
+
+/// A built-in action as a grounded action of the household domain.
+pub fn to_ground(action: &Action) -> Option<GroundAction> {
+    let [mv, grab, drop, push] = *schemas();
+    Some(match *action {
+        Action::Move(t) => GroundAction { action: mv?, args: vec![t] },
+        Action::Grab(o) => GroundAction { action: grab?, args: vec![o] },
+        Action::Drop => GroundAction { action: drop?, args: vec![] },
+        Action::Push { object, target } => GroundAction { action: push?, args: vec![object, target] },
+    })
+}
+
+/// A grounded action of the household domain as a built-in action.
+pub fn from_ground(action: &GroundAction) -> Option<Action> {
+    let [mv, grab, drop, push] = *schemas();
+    let id = Some(action.action);
+    let arg = |i: usize| action.args.get(i).copied();
+    if id == mv {
+        Some(Action::Move(arg(0)?))
+    } else if id == grab {
+        Some(Action::Grab(arg(0)?))
+    } else if id == drop {
+        Some(Action::Drop)
+    } else if id == push {
+        Some(Action::Push { object: arg(0)?, target: arg(1)? })
+    } else {
+        None
+    }
+}
+
+/// An agent's actions as domain actions with the agent's costs, in the domain's order.
+pub fn actions(agent: &AgentSpec) -> Vec<(ActionId, f64)> {
+    let domain = Domain::household();
+    let mut out: Vec<(ActionId, f64)> =
+        agent.kinds().filter_map(|kind| Some((domain.action(kind.name())?, agent.cost(kind)?))).collect();
+    out.sort_by_key(|(id, _)| *id);
+    out
+}
+
+/// A domain relation value as a built-in relation.
+pub fn relation(value: u8) -> Option<Relation> {
+    static RELATIONS: OnceLock<Vec<Option<Relation>>> = OnceLock::new();
+    let relations = RELATIONS.get_or_init(|| {
+        let values = &Domain::household().relation_values;
+        values
+            .iter()
+            .map(|v| match v.as_str() {
+                "NEXT" => Some(Relation::Next),
+                "AWAY" => Some(Relation::Away),
+                "HELD" => Some(Relation::Held),
+                _ => None,
+            })
+            .collect()
+    });
+    relations.get(value as usize).copied().flatten()
+}
+
+#[cfg(test)]
+mod tests {
+    use std::collections::{BTreeSet, VecDeque};
+
+    use super::*;
+    use crate::task::catalog::Catalog;
+    use crate::world::{Environment, Observation, reference, simulator};
+
+    /// How many states of each world are compared: every catalog world is smaller, and the
+    /// test stays quick on any larger one.
+    const STATES_PER_WORLD: usize = 5_000;
+
+    /// Compares the reference simulator and the simulator of `domains/household.json` on
+    /// every state the reference reaches in `env` by `agent`: the same successors in the same
+    /// order, at the same costs, each object seen in the same relation. Returns how many
+    /// states were compared.
+    fn compare(env: &Environment, agent: &AgentSpec) -> usize {
+        let objects = env.objects();
+        let start = reference::start(objects, env.start_spec()).expect("a valid start");
+        assert_eq!(facts(env.world(), &start).expect("facts"), env.start().facts().clone());
+        let mut seen = BTreeSet::from([start.clone()]);
+        let mut queue = VecDeque::from([start]);
+        let mut compared = 0;
+        while let Some(place_state) = queue.pop_front() {
+            if compared == STATES_PER_WORLD {
+                break;
+            }
+            compared += 1;
+            let state = env.start().with_facts(facts(env.world(), &place_state).expect("a household state"));
+            assert_eq!(state.places(), place_state);
+            let observation = Observation::of(env, &state);
+            let seen_domain: Vec<Option<Relation>> = objects.iter().map(|o| observation.relation(&o.name)).collect();
+            assert_eq!(seen_domain, reference::relations(&place_state), "relations of {place_state:?}");
+
+            let reference = reference::successors(objects, agent, &place_state);
+            let expected: Vec<(Action, FactState, f64)> = reference
+                .iter()
+                .map(|(a, next, cost)| (*a, facts(env.world(), next).expect("a state"), *cost))
+                .collect();
+            let domain: Vec<(Action, FactState, f64)> = simulator::successors(env, agent, &state)
+                .into_iter()
+                .map(|(a, next, cost)| (a, next.facts().clone(), cost))
+                .collect();
+            assert_eq!(domain, expected, "successors of {place_state:?}");
+            for (action, next, _) in reference {
+                assert!(simulator::applicable(env, &state, &action));
+                if seen.insert(next.clone()) {
+                    queue.push_back(next);
+                }
+            }
+        }
+        compared
+    }
+
+    #[test]
+    fn the_household_file_is_the_built_in_simulator_on_every_catalog_world() {
+        let mut worlds: Vec<&Environment> = Vec::new();
+        for task in Catalog::builtin().tasks() {
+            if !worlds.contains(&&task.environment) {
+                worlds.push(&task.environment);
+            }
+        }
+        let mut compared = 0;
+        for env in &worlds {
+            compared += compare(env, &AgentSpec::imitator());
+            compared += compare(env, &AgentSpec::demonstrator());
+        }
+        // A guard against a comparison that silently compares nothing.
+        assert!(worlds.len() > 20 && compared > 1_000, "{} worlds, {compared} states", worlds.len());
+    }
+
+    #[test]
+    fn a_world_that_starts_on_the_floor_holding_something_compares_too() {
+        // No catalog start puts anything on the open floor: start there, holding a carriable,
+        // beside two bins and two look-alikes, so drops to the floor and into either bin occur.
+        let env: Environment = serde_json::from_value(serde_json::json!({
+            "objects": [
+                {"name": "A", "features": {"color": "GREEN"}, "mobility": "carriable"},
+                {"name": "B", "features": {"color": "GREEN"}, "mobility": "carriable"},
+                {"name": "Bin1", "features": {"color": "BLACK"}, "mobility": "disposal"},
+                {"name": "Bin2", "features": {"color": "BLACK"}, "mobility": "disposal"},
+                {"name": "Shelf", "features": {"color": "BROWN"}, "mobility": "fixed"}
+            ],
+            "start": {"holding": "A", "beside": {"B": "Shelf"}}
+        }))
+        .expect("a valid environment");
+        assert!(compare(&env, &AgentSpec::demonstrator()) > 100);
+        assert!(compare(&env, &AgentSpec::imitator()) > 50);
+    }
+}
