@@ -294,3 +294,123 @@ impl<'a> Imitation<'a> {
         Ok(Plan { actions, steps, total_cost: search.goal_cost(), search })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use std::collections::HashMap;
+
+    use super::*;
+    use crate::distance::{HandCodedDistance, RandomDistance};
+    use crate::task::catalog::Catalog;
+    use crate::world::reference::{self, PlaceState};
+    use crate::world::{ObservedObject, Relation};
+
+    /// The household's state-pair space as it was before the household became a domain
+    /// file: the reference simulator's states and successors, ordered the same way.
+    struct ReferenceSpace<'a> {
+        env: &'a Environment,
+        agent: &'a AgentSpec,
+        n_observed: usize,
+        start: Observation,
+    }
+
+    fn observation(env: &Environment, state: &PlaceState) -> Observation {
+        let objects = env.objects().iter().zip(reference::relations(state));
+        let seen = objects.filter_map(|(o, r): (_, Option<Relation>)| {
+            Some(ObservedObject { name: o.name.clone(), features: o.features.clone(), relation: r? })
+        });
+        Observation::new(seen.collect())
+    }
+
+    impl StatePairSpace for ReferenceSpace<'_> {
+        type State = PlaceState;
+        type Action = Action;
+
+        fn start(&self) -> PlaceState {
+            reference::start(self.env.objects(), self.env.start_spec()).expect("a valid start")
+        }
+
+        fn n_observed(&self) -> usize {
+            self.n_observed
+        }
+
+        fn successors(&self, state: &PlaceState, out: &mut Vec<(Action, PlaceState, f64)>) {
+            let mut keyed: Vec<(Scene, (Action, PlaceState, f64))> =
+                reference::successors(self.env.objects(), self.agent, state)
+                    .into_iter()
+                    .map(|s| (observation(self.env, &s.1).scene(&self.start), s))
+                    .collect();
+            keyed.sort_by(|(a, x), (b, y)| a.cmp(b).then(x.2.total_cmp(&y.2)));
+            out.extend(keyed.into_iter().map(|(_, s)| s));
+        }
+    }
+
+    struct ReferenceDistance<'a, D: ?Sized> {
+        task: &'a Task,
+        start: Observation,
+        demonstration: Vec<Scene>,
+        distance: &'a D,
+        cache: HashMap<(PlaceState, usize), f64>,
+    }
+
+    impl<D: DistanceFunction + ?Sized> PairDistance<PlaceState> for ReferenceDistance<'_, D> {
+        fn distances(&mut self, j: usize, states: &[&PlaceState]) -> Vec<f64> {
+            states
+                .iter()
+                .map(|s| {
+                    let key = ((*s).clone(), j);
+                    if let Some(&d) = self.cache.get(&key) {
+                        return d;
+                    }
+                    let scene = observation(&self.task.environment, s).scene(&self.start);
+                    let d = self.distance.distances(&self.demonstration[j], &[&scene])[0];
+                    self.cache.insert(key, d);
+                    d
+                })
+                .collect()
+        }
+    }
+
+    /// A* over the domain file's household and over the reference household, on every
+    /// catalog task with both distances: the same expansions, nodes, costs and policies.
+    #[test]
+    fn planning_on_the_household_file_searches_exactly_as_on_the_reference_household() {
+        let agent = AgentSpec::imitator();
+        let config = PlannerConfig::default();
+        let distances: [(&str, Box<dyn DistanceFunction>); 2] =
+            [("hand-coded", Box::new(HandCodedDistance::new())), ("random", Box::new(RandomDistance::new(1)))];
+        let mut planned = 0;
+        for task in Catalog::builtin().tasks() {
+            let Ok(imitation) = Imitation::new(task, &agent) else { continue };
+            for (name, distance) in &distances {
+                let plan = imitation.plan(distance.as_ref(), &config).expect("plans");
+                let space = ReferenceSpace {
+                    env: &task.environment,
+                    agent: &agent,
+                    n_observed: task.demonstration.len(),
+                    start: task.start_observation(),
+                };
+                let mut pairs = ReferenceDistance {
+                    task,
+                    start: task.start_observation(),
+                    demonstration: task.demonstration.scenes(),
+                    distance: distance.as_ref(),
+                    cache: HashMap::new(),
+                };
+                let reference = astar::search(&space, &mut pairs, &ZeroHeuristic, &config).expect("plans");
+                let id = &task.id;
+                assert_eq!(plan.search.expanded, reference.expanded, "{id} {name}: expansions");
+                assert_eq!(plan.search.nodes.len(), reference.nodes.len(), "{id} {name}: nodes");
+                assert_eq!(plan.total_cost.to_bits(), reference.goal_cost().to_bits(), "{id} {name}: cost");
+                let actions: Vec<Action> =
+                    reference.policy().iter().filter_map(|&n| reference.nodes[n].action).collect();
+                assert_eq!(plan.actions, actions, "{id} {name}: policy");
+                for (a, b) in plan.search.nodes.iter().zip(&reference.nodes) {
+                    assert_eq!(a.state.places(), b.state, "{id} {name}: the same node order");
+                }
+                planned += 1;
+            }
+        }
+        assert!(planned > 100, "{planned} plans compared");
+    }
+}
