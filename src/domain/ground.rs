@@ -479,3 +479,106 @@ struct Change {
     delete: Vec<usize>,
     remove: Vec<usize>,
 }
+
+#[cfg(test)]
+mod tests {
+    use std::collections::{BTreeMap, BTreeSet};
+
+    use super::*;
+
+    const KITCHEN_JSON: &str = include_str!("../../domains/kitchen.json");
+
+    /// Cup on the table beside the agent; a cupboard and a shelf elsewhere.
+    fn kitchen() -> (GroundWorld, FactState) {
+        let domain = Arc::new(Domain::parse(KITCHEN_JSON).expect("the kitchen file is valid"));
+        // Cup 0, Cupboard 1, Shelf 2, Table 3; the floor is 4.
+        let world = GroundWorld::new(domain, &["item", "container", "surface", "surface"]).expect("kitchen kinds");
+        let start = world
+            .state(&[
+                ("at", vec![0, 3]),
+                ("on", vec![0, 3]),
+                ("at", vec![1, 1]),
+                ("at", vec![2, 2]),
+                ("at", vec![3, 3]),
+                ("agent-at", vec![3]),
+            ])
+            .expect("facts of the kitchen");
+        (world, start)
+    }
+
+    fn side(world: &GroundWorld, names: &[&str]) -> Vec<(ActionId, f64)> {
+        names
+            .iter()
+            .map(|n| {
+                let id = world.domain().action(n).expect("declared");
+                (id, world.domain().actions[id].cost)
+            })
+            .collect()
+    }
+
+    fn names(world: &GroundWorld, out: &[(GroundAction, FactState, f64)]) -> BTreeSet<String> {
+        out.iter().map(|(a, _, _)| format!("{}{:?}", world.domain().actions[a.action].name, a.args)).collect()
+    }
+
+    /// The cheapest cost from `start` to a state where `goal` holds, by uniform-cost search.
+    fn cheapest(
+        world: &GroundWorld,
+        actions: &[(ActionId, f64)],
+        start: &FactState,
+        goal: impl Fn(&FactState) -> bool,
+    ) -> Option<f64> {
+        let mut frontier: BTreeMap<(u64, FactState), ()> = BTreeMap::from([((0, start.clone()), ())]);
+        let mut done = BTreeSet::new();
+        let mut out = Vec::new();
+        while let Some(((cost, state), ())) = frontier.pop_first() {
+            if goal(&state) {
+                return Some(cost as f64 / 1000.0);
+            }
+            if !done.insert(state.clone()) {
+                continue;
+            }
+            out.clear();
+            world.successors(actions, &state, &mut out);
+            for (_, next, c) in out.drain(..) {
+                frontier.insert((cost + (c * 1000.0) as u64, next), ());
+            }
+        }
+        None
+    }
+
+    #[test]
+    fn in_the_kitchen_the_demonstrator_slides_what_the_imitator_must_pick_and_place() {
+        let (world, start) = kitchen();
+        let domain = world.domain();
+        let imitator = side(&world, &["move", "pick", "place-in", "place-on"]);
+        let demonstrator = side(&world, &["move", "slide-into", "slide-onto"]);
+        let into = domain.predicates.iter().position(|p| p.name == "in").expect("in");
+        assert!(domain.predicates[into].observed);
+
+        let mut out = Vec::new();
+        world.successors(&demonstrator, &start, &mut out);
+        // Cup 0 slides into the cupboard 1 or onto the shelf 2, not onto the table 3 it
+        // stands on (a slide's target is AWAY); or the agent walks.
+        assert_eq!(
+            names(&world, &out),
+            ["move[1]", "move[2]", "slide-into[0, 1]", "slide-onto[0, 2]"].map(String::from).into()
+        );
+        let (_, slid, _) = out.iter().find(|(a, _, _)| domain.actions[a.action].name == "slide-into").expect("a slide");
+        assert!(world.holds(slid, into, &[0, 1]));
+        let next = domain.relation_value("NEXT").expect("NEXT");
+        let away = domain.relation_value("AWAY").expect("AWAY");
+        assert_eq!(world.relations(slid), [Some(next), Some(next), Some(away), Some(away)]);
+
+        // The imitator cannot slide: it picks the cup up (4), walks (6) and places it (5).
+        out.clear();
+        world.successors(&imitator, &start, &mut out);
+        assert_eq!(names(&world, &out), ["move[1]", "move[2]", "pick[0]"].map(String::from).into());
+        let cost = cheapest(&world, &imitator, &start, |s| world.holds(s, into, &[0, 1]));
+        assert_eq!(cost, Some(15.0));
+        // In the cupboard it is no longer on the table.
+        let on = domain.predicates.iter().position(|p| p.name == "on").expect("on");
+        let reached =
+            cheapest(&world, &imitator, &start, |s| world.holds(s, into, &[0, 1]) && world.holds(s, on, &[0, 3]));
+        assert_eq!(reached, None);
+    }
+}
