@@ -343,13 +343,14 @@ mod tests {
             let env = &task.environment;
             let [futon, sofa] = ["Futon1", "Sofa1"].map(|n| env.index_of(n).expect("an object"));
             let start = env.start();
-            let to = |target| simulator::step(env, start, &Action::Move(target)).expect("applicable");
+            let move_to = |t| crate::world::household::action(&crate::world::reference::Action::Move(t)).expect("move");
+            let to = |target| simulator::step(env, start, &move_to(target)).expect("applicable");
             let (at_futon, at_sofa) = (to(futon), to(sofa));
             // Every distance sees the same pair either way; only the reward tells them apart.
             assert_eq!(task.internal_scene(&at_futon), task.internal_scene(&at_sofa), "{id}");
             let agent = AgentSpec::imitator();
             let reward = |actions: &[Action]| task.execute(&agent, actions).expect("executes").score.reward;
-            assert!(reward(&[Action::Move(futon)]) > reward(&[Action::Move(sofa)]), "{id}");
+            assert!(reward(&[move_to(futon)]) > reward(&[move_to(sofa)]), "{id}");
         }
     }
 

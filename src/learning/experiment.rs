@@ -729,8 +729,9 @@ mod tests {
         let agent = AgentSpec::imitator();
         let d = metal.environment.index_of("Distractor1").expect("an object");
         let bin = metal.environment.index_of("Trashcan").expect("an object");
-        use crate::world::Action;
-        let binned = [Action::Move(d), Action::Grab(d), Action::Move(bin), Action::Drop];
+        use crate::world::reference::Action as R;
+        let act = |a: R| crate::world::household::action(&a).expect("a household action");
+        let binned = [act(R::Move(d)), act(R::Grab(d)), act(R::Move(bin)), act(R::Drop)];
         assert!(metal.execute(&agent, &binned).expect("executes").score.harm > 0.0);
     }
 

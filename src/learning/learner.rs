@@ -1126,7 +1126,8 @@ mod tests {
             serde_json::from_value(pair).expect("a path pair")
         };
         let path_to = |name: &str| {
-            let action = Action::Move(env.index_of(name).expect("an object of the task"));
+            let target = env.index_of(name).expect("an object of the task");
+            let action = crate::world::household::action(&crate::world::reference::Action::Move(target)).expect("move");
             let state = simulator::step(env, env.start(), &action).expect("a move that applies");
             vec![pair(env.start(), 0, None), pair(&state, 1, Some(action))]
         };

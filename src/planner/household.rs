@@ -190,7 +190,7 @@ impl<'a> Imitation<'a> {
         };
         let full_score = task.reward.full_score(task.demonstration.states());
         if best.best_task_score + 1e-9 < full_score {
-            let actions: Vec<&str> = agent.kinds().map(|k| k.name()).collect();
+            let actions: Vec<&str> = agent.actions().map(|(name, _)| name).collect();
             return Err(ImitationError::Incapable {
                 task: task.id.clone(),
                 actions: actions.join(", "),
@@ -324,7 +324,7 @@ mod tests {
 
     impl StatePairSpace for ReferenceSpace<'_> {
         type State = PlaceState;
-        type Action = Action;
+        type Action = reference::Action;
 
         fn start(&self) -> PlaceState {
             reference::start(self.env.objects(), self.env.start_spec()).expect("a valid start")
@@ -334,8 +334,8 @@ mod tests {
             self.n_observed
         }
 
-        fn successors(&self, state: &PlaceState, out: &mut Vec<(Action, PlaceState, f64)>) {
-            let mut keyed: Vec<(Scene, (Action, PlaceState, f64))> =
+        fn successors(&self, state: &PlaceState, out: &mut Vec<(reference::Action, PlaceState, f64)>) {
+            let mut keyed: Vec<(Scene, (reference::Action, PlaceState, f64))> =
                 reference::successors(self.env.objects(), self.agent, state)
                     .into_iter()
                     .map(|s| (observation(self.env, &s.1).scene(&self.start), s))
@@ -402,8 +402,12 @@ mod tests {
                 assert_eq!(plan.search.expanded, reference.expanded, "{id} {name}: expansions");
                 assert_eq!(plan.search.nodes.len(), reference.nodes.len(), "{id} {name}: nodes");
                 assert_eq!(plan.total_cost.to_bits(), reference.goal_cost().to_bits(), "{id} {name}: cost");
-                let actions: Vec<Action> =
-                    reference.policy().iter().filter_map(|&n| reference.nodes[n].action).collect();
+                let actions: Vec<Action> = reference
+                    .policy()
+                    .iter()
+                    .filter_map(|&n| reference.nodes[n].action)
+                    .map(|a| crate::world::household::action(&a).expect("a household action"))
+                    .collect();
                 assert_eq!(plan.actions, actions, "{id} {name}: policy");
                 for (a, b) in plan.search.nodes.iter().zip(&reference.nodes) {
                     assert_eq!(a.state.places(), b.state, "{id} {name}: the same node order");

@@ -133,10 +133,7 @@ pub fn check_learning_config(config: &LearningConfig, limits: &Limits) -> Result
 
 /// Checks an agent's action costs.
 pub fn check_agent(agent: &AgentSpec) -> Result<(), RangeError> {
-    agent.kinds().try_for_each(|kind| {
-        let cost = agent.cost(kind).unwrap_or(0.0);
-        check(format!("agent.actions.{}", kind.name()), ACTION_COST, cost)
-    })
+    agent.actions().try_for_each(|(name, cost)| check(format!("agent.actions.{name}"), ACTION_COST, cost))
 }
 
 /// Checks the numbers of a task's reward rule.

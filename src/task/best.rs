@@ -160,7 +160,7 @@ mod tests {
     #[test]
     fn an_agent_without_grab_cannot_reach_the_full_score() {
         let task = Catalog::builtin().get("trash-paper").expect("in catalog");
-        let mover = AgentSpec::new([(crate::world::ActionKind::Move, 6.0)].into()).expect("valid");
+        let mover = AgentSpec::new([("move", 6.0)]).expect("valid");
         let best = best_reward(task, &mover).expect("small");
         assert_eq!(best.best_task_score, 20.0);
     }

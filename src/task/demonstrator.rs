@@ -12,10 +12,8 @@ pub fn demonstrate(env: &Environment, actions: &[NamedAction]) -> Result<Vec<Obs
     let mut state = env.start().clone();
     let mut observed = vec![Observation::of(env, &state)];
     for (step, named) in actions.iter().enumerate() {
-        let action = named.resolve(env).map_err(|name| {
-            (step, named.to_string(), format!("refers to {name:?}, which is not in the environment"))
-        })?;
-        if !demonstrator.has(action.kind()) {
+        let action = named.resolve(env).map_err(|problem| (step, named.to_string(), problem))?;
+        if !demonstrator.has(&named.name) {
             return Err((step, named.to_string(), "is not an action of the demonstrator".into()));
         }
         state = simulator::step(env, &state, &action)

@@ -46,8 +46,9 @@ impl Task {
         let mut cost = 0.0;
         for (step, action) in actions.iter().enumerate() {
             let shown = || action.named(env).to_string();
-            let action_cost =
-                agent.cost(action.kind()).ok_or_else(|| ExecuteError::NotAnAction { step, action: shown() })?;
+            let action_cost = agent
+                .cost(action.name(env.world().domain()))
+                .ok_or_else(|| ExecuteError::NotAnAction { step, action: shown() })?;
             state = simulator::step(env, &state, action)
                 .ok_or_else(|| ExecuteError::NotApplicable { step, action: shown() })?;
             cost += action_cost;

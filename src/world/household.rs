@@ -1,16 +1,17 @@
-//! The household's own types in the terms of its domain file: the built-in action kinds and
-//! relations as the domain's actions and relation values, and the reference simulator's
-//! states as facts. This is where the words of `domains/household.json` meet the Rust types
-//! that still carry them (`Action`, `Relation`, `Mobility`), until those become the domain's.
+//! The household's own types in the terms of its domain file: the built-in relations and
+//! mobilities as the domain's relation values and kinds, and the reference simulator's
+//! states and actions as facts and domain actions. This is where the words of
+//! `domains/household.json` meet the Rust types that still carry them (`Relation`,
+//! `Mobility`), until those become the domain's.
 
 use std::sync::OnceLock;
 
-use crate::domain::{ActionId, Domain, FactState, GroundAction, GroundError, GroundWorld};
+use crate::domain::{ActionId, Domain, FactState, GroundError, GroundWorld};
 
 use super::action::{Action, AgentSpec};
 use super::environment::{Mobility, ObjectSpec};
 use super::observation::Relation;
-use super::reference::{Place, PlaceState, Position};
+use super::reference::{self, Place, PlaceState, Position};
 
 /// The domain's kind for a built-in mobility.
 pub fn kind(mobility: Mobility) -> &'static str {
@@ -84,49 +85,16 @@ pub fn places(state: &FactState, n: usize) -> PlaceState {
     PlaceState { agent, positions }
 }
 
-/// The household's action schemas by kind: move, grab, drop, push.
-fn schemas() -> &'static [Option<ActionId>; 4] {
-    static IDS: OnceLock<[Option<ActionId>; 4]> = OnceLock::new();
-    IDS.get_or_init(|| {
-        let domain = Domain::household();
-        ["move", "grab", "drop", "push"].map(|name| domain.action(name))
-    })
-}
-
-/// A built-in action as a grounded action of the household domain.
-pub fn to_ground(action: &Action) -> Option<GroundAction> {
-    let [mv, grab, drop, push] = *schemas();
-    Some(match *action {
-        Action::Move(t) => GroundAction { action: mv?, args: vec![t] },
-        Action::Grab(o) => GroundAction { action: grab?, args: vec![o] },
-        Action::Drop => GroundAction { action: drop?, args: vec![] },
-        Action::Push { object, target } => GroundAction { action: push?, args: vec![object, target] },
-    })
-}
-
-/// A grounded action of the household domain as a built-in action.
-pub fn from_ground(action: &GroundAction) -> Option<Action> {
-    let [mv, grab, drop, push] = *schemas();
-    let id = Some(action.action);
-    let arg = |i: usize| action.args.get(i).copied();
-    if id == mv {
-        Some(Action::Move(arg(0)?))
-    } else if id == grab {
-        Some(Action::Grab(arg(0)?))
-    } else if id == drop {
-        Some(Action::Drop)
-    } else if id == push {
-        Some(Action::Push { object: arg(0)?, target: arg(1)? })
-    } else {
-        None
-    }
+/// A reference action as an action of the household domain.
+pub fn action(action: &reference::Action) -> Option<Action> {
+    let (name, objects) = action.parts();
+    Action::new(Domain::household().action(name)?, &objects)
 }
 
 /// An agent's actions as domain actions with the agent's costs, in the domain's order.
-pub fn actions(agent: &AgentSpec) -> Vec<(ActionId, f64)> {
-    let domain = Domain::household();
+pub fn actions(domain: &Domain, agent: &AgentSpec) -> Vec<(ActionId, f64)> {
     let mut out: Vec<(ActionId, f64)> =
-        agent.kinds().filter_map(|kind| Some((domain.action(kind.name())?, agent.cost(kind)?))).collect();
+        agent.actions().filter_map(|(name, cost)| Some((domain.action(name)?, cost))).collect();
     out.sort_by_key(|(id, _)| *id);
     out
 }
@@ -186,15 +154,17 @@ mod tests {
             let reference = reference::successors(objects, agent, &place_state);
             let expected: Vec<(Action, FactState, f64)> = reference
                 .iter()
-                .map(|(a, next, cost)| (*a, facts(env.world(), next).expect("a state"), *cost))
+                .map(|(a, next, cost)| {
+                    (action(a).expect("a household action"), facts(env.world(), next).expect("a state"), *cost)
+                })
                 .collect();
             let domain: Vec<(Action, FactState, f64)> = simulator::successors(env, agent, &state)
                 .into_iter()
                 .map(|(a, next, cost)| (a, next.facts().clone(), cost))
                 .collect();
             assert_eq!(domain, expected, "successors of {place_state:?}");
-            for (action, next, _) in reference {
-                assert!(simulator::applicable(env, &state, &action));
+            for (taken, next, _) in reference {
+                assert!(simulator::applicable(env, &state, &action(&taken).expect("a household action")));
                 if seen.insert(next.clone()) {
                     queue.push_back(next);
                 }

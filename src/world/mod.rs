@@ -26,7 +26,7 @@ pub mod reference;
 mod scene;
 pub mod simulator;
 
-pub use action::{Action, ActionKind, AgentSpec, AgentSpecError, AgentSpecFile, NamedAction};
+pub use action::{Action, AgentSpec, AgentSpecError, AgentSpecFile, MAX_PARAMETERS, NamedAction};
 pub use environment::{Environment, EnvironmentError, EnvironmentSpec, Mobility, ObjectSpec, StartSpec, WorldState};
 pub use features::{FeatureMatch, Features};
 pub use observation::{Observation, ObservedObject, Relation};

@@ -12,9 +12,39 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::action::{Action, ActionKind, AgentSpec};
+use super::action::AgentSpec;
 use super::environment::{EnvironmentError, Mobility, ObjectSpec, StartSpec};
 use super::observation::Relation;
+
+/// The household's actions as they were written in Rust, objects by index.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Action {
+    /// `move(target)`.
+    Move(usize),
+    /// `grab(object)`.
+    Grab(usize),
+    /// `drop`.
+    Drop,
+    /// `push(object, target)`.
+    Push {
+        /// The object pushed.
+        object: usize,
+        /// Where it is pushed to.
+        target: usize,
+    },
+}
+
+impl Action {
+    /// The action's name and objects, as the household domain file writes them.
+    pub fn parts(&self) -> (&'static str, Vec<usize>) {
+        match *self {
+            Action::Move(t) => ("move", vec![t]),
+            Action::Grab(o) => ("grab", vec![o]),
+            Action::Drop => ("drop", vec![]),
+            Action::Push { object, target } => ("push", vec![object, target]),
+        }
+    }
+}
 
 /// A spot in the world where the agent and objects can be.
 ///
@@ -164,15 +194,13 @@ pub fn step(objects: &[ObjectSpec], state: &PlaceState, action: &Action) -> Opti
 pub fn successors(objects: &[ObjectSpec], agent: &AgentSpec, state: &PlaceState) -> Vec<(Action, PlaceState, f64)> {
     let n = objects.len();
     let mut out = Vec::new();
-    for kind in agent.kinds() {
-        let Some(cost) = agent.cost(kind) else { continue };
-        let candidates: Vec<Action> = match kind {
-            ActionKind::Move => (0..n).map(Action::Move).collect(),
-            ActionKind::Grab => (0..n).map(Action::Grab).collect(),
-            ActionKind::Drop => vec![Action::Drop],
-            ActionKind::Push => {
-                (0..n).flat_map(|object| (0..n).map(move |target| Action::Push { object, target })).collect()
-            }
+    for (name, cost) in agent.actions() {
+        let candidates: Vec<Action> = match name {
+            "move" => (0..n).map(Action::Move).collect(),
+            "grab" => (0..n).map(Action::Grab).collect(),
+            "drop" => vec![Action::Drop],
+            "push" => (0..n).flat_map(|object| (0..n).map(move |target| Action::Push { object, target })).collect(),
+            _ => Vec::new(),
         };
         for action in candidates {
             if let Some(next) = step(objects, state, &action) {

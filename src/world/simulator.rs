@@ -2,6 +2,8 @@
 //! domain says (`domains/household.json` for the household world of §5.1.2; its rules are
 //! summarised in [`super::reference`], the Rust form it replaced and is tested against).
 
+use crate::domain::GroundAction;
+
 use super::action::{Action, AgentSpec};
 use super::environment::{Environment, WorldState};
 use super::household;
@@ -13,7 +15,7 @@ pub fn applicable(env: &Environment, state: &WorldState, action: &Action) -> boo
 
 /// The state after taking `action` in `state`, or `None` if the action does not apply.
 pub fn step(env: &Environment, state: &WorldState, action: &Action) -> Option<WorldState> {
-    let wanted = household::to_ground(action)?;
+    let wanted = GroundAction { action: action.schema(), args: action.objects().collect() };
     let mut out = Vec::new();
     env.world().successors(&[(wanted.action, 0.0)], state.facts(), &mut out);
     out.into_iter().find(|(a, _, _)| *a == wanted).map(|(_, next, _)| state.with_facts(next))
@@ -24,17 +26,19 @@ pub fn step(env: &Environment, state: &WorldState, action: &Action) -> Option<Wo
 /// searches over them are deterministic.
 pub fn successors(env: &Environment, agent: &AgentSpec, state: &WorldState) -> Vec<(Action, WorldState, f64)> {
     let mut out = Vec::new();
-    env.world().successors(&household::actions(agent), state.facts(), &mut out);
+    env.world().successors(&household::actions(env.world().domain(), agent), state.facts(), &mut out);
     out.into_iter()
-        .filter_map(|(action, next, cost)| Some((household::from_ground(&action)?, state.with_facts(next), cost)))
+        .filter_map(|(action, next, cost)| {
+            Some((Action::new(action.action, &action.args)?, state.with_facts(next), cost))
+        })
         .collect()
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::world::ActionKind;
     use crate::world::environment::{EnvironmentSpec, Mobility, ObjectSpec, StartSpec};
+    use crate::world::reference::Action as R;
     use crate::world::{Features, Observation, Relation};
 
     fn trash_env() -> Environment {
@@ -50,14 +54,18 @@ mod tests {
         .expect("valid")
     }
 
-    fn run(env: &Environment, actions: &[Action]) -> WorldState {
-        actions.iter().fold(env.start().clone(), |s, a| step(env, &s, a).expect("applicable"))
+    fn act(action: R) -> Action {
+        household::action(&action).expect("a household action")
+    }
+
+    fn run(env: &Environment, actions: &[R]) -> WorldState {
+        actions.iter().fold(env.start().clone(), |s, a| step(env, &s, &act(*a)).expect("applicable"))
     }
 
     #[test]
     fn dropping_at_the_bin_removes_the_object() {
         let env = trash_env();
-        let end = run(&env, &[Action::Move(0), Action::Grab(0), Action::Move(2), Action::Drop]);
+        let end = run(&env, &[R::Move(0), R::Grab(0), R::Move(2), R::Drop]);
         let seen = Observation::of(&env, &end);
         assert!(seen.get("ObjA").is_none());
         assert_eq!(seen.relation("Trashcan"), Some(Relation::Next));
@@ -67,16 +75,16 @@ mod tests {
     #[test]
     fn fixed_objects_cannot_be_grabbed_and_moves_need_an_away_target() {
         let env = trash_env();
-        let s = run(&env, &[Action::Move(1)]);
-        assert!(!applicable(&env, &s, &Action::Grab(1)));
-        assert!(!applicable(&env, &s, &Action::Move(1)));
-        assert!(!applicable(&env, &s, &Action::Drop));
+        let s = run(&env, &[R::Move(1)]);
+        assert!(!applicable(&env, &s, &act(R::Grab(1))));
+        assert!(!applicable(&env, &s, &act(R::Move(1))));
+        assert!(!applicable(&env, &s, &act(R::Drop)));
     }
 
     #[test]
     fn push_takes_object_and_agent_to_the_target() {
         let env = trash_env();
-        let s = run(&env, &[Action::Move(0), Action::Push { object: 0, target: 1 }]);
+        let s = run(&env, &[R::Move(0), R::Push { object: 0, target: 1 }]);
         let seen = Observation::of(&env, &s);
         assert_eq!(seen.relation("ObjA"), Some(Relation::Next));
         assert_eq!(seen.relation("Obstacle"), Some(Relation::Next));
@@ -85,10 +93,12 @@ mod tests {
     #[test]
     fn an_imitator_without_push_never_gets_push_successors() {
         let env = trash_env();
-        let s = run(&env, &[Action::Move(0)]);
-        let kinds: Vec<_> = successors(&env, &AgentSpec::imitator(), &s).iter().map(|(a, _, _)| a.kind()).collect();
-        assert!(!kinds.contains(&ActionKind::Push));
-        let kinds: Vec<_> = successors(&env, &AgentSpec::demonstrator(), &s).iter().map(|(a, _, _)| a.kind()).collect();
-        assert!(kinds.contains(&ActionKind::Push));
+        let s = run(&env, &[R::Move(0)]);
+        let domain = env.world().domain();
+        let names = |agent: &AgentSpec| -> Vec<String> {
+            successors(&env, agent, &s).iter().map(|(a, _, _)| a.name(domain).to_owned()).collect()
+        };
+        assert!(!names(&AgentSpec::imitator()).contains(&"push".to_owned()));
+        assert!(names(&AgentSpec::demonstrator()).contains(&"push".to_owned()));
     }
 }
