@@ -18,13 +18,15 @@ mod serve;
 mod tasks;
 
 use std::path::Path;
+use std::sync::Arc;
 
 use clap::{Parser, Subcommand, ValueEnum};
 
 use imitate::distance::{DistanceFunction, HandCodedDistance, RandomDistance};
+use imitate::domain::Domain;
 use imitate::task::catalog::Catalog;
 use imitate::task::{Task, TaskSpec};
-use imitate::world::AgentSpec;
+use imitate::world::{AgentSpec, AgentSpecFile};
 
 /// The error type of every subcommand: printed as `error: …` with a non-zero exit.
 pub type CliError = Box<dyn std::error::Error + Send + Sync>;
@@ -182,15 +184,32 @@ fn read_file(path: &Path) -> Result<String, CliError> {
 
 /// The agent of `--agent FILE`, or the report's imitator.
 fn load_agent(path: Option<&Path>) -> Result<AgentSpec, CliError> {
+    load_agent_in(path, Domain::household())
+}
+
+/// An agent file of `domain`'s actions, or the domain's imitator.
+fn load_agent_in(path: Option<&Path>, domain: &Domain) -> Result<AgentSpec, CliError> {
     match path {
-        None => Ok(AgentSpec::imitator()),
-        Some(path) => serde_json::from_str(&read_file(path)?)
-            .map_err(|e| format!("{}: not a valid agent: {e}", path.display()).into()),
+        None => Ok(AgentSpec::imitator_in(domain)),
+        Some(path) => {
+            let file: AgentSpecFile = serde_json::from_str(&read_file(path)?)
+                .map_err(|e| format!("{}: not a valid agent: {e}", path.display()))?;
+            AgentSpec::in_domain(domain, file.actions)
+                .map_err(|e| format!("{}: not a valid agent: {e}", path.display()).into())
+        }
     }
 }
 
-/// A catalog task by id, or a task file.
-fn load_task(id: Option<&str>, file: Option<&Path>) -> Result<Task, CliError> {
+/// A domain file, checked; the household without one.
+fn load_domain(path: Option<&Path>) -> Result<Arc<Domain>, CliError> {
+    match path {
+        None => Ok(Domain::household().clone()),
+        Some(path) => Ok(Arc::new(Domain::parse(&read_file(path)?).map_err(|e| format!("{}: {e}", path.display()))?)),
+    }
+}
+
+/// A catalog task by id, or a task file whose worlds are of `domain`.
+fn load_task_in(id: Option<&str>, file: Option<&Path>, domain: &Arc<Domain>) -> Result<Task, CliError> {
     match (id, file) {
         (Some(id), None) => Catalog::builtin()
             .get(id)
@@ -199,7 +218,7 @@ fn load_task(id: Option<&str>, file: Option<&Path>) -> Result<Task, CliError> {
         (None, Some(path)) => {
             let spec: TaskSpec = serde_json::from_str(&read_file(path)?)
                 .map_err(|e| format!("{}: not a valid task: {e}", path.display()))?;
-            Ok(spec.build()?)
+            Ok(spec.build_in(domain)?)
         }
         _ => Err("give either --task ID or --task-file FILE".into()),
     }

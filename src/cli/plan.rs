@@ -9,7 +9,7 @@ use imitate::evaluate::normalize;
 use imitate::planner::{Imitation, PlannerConfig, PolicyStep};
 use imitate::task::Score;
 
-use super::{CliError, DistanceArgs, load_agent, load_task, print_json};
+use super::{CliError, DistanceArgs, load_agent_in, load_domain, load_task_in, print_json};
 
 #[derive(Debug, Args)]
 #[command(group(clap::ArgGroup::new("distance_choice").args(["distance", "network"]).required(true)))]
@@ -20,6 +20,9 @@ pub struct PlanArgs {
     /// A task file (JSON, see the README).
     #[arg(long)]
     task_file: Option<PathBuf>,
+    /// The domain the task file's worlds belong to (docs/domains.md); default: the household.
+    #[arg(long, requires = "task_file")]
+    domain: Option<PathBuf>,
     #[command(flatten)]
     distance: DistanceArgs,
     /// The agent (JSON `{"actions": {"move": 6, …}}`); default: the report's imitator.
@@ -49,8 +52,9 @@ struct PlanReport<'a> {
 }
 
 pub fn run(args: &PlanArgs) -> Result<(), CliError> {
-    let task = load_task(args.task.as_deref(), args.task_file.as_deref())?;
-    let agent = load_agent(args.agent.as_deref())?;
+    let domain = load_domain(args.domain.as_deref())?;
+    let task = load_task_in(args.task.as_deref(), args.task_file.as_deref(), &domain)?;
+    let agent = load_agent_in(args.agent.as_deref(), &domain)?;
     let distance = args.distance.build()?;
     let imitation = Imitation::new(&task, &agent)?;
     let plan = imitation.plan(distance.as_ref(), &PlannerConfig { node_budget: args.node_budget })?;

@@ -9,6 +9,10 @@ use super::file::{ActionFile, ConditionFile, DomainFile, EffectFile, RuleFile};
 /// predicate of arity k over N things takes N^k bits.
 pub const MAX_ARITY: usize = 2;
 
+/// The most parameters an action may have: a grounded action is kept, small and `Copy`, in
+/// every node of a search.
+pub const MAX_PARAMETERS: usize = 4;
+
 /// Why a domain file is refused. Each message names the part at fault.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum DomainError {
@@ -96,6 +100,14 @@ pub enum DomainError {
         action: String,
         /// The parameter.
         parameter: String,
+    },
+    /// An action has more parameters than [`MAX_PARAMETERS`].
+    #[error("action {action}: {given} parameters; at most {MAX_PARAMETERS} are supported")]
+    TooManyParameters {
+        /// The action.
+        action: String,
+        /// How many it declares.
+        given: usize,
     },
     /// A side has no action, or lists one twice.
     #[error("{side}: {message}")]
@@ -592,6 +604,9 @@ fn action(names: &Names<'_>, action: &ActionFile) -> Result<ActionSchema, Domain
     if !action.cost.is_finite() || action.cost < 0.0 {
         return Err(DomainError::BadCost { action: action.name.clone(), cost: action.cost });
     }
+    if action.parameters.len() > MAX_PARAMETERS {
+        return Err(DomainError::TooManyParameters { action: action.name.clone(), given: action.parameters.len() });
+    }
     let mut scope = Scope { names, place: place.clone(), slots: Vec::new(), bound: Vec::new() };
     let mut parameters = Vec::new();
     for p in &action.parameters {
@@ -781,6 +796,10 @@ pub(crate) mod tests {
         let mut file = household();
         action(&mut file, "drop")["effects"][1]["when"]["then"] = json!([{"remove": "floor"}]);
         assert!(matches!(check(file), Err(DomainError::BadArgument { .. })));
+        let mut file = household();
+        action(&mut file, "push")["parameters"] =
+            json!([{"name": "?a"}, {"name": "?b"}, {"name": "?c"}, {"name": "?d"}, {"name": "?e"}]);
+        assert_eq!(check(file), Err(DomainError::TooManyParameters { action: "push".into(), given: 5 }));
         let mut file = household();
         file["unknown_field"] = json!(1);
         assert!(matches!(check(file), Err(DomainError::Parse(_))));

@@ -147,6 +147,11 @@ impl GroundWorld {
         &self.domain
     }
 
+    /// The domain, shared.
+    pub fn shared_domain(&self) -> &Arc<Domain> {
+        &self.domain
+    }
+
     /// How many objects the world has (constants not counted).
     pub fn n_objects(&self) -> usize {
         self.n_objects

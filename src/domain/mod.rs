@@ -24,7 +24,7 @@ mod fuzz;
 
 use std::sync::{Arc, OnceLock};
 
-pub use check::{ActionId, Domain, DomainError, KindId};
+pub use check::{ActionId, Domain, DomainError, KindId, MAX_PARAMETERS};
 pub use file::DomainFile;
 pub use ground::{FactState, GroundAction, GroundError, GroundWorld};
 

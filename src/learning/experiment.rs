@@ -24,7 +24,7 @@ use crate::evaluate::{EvaluateError, Group, Names, evaluate_tasks, evaluation_gr
 use crate::network::DistanceNetwork;
 use crate::task::catalog::Catalog;
 use crate::task::{Task, TaskSet};
-use crate::world::{AgentSpec, Environment, EnvironmentSpec, Features, Mobility, ObjectSpec};
+use crate::world::{AgentSpec, Environment, EnvironmentSpec, Features, ObjectSpec};
 
 /// An object added to every scenario of a family: a copy of one of the base task's objects
 /// (as the scenario has it) that differs in some attributes, so that it shares the others
@@ -36,9 +36,9 @@ pub struct Distractor {
     pub like: String,
     /// The attributes in which it differs, with its values.
     pub differs: Features,
-    /// How it may be handled; by default as the object copied.
+    /// Its kind (how it may be handled); by default the kind of the object copied.
     #[serde(default)]
-    pub mobility: Option<Mobility>,
+    pub mobility: Option<String>,
 }
 
 /// One varied feature of a complex task family: which values are trained on and which are
@@ -287,6 +287,7 @@ fn vary(
         base: v.base.clone(),
         object: v.objects.iter().find(|o| base.environment.index_of(o).is_none()).cloned().unwrap_or_default(),
     })?;
+    let domain = environment.world().shared_domain().clone();
     let mut spec = EnvironmentSpec::from(environment);
     for (n, distractor) in v.distractors.iter().enumerate() {
         let unknown = || ExperimentError::UnknownObject { case, base: v.base.clone(), object: distractor.like.clone() };
@@ -295,7 +296,7 @@ fn vary(
         for (attribute, value) in distractor.differs.iter() {
             features.set(attribute, value);
         }
-        let mobility = distractor.mobility.unwrap_or(like.mobility);
+        let mobility = distractor.mobility.clone().unwrap_or_else(|| like.mobility.clone());
         spec.objects.push(ObjectSpec { name: format!("Distractor{}", n + 1), features, mobility });
     }
     let task = Task { id, set, case: Some(case), ..base.clone() };
@@ -305,7 +306,7 @@ fn vary(
         task.kind,
         task.case,
         task.demonstration,
-        Environment::new(spec).map_err(|source| crate::task::TaskError::Environment {
+        Environment::in_domain(domain, spec).map_err(|source| crate::task::TaskError::Environment {
             task: v.family.clone(),
             which: "imitator",
             source,
@@ -724,7 +725,7 @@ mod tests {
         let metal = tasks.training[0].iter().find(|t| t.id == "trash-metal").expect("a scenario");
         let distractor = metal.environment.objects().iter().find(|o| o.name == "Distractor1").expect("added");
         assert_eq!(distractor.features, Features::new([("color", "RED"), ("texture", "METAL")]));
-        assert_eq!(distractor.mobility, Mobility::Carriable);
+        assert_eq!(distractor.mobility, "carriable");
         // Binning it is harm: it plays no demonstrated part.
         let agent = AgentSpec::imitator();
         let d = metal.environment.index_of("Distractor1").expect("an object");

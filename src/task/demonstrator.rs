@@ -8,7 +8,7 @@ use crate::world::{AgentSpec, Environment, NamedAction, Observation, simulator};
 /// An action that names an unknown object or cannot be taken is an error
 /// `(action index, action as written, problem)`.
 pub fn demonstrate(env: &Environment, actions: &[NamedAction]) -> Result<Vec<Observation>, (usize, String, String)> {
-    let demonstrator = AgentSpec::demonstrator();
+    let demonstrator = AgentSpec::demonstrator_in(env.world().domain());
     let mut state = env.start().clone();
     let mut observed = vec![Observation::of(env, &state)];
     for (step, named) in actions.iter().enumerate() {

@@ -456,8 +456,15 @@ impl Task {
             agent_next_to: spec.start.agent_next_to.as_ref().map(name),
             holding: spec.start.holding.as_ref().map(name),
             beside: spec.start.beside.iter().map(|(a, b)| (name(a), name(b))).collect(),
+            facts: spec
+                .start
+                .facts
+                .iter()
+                .map(|f| f.iter().enumerate().map(|(i, a)| if i == 0 { a.clone() } else { name(a) }).collect())
+                .collect(),
         };
-        let environment = Environment::new(EnvironmentSpec { objects, start })
+        let domain = self.environment.world().shared_domain().clone();
+        let environment = Environment::in_domain(domain, EnvironmentSpec { objects, start })
             .map_err(|source| TaskError::Environment { task: self.id.clone(), which: "imitator", source })?;
         let demonstrated: Vec<&str> = self.demonstration.objects().keys().copied().collect();
         let parts = self

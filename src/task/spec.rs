@@ -5,6 +5,9 @@ use std::collections::BTreeMap;
 use serde::{Deserialize, Serialize};
 
 use super::{Demonstration, RewardSpec, Task, TaskError, TaskKind, TaskSet, demonstrator};
+use std::sync::Arc;
+
+use crate::domain::Domain;
 use crate::world::{Environment, EnvironmentSpec, Features, NamedAction, Observation, ObservedObject, Relation};
 
 /// A task as written in a file: `imitate plan --task-file FILE.json` reads one.
@@ -88,20 +91,20 @@ impl TaskSpec {
 
     /// Validates the task and produces its demonstration.
     pub fn build(self) -> Result<Task, TaskError> {
+        self.build_in(Domain::household())
+    }
+
+    /// Validates the task in `domain`: both environments are worlds of it, and a scripted
+    /// demonstration uses the domain's demonstrator actions.
+    pub fn build_in(self, domain: &Arc<Domain>) -> Result<Task, TaskError> {
         let id = self.id;
-        let environment = Environment::new(self.environment).map_err(|source| TaskError::Environment {
-            task: id.clone(),
-            which: "imitator",
-            source,
-        })?;
+        let environment = Environment::in_domain(domain.clone(), self.environment)
+            .map_err(|source| TaskError::Environment { task: id.clone(), which: "imitator", source })?;
         let states = match self.demonstration {
             DemonstrationSpec::Observed { objects, states } => observed_states(&id, &objects, &states)?,
             DemonstrationSpec::Scripted(script) => {
-                let demo_env = Environment::new(script.environment).map_err(|source| TaskError::Environment {
-                    task: id.clone(),
-                    which: "demonstrator",
-                    source,
-                })?;
+                let demo_env = Environment::in_domain(domain.clone(), script.environment)
+                    .map_err(|source| TaskError::Environment { task: id.clone(), which: "demonstrator", source })?;
                 demonstrator::demonstrate(&demo_env, &script.actions)
                     .map_err(|(step, action, problem)| TaskError::Script { task: id.clone(), step, action, problem })?
             }

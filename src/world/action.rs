@@ -16,9 +16,7 @@ use crate::domain::{ActionId, Domain};
 
 use super::environment::Environment;
 
-/// The most parameters an action schema may have here: an action is a small `Copy` value,
-/// kept in every node of a search.
-pub const MAX_PARAMETERS: usize = 4;
+pub use crate::domain::MAX_PARAMETERS;
 
 /// One action: a schema of the environment's domain and its objects, by index in the
 /// environment.
@@ -356,6 +354,16 @@ impl AgentSpec {
     /// The side's actions of `domain` at the domain's costs.
     fn side(domain: &Domain, ids: &[ActionId]) -> Self {
         Self { costs: ids.iter().map(|&id| (domain.actions[id].name.clone(), domain.actions[id].cost)).collect() }
+    }
+
+    /// `domain`'s imitator: its imitator actions at the domain's costs.
+    pub fn imitator_in(domain: &Domain) -> Self {
+        Self::side(domain, &domain.imitator)
+    }
+
+    /// `domain`'s demonstrator: its demonstrator actions at the domain's costs.
+    pub fn demonstrator_in(domain: &Domain) -> Self {
+        Self::side(domain, &domain.demonstrator)
     }
 
     /// The report's imitator: the household's imitator actions (MOVE 6, GRAB 5, DROP 5).

@@ -4,22 +4,12 @@ use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
-use crate::domain::{FactState, GroundError, GroundWorld};
+use std::sync::Arc;
+
+use crate::domain::{Domain, FactState, GroundError, GroundWorld};
 
 use super::features::Features;
 use super::{household, reference};
-
-/// How an object may be handled.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Mobility {
-    /// A fixed place (sofa, toy corner, obstacle): it can be moved to, never carried.
-    Fixed,
-    /// An object that can be grabbed, carried, dropped and pushed (trash, toy, futon).
-    Carriable,
-    /// A fixed place that removes whatever is dropped at it (the trash bin).
-    Disposal,
-}
 
 /// One object of an environment.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
@@ -30,8 +20,12 @@ pub struct ObjectSpec {
     pub name: String,
     /// What the object looks like.
     pub features: Features,
-    /// How the object may be handled.
-    pub mobility: Mobility,
+    /// The object's kind in its domain, which says how it may be handled (the household's
+    /// `fixed`: a place such as a sofa; `carriable`: trash, a toy, a futon; `disposal`: a bin
+    /// that removes what is dropped at it). Written `mobility`, as task files always have;
+    /// `kind` is read too.
+    #[serde(alias = "kind")]
+    pub mobility: String,
 }
 
 /// The physical state: which objects are present and which facts of the environment's
@@ -108,6 +102,18 @@ pub struct StartSpec {
     /// Carriable objects that start at another object's place: object → the one it is beside.
     #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
     pub beside: BTreeMap<String, String>,
+    /// In a domain other than the household, the facts that hold at the start, each a
+    /// predicate and its arguments (objects or constants by name): `["on", "Cup", "Table"]`.
+    /// The three fields above are the household's way of writing its start.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub facts: Vec<Vec<String>>,
+}
+
+impl StartSpec {
+    /// Whether the start uses the household's own fields.
+    fn household(&self) -> bool {
+        self.agent_next_to.is_some() || self.holding.is_some() || !self.beside.is_empty()
+    }
 }
 
 /// An environment as written in task files: its objects and its start.
@@ -142,6 +148,15 @@ pub enum EnvironmentError {
     /// An object name is empty.
     #[error("an object has an empty name")]
     EmptyName,
+    /// A start written the household's way in another domain, or with facts in the household.
+    #[error("{0}")]
+    StartForm(String),
+    /// A start fact that does not fit the domain or the objects: the fact and what is wrong.
+    #[error("start fact {0}")]
+    BadFact(String),
+    /// An object's kind is not one of the domain's: which object, and the kinds there are.
+    #[error("object {0}")]
+    UnknownKind(String),
     /// The objects cannot be grounded in the environment's domain.
     #[error("{0}")]
     Domain(#[from] GroundError),
@@ -167,8 +182,13 @@ impl PartialEq for Environment {
 impl Eq for Environment {}
 
 impl Environment {
-    /// Validates a written environment and computes its start state.
+    /// Validates a written environment of the household and computes its start state.
     pub fn new(spec: EnvironmentSpec) -> Result<Self, EnvironmentError> {
+        Self::in_domain(Domain::household().clone(), spec)
+    }
+
+    /// Validates a written environment of `domain` and computes its start state.
+    pub fn in_domain(domain: Arc<Domain>, spec: EnvironmentSpec) -> Result<Self, EnvironmentError> {
         let EnvironmentSpec { objects, start: start_spec } = spec;
         if objects.is_empty() {
             return Err(EnvironmentError::Empty);
@@ -184,9 +204,37 @@ impl Environment {
                 return Err(EnvironmentError::DuplicateName(object.name.clone()));
             }
         }
-        let places = reference::start(&objects, &start_spec)?;
-        let world = household::ground(&objects)?;
-        let start = WorldState::new(household::facts(&world, &places)?, objects.len());
+        if let Some(object) =
+            objects.iter().find(|o| domain.kind(&o.mobility).is_none_or(|k| !domain.kinds[k as usize].observed))
+        {
+            let known: Vec<&str> = domain.kinds.iter().filter(|k| k.observed).map(|k| k.name.as_str()).collect();
+            return Err(EnvironmentError::UnknownKind(format!(
+                "{}: {:?} is not a kind of domain {} (its kinds: {})",
+                object.name,
+                object.mobility,
+                domain.name,
+                known.join(", ")
+            )));
+        }
+        let kinds: Vec<&str> = objects.iter().map(|o| o.mobility.as_str()).collect();
+        let world = GroundWorld::new(domain.clone(), &kinds)?;
+        let facts = if Arc::ptr_eq(&domain, Domain::household()) || *domain == **Domain::household() {
+            if !start_spec.facts.is_empty() {
+                return Err(EnvironmentError::StartForm(
+                    "the household's start is written with agent_next_to, holding and beside, not facts".into(),
+                ));
+            }
+            household::facts(&world, &reference::start(&objects, &start_spec)?)?
+        } else {
+            if start_spec.household() {
+                return Err(EnvironmentError::StartForm(format!(
+                    "agent_next_to, holding and beside are the household's; in domain {} write the start as facts",
+                    domain.name
+                )));
+            }
+            start_facts(&world, &objects, &start_spec.facts)?
+        };
+        let start = WorldState::new(facts, objects.len());
         Ok(Self { objects, start_spec, world, start })
     }
 
@@ -232,8 +280,40 @@ impl Environment {
                 object.features.set(attribute, value);
             }
         }
-        Self::new(EnvironmentSpec { objects, start: self.start_spec.clone() })
+        Self::in_domain(self.world.shared_domain().clone(), EnvironmentSpec { objects, start: self.start_spec.clone() })
     }
+}
+
+/// The start state of a world of any domain from its facts, written with names.
+fn start_facts(
+    world: &GroundWorld,
+    objects: &[ObjectSpec],
+    facts: &[Vec<String>],
+) -> Result<FactState, EnvironmentError> {
+    let domain = world.domain();
+    let mut resolved = Vec::new();
+    for fact in facts {
+        let bad = |reason: String| EnvironmentError::BadFact(format!("{fact:?}: {reason}"));
+        let Some((name, args)) = fact.split_first() else { return Err(bad("a fact needs a predicate".into())) };
+        let Some(predicate) = domain.predicates.iter().find(|p| &p.name == name) else {
+            return Err(bad(format!("{name} is not a predicate of domain {}", domain.name)));
+        };
+        if args.len() != predicate.arity {
+            return Err(bad(format!("{name} takes {} argument(s)", predicate.arity)));
+        }
+        let indices = args
+            .iter()
+            .map(|a| {
+                objects
+                    .iter()
+                    .position(|o| &o.name == a)
+                    .or_else(|| world.constant(a))
+                    .ok_or_else(|| bad(format!("{a:?} is neither an object nor a constant")))
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        resolved.push((predicate.name.as_str(), indices));
+    }
+    Ok(world.state(&resolved)?)
 }
 
 impl TryFrom<EnvironmentSpec> for Environment {
@@ -255,21 +335,22 @@ mod tests {
     use super::*;
 
     pub(crate) fn futon_spec() -> EnvironmentSpec {
-        let object = |name: &str, color: &str, texture: &str, mobility| ObjectSpec {
+        let object = |name: &str, color: &str, texture: &str, mobility: &str| ObjectSpec {
             name: name.into(),
             features: Features::new([("color", color), ("texture", texture)]),
-            mobility,
+            mobility: mobility.into(),
         };
         EnvironmentSpec {
             objects: vec![
-                object("Futon1", "WHITE", "COTTON", Mobility::Carriable),
-                object("Futon2", "BLACK", "LEATHER", Mobility::Carriable),
-                object("Sofa1", "WHITE", "COTTON", Mobility::Fixed),
+                object("Futon1", "WHITE", "COTTON", "carriable"),
+                object("Futon2", "BLACK", "LEATHER", "carriable"),
+                object("Sofa1", "WHITE", "COTTON", "fixed"),
             ],
             start: StartSpec {
                 agent_next_to: Some("Sofa1".into()),
                 holding: None,
                 beside: [("Futon2".to_string(), "Sofa1".to_string())].into(),
+                facts: Vec::new(),
             },
         }
     }
@@ -299,6 +380,13 @@ mod tests {
         let mut spec = futon_spec();
         spec.objects[1].name = "Futon1".into();
         assert_eq!(Environment::new(spec), Err(EnvironmentError::DuplicateName("Futon1".into())));
+        let mut spec = futon_spec();
+        spec.objects[2].mobility = "floor".into();
+        let error = Environment::new(spec).expect_err("refused");
+        assert_eq!(
+            error.to_string(),
+            "object Sofa1: \"floor\" is not a kind of domain household (its kinds: fixed, carriable, disposal)"
+        );
     }
 
     #[test]

@@ -1,30 +1,18 @@
-//! The household's own types in the terms of its domain file: the built-in relations and
-//! mobilities as the domain's relation values and kinds, and the reference simulator's
-//! states and actions as facts and domain actions. This is where the words of
-//! `domains/household.json` meet the Rust types that still carry them (`Relation`,
-//! `Mobility`), until those become the domain's.
-
-use std::sync::OnceLock;
+//! The household's own types in the terms of its domain file: the built-in relations as the
+//! domain's relation values, and the reference simulator's states and actions as facts and
+//! domain actions. This is where the words of `domains/household.json` meet the Rust type
+//! that still carries them (`Relation`), until it becomes the domain's.
 
 use crate::domain::{ActionId, Domain, FactState, GroundError, GroundWorld};
 
 use super::action::{Action, AgentSpec};
-use super::environment::{Mobility, ObjectSpec};
+use super::environment::ObjectSpec;
 use super::observation::Relation;
 use super::reference::{self, Place, PlaceState, Position};
 
-/// The domain's kind for a built-in mobility.
-pub fn kind(mobility: Mobility) -> &'static str {
-    match mobility {
-        Mobility::Fixed => "fixed",
-        Mobility::Carriable => "carriable",
-        Mobility::Disposal => "disposal",
-    }
-}
-
 /// The household domain grounded over an environment's objects.
 pub fn ground(objects: &[ObjectSpec]) -> Result<GroundWorld, GroundError> {
-    let kinds: Vec<&str> = objects.iter().map(|o| kind(o.mobility)).collect();
+    let kinds: Vec<&str> = objects.iter().map(|o| o.mobility.as_str()).collect();
     GroundWorld::new(Domain::household().clone(), &kinds)
 }
 
@@ -99,22 +87,15 @@ pub fn actions(domain: &Domain, agent: &AgentSpec) -> Vec<(ActionId, f64)> {
     out
 }
 
-/// A domain relation value as a built-in relation.
-pub fn relation(value: u8) -> Option<Relation> {
-    static RELATIONS: OnceLock<Vec<Option<Relation>>> = OnceLock::new();
-    let relations = RELATIONS.get_or_init(|| {
-        let values = &Domain::household().relation_values;
-        values
-            .iter()
-            .map(|v| match v.as_str() {
-                "NEXT" => Some(Relation::Next),
-                "AWAY" => Some(Relation::Away),
-                "HELD" => Some(Relation::Held),
-                _ => None,
-            })
-            .collect()
-    });
-    relations.get(value as usize).copied().flatten()
+/// A relation value of `domain`'s agent relation as the built-in relation of that name:
+/// any domain whose agent relation says NEXT, AWAY and HELD is seen the household's way.
+pub fn relation(domain: &Domain, value: u8) -> Option<Relation> {
+    match domain.relation_values.get(value as usize)?.as_str() {
+        "NEXT" => Some(Relation::Next),
+        "AWAY" => Some(Relation::Away),
+        "HELD" => Some(Relation::Held),
+        _ => None,
+    }
 }
 
 #[cfg(test)]

@@ -27,7 +27,7 @@ mod scene;
 pub mod simulator;
 
 pub use action::{Action, AgentSpec, AgentSpecError, AgentSpecFile, MAX_PARAMETERS, NamedAction};
-pub use environment::{Environment, EnvironmentError, EnvironmentSpec, Mobility, ObjectSpec, StartSpec, WorldState};
+pub use environment::{Environment, EnvironmentError, EnvironmentSpec, ObjectSpec, StartSpec, WorldState};
 pub use features::{FeatureMatch, Features};
 pub use observation::{Observation, ObservedObject, Relation};
 pub use scene::{Scene, SceneObject};

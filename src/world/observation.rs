@@ -66,12 +66,13 @@ impl Observation {
 
     /// What an observer sees of a physical state of an environment.
     pub fn of(env: &Environment, state: &WorldState) -> Self {
+        let domain = env.world().domain();
         let objects = env
             .objects()
             .iter()
             .zip(env.world().relations(state.facts()))
             .filter_map(|(object, value)| {
-                let relation = household::relation(value?)?;
+                let relation = household::relation(domain, value?)?;
                 Some(ObservedObject { name: object.name.clone(), features: object.features.clone(), relation })
             })
             .collect();

@@ -13,7 +13,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::action::AgentSpec;
-use super::environment::{EnvironmentError, Mobility, ObjectSpec, StartSpec};
+use super::environment::{EnvironmentError, ObjectSpec, StartSpec};
 use super::observation::Relation;
 
 /// The household's actions as they were written in Rust, objects by index.
@@ -91,7 +91,7 @@ pub fn start(objects: &[ObjectSpec], start: &StartSpec) -> Result<PlaceState, En
         objects.iter().position(|o| o.name == name).ok_or_else(|| EnvironmentError::UnknownObject(name.to_owned()))
     };
     let carriable = |i: usize| {
-        if objects[i].mobility == Mobility::Carriable {
+        if objects[i].mobility == "carriable" {
             Ok(i)
         } else {
             Err(EnvironmentError::NotCarriable(objects[i].name.clone()))
@@ -146,7 +146,7 @@ pub fn relations(state: &PlaceState) -> Vec<Option<Relation>> {
 pub fn applicable(objects: &[ObjectSpec], state: &PlaceState, action: &Action) -> bool {
     let at_agent = |i: usize| matches!(state.positions.get(i), Some(Position::At(p)) if *p == state.agent);
     let away = |i: usize| matches!(state.positions.get(i), Some(Position::At(p)) if *p != state.agent);
-    let carriable = |i: usize| objects.get(i).is_some_and(|o| o.mobility == Mobility::Carriable);
+    let carriable = |i: usize| objects.get(i).is_some_and(|o| o.mobility == "carriable");
     let hands_free = state.held().is_none();
     match *action {
         Action::Move(target) => away(target),
@@ -177,7 +177,7 @@ pub fn step(objects: &[ObjectSpec], state: &PlaceState, action: &Action) -> Opti
             let disposal_here = objects
                 .iter()
                 .zip(&state.positions)
-                .any(|(o, p)| o.mobility == Mobility::Disposal && *p == Position::At(state.agent));
+                .any(|(o, p)| o.mobility == "disposal" && *p == Position::At(state.agent));
             next.positions[held] = if disposal_here { Position::Gone } else { Position::At(state.agent) };
         }
         Action::Push { object, target } => {

@@ -37,18 +37,18 @@ pub fn successors(env: &Environment, agent: &AgentSpec, state: &WorldState) -> V
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::world::environment::{EnvironmentSpec, Mobility, ObjectSpec, StartSpec};
+    use crate::world::environment::{EnvironmentSpec, ObjectSpec, StartSpec};
     use crate::world::reference::Action as R;
     use crate::world::{Features, Observation, Relation};
 
     fn trash_env() -> Environment {
-        let object = |name: &str, mobility| ObjectSpec { name: name.into(), features: Features::default(), mobility };
+        let object = |name: &str, mobility: &str| ObjectSpec {
+            name: name.into(),
+            features: Features::default(),
+            mobility: mobility.into(),
+        };
         Environment::new(EnvironmentSpec {
-            objects: vec![
-                object("ObjA", Mobility::Carriable),
-                object("Obstacle", Mobility::Fixed),
-                object("Trashcan", Mobility::Disposal),
-            ],
+            objects: vec![object("ObjA", "carriable"), object("Obstacle", "fixed"), object("Trashcan", "disposal")],
             start: StartSpec::default(),
         })
         .expect("valid")

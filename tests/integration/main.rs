@@ -10,6 +10,7 @@ mod common;
 
 mod api;
 mod cli;
+mod domains;
 mod experiment;
 mod generalise;
 mod healthcheck;

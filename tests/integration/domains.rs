@@ -1,0 +1,76 @@
+//! Domains as data, from the command line: the shipped domain files check, a broken one is
+//! refused with its fault named, and a task of the kitchen domain (not the household) plans
+//! with the kitchen's own actions.
+
+use crate::common::{fails_with, imitate, json};
+
+use serde_json::Value;
+
+const KITCHEN: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/domains/kitchen.json");
+const CUP_TASK: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/domains/kitchen-tasks/cup-in-cupboard.json");
+
+#[test]
+fn the_shipped_domains_check_and_a_broken_one_is_refused_by_name() {
+    for file in [concat!(env!("CARGO_MANIFEST_DIR"), "/domains/household.json"), KITCHEN] {
+        let out = imitate(&["domain", "check", file]);
+        assert!(out.status.success(), "{file}: {}", String::from_utf8_lossy(&out.stderr));
+        assert!(String::from_utf8_lossy(&out.stdout).contains("is valid"));
+    }
+    let dir = tempfile::tempdir().expect("a temp dir");
+    let mut broken: Value = serde_json::from_str(&std::fs::read_to_string(KITCHEN).expect("read")).expect("json");
+    broken["actions"][1]["require"][1] = serde_json::json!({"relation": ["?item", "INSIDE"]});
+    let path = dir.path().join("broken.json");
+    std::fs::write(&path, broken.to_string()).expect("write");
+    let path = path.to_str().expect("a UTF-8 path");
+    fails_with(&["domain", "check", path], "action pick: relation value \"INSIDE\" is not declared");
+}
+
+#[test]
+fn a_kitchen_task_plans_with_the_kitchens_actions_and_its_best_is_pick_move_place() {
+    let plan = json(&["plan", "--domain", KITCHEN, "--task-file", CUP_TASK, "--distance", "hand-coded", "--json"]);
+    // The exhaustive search over the imitator's actions finds the demonstration's end
+    // (the cup next to the agent at the cabinet) for pick 4 + move 6 + place-in 5.
+    assert_eq!(plan["best"], 5.0);
+    let imitator = ["move", "pick", "place-in", "place-on"];
+    for action in plan["actions"].as_array().expect("actions").iter().filter_map(Value::as_str) {
+        let name = action.split('(').next().unwrap_or(action);
+        assert!(imitator.contains(&name), "{action} is not an imitator action of the kitchen");
+    }
+    assert!(plan["score"]["reward"].as_f64().expect("a reward") <= 5.0);
+}
+
+#[test]
+fn a_kitchen_task_is_refused_where_its_world_does_not_fit() {
+    // Without --domain the task is read as the household's, whose kinds it does not use.
+    fails_with(
+        &["plan", "--task-file", CUP_TASK, "--distance", "hand-coded"],
+        "object Rack: \"surface\" is not a kind of domain household",
+    );
+    // The household's way of writing a start does not carry to another domain, and an
+    // agent with the household's push is not a kitchen agent.
+    let dir = tempfile::tempdir().expect("a temp dir");
+    let mut task: Value = serde_json::from_str(&std::fs::read_to_string(CUP_TASK).expect("read")).expect("json");
+    task["environment"]["start"] = serde_json::json!({"agent_next_to": "Bench"});
+    let path = dir.path().join("task.json");
+    std::fs::write(&path, task.to_string()).expect("write");
+    fails_with(
+        &["plan", "--domain", KITCHEN, "--task-file", path.to_str().expect("UTF-8"), "--distance", "random"],
+        "agent_next_to, holding and beside are the household's; in domain kitchen write the start as facts",
+    );
+    let agent = dir.path().join("agent.json");
+    std::fs::write(&agent, r#"{"actions": {"move": 6, "push": 8}}"#).expect("write");
+    fails_with(
+        &[
+            "plan",
+            "--domain",
+            KITCHEN,
+            "--task-file",
+            CUP_TASK,
+            "--distance",
+            "random",
+            "--agent",
+            agent.to_str().expect("UTF-8"),
+        ],
+        "push is not an action of domain kitchen",
+    );
+}
