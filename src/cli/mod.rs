@@ -93,10 +93,11 @@ pub enum DistanceChoice {
 }
 
 impl DistanceChoice {
-    fn build(self, seed: u64) -> Box<dyn DistanceFunction> {
+    /// The distance for tasks of `domain`: the hand-coded one with the domain's rules.
+    fn build_in(self, seed: u64, domain: &Domain) -> Result<Box<dyn DistanceFunction>, CliError> {
         match self {
-            DistanceChoice::HandCoded => Box::new(HandCodedDistance::new()),
-            DistanceChoice::Random => Box::new(RandomDistance::new(seed)),
+            DistanceChoice::HandCoded => Ok(Box::new(HandCodedDistance::for_domain(domain)?)),
+            DistanceChoice::Random => Ok(Box::new(RandomDistance::new(seed))),
         }
     }
 }
@@ -138,9 +139,14 @@ pub struct DistanceArgs {
 impl DistanceArgs {
     /// The distance of `--distance` or `--network FILE`.
     fn build(&self) -> Result<Box<dyn DistanceFunction>, CliError> {
+        self.build_in(Domain::household())
+    }
+
+    /// The distance asked for, for tasks of `domain`.
+    fn build_in(&self, domain: &Domain) -> Result<Box<dyn DistanceFunction>, CliError> {
         match (self.distance, &self.network) {
             (_, Some(path)) => Ok(Box::new(imitate::network::DistanceNetwork::load(path)?)),
-            (Some(choice), None) => Ok(choice.build(self.seed)),
+            (Some(choice), None) => choice.build_in(self.seed, domain),
             (None, None) => Err("give --distance or --network".into()),
         }
     }

@@ -55,7 +55,7 @@ pub fn run(args: &PlanArgs) -> Result<(), CliError> {
     let domain = load_domain(args.domain.as_deref())?;
     let task = load_task_in(args.task.as_deref(), args.task_file.as_deref(), &domain)?;
     let agent = load_agent_in(args.agent.as_deref(), &domain)?;
-    let distance = args.distance.build()?;
+    let distance = args.distance.build_in(&domain)?;
     let imitation = Imitation::new(&task, &agent)?;
     let plan = imitation.plan(distance.as_ref(), &PlannerConfig { node_budget: args.node_budget })?;
     let execution = task.execute(&agent, &plan.actions)?;

@@ -32,6 +32,7 @@ use serde::{Deserialize, Serialize};
 
 use super::DistanceFunction;
 use super::assignment::{MATCH_LEVEL as LEVEL, PairScore, Value, best_assignment};
+use crate::domain::Domain;
 use crate::world::{FeatureMatch, Relation, Scene, SceneObject};
 
 /// "When an object like `when_present` is around, objects like `subject` match whatever
@@ -59,18 +60,50 @@ pub struct CarryRule {
     pub cost: f64,
 }
 
-/// The rules of a hand-coded distance.
+/// The rules of a hand-coded distance. In a domain file (`"hand_coded"`), a field left out
+/// takes the value of a distance without rules: mismatch 20, no wildcard, no carry rule,
+/// twins matched.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct HandCodedRules {
     /// The distance of one object that does not match (relation, presence or features).
+    #[serde(default = "default_mismatch")]
     pub mismatch: f64,
     /// When feature differences may be ignored.
+    #[serde(default)]
     pub wildcards: Vec<FeatureWildcard>,
     /// When carrying may stand in for pushing.
+    #[serde(default)]
     pub carry: Vec<CarryRule>,
     /// Whether objects that have a twin on their side (the same features) match partially
     /// objects with a twin on the other side.
+    #[serde(default = "yes")]
     pub feature_patterns: bool,
+}
+
+fn default_mismatch() -> f64 {
+    20.0
+}
+
+fn yes() -> bool {
+    true
+}
+
+impl HandCodedRules {
+    /// The rules a domain file gives its hand-coded distance; none where it gives none.
+    pub fn of_domain(domain: &Domain) -> Result<Self, String> {
+        match &domain.file.hand_coded {
+            Some(rules) => {
+                serde_json::from_value(rules.clone()).map_err(|e| format!("domain {}: hand_coded: {e}", domain.name))
+            }
+            None => Ok(Self {
+                mismatch: default_mismatch(),
+                wildcards: Vec::new(),
+                carry: Vec::new(),
+                feature_patterns: true,
+            }),
+        }
+    }
 }
 
 impl Default for HandCodedRules {
@@ -157,6 +190,11 @@ impl HandCodedDistance {
     /// A hand-coded distance with other rules.
     pub fn with_rules(rules: HandCodedRules) -> Self {
         Self { rules }
+    }
+
+    /// The hand-coded distance of a domain, with the rules its file gives.
+    pub fn for_domain(domain: &Domain) -> Result<Self, String> {
+        HandCodedRules::of_domain(domain).map(Self::with_rules)
     }
 
     fn around(pattern: &FeatureMatch, observed: &Scene, internal: &Scene) -> bool {
@@ -276,6 +314,23 @@ impl DistanceFunction for HandCodedDistance {
             (None, Some(c)) => c.cost,
             (None, None) => 0.0,
         }
+    }
+}
+
+#[cfg(test)]
+mod domain_tests {
+    use super::*;
+
+    #[test]
+    fn the_household_file_carries_the_reports_rules_and_a_domain_without_rules_has_none() {
+        assert_eq!(HandCodedRules::of_domain(Domain::household()), Ok(HandCodedRules::default()));
+        let mut file = Domain::household().file.clone();
+        file.hand_coded = None;
+        let bare = HandCodedRules::of_domain(&Domain::new(file.clone()).expect("valid")).expect("rules");
+        assert!(bare.carry.is_empty() && bare.wildcards.is_empty());
+        file.hand_coded = Some(serde_json::json!({"carry": [{"place": {}, "subject": {}}]}));
+        let error = HandCodedRules::of_domain(&Domain::new(file).expect("valid")).expect_err("no cost");
+        assert!(error.contains("hand_coded") && error.contains("cost"), "{error}");
     }
 }
 

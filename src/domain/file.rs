@@ -31,6 +31,11 @@ pub struct DomainFile {
     pub imitator: Vec<String>,
     /// The names of the actions the demonstrator may have.
     pub demonstrator: Vec<String>,
+    /// The rules of the hand-coded baseline distance for this domain (what someone who
+    /// knows its tasks would write: `crate::distance::HandCodedRules`). Opaque here: the
+    /// distance reads it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub hand_coded: Option<serde_json::Value>,
 }
 
 /// One object kind.

@@ -26,17 +26,23 @@ fn the_shipped_domains_check_and_a_broken_one_is_refused_by_name() {
 }
 
 #[test]
-fn a_kitchen_task_plans_with_the_kitchens_actions_and_its_best_is_pick_move_place() {
+fn a_kitchen_task_is_imitated_with_pick_move_place_where_the_demonstrator_slid() {
+    // The kitchen's hand-coded rules (in its domain file) let the cup be carried where the
+    // demonstrator slid the mug; the imitator's world is renamed and listed in another order.
     let plan = json(&["plan", "--domain", KITCHEN, "--task-file", CUP_TASK, "--distance", "hand-coded", "--json"]);
-    // The exhaustive search over the imitator's actions finds the demonstration's end
-    // (the cup next to the agent at the cabinet) for pick 4 + move 6 + place-in 5.
+    let actions: Vec<&str> = plan["actions"].as_array().expect("actions").iter().filter_map(Value::as_str).collect();
+    assert_eq!(actions, ["pick(Cup)", "move(Cabinet)", "place-in(Cabinet)"]);
+    // The exhaustive search over the imitator's actions agrees: 20 for the demonstration's
+    // end, less pick 4 + move 6 + place-in 5.
     assert_eq!(plan["best"], 5.0);
+    assert_eq!(plan["score"]["reward"], 5.0);
+    // A random distance plans with the kitchen's imitator actions only.
+    let random = json(&["plan", "--domain", KITCHEN, "--task-file", CUP_TASK, "--distance", "random", "--json"]);
     let imitator = ["move", "pick", "place-in", "place-on"];
-    for action in plan["actions"].as_array().expect("actions").iter().filter_map(Value::as_str) {
+    for action in random["actions"].as_array().expect("actions").iter().filter_map(Value::as_str) {
         let name = action.split('(').next().unwrap_or(action);
         assert!(imitator.contains(&name), "{action} is not an imitator action of the kitchen");
     }
-    assert!(plan["score"]["reward"].as_f64().expect("a reward") <= 5.0);
 }
 
 #[test]
