@@ -13,6 +13,10 @@ pub const MAX_ARITY: usize = 2;
 /// every node of a search.
 pub const MAX_PARAMETERS: usize = 4;
 
+/// The most relation values and kinds a domain may declare (they are kept in a byte and in
+/// two).
+pub const MAX_VALUES: usize = 64;
+
 /// Why a domain file is refused. Each message names the part at fault.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum DomainError {
@@ -116,6 +120,14 @@ pub enum DomainError {
         side: &'static str,
         /// What is wrong.
         message: String,
+    },
+    /// More relation values or kinds than [`MAX_VALUES`].
+    #[error("{what}: {given} declared; at most {MAX_VALUES} are supported")]
+    TooMany {
+        /// Relation values or kinds.
+        what: &'static str,
+        /// How many.
+        given: usize,
     },
     /// The domain has no observed kind: no world of it could show anything.
     #[error("the domain has no observed kind")]
@@ -345,6 +357,12 @@ impl Domain {
         unique("constant", file.constants.iter().map(|c| c.name.as_str()))?;
         if let Some(c) = file.constants.iter().find(|c| c.name.starts_with('?')) {
             return Err(DomainError::Duplicate { what: "constant (a name starting with ?)", name: c.name.clone() });
+        }
+        for (what, given) in [("agent_relation.values", file.agent_relation.values.len()), ("kinds", file.kinds.len())]
+        {
+            if given > MAX_VALUES {
+                return Err(DomainError::TooMany { what, given });
+            }
         }
         let kinds: Vec<Kind> = file.kinds.iter().map(|k| Kind { name: k.name.clone(), observed: k.observed }).collect();
         if !kinds.iter().any(|k| k.observed) {
@@ -800,6 +818,9 @@ pub(crate) mod tests {
         action(&mut file, "push")["parameters"] =
             json!([{"name": "?a"}, {"name": "?b"}, {"name": "?c"}, {"name": "?d"}, {"name": "?e"}]);
         assert_eq!(check(file), Err(DomainError::TooManyParameters { action: "push".into(), given: 5 }));
+        let mut file = household();
+        file["agent_relation"]["values"] = json!((0..65).map(|i| format!("V{i}")).collect::<Vec<_>>());
+        assert_eq!(check(file), Err(DomainError::TooMany { what: "agent_relation.values", given: 65 }));
         let mut file = household();
         file["unknown_field"] = json!(1);
         assert!(matches!(check(file), Err(DomainError::Parse(_))));

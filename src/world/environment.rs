@@ -69,8 +69,11 @@ impl PartialOrd for WorldState {
 }
 
 impl Ord for WorldState {
+    /// By the household's place form, then by facts: in the household the place form tells
+    /// every two states apart, so the second key never decides there; in another domain it
+    /// keeps the order consistent with equality.
     fn cmp(&self, other: &Self) -> std::cmp::Ordering {
-        self.places().cmp(&other.places())
+        self.places().cmp(&other.places()).then_with(|| self.facts.cmp(&other.facts))
     }
 }
 
@@ -387,6 +390,25 @@ mod tests {
             error.to_string(),
             "object Sofa1: \"floor\" is not a kind of domain household (its kinds: fixed, carriable, disposal)"
         );
+    }
+
+    #[test]
+    fn states_of_another_domain_order_as_they_compare() {
+        let kitchen = Arc::new(Domain::parse(include_str!("../../domains/kitchen.json")).expect("valid"));
+        let spec = |fact: &str| -> EnvironmentSpec {
+            serde_json::from_value(serde_json::json!({
+                "objects": [{"name": "Cup", "features": {"color": "RED"}, "kind": "item"},
+                            {"name": "Box", "features": {"color": "BROWN"}, "kind": "container"}],
+                "start": {"facts": [["at", "Cup", "Box"], [fact, "Cup", "Box"], ["at", "Box", "Box"], ["agent-at", "floor"]]}
+            }))
+            .expect("an environment")
+        };
+        // The household's place form cannot tell IN from ON; the order still does.
+        let inside = Environment::in_domain(kitchen.clone(), spec("in")).expect("valid");
+        let on = Environment::in_domain(kitchen, spec("on")).expect("valid");
+        assert_eq!(inside.start().places(), on.start().places());
+        assert_ne!(inside.start(), on.start());
+        assert_ne!(inside.start().cmp(on.start()), std::cmp::Ordering::Equal);
     }
 
     #[test]
