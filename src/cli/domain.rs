@@ -5,6 +5,7 @@ use std::path::PathBuf;
 
 use clap::{Args, Subcommand};
 
+use imitate::distance::HandCodedRules;
 use imitate::domain::{Domain, HOUSEHOLD_JSON};
 
 use super::CliError;
@@ -36,6 +37,9 @@ fn check(args: &CheckArgs) -> Result<(), CliError> {
         None => ("the built-in household domain".to_owned(), HOUSEHOLD_JSON.to_owned()),
     };
     let domain = Domain::parse(&text).map_err(|e| format!("{shown}: {e}"))?;
+    // The hand-coded distance's rules are the distance's to read; a file whose rules it
+    // cannot read is refused here rather than at the first plan.
+    HandCodedRules::of_domain(&domain).map_err(|e| format!("{shown}: {e}"))?;
     let names = |list: &[usize]| list.iter().map(|&a| domain.actions[a].name.as_str()).collect::<Vec<_>>().join(", ");
     let kinds: Vec<&str> = domain.kinds.iter().filter(|k| k.observed).map(|k| k.name.as_str()).collect();
     let predicates: Vec<String> = domain

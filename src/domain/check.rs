@@ -105,6 +105,14 @@ pub enum DomainError {
         /// The parameter.
         parameter: String,
     },
+    /// A parameter is not written as a variable, or twice.
+    #[error("action {action}: parameter {parameter:?} must be a variable, ?name, and appear once")]
+    BadParameter {
+        /// The action.
+        action: String,
+        /// The parameter as written.
+        parameter: String,
+    },
     /// An action has more parameters than [`MAX_PARAMETERS`].
     #[error("action {action}: {given} parameters; at most {MAX_PARAMETERS} are supported")]
     TooManyParameters {
@@ -629,7 +637,7 @@ fn action(names: &Names<'_>, action: &ActionFile) -> Result<ActionSchema, Domain
     let mut parameters = Vec::new();
     for p in &action.parameters {
         if !p.name.starts_with('?') || p.name.len() < 2 || scope.slots.contains(&p.name) {
-            return Err(DomainError::Duplicate { what: "parameter (each is ?name, once)", name: p.name.clone() });
+            return Err(DomainError::BadParameter { action: action.name.clone(), parameter: p.name.clone() });
         }
         let kinds: Vec<KindId> = if p.kinds.is_empty() {
             (0..names.kinds.len()).filter(|&k| names.kinds[k].observed).map(|k| k as KindId).collect()
@@ -818,6 +826,12 @@ pub(crate) mod tests {
         action(&mut file, "push")["parameters"] =
             json!([{"name": "?a"}, {"name": "?b"}, {"name": "?c"}, {"name": "?d"}, {"name": "?e"}]);
         assert_eq!(check(file), Err(DomainError::TooManyParameters { action: "push".into(), given: 5 }));
+        let mut file = household();
+        action(&mut file, "move")["parameters"][0]["name"] = json!("target");
+        assert_eq!(
+            check(file).map_err(|e| e.to_string()),
+            Err("action move: parameter \"target\" must be a variable, ?name, and appear once".to_owned())
+        );
         let mut file = household();
         file["agent_relation"]["values"] = json!((0..65).map(|i| format!("V{i}")).collect::<Vec<_>>());
         assert_eq!(check(file), Err(DomainError::TooMany { what: "agent_relation.values", given: 65 }));

@@ -23,6 +23,12 @@ fn the_shipped_domains_check_and_a_broken_one_is_refused_by_name() {
     std::fs::write(&path, broken.to_string()).expect("write");
     let path = path.to_str().expect("a UTF-8 path");
     fails_with(&["domain", "check", path], "action pick: relation value \"INSIDE\" is not declared");
+    // The hand-coded distance's rules are checked too, not first at planning.
+    let mut misspelt: Value = serde_json::from_str(&std::fs::read_to_string(KITCHEN).expect("read")).expect("json");
+    misspelt["hand_coded"] = serde_json::json!({"cary": []});
+    let path = dir.path().join("misspelt.json");
+    std::fs::write(&path, misspelt.to_string()).expect("write");
+    fails_with(&["domain", "check", path.to_str().expect("UTF-8")], "hand_coded: unknown field `cary`");
 }
 
 #[test]
