@@ -86,3 +86,15 @@ fn a_kitchen_task_is_refused_where_its_world_does_not_fit() {
         "push is not an action of domain kitchen",
     );
 }
+
+/// The third domain, written by a newcomer from docs/domains.md alone (a workshop where the
+/// demonstrator kicks a ball through a gate): it checks and its task is imitated.
+#[test]
+fn a_domain_written_from_the_documentation_alone_plans_to_its_best() {
+    let workshop = concat!(env!("CARGO_MANIFEST_DIR"), "/domains/workshop.json");
+    let task = concat!(env!("CARGO_MANIFEST_DIR"), "/domains/workshop-tasks/kick-through-gate.json");
+    let plan = json(&["plan", "--domain", workshop, "--task-file", task, "--distance", "hand-coded", "--json"]);
+    let actions: Vec<&str> = plan["actions"].as_array().expect("actions").iter().filter_map(Value::as_str).collect();
+    assert_eq!(actions, ["pick-up(Sphere)", "walk(Hoop)", "drop"]);
+    assert_eq!(plan["score"]["reward"], plan["best"]);
+}
