@@ -13,8 +13,8 @@ pub const MAX_ARITY: usize = 2;
 /// every node of a search.
 pub const MAX_PARAMETERS: usize = 4;
 
-/// The most relation values and kinds a domain may declare (they are kept in a byte and in
-/// two).
+/// The most relation values, kinds and constants a domain may declare (values are kept in a
+/// byte; constants widen every state's bit set quadratically).
 pub const MAX_VALUES: usize = 64;
 
 /// Why a domain file is refused. Each message names the part at fault.
@@ -366,8 +366,11 @@ impl Domain {
         if let Some(c) = file.constants.iter().find(|c| c.name.starts_with('?')) {
             return Err(DomainError::Duplicate { what: "constant (a name starting with ?)", name: c.name.clone() });
         }
-        for (what, given) in [("agent_relation.values", file.agent_relation.values.len()), ("kinds", file.kinds.len())]
-        {
+        for (what, given) in [
+            ("agent_relation.values", file.agent_relation.values.len()),
+            ("kinds", file.kinds.len()),
+            ("constants", file.constants.len()),
+        ] {
             if given > MAX_VALUES {
                 return Err(DomainError::TooMany { what, given });
             }

@@ -233,7 +233,7 @@ impl GroundWorld {
         let relations = self.relations(state);
         let mut change = Change::default();
         for &(id, cost) in actions {
-            let schema = &self.domain.actions[id];
+            let Some(schema) = self.domain.actions.get(id) else { continue };
             let mut binding: Binding = vec![None; schema.slots];
             self.parameters(state, &relations, id, 0, &mut binding, &mut |binding| {
                 change.add.clear();
@@ -385,7 +385,8 @@ impl GroundWorld {
                     binding[*slot] = None;
                     true
                 }
-                (_, Some(u)) if self.kinds[u] == *kind => {
+                // A removed object is of no kind any more, whichever way it was bound.
+                (_, Some(u)) if self.kinds[u] == *kind && (u >= self.n_objects || state.get(u)) => {
                     self.solve(state, relations, conditions, i + 1, binding, visit)
                 }
                 _ => true,
@@ -549,6 +550,39 @@ mod tests {
             }
         }
         None
+    }
+
+    #[test]
+    fn a_removed_object_is_of_no_kind_whichever_condition_binds_it() {
+        let file = |require: serde_json::Value| {
+            serde_json::json!({
+                "domain": "bins",
+                "kinds": [{"name": "thing"}],
+                "predicates": [{"name": "p", "arity": 1}],
+                "agent_relation": {"values": ["AWAY"], "rules": [{"value": "AWAY"}]},
+                "actions": [
+                    {"name": "trash", "parameters": [{"name": "?x"}], "cost": 1, "effects": [{"remove": "?x"}]},
+                    {"name": "look", "cost": 1, "require": require, "effects": [{"add": ["p", "?y"]}]}
+                ],
+                "imitator": ["trash", "look"],
+                "demonstrator": ["trash", "look"]
+            })
+            .to_string()
+        };
+        for require in [
+            serde_json::json!([{"fact": ["p", "?y"]}, {"kind": ["?y", "thing"]}]),
+            serde_json::json!([{"kind": ["?y", "thing"]}, {"fact": ["p", "?y"]}]),
+        ] {
+            let domain = Arc::new(Domain::parse(&file(require.clone())).expect("valid"));
+            let world = GroundWorld::new(domain, &["thing"]).expect("a world");
+            let start = world.state(&[("p", vec![0])]).expect("facts");
+            let mut out = Vec::new();
+            world.successors(&[(0, 1.0)], &start, &mut out);
+            let (_, removed, _) = out.pop().expect("trash applies");
+            out.clear();
+            world.successors(&[(1, 1.0)], &removed, &mut out);
+            assert!(out.is_empty(), "{require}: look applies to a removed object");
+        }
     }
 
     #[test]

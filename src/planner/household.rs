@@ -410,7 +410,7 @@ mod tests {
                     .collect();
                 assert_eq!(plan.actions, actions, "{id} {name}: policy");
                 for (a, b) in plan.search.nodes.iter().zip(&reference.nodes) {
-                    assert_eq!(a.state.places(), b.state, "{id} {name}: the same node order");
+                    assert_eq!(a.state.places().as_ref(), Some(&b.state), "{id} {name}: the same node order");
                 }
                 planned += 1;
             }

@@ -22,8 +22,10 @@ pub use crate::domain::MAX_PARAMETERS;
 /// environment.
 ///
 /// Ordered by schema (the domain file's order), then by objects. Stored in the household's
-/// long-standing form (`{"Move": 0}`, `"Drop"`, `{"Push": {"object": 0, "target": 1}}`),
-/// others as `{"name": [objects]}`; users read and write [`NamedAction`].
+/// long-standing form (`{"Move": 0}`, `"Drop"`, `{"Push": {"object": 0, "target": 1}}`):
+/// the stored form names the schema by the *household's* names, so only actions of
+/// household environments may be stored (the service stores nothing else so far); users
+/// read and write [`NamedAction`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub struct Action {
     schema: u16,

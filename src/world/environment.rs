@@ -39,11 +39,13 @@ pub struct ObjectSpec {
 pub struct WorldState {
     facts: FactState,
     objects: u16,
+    /// Whether the state is one of the household's, whose place form it can take.
+    household: bool,
 }
 
 impl WorldState {
-    pub(super) fn new(facts: FactState, objects: usize) -> Self {
-        Self { facts, objects: objects as u16 }
+    pub(super) fn new(facts: FactState, objects: usize, household: bool) -> Self {
+        Self { facts, objects: objects as u16, household }
     }
 
     /// The state's facts, as the environment's grounded domain reads them.
@@ -53,12 +55,12 @@ impl WorldState {
 
     /// The same state with other facts of the same world.
     pub fn with_facts(&self, facts: FactState) -> Self {
-        Self { facts, objects: self.objects }
+        Self { facts, ..*self }
     }
 
-    /// The household's place form of this state.
-    pub fn places(&self) -> reference::PlaceState {
-        household::places(&self.facts, self.objects as usize)
+    /// The household's place form of this state; `None` for a state of another domain.
+    pub fn places(&self) -> Option<reference::PlaceState> {
+        self.household.then(|| household::places(&self.facts, self.objects as usize))
     }
 }
 
@@ -69,17 +71,28 @@ impl PartialOrd for WorldState {
 }
 
 impl Ord for WorldState {
-    /// By the household's place form, then by facts: in the household the place form tells
-    /// every two states apart, so the second key never decides there; in another domain it
-    /// keeps the order consistent with equality.
+    /// A household state by its place form (the order derivation has always sorted its
+    /// targets in, so every figure stays what it was), any other by its facts.
     fn cmp(&self, other: &Self) -> std::cmp::Ordering {
-        self.places().cmp(&other.places()).then_with(|| self.facts.cmp(&other.facts))
+        let places = match (self.places(), other.places()) {
+            (Some(a), Some(b)) => a.cmp(&b),
+            _ => std::cmp::Ordering::Equal,
+        };
+        places
+            .then_with(|| self.household.cmp(&other.household))
+            .then_with(|| self.objects.cmp(&other.objects))
+            .then_with(|| self.facts.cmp(&other.facts))
     }
 }
 
 impl Serialize for WorldState {
+    /// In the household's place form, as stored paths have always been written. A state of
+    /// another domain is refused: it would lose its facts (storage does not know domains yet).
     fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
-        self.places().serialize(serializer)
+        match self.places() {
+            Some(places) => places.serialize(serializer),
+            None => Err(serde::ser::Error::custom("only household states can be stored so far")),
+        }
     }
 }
 
@@ -88,7 +101,7 @@ impl<'de> Deserialize<'de> for WorldState {
         let places = reference::PlaceState::deserialize(deserializer)?;
         let objects = places.positions.len();
         let facts = household::facts_of(&places).map_err(serde::de::Error::custom)?;
-        Ok(Self::new(facts, objects))
+        Ok(Self::new(facts, objects, true))
     }
 }
 
@@ -176,9 +189,13 @@ pub struct Environment {
 }
 
 impl PartialEq for Environment {
-    /// Environments are equal when they are written the same: the rest follows from that.
+    /// Environments are equal when they are written the same in the same domain: the rest
+    /// follows from that.
     fn eq(&self, other: &Self) -> bool {
-        self.objects == other.objects && self.start_spec == other.start_spec
+        self.objects == other.objects
+            && self.start_spec == other.start_spec
+            && (Arc::ptr_eq(self.world.shared_domain(), other.world.shared_domain())
+                || self.world.domain() == other.world.domain())
     }
 }
 
@@ -221,7 +238,16 @@ impl Environment {
         }
         let kinds: Vec<&str> = objects.iter().map(|o| o.mobility.as_str()).collect();
         let world = GroundWorld::new(domain.clone(), &kinds)?;
-        let facts = if Arc::ptr_eq(&domain, Domain::household()) || *domain == **Domain::household() {
+        let is_household = Arc::ptr_eq(&domain, Domain::household()) || *domain == **Domain::household();
+        if let Some(value) = domain.relation_values.iter().find(|v| !matches!(v.as_str(), "NEXT" | "AWAY" | "HELD")) {
+            // An observation shows NEXT, AWAY and HELD only, so far: an object in another
+            // relation would vanish from what every distance sees.
+            return Err(EnvironmentError::StartForm(format!(
+                "domain {}: relation value {value} cannot be observed yet (only NEXT, AWAY and HELD)",
+                domain.name
+            )));
+        }
+        let facts = if is_household {
             if !start_spec.facts.is_empty() {
                 return Err(EnvironmentError::StartForm(
                     "the household's start is written with agent_next_to, holding and beside, not facts".into(),
@@ -237,7 +263,7 @@ impl Environment {
             }
             start_facts(&world, &objects, &start_spec.facts)?
         };
-        let start = WorldState::new(facts, objects.len());
+        let start = WorldState::new(facts, objects.len(), is_household);
         Ok(Self { objects, start_spec, world, start })
     }
 
@@ -403,12 +429,15 @@ mod tests {
             }))
             .expect("an environment")
         };
-        // The household's place form cannot tell IN from ON; the order still does.
+        // Ordered by facts, not by the household's place form (which cannot tell IN from ON),
+        // and not stored: storage knows household states only.
         let inside = Environment::in_domain(kitchen.clone(), spec("in")).expect("valid");
         let on = Environment::in_domain(kitchen, spec("on")).expect("valid");
-        assert_eq!(inside.start().places(), on.start().places());
+        assert_eq!(inside.start().places(), None);
         assert_ne!(inside.start(), on.start());
         assert_ne!(inside.start().cmp(on.start()), std::cmp::Ordering::Equal);
+        assert_eq!(inside.start().cmp(inside.start()), std::cmp::Ordering::Equal);
+        assert!(serde_json::to_string(inside.start()).is_err());
     }
 
     #[test]

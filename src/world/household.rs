@@ -127,7 +127,7 @@ mod tests {
             }
             compared += 1;
             let state = env.start().with_facts(facts(env.world(), &place_state).expect("a household state"));
-            assert_eq!(state.places(), place_state);
+            assert_eq!(state.places(), Some(place_state.clone()));
             let observation = Observation::of(env, &state);
             let seen_domain: Vec<Option<Relation>> = objects.iter().map(|o| observation.relation(&o.name)).collect();
             assert_eq!(seen_domain, reference::relations(&place_state), "relations of {place_state:?}");
