@@ -42,6 +42,16 @@ fn a_kitchen_task_is_imitated_with_pick_move_place_where_the_demonstrator_slid()
     // end, less pick 4 + move 6 + place-in 5.
     assert_eq!(plan["best"], 5.0);
     assert_eq!(plan["score"]["reward"], 5.0);
+    // Every kitchen task: the hand-coded distance earns the best reward.
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/domains/kitchen-tasks");
+    let mut tasks: Vec<_> = std::fs::read_dir(dir).expect("the kitchen's tasks").map(|e| e.expect("an entry").path()).collect();
+    tasks.sort();
+    assert!(tasks.len() >= 3);
+    for task in &tasks {
+        let task = task.to_str().expect("UTF-8");
+        let plan = json(&["plan", "--domain", KITCHEN, "--task-file", task, "--distance", "hand-coded", "--json"]);
+        assert_eq!(plan["score"]["reward"], plan["best"], "{task}: {}", plan["actions"]);
+    }
     // A random distance plans with the kitchen's imitator actions only.
     let random = json(&["plan", "--domain", KITCHEN, "--task-file", CUP_TASK, "--distance", "random", "--json"]);
     let imitator = ["move", "pick", "place-in", "place-on"];
