@@ -246,6 +246,33 @@ impl GroundWorld {
         }
     }
 
+    /// Why `action` does not apply in `state`: the parameter that is not of an accepted
+    /// kind (or is gone), or the first precondition, in the file's order, that the ones
+    /// before it leave unsatisfiable. `None` when it applies (or the schema is unknown).
+    pub fn why_not(&self, state: &FactState, action: &GroundAction) -> Option<String> {
+        let schema = self.domain.actions.get(action.action)?;
+        let file = self.domain.file.actions.get(action.action)?;
+        let relations = self.relations(state);
+        let mut binding: Binding = vec![None; schema.slots];
+        for (i, (parameter, &object)) in schema.parameters.iter().zip(&action.args).enumerate() {
+            if !self.present(state, object) {
+                return Some(format!("{} stands for an object that is no longer there", parameter.name));
+            }
+            if !parameter.kinds.contains(&self.kinds[object]) {
+                let kind = &self.domain.kinds[self.kinds[object] as usize].name;
+                return Some(format!("{} is of kind {kind}, which the action does not accept", parameter.name));
+            }
+            binding[i] = Some(object);
+        }
+        for k in 0..schema.require.len() {
+            if !self.exists(state, &relations, &schema.require[..=k], &mut binding) {
+                let written = file.require.get(k).and_then(|c| serde_json::to_string(c).ok()).unwrap_or_default();
+                return Some(format!("its condition {written} does not hold"));
+            }
+        }
+        None
+    }
+
     fn parameters(
         &self,
         state: &FactState,

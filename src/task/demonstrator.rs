@@ -16,8 +16,10 @@ pub fn demonstrate(env: &Environment, actions: &[NamedAction]) -> Result<Vec<Obs
         if !demonstrator.has(&named.name) {
             return Err((step, named.to_string(), "is not an action of the demonstrator".into()));
         }
-        state = simulator::step(env, &state, &action)
-            .ok_or_else(|| (step, named.to_string(), "cannot be taken in the state reached so far".into()))?;
+        state = simulator::step(env, &state, &action).ok_or_else(|| {
+            let why = simulator::why_not(env, &state, &action).map_or_else(String::new, |why| format!(": {why}"));
+            (step, named.to_string(), format!("cannot be taken in the state reached so far{why}"))
+        })?;
         observed.push(Observation::of(env, &state));
     }
     Ok(observed)

@@ -21,6 +21,13 @@ pub fn step(env: &Environment, state: &WorldState, action: &Action) -> Option<Wo
     out.into_iter().find(|(a, _, _)| *a == wanted).map(|(_, next, _)| state.with_facts(next))
 }
 
+/// Why `action` cannot be taken in `state` (a parameter of the wrong kind, or the first
+/// precondition that fails); `None` when it can.
+pub fn why_not(env: &Environment, state: &WorldState, action: &Action) -> Option<String> {
+    let ground = GroundAction { action: action.schema(), args: action.objects().collect() };
+    env.world().why_not(state.facts(), &ground)
+}
+
 /// Every action the agent can take in `state`, each with its successor state and cost, in a
 /// fixed order (the domain's actions in its file's order, then by object index), so that
 /// searches over them are deterministic.

@@ -44,7 +44,8 @@ fn a_kitchen_task_is_imitated_with_pick_move_place_where_the_demonstrator_slid()
     assert_eq!(plan["score"]["reward"], 5.0);
     // Every kitchen task: the hand-coded distance earns the best reward.
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/domains/kitchen-tasks");
-    let mut tasks: Vec<_> = std::fs::read_dir(dir).expect("the kitchen's tasks").map(|e| e.expect("an entry").path()).collect();
+    let mut tasks: Vec<_> =
+        std::fs::read_dir(dir).expect("the kitchen's tasks").map(|e| e.expect("an entry").path()).collect();
     tasks.sort();
     assert!(tasks.len() >= 3);
     for task in &tasks {
@@ -78,6 +79,18 @@ fn a_kitchen_task_is_refused_where_its_world_does_not_fit() {
     fails_with(
         &["plan", "--domain", KITCHEN, "--task-file", path.to_str().expect("UTF-8"), "--distance", "random"],
         "agent_next_to, holding and beside are the household's; in domain kitchen write the start as facts",
+    );
+    // A demonstration that cannot be run says which condition fails: without the agent at
+    // the counter, the mug is not next to it.
+    let mut task: Value = serde_json::from_str(&std::fs::read_to_string(CUP_TASK).expect("read")).expect("json");
+    let facts = task["demonstration"]["scripted"]["environment"]["start"]["facts"].as_array_mut().expect("facts");
+    facts.retain(|f| f[0] != "agent-at");
+    facts.push(serde_json::json!(["agent-at", "floor"]));
+    let path = dir.path().join("away.json");
+    std::fs::write(&path, task.to_string()).expect("write");
+    fails_with(
+        &["plan", "--domain", KITCHEN, "--task-file", path.to_str().expect("UTF-8"), "--distance", "random"],
+        r#"slide-into(Mug, Cupboard)) cannot be taken in the state reached so far: its condition {"relation":["?item","NEXT"]} does not hold"#,
     );
     let agent = dir.path().join("agent.json");
     std::fs::write(&agent, r#"{"actions": {"move": 6, "push": 8}}"#).expect("write");
