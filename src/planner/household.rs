@@ -29,6 +29,16 @@ pub enum ImitationError {
         /// The score of the finished task.
         full_score: f64,
     },
+    /// The agent names an action the task's domain does not have.
+    #[error("task {task}: the agent's action {action} is not an action of domain {domain}")]
+    UnknownAction {
+        /// The task id.
+        task: String,
+        /// The action named.
+        action: String,
+        /// The task's domain.
+        domain: String,
+    },
     /// The search failed.
     #[error("task {task}: {source}")]
     Plan {
@@ -181,6 +191,15 @@ impl<'a> Imitation<'a> {
     /// and the check is skipped: A* still plans, since it explores only what the
     /// demonstration leads it to.
     pub fn new(task: &'a Task, agent: &'a AgentSpec) -> Result<Self, ImitationError> {
+        let domain = task.environment.world().domain();
+        if let Some((action, _)) = agent.actions().find(|(name, _)| domain.action(name).is_none()) {
+            // The simulator would quietly leave the action out.
+            return Err(ImitationError::UnknownAction {
+                task: task.id.clone(),
+                action: action.to_owned(),
+                domain: domain.name.clone(),
+            });
+        }
         let best = match best_reward(task, agent) {
             Ok(best) => best,
             Err(BestError::TooLarge { .. }) => {
@@ -369,6 +388,15 @@ mod tests {
                 })
                 .collect()
         }
+    }
+
+    #[test]
+    fn an_agent_of_another_domain_is_refused_not_planned_without_its_actions() {
+        let kitchen = crate::domain::Domain::parse(include_str!("../../domains/kitchen.json")).expect("valid");
+        let cook = AgentSpec::in_domain(&kitchen, [("move", 6.0), ("pick", 4.0)]).expect("a kitchen agent");
+        let task = Catalog::builtin().get("toy-blue").expect("catalog task");
+        let error = Imitation::new(task, &cook).map(|_| ()).expect_err("refused");
+        assert_eq!(error.to_string(), "task toy-blue: the agent's action pick is not an action of domain household");
     }
 
     /// A* over the domain file's household and over the reference household, on every

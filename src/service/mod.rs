@@ -192,7 +192,9 @@ impl SearchCounters {
             ImitationError::Plan { source: PlanError::GaveUp { reason: StopReason::Cancelled, .. }, .. } => 0,
             ImitationError::Plan { source: PlanError::GaveUp { reason: StopReason::TimeLimit, .. }, .. } => 1,
             ImitationError::Plan { source: PlanError::NodeBudgetExceeded { .. }, .. } => 2,
-            ImitationError::Plan { .. } | ImitationError::Incapable { .. } => return,
+            ImitationError::Plan { .. } | ImitationError::Incapable { .. } | ImitationError::UnknownAction { .. } => {
+                return;
+            }
         };
         self.gave_up[slot].fetch_add(1, Ordering::Relaxed);
     }
