@@ -15,7 +15,7 @@ use imitate::task::Task;
 use imitate::task::catalog::{Catalog, GeneraliseKind};
 use imitate::world::AgentSpec;
 
-use super::{CliError, DistanceArgs, NamesChoice, load_agent, print_json};
+use super::{CliError, DistanceArgs, NamesChoice, load_agent, load_agent_in, load_domain, load_task_in, print_json};
 
 #[derive(Debug, Args)]
 #[command(group(clap::ArgGroup::new("distance_choice").args(["distance", "network", "networks"]).required(true)))]
@@ -27,6 +27,13 @@ pub struct EvaluateArgs {
     /// earn at least 0.95 of the best reward, and the share of (scenario, network) pairs.
     #[arg(long, conflicts_with_all = ["distance", "network"])]
     networks: Option<PathBuf>,
+    /// Evaluate the task files (`*.json`) of this directory instead of the catalog's groups,
+    /// as tasks of `--domain`.
+    #[arg(long, conflicts_with_all = ["networks", "group"])]
+    tasks: Option<PathBuf>,
+    /// The domain of `--tasks` (docs/domains.md); default: the household.
+    #[arg(long, requires = "tasks")]
+    domain: Option<PathBuf>,
     /// The group `--networks` scores [default: generalise].
     #[arg(long, value_enum)]
     group: Option<GroupChoice>,
@@ -103,6 +110,9 @@ fn groups(
 }
 
 pub fn run(args: &EvaluateArgs) -> Result<(), CliError> {
+    if let Some(dir) = &args.tasks {
+        return run_task_files(args, dir);
+    }
     let catalog = Catalog::builtin();
     let agent = load_agent(args.agent.as_deref())?;
     let names = Names::from(args.names);
@@ -141,6 +151,64 @@ pub fn run(args: &EvaluateArgs) -> Result<(), CliError> {
             ambiguous_ids(g)
         );
     }
+    Ok(())
+}
+
+#[derive(Serialize)]
+struct TaskFilesReport<'a> {
+    distance: &'a str,
+    domain: &'a str,
+    names: Names,
+    tasks: GroupSummary,
+}
+
+/// `evaluate --tasks DIR [--domain FILE]`: every task file of a directory, one summary.
+fn run_task_files(args: &EvaluateArgs, dir: &Path) -> Result<(), CliError> {
+    let domain = load_domain(args.domain.as_deref())?;
+    let agent = load_agent_in(args.agent.as_deref(), &domain)?;
+    let distance = args.distance.build_in(&domain)?;
+    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
+        .map_err(|e| format!("cannot read {}: {e}", dir.display()))?
+        .filter_map(|entry| entry.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "json"))
+        .collect();
+    files.sort();
+    if files.is_empty() {
+        return Err(format!("{}: no task files (*.json)", dir.display()).into());
+    }
+    let names = Names::from(args.names);
+    let mut rng = <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(args.names_seed);
+    let mut tasks = Vec::new();
+    for file in &files {
+        let task = load_task_in(None, Some(file), &domain)?;
+        tasks.push(names.present(&task, &mut rng)?);
+    }
+    let refs: Vec<&Task> = tasks.iter().collect();
+    let summary = evaluate_tasks(&refs, &agent, distance.as_ref(), &PlannerConfig::default())?;
+    let report = TaskFilesReport { distance: distance.name(), domain: &domain.name, names, tasks: summary };
+    if args.json {
+        return print_json(&report);
+    }
+    say!(
+        "distance {}, domain {}, {} tasks of {}, {}",
+        report.distance,
+        report.domain,
+        files.len(),
+        dir.display(),
+        naming(names, args.names_seed)
+    );
+    say!("{:<40} {:>8} {:>8} {:>12}  policy", "task", "reward", "best", "reward/best");
+    for i in &report.tasks.instances {
+        say!("{:<40} {:>8.2} {:>8.2} {:>12.2}  {}", i.id, i.reward, i.best, i.normalized, i.actions.join(" "));
+    }
+    let t = &report.tasks;
+    say!(
+        "mean reward/best {:.2} ± {:.2} over {} tasks ({} ambiguous left out)",
+        t.normalized_mean,
+        t.normalized_std,
+        t.n,
+        t.n_ambiguous
+    );
     Ok(())
 }
 
