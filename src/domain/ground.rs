@@ -11,7 +11,7 @@
 use std::fmt;
 use std::sync::Arc;
 
-use super::check::{ActionId, Atom, Condition, Domain, Effect, KindId, Term};
+use super::check::{ActionId, ActionSchema, Atom, Condition, Domain, Effect, KindId, Term};
 
 /// A state of a grounded world: which objects are present and which facts hold.
 #[derive(Debug, Clone, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -184,7 +184,7 @@ impl GroundWorld {
 
     /// The state with `object` removed from the world (its facts stay, as after a removal).
     pub fn without(&self, state: &FactState, object: usize) -> FactState {
-        self.apply(state, &Change { remove: vec![object], ..Change::default() })
+        self.changed(state, &Change { remove: vec![object], ..Change::default() })
     }
 
     /// Whether object `object` is present (not removed).
@@ -241,7 +241,7 @@ impl GroundWorld {
                 change.remove.clear();
                 self.effects(state, &relations, &schema.effects, binding, &mut change);
                 let args = binding[..schema.parameters.len()].iter().map(|b| b.unwrap_or(usize::MAX)).collect();
-                out.push((GroundAction { action: id, args }, self.apply(state, &change), cost));
+                out.push((GroundAction { action: id, args }, self.changed(state, &change), cost));
             });
         }
     }
@@ -250,20 +250,12 @@ impl GroundWorld {
     /// kind (or is gone), or the first precondition, in the file's order, that the ones
     /// before it leave unsatisfiable. `None` when it applies (or the schema is unknown).
     pub fn why_not(&self, state: &FactState, action: &GroundAction) -> Option<String> {
-        let schema = self.domain.actions.get(action.action)?;
         let file = self.domain.file.actions.get(action.action)?;
+        let (schema, mut binding) = match self.bind(state, action) {
+            Ok(bound) => bound,
+            Err(why) => return Some(why),
+        };
         let relations = self.relations(state);
-        let mut binding: Binding = vec![None; schema.slots];
-        for (i, (parameter, &object)) in schema.parameters.iter().zip(&action.args).enumerate() {
-            if !self.present(state, object) {
-                return Some(format!("{} stands for an object that is no longer there", parameter.name));
-            }
-            if !parameter.kinds.contains(&self.kinds[object]) {
-                let kind = &self.domain.kinds[self.kinds[object] as usize].name;
-                return Some(format!("{} is of kind {kind}, which the action does not accept", parameter.name));
-            }
-            binding[i] = Some(object);
-        }
         for k in 0..schema.require.len() {
             if !self.exists(state, &relations, &schema.require[..=k], &mut binding) {
                 let written = file.require.get(k).and_then(|c| serde_json::to_string(c).ok()).unwrap_or_default();
@@ -271,6 +263,47 @@ impl GroundWorld {
             }
         }
         None
+    }
+
+    /// The state after `action`: its first grounding with these objects, in the order
+    /// [`GroundWorld::successors`] lists them; `None` when it does not apply. Only this
+    /// action's other variables are enumerated, not every object for its parameters.
+    pub fn apply(&self, state: &FactState, action: &GroundAction) -> Option<FactState> {
+        let (schema, mut binding) = self.bind(state, action).ok()?;
+        let relations = self.relations(state);
+        // With every parameter bound, each stage of early filters can be tested at once.
+        if schema.early.iter().any(|stage| !stage.is_empty() && !self.exists(state, &relations, stage, &mut binding)) {
+            return None;
+        }
+        let mut next = None;
+        self.solve(state, &relations, &schema.late, 0, &mut binding, &mut |binding| {
+            let mut change = Change::default();
+            self.effects(state, &relations, &schema.effects, binding, &mut change);
+            next = Some(self.changed(state, &change));
+            false
+        });
+        next
+    }
+
+    /// An action's schema with its parameters bound to the action's objects, or why the
+    /// objects cannot stand for them.
+    fn bind(&self, state: &FactState, action: &GroundAction) -> Result<(&ActionSchema, Binding), String> {
+        let schema = self.domain.actions.get(action.action).ok_or("it is not an action of the domain")?;
+        if action.args.len() != schema.parameters.len() {
+            return Err(format!("it takes {} object(s), not {}", schema.parameters.len(), action.args.len()));
+        }
+        let mut binding: Binding = vec![None; schema.slots];
+        for (i, (parameter, &object)) in schema.parameters.iter().zip(&action.args).enumerate() {
+            if !self.present(state, object) {
+                return Err(format!("{} stands for an object that is no longer there", parameter.name));
+            }
+            if !parameter.kinds.contains(&self.kinds[object]) {
+                let kind = &self.domain.kinds[self.kinds[object] as usize].name;
+                return Err(format!("{} is of kind {kind}, which the action does not accept", parameter.name));
+            }
+            binding[i] = Some(object);
+        }
+        Ok((schema, binding))
     }
 
     fn parameters(
@@ -486,7 +519,7 @@ impl GroundWorld {
     /// in PDDL), then removals. A removal deletes no fact: the effects that remove an object
     /// say what else ends with it (the household's drop deletes `held`), and a fact that
     /// names it as a place (a thing standing at a binned object's spot) keeps its meaning.
-    fn apply(&self, state: &FactState, change: &Change) -> FactState {
+    fn changed(&self, state: &FactState, change: &Change) -> FactState {
         let mut next = state.clone();
         for &bit in &change.delete {
             next.set(bit, false);

@@ -145,7 +145,10 @@ mod tests {
                 .collect();
             assert_eq!(domain, expected, "successors of {place_state:?}");
             for (taken, next, _) in reference {
-                assert!(simulator::applicable(env, &state, &action(&taken).expect("a household action")));
+                let taken = action(&taken).expect("a household action");
+                assert!(simulator::applicable(env, &state, &taken));
+                let stepped = simulator::step(env, &state, &taken).map(|s| s.facts().clone());
+                assert_eq!(stepped, Some(facts(env.world(), &next).expect("a state")), "step {taken:?}");
                 if seen.insert(next.clone()) {
                     queue.push_back(next);
                 }

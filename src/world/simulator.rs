@@ -15,10 +15,8 @@ pub fn applicable(env: &Environment, state: &WorldState, action: &Action) -> boo
 
 /// The state after taking `action` in `state`, or `None` if the action does not apply.
 pub fn step(env: &Environment, state: &WorldState, action: &Action) -> Option<WorldState> {
-    let wanted = GroundAction { action: action.schema(), args: action.objects().collect() };
-    let mut out = Vec::new();
-    env.world().successors(&[(wanted.action, 0.0)], state.facts(), &mut out);
-    out.into_iter().find(|(a, _, _)| *a == wanted).map(|(_, next, _)| state.with_facts(next))
+    let ground = GroundAction { action: action.schema(), args: action.objects().collect() };
+    env.world().apply(state.facts(), &ground).map(|next| state.with_facts(next))
 }
 
 /// Why `action` cannot be taken in `state` (a parameter of the wrong kind, or the first
