@@ -9,6 +9,8 @@
 //! is exact and costs `m · 2ⁿ · n` steps: nothing for the report's three objects, a few
 //! thousand for the service's limit of eight.
 
+use crate::world::Scene;
+
 /// An assignment's quality: lower rank is better; among equal ranks, lower cost.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Value {
@@ -46,6 +48,48 @@ pub(crate) const MAX_OBJECTS: usize = 16;
 /// break ties by a small bit (whether two objects started alike): more than all the pairs'
 /// bits together, so that summed over an assignment the levels decide first.
 pub(crate) const MATCH_LEVEL: u32 = 2 * (MAX_OBJECTS as u32 + 1);
+
+/// How a link of one side fares under an assignment of the two sides' objects.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum LinkMatch {
+    /// Seen on both sides between partners.
+    Kept,
+    /// An observed link that the partners of its objects do not stand in (or an object of it
+    /// has no partner).
+    Missing,
+    /// An internal link that the partners of its objects do not stand in.
+    Extra,
+}
+
+/// Every link of the two scenes under the assignment `partner` (each observed object's
+/// internal partner, if any): observed links first, then the internal links no observed
+/// link keeps, each with its predicate.
+pub(crate) fn link_matches<'s>(
+    observed: &'s Scene,
+    internal: &'s Scene,
+    partner: &[Option<usize>],
+) -> Vec<(&'s str, LinkMatch)> {
+    let mut kept = vec![false; internal.links().len()];
+    let mut matches = Vec::with_capacity(observed.links().len() + internal.links().len());
+    for link in observed.links() {
+        let found = match (partner.get(link.from).copied().flatten(), partner.get(link.to).copied().flatten()) {
+            (Some(from), Some(to)) => {
+                internal.links().iter().position(|l| l.predicate == link.predicate && l.from == from && l.to == to)
+            }
+            _ => None,
+        };
+        if let Some(k) = found {
+            kept[k] = true;
+        }
+        matches.push((link.predicate.as_str(), if found.is_some() { LinkMatch::Kept } else { LinkMatch::Missing }));
+    }
+    for (link, kept) in internal.links().iter().zip(kept) {
+        if !kept {
+            matches.push((link.predicate.as_str(), LinkMatch::Extra));
+        }
+    }
+    matches
+}
 
 /// The best assignment of `m` first-side objects to `n` second-side ones (`n` ≤
 /// [`MAX_OBJECTS`]): `pair(i, j)` scores pairing them (`None`: they may not be paired), and

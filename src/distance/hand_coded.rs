@@ -24,6 +24,10 @@
 //! * matched, different relation; left over on one side; or paired without any match: the
 //!   mismatch cost.
 //!
+//! And per link between objects (in domains that show them: a cup IN a cupboard), under the
+//! assignment chosen: the mismatch cost for each link that the partners of its objects do
+//! not stand in on the other side; while an object is carried, links are not counted either.
+//!
 //! The default rules are the report's: with a trash bin (BLACK/PLASTIC) around, a GREEN
 //! object's texture is ignored; with a toy corner (BROWN/WOOD) around, a PLASTIC object's
 //! colour is ignored and it may be carried where the demonstrator pushed it.
@@ -31,7 +35,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::DistanceFunction;
-use super::assignment::{MATCH_LEVEL as LEVEL, PairScore, Value, best_assignment};
+use super::assignment::{LinkMatch, MATCH_LEVEL as LEVEL, PairScore, Value, best_assignment, link_matches};
 use crate::domain::Domain;
 use crate::world::{FeatureMatch, Relation, Scene, SceneObject};
 
@@ -270,7 +274,13 @@ impl HandCodedDistance {
             Some(PairScore { rank: quality[k][j].rank, cost, marked })
         };
         let left_over = (LEFT_OVER_RANK, self.rules.mismatch);
-        best_assignment(os.len(), is.len(), pair, left_over, mode == Mode::Carrying).map(|(value, _)| value)
+        let (mut value, partner) = best_assignment(os.len(), is.len(), pair, left_over, mode == Mode::Carrying)?;
+        if mode == Mode::Relations {
+            let disagree =
+                link_matches(observed, internal, &partner).iter().filter(|(_, m)| *m != LinkMatch::Kept).count();
+            value.cost += self.rules.mismatch * disagree as f64;
+        }
+        Some(value)
     }
 
     /// For scenes too large for the exact search: each observed object in turn takes the

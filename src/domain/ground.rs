@@ -202,6 +202,25 @@ impl GroundWorld {
         self.offsets[predicate] + args.iter().rev().fold(0, |acc, &a| acc * universe + a)
     }
 
+    /// The facts of the domain's observed binary predicates between present objects (not
+    /// constants): (predicate, first object, second object), by predicate, then objects.
+    pub fn observed_links(&self, state: &FactState) -> Vec<(usize, usize, usize)> {
+        let mut links = Vec::new();
+        for (p, predicate) in self.domain.predicates.iter().enumerate() {
+            if !predicate.observed || predicate.arity != 2 {
+                continue;
+            }
+            for a in (0..self.n_objects).filter(|&a| self.present(state, a)) {
+                for b in (0..self.n_objects).filter(|&b| self.present(state, b)) {
+                    if self.holds(state, p, &[a, b]) {
+                        links.push((p, a, b));
+                    }
+                }
+            }
+        }
+        links
+    }
+
     /// Each object's relation to the agent (index in the domain's values), `None` for an
     /// object that is removed. Constants are not observed and not listed.
     pub fn relations(&self, state: &FactState) -> Vec<Option<u8>> {

@@ -81,6 +81,12 @@ pub struct LearningConfig {
     /// and the assignment ties; and, in 7–12 runs of 60, the toy's, futon's or two-sofas'
     /// variants whose objects agree with the demonstration's on one attribute only.
     pub input: InputConfig,
+    /// The relations between objects that the network compares under its assignment (a
+    /// domain's observed predicates: a cup IN a cupboard; see [`crate::network::encoding`]).
+    /// Empty in the household, which shows none; `imitate experiment --domain` fills it from
+    /// the domain when it is left empty.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub links: Vec<String>,
     /// Whether an improvement whose verification makes no progress may be accepted when the
     /// only policies it costs are ones that earned nothing (a best of at most 0), and they
     /// lose less reward, together, than it gains: those tasks' bests then become what the
@@ -144,6 +150,7 @@ impl Default for LearningConfig {
             training_goal: 1e-4,
             vocabulary: FeatureVocabulary::report(),
             input: InputConfig::default(),
+            links: Vec::new(),
             trade: true,
             node_budget: PlannerConfig::default().node_budget,
         }
@@ -195,7 +202,7 @@ impl LearningConfig {
 
     /// The state-pair encoder the network uses.
     pub fn encoder(&self) -> Result<PairEncoder, EncodingError> {
-        PairEncoder::with_input(&self.vocabulary, self.input)
+        PairEncoder::with_input(&self.vocabulary, self.input)?.with_links(self.links.clone())
     }
 
     /// The exploration after `steps` exploratory searches: σ by Eq. 4.6, λ decaying with it.

@@ -47,8 +47,16 @@
 //!    on the sofa of its fabric), by side and unordered relation pair (NN 0, NA 1, NH 2, AA 3,
 //!    AH 4, HH 5): 12 bins from `27·P + 6`, bin `27·P + 6 + 6·side + pair`.
 //!
-//! That is `27·P + 18` bins; with the report's two attributes and a cap of 3, `3 · 99 = 297`
-//! entries.
+//! 5. **links**, in domains that show relations between objects (a cup IN a cupboard), for
+//!    each relation the encoder compares ([`PairEncoder::links`], the domain's observed
+//!    predicates, in order): the links kept (seen between partners on both sides), missing
+//!    (an observed link the partners of its objects do not stand in, or an object of it left
+//!    over) and extra (an internal link no observed link keeps): 3 bins per relation from
+//!    `27·P + 18`, bin `27·P + 18 + 3·link + fate`. The household shows none, so its input has
+//!    no such bin.
+//!
+//! That is `27·P + 18 + 3·L` bins; with the report's two attributes, no links and a cap of 3,
+//! `3 · 99 = 297` entries.
 //!
 //! ## The pooled input ([`InputKind::Pooled`], the alternative)
 //!
@@ -73,7 +81,7 @@ use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 
 use super::matched::{MAX_MATCHED_OBJECTS, MatchedLayout};
-use crate::distance::assignment::{MATCH_LEVEL, MAX_OBJECTS, PairScore, best_assignment};
+use crate::distance::assignment::{LinkMatch, MATCH_LEVEL, MAX_OBJECTS, PairScore, best_assignment, link_matches};
 use crate::world::{Relation, Scene, SceneObject};
 
 /// The version of the layout described in this module, stored in every saved network.
@@ -81,6 +89,12 @@ pub const ENCODING_VERSION: u32 = 2;
 
 /// The most attributes an encoder compares: the input grows as 2^attributes.
 pub const MAX_ATTRIBUTES: usize = 4;
+
+/// The most relations between objects an encoder compares.
+pub const MAX_LINKS: usize = 8;
+
+/// Bins per compared relation between objects: kept, missing, extra.
+const LINK_MATCHES: usize = 3;
 
 /// Relations per side: NEXT, AWAY, HELD.
 use super::matched::RELATIONS;
@@ -132,6 +146,15 @@ pub enum EncodingError {
     /// Too many attributes to compare.
     #[error("the feature vocabulary declares {0} attributes; the network compares at most {MAX_ATTRIBUTES}")]
     TooManyAttributes(usize),
+    /// Relations between objects are compared only by the assigned input.
+    #[error("relations between objects (links) are compared only by the assigned input")]
+    LinksNeedAssigned,
+    /// Too many relations between objects.
+    #[error("{0} relations between objects to compare; the network compares at most {MAX_LINKS}")]
+    TooManyLinks(usize),
+    /// A relation between objects named twice.
+    #[error("relation `{0}` is compared twice")]
+    DuplicateLink(String),
     /// A thermometer cap of 0 would leave the input empty.
     #[error("the count cap must be at least 1")]
     ZeroCap,
@@ -271,6 +294,8 @@ impl Default for InputConfig {
 pub struct PairEncoder {
     attributes: Vec<String>,
     input: InputConfig,
+    /// The relations between objects compared (the domain's observed predicates).
+    links: Vec<String>,
 }
 
 /// The stored form of a [`PairEncoder`], validated on load.
@@ -280,26 +305,28 @@ struct PairEncoderFile {
     attributes: Vec<String>,
     kind: InputKind,
     cap: usize,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    links: Vec<String>,
 }
 
 impl TryFrom<PairEncoderFile> for PairEncoder {
     type Error = EncodingError;
 
     fn try_from(file: PairEncoderFile) -> Result<Self, Self::Error> {
-        Self::with_attributes(file.attributes, InputConfig { kind: file.kind, cap: file.cap })
+        Self::with_attributes(file.attributes, InputConfig { kind: file.kind, cap: file.cap })?.with_links(file.links)
     }
 }
 
 impl From<PairEncoder> for PairEncoderFile {
     fn from(encoder: PairEncoder) -> Self {
-        Self { attributes: encoder.attributes, kind: encoder.input.kind, cap: encoder.input.cap }
+        Self { attributes: encoder.attributes, kind: encoder.input.kind, cap: encoder.input.cap, links: encoder.links }
     }
 }
 
 impl Default for PairEncoder {
     /// The report's two attributes, colour and texture, and the default [`InputConfig`].
     fn default() -> Self {
-        Self { attributes: vec!["color".into(), "texture".into()], input: InputConfig::default() }
+        Self { attributes: vec!["color".into(), "texture".into()], input: InputConfig::default(), links: Vec::new() }
     }
 }
 
@@ -338,7 +365,37 @@ impl PairEncoder {
         if input.cap == 0 {
             return Err(EncodingError::ZeroCap);
         }
-        Ok(Self { attributes, input })
+        Ok(Self { attributes, input, links: Vec::new() })
+    }
+
+    /// The same encoder comparing also these relations between objects (a domain's observed
+    /// predicates, distinct, at most [`MAX_LINKS`]), which only the assigned input counts.
+    pub fn with_links(mut self, links: Vec<String>) -> Result<Self, EncodingError> {
+        if links.is_empty() {
+            return Ok(self);
+        }
+        if self.input.kind != InputKind::Assigned {
+            return Err(EncodingError::LinksNeedAssigned);
+        }
+        if links.len() > MAX_LINKS {
+            return Err(EncodingError::TooManyLinks(links.len()));
+        }
+        let mut seen = BTreeSet::new();
+        for link in &links {
+            if link.is_empty() {
+                return Err(EncodingError::EmptyName);
+            }
+            if !seen.insert(link.as_str()) {
+                return Err(EncodingError::DuplicateLink(link.clone()));
+            }
+        }
+        self.links = links;
+        Ok(self)
+    }
+
+    /// The relations between objects compared, in order.
+    pub fn links(&self) -> &[String] {
+        &self.links
     }
 
     /// The compared attributes, in order.
@@ -366,7 +423,7 @@ impl PairEncoder {
     pub fn n_bins(&self) -> usize {
         let p = self.agreements();
         match self.input.kind {
-            InputKind::Assigned => 27 * p + 18,
+            InputKind::Assigned => 27 * p + 18 + LINK_MATCHES * self.links.len(),
             InputKind::Pooled => 30 * p + 6,
             InputKind::Matched => self.matched_layout().width(),
         }
@@ -418,6 +475,17 @@ impl PairEncoder {
     /// Assigned input: the bin of two objects of one side alike in every attribute.
     pub fn twins_bin(&self, side: usize, a: Relation, b: Relation) -> usize {
         27 * self.agreements() + 2 * RELATIONS + RELATION_PAIRS * side + relation_pair(a, b)
+    }
+
+    /// Assigned input: the bin of the links of relation `link` (its index among the
+    /// compared ones) that fare as `fate` under the assignment.
+    fn link_bin(&self, link: usize, fate: LinkMatch) -> usize {
+        let fate = match fate {
+            LinkMatch::Kept => 0,
+            LinkMatch::Missing => 1,
+            LinkMatch::Extra => 2,
+        };
+        27 * self.agreements() + 18 + LINK_MATCHES * link + fate
     }
 
     /// Pooled input: the bin of an observed and an internal object that agree on `p` (≠ 0)
@@ -531,6 +599,14 @@ impl PairEncoder {
                 counts[self.left_over_bin(1, i.relation)] += 1;
             }
         }
+        if !self.links.is_empty() {
+            for (predicate, fate) in link_matches(observed, internal, &partners) {
+                // A relation the encoder does not compare is not seen.
+                if let Some(link) = self.links.iter().position(|l| l == predicate) {
+                    counts[self.link_bin(link, fate)] += 1;
+                }
+            }
+        }
         let all = self.agreements();
         for (side, objects) in [os, is].into_iter().enumerate() {
             for (x, a) in objects.iter().enumerate() {
@@ -638,6 +714,38 @@ mod tests {
 
     fn ones(input: &DVector<f64>) -> Vec<usize> {
         input.iter().enumerate().filter(|(_, v)| **v > 0.5).map(|(i, _)| i).collect()
+    }
+
+    #[test]
+    fn links_are_counted_kept_missing_or_extra_under_the_assignment() {
+        let encoder = PairEncoder::default().with_links(vec!["in".into(), "on".into()]).expect("valid");
+        assert_eq!(encoder.width(), PairEncoder::default().width() + 2 * 3 * DEFAULT_CAP);
+        let cup = object("RED", "CERAMIC", Next);
+        let cupboard = object("BROWN", "WOOD", Next);
+        let shelf = object("WHITE", "METAL", Next);
+        let scene = |links: &[(&str, usize, usize)]| {
+            let links = links.iter().map(|(p, a, b)| ((*p).to_owned(), *a, *b)).collect();
+            Scene::with_links(vec![cup.clone(), cupboard.clone(), shelf.clone()], links)
+        };
+        let counts = |observed: &Scene, internal: &Scene| {
+            let c = encoder.counts(observed, internal);
+            let base = 27 * encoder.agreements() + 18;
+            c[base..].to_vec()
+        };
+        let inside = scene(&[("in", 0, 1)]);
+        let upon = scene(&[("on", 0, 2)]);
+        // in: kept, missing, extra; on: kept, missing, extra.
+        assert_eq!(counts(&inside, &inside), vec![1, 0, 0, 0, 0, 0]);
+        assert_eq!(counts(&inside, &upon), vec![0, 1, 0, 0, 0, 1]);
+        assert_eq!(counts(&upon, &scene(&[])), vec![0, 0, 0, 0, 1, 0]);
+        // Without links compared, the same scenes encode as before links existed.
+        assert_eq!(PairEncoder::default().encode(&inside, &upon), PairEncoder::default().encode(&inside, &inside));
+        assert_ne!(encoder.encode(&inside, &upon), encoder.encode(&inside, &inside));
+        let pooled = pooled().with_links(vec!["in".into()]);
+        assert_eq!(pooled, Err(EncodingError::LinksNeedAssigned));
+        let stored = serde_json::to_string(&encoder).expect("serialises");
+        assert_eq!(serde_json::from_str::<PairEncoder>(&stored).expect("loads"), encoder);
+        assert!(!serde_json::to_string(&PairEncoder::default()).expect("serialises").contains("links"));
     }
 
     #[test]

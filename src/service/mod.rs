@@ -385,6 +385,13 @@ impl Service {
 
     fn check_config(&self, config: &LearningConfig) -> Result<(), ServiceError> {
         config.validate().map_err(|e| ServiceError::Invalid(format!("invalid learning configuration: {e}")))?;
+        if !config.links.is_empty() {
+            // Relations between objects come with a domain; the service's tasks are the
+            // household's, which shows none (issue 19: the service does not take domains yet).
+            return Err(ServiceError::Invalid(
+                "config.links: this server's tasks are the household's, which shows no relation between objects".into(),
+            ));
+        }
         let limits = self.limits();
         ranges::check_learning_config(config, limits).map_err(|e| ServiceError::Invalid(e.to_string()))?;
         let check = |name: &str, value: u64, max: u64| {

@@ -233,11 +233,29 @@ impl<'a> Scorer<'a> {
     }
 
     /// Whether an imitator state shows the relations of an observed state: every demonstrated
-    /// object's part in the same relation (or absent alike), and nothing else in the gripper.
+    /// object's part in the same relation (or absent alike), nothing else in the gripper, and
+    /// between the parts exactly the links seen between the objects they play (the cup IN
+    /// the cupboard, not ON the shelf beside it).
     pub fn matches(&self, observed: &Observation, state: &Observation) -> bool {
         let parts_agree = self.parts.iter().all(|(demo, imitated)| observed.relation(demo) == state.relation(imitated));
         let held_played = state.held().is_none_or(|held| self.parts.values().any(|p| *p == held.name));
-        parts_agree && held_played
+        parts_agree && held_played && self.links_agree(observed, state)
+    }
+
+    fn links_agree(&self, observed: &Observation, state: &Observation) -> bool {
+        if observed.links().is_empty() && state.links().is_empty() {
+            return true;
+        }
+        let shown = observed.links().iter().all(|l| match (self.parts.get(&l.from), self.parts.get(&l.to)) {
+            (Some(from), Some(to)) => state.linked(&l.predicate, from, to),
+            _ => false,
+        });
+        let played = |name: &str| self.parts.iter().find(|(_, i)| i.as_str() == name).map(|(d, _)| d.as_str());
+        let nothing_more = state.links().iter().all(|l| match (played(&l.from), played(&l.to)) {
+            (Some(from), Some(to)) => observed.linked(&l.predicate, from, to),
+            _ => true,
+        });
+        shown && nothing_more
     }
 
     /// The task score of a state that a policy ends in (or passes through last at the goal).

@@ -29,5 +29,5 @@ pub mod simulator;
 pub use action::{Action, AgentSpec, AgentSpecError, AgentSpecFile, MAX_PARAMETERS, NamedAction};
 pub use environment::{Environment, EnvironmentError, EnvironmentSpec, ObjectSpec, StartSpec, WorldState};
 pub use features::{FeatureMatch, Features};
-pub use observation::{Observation, ObservedObject, Relation};
-pub use scene::{Scene, SceneObject};
+pub use observation::{Link, Observation, ObservedObject, Relation};
+pub use scene::{Scene, SceneLink, SceneObject};

@@ -47,36 +47,127 @@ pub struct ObservedObject {
     pub relation: Relation,
 }
 
-/// A relational, agent-centred state: every present object with its relation to the agent.
+/// A relation between two present objects that an observer sees (a cup IN a cupboard): a
+/// fact of one of the domain's observed predicates, by the names of the side it belongs to.
+#[derive(Debug, Clone, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+#[serde(from = "(String, String, String)", into = "(String, String, String)")]
+pub struct Link {
+    /// The domain's predicate.
+    pub predicate: String,
+    /// Its first object.
+    pub from: String,
+    /// Its second object.
+    pub to: String,
+}
+
+impl From<(String, String, String)> for Link {
+    fn from((predicate, from, to): (String, String, String)) -> Self {
+        Self { predicate, from, to }
+    }
+}
+
+impl From<Link> for (String, String, String) {
+    fn from(link: Link) -> Self {
+        (link.predicate, link.from, link.to)
+    }
+}
+
+/// A relational, agent-centred state: every present object with its relation to the agent,
+/// and the relations between present objects that the domain lets an observer see.
 ///
 /// An object that has been disposed of is absent. At most one object is HELD; the gripper
-/// is EMPTY when none is.
+/// is EMPTY when none is. Written as the list of its objects when it has no links (the
+/// household's form, which every stored demonstration has), else as `{"objects": [...],
+/// "links": [["in", "Mug", "Cupboard"], ...]}`.
 #[derive(Debug, Clone, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
-#[serde(transparent)]
+#[serde(from = "ObservationForm", into = "ObservationForm")]
 pub struct Observation {
     objects: Vec<ObservedObject>,
+    links: Vec<Link>,
+}
+
+/// The two written forms of an observation.
+#[derive(Serialize, Deserialize)]
+#[serde(untagged)]
+enum ObservationForm {
+    Objects(Vec<ObservedObject>),
+    Linked {
+        objects: Vec<ObservedObject>,
+        #[serde(default)]
+        links: Vec<Link>,
+    },
+}
+
+impl From<ObservationForm> for Observation {
+    fn from(form: ObservationForm) -> Self {
+        match form {
+            ObservationForm::Objects(objects) => Observation::new(objects),
+            ObservationForm::Linked { objects, links } => Observation::with_links(objects, links),
+        }
+    }
+}
+
+impl From<Observation> for ObservationForm {
+    fn from(observation: Observation) -> Self {
+        if observation.links.is_empty() {
+            ObservationForm::Objects(observation.objects)
+        } else {
+            ObservationForm::Linked { objects: observation.objects, links: observation.links }
+        }
+    }
 }
 
 impl Observation {
     /// An observation from its objects; they are kept sorted by name.
-    pub fn new(mut objects: Vec<ObservedObject>) -> Self {
+    pub fn new(objects: Vec<ObservedObject>) -> Self {
+        Self::with_links(objects, Vec::new())
+    }
+
+    /// An observation from its objects and the links between them (links naming an absent
+    /// object are dropped: a removed object stands in no relation).
+    pub fn with_links(mut objects: Vec<ObservedObject>, mut links: Vec<Link>) -> Self {
         objects.sort_by(|a, b| a.name.cmp(&b.name));
-        Self { objects }
+        let present = |name: &str| objects.binary_search_by(|o| o.name.as_str().cmp(name)).is_ok();
+        links.retain(|l| present(&l.from) && present(&l.to));
+        links.sort();
+        links.dedup();
+        Self { objects, links }
     }
 
     /// What an observer sees of a physical state of an environment.
     pub fn of(env: &Environment, state: &WorldState) -> Self {
-        let domain = env.world().domain();
+        let world = env.world();
+        let domain = world.domain();
         let objects = env
             .objects()
             .iter()
-            .zip(env.world().relations(state.facts()))
+            .zip(world.relations(state.facts()))
             .filter_map(|(object, value)| {
                 let relation = household::relation(domain, value?)?;
                 Some(ObservedObject { name: object.name.clone(), features: object.features.clone(), relation })
             })
             .collect();
-        Self::new(objects)
+        let names = env.objects();
+        let links = world
+            .observed_links(state.facts())
+            .into_iter()
+            .map(|(predicate, from, to)| Link {
+                predicate: domain.predicates[predicate].name.clone(),
+                from: names[from].name.clone(),
+                to: names[to].name.clone(),
+            })
+            .collect();
+        Self::with_links(objects, links)
+    }
+
+    /// The links between present objects, sorted.
+    pub fn links(&self) -> &[Link] {
+        &self.links
+    }
+
+    /// Whether `predicate(from, to)` is seen.
+    pub fn linked(&self, predicate: &str, from: &str, to: &str) -> bool {
+        self.links.iter().any(|l| l.predicate == predicate && l.from == from && l.to == to)
     }
 
     /// The present objects, sorted by name.
@@ -117,6 +208,7 @@ impl fmt::Display for Observation {
             }
         }
         parts.push(format!("gripper {gripper}"));
+        parts.extend(self.links.iter().map(|l| format!("{} {} {}", l.from, l.predicate.to_uppercase(), l.to)));
         f.write_str(&parts.join(", "))
     }
 }

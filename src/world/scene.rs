@@ -14,6 +14,12 @@
 //! demonstration's first observed state; the imitator's start). Two objects that look alike,
 //! such as the report's white futon and the white sofa it belongs on, are then still told
 //! apart by where they started, on each side; planning begins by matching those two states.
+//!
+//! Where the domain lets an observer see relations between objects (a cup IN a cupboard), a
+//! scene keeps them as [`SceneLink`]s between places in its canonical order. The order is
+//! then refined by each object's links (what it stands in, to what kind of object), and
+//! objects still alike in everything are put in the order that lists the links first in
+//! sorted order, so two states that differ only in names or listing give equal scenes.
 
 use std::fmt;
 
@@ -34,26 +40,83 @@ pub struct SceneObject {
     pub initial: Option<Relation>,
 }
 
+/// A relation seen between two objects of a scene, by their places in its canonical order.
+#[derive(Debug, Clone, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
+pub struct SceneLink {
+    /// The domain's predicate.
+    pub predicate: String,
+    /// The place of its first object.
+    pub from: usize,
+    /// The place of its second object.
+    pub to: usize,
+}
+
 /// A state as a set of objects with their relations and features: no names, no order.
 ///
 /// Two observations that differ only in their objects' names, or in the order their worlds
 /// list the objects, give equal scenes.
-#[derive(Debug, Clone, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
-#[serde(transparent)]
+#[derive(Debug, Clone, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub struct Scene {
     objects: Vec<SceneObject>,
+    links: Vec<SceneLink>,
 }
+
+impl Serialize for Scene {
+    /// The list of objects, as before links existed; with links, `{"objects", "links"}`.
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeStruct;
+        if self.links.is_empty() {
+            return self.objects.serialize(serializer);
+        }
+        let mut state = serializer.serialize_struct("Scene", 2)?;
+        state.serialize_field("objects", &self.objects)?;
+        state.serialize_field("links", &self.links)?;
+        state.end()
+    }
+}
+
+/// The most orders of look-alike objects tried to put linked scenes in canonical order; past
+/// it (more than seven objects alike in features, relations and links) the refined order is
+/// kept as it comes.
+const MAX_ORDERS: usize = 5_040;
 
 impl Scene {
     /// A scene from its objects, in any order.
     pub fn new(mut objects: Vec<SceneObject>) -> Self {
         objects.sort();
-        Self { objects }
+        Self { objects, links: Vec::new() }
+    }
+
+    /// A scene from its objects, in any order, and links between them by their places in
+    /// `objects` (predicate, first, second).
+    pub fn with_links(objects: Vec<SceneObject>, links: Vec<(String, usize, usize)>) -> Self {
+        if links.is_empty() {
+            return Self::new(objects);
+        }
+        let order = canonical_order(&objects, &links);
+        let mut place = vec![0; objects.len()];
+        for (p, &i) in order.iter().enumerate() {
+            place[i] = p;
+        }
+        let mut links: Vec<SceneLink> = links
+            .into_iter()
+            .map(|(predicate, from, to)| SceneLink { predicate, from: place[from], to: place[to] })
+            .collect();
+        links.sort();
+        links.dedup();
+        let mut objects: Vec<Option<SceneObject>> = objects.into_iter().map(Some).collect();
+        let objects = order.iter().filter_map(|&i| objects[i].take()).collect();
+        Self { objects, links }
     }
 
     /// The objects, in canonical order (by features, then relation).
     pub fn objects(&self) -> &[SceneObject] {
         &self.objects
+    }
+
+    /// The links between objects, sorted.
+    pub fn links(&self) -> &[SceneLink] {
+        &self.links
     }
 
     /// How many objects are present.
@@ -72,34 +135,137 @@ impl Scene {
     }
 }
 
+/// The canonical order of linked objects: by what each object is (its [`SceneObject`]
+/// order), refined by its links to objects of each class until the classes are stable, and
+/// within a class still tied, the order whose links sort first.
+fn canonical_order(objects: &[SceneObject], links: &[(String, usize, usize)]) -> Vec<usize> {
+    let n = objects.len();
+    let mut order: Vec<usize> = (0..n).collect();
+    order.sort_by(|&a, &b| objects[a].cmp(&objects[b]));
+    let mut class = vec![0usize; n];
+    for w in 1..n {
+        class[order[w]] = class[order[w - 1]] + usize::from(objects[order[w]] != objects[order[w - 1]]);
+    }
+    loop {
+        let signature = |i: usize| {
+            let mut s: Vec<(&str, bool, usize)> = links
+                .iter()
+                .filter_map(|(p, a, b)| match (*a == i, *b == i) {
+                    (true, _) => Some((p.as_str(), true, class[*b])),
+                    (_, true) => Some((p.as_str(), false, class[*a])),
+                    _ => None,
+                })
+                .collect();
+            s.sort();
+            (class[i], s)
+        };
+        let signatures: Vec<_> = (0..n).map(signature).collect();
+        order.sort_by(|&a, &b| signatures[a].cmp(&signatures[b]));
+        let mut refined = vec![0usize; n];
+        for w in 1..n {
+            refined[order[w]] = refined[order[w - 1]] + usize::from(signatures[order[w]] != signatures[order[w - 1]]);
+        }
+        let stable = refined.iter().max() == class.iter().max();
+        class = refined;
+        if stable {
+            break;
+        }
+    }
+    // Classes still tied: try their orders, keep the one whose links sort first.
+    let mut ties: Vec<std::ops::Range<usize>> = Vec::new();
+    let mut start = 0;
+    for w in 1..=n {
+        if w == n || class[order[w]] != class[order[start]] {
+            if w - start > 1 {
+                ties.push(start..w);
+            }
+            start = w;
+        }
+    }
+    let orders: usize = ties
+        .iter()
+        .map(|r| (1..=r.len()).product::<usize>())
+        .try_fold(1usize, |acc, k| acc.checked_mul(k).filter(|&t| t <= MAX_ORDERS))
+        .unwrap_or(0);
+    if ties.is_empty() || orders == 0 {
+        return order;
+    }
+    let mapped = |order: &[usize]| {
+        let mut place = vec![0; n];
+        for (p, &i) in order.iter().enumerate() {
+            place[i] = p;
+        }
+        let mut l: Vec<(&str, usize, usize)> =
+            links.iter().map(|(p, a, b)| (p.as_str(), place[*a], place[*b])).collect();
+        l.sort();
+        l
+    };
+    let mut candidate = order.clone();
+    for range in &ties {
+        candidate[range.clone()].sort();
+    }
+    let mut best = (mapped(&candidate), candidate.clone());
+    for _ in 1..orders {
+        // The next order: the first tied class that has a next permutation steps, the ones
+        // before it start over (an odometer over the classes' permutations).
+        for range in &ties {
+            if next_permutation(&mut candidate[range.clone()]) {
+                break;
+            }
+        }
+        let links = mapped(&candidate);
+        if links < best.0 {
+            best = (links, candidate.clone());
+        }
+    }
+    best.1
+}
+
+/// Steps `items` to its next permutation in lexicographic order; from the last one, back to
+/// the first, returning false.
+fn next_permutation(items: &mut [usize]) -> bool {
+    let Some(i) = items.windows(2).rposition(|w| w[0] < w[1]) else {
+        items.reverse();
+        return false;
+    };
+    let j = items.iter().rposition(|&x| x > items[i]).unwrap_or(i);
+    items.swap(i, j);
+    items[i + 1..].reverse();
+    true
+}
+
 impl Scene {
     /// The scene of a state of one side, each object with its relation in `first`, the
     /// side's first state (by the side's own names: the only use of names a scene makes).
     pub fn of(observation: &Observation, first: &Observation) -> Self {
-        Scene::new(
-            observation
-                .objects()
-                .iter()
-                .map(|o| SceneObject {
-                    features: o.features.clone(),
-                    relation: o.relation,
-                    initial: first.relation(&o.name),
-                })
-                .collect(),
-        )
+        let objects = observation
+            .objects()
+            .iter()
+            .map(|o| SceneObject {
+                features: o.features.clone(),
+                relation: o.relation,
+                initial: first.relation(&o.name),
+            })
+            .collect();
+        Scene::with_links(objects, link_places(observation))
     }
+}
+
+/// The links of an observation by the places of their objects in its list.
+fn link_places(observation: &Observation) -> Vec<(String, usize, usize)> {
+    let place = |name: &str| observation.objects().iter().position(|o| o.name == name);
+    observation.links().iter().filter_map(|l| Some((l.predicate.clone(), place(&l.from)?, place(&l.to)?))).collect()
 }
 
 impl From<&Observation> for Scene {
     /// The scene of an observation on its own, without initial relations.
     fn from(observation: &Observation) -> Self {
-        Scene::new(
-            observation
-                .objects()
-                .iter()
-                .map(|o| SceneObject { features: o.features.clone(), relation: o.relation, initial: None })
-                .collect(),
-        )
+        let objects = observation
+            .objects()
+            .iter()
+            .map(|o| SceneObject { features: o.features.clone(), relation: o.relation, initial: None })
+            .collect();
+        Scene::with_links(objects, link_places(observation))
     }
 }
 
@@ -114,6 +280,10 @@ impl fmt::Display for Scene {
             }
         }
         parts.push(format!("gripper {gripper}"));
+        for link in &self.links {
+            let (from, to) = (&self.objects[link.from].features, &self.objects[link.to].features);
+            parts.push(format!("{from} {} {to}", link.predicate.to_uppercase()));
+        }
         f.write_str(&parts.join(", "))
     }
 }
@@ -122,6 +292,7 @@ impl fmt::Display for Scene {
 mod tests {
     use super::*;
     use crate::world::ObservedObject;
+    use crate::world::observation::Link;
 
     fn object(name: &str, color: &str, relation: Relation) -> ObservedObject {
         ObservedObject { name: name.into(), features: Features::new([("color", color)]), relation }
@@ -142,6 +313,78 @@ mod tests {
         let a = Observation::new(vec![object("X", "GREEN", Relation::Held), object("Y", "RED", Relation::Away)]);
         let swapped = Observation::new(vec![object("X", "RED", Relation::Held), object("Y", "GREEN", Relation::Away)]);
         assert_ne!(Scene::from(&a), Scene::from(&swapped));
+    }
+
+    fn linked(objects: Vec<ObservedObject>, links: &[(&str, &str, &str)]) -> Observation {
+        let links = links.iter().map(|(p, a, b)| Link { predicate: (*p).into(), from: (*a).into(), to: (*b).into() });
+        Observation::with_links(objects, links.collect())
+    }
+
+    #[test]
+    fn links_between_look_alikes_give_one_scene_whatever_the_names_and_order() {
+        // Two red cups, two brown cupboards, each cup in one: renaming and relisting the
+        // objects permutes the links' places, never the scene.
+        let cup = |n: &str| object(n, "RED", Relation::Away);
+        let cupboard = |n: &str| object(n, "BROWN", Relation::Away);
+        let a = linked(vec![cup("A"), cup("B"), cupboard("X"), cupboard("Y")], &[("in", "A", "X"), ("in", "B", "Y")]);
+        let b = linked(vec![cupboard("P"), cup("Q"), cupboard("R"), cup("S")], &[("in", "Q", "R"), ("in", "S", "P")]);
+        assert_eq!(Scene::from(&a), Scene::from(&b));
+        assert_eq!(Scene::from(&a).links().len(), 2);
+        // Both cups in one cupboard is another scene.
+        let c = linked(vec![cup("A"), cup("B"), cupboard("X"), cupboard("Y")], &[("in", "A", "X"), ("in", "B", "X")]);
+        assert_ne!(Scene::from(&a), Scene::from(&c));
+        // And so is a link of another predicate.
+        let d = linked(vec![cup("A"), cup("B"), cupboard("X"), cupboard("Y")], &[("in", "A", "X"), ("on", "B", "Y")]);
+        assert_ne!(Scene::from(&a), Scene::from(&d));
+        assert_eq!(
+            Scene::from(&d).to_string(),
+            "AWAY BROWN, AWAY BROWN, AWAY RED, AWAY RED, gripper EMPTY, RED IN BROWN, RED ON BROWN"
+        );
+    }
+
+    #[test]
+    fn every_listing_of_a_linked_world_gives_the_same_scene() {
+        // Three look-alike items on three look-alike shelves and one in a box, every order.
+        let names = ["I1", "I2", "I3", "I4", "S1", "S2", "S3", "B"];
+        let make = |order: &[usize]| {
+            let objects = order
+                .iter()
+                .map(|&k| {
+                    let colour = if k < 4 {
+                        "RED"
+                    } else if k < 7 {
+                        "WHITE"
+                    } else {
+                        "BROWN"
+                    };
+                    object(names[k], colour, Relation::Away)
+                })
+                .collect();
+            linked(objects, &[("on", "I1", "S1"), ("on", "I2", "S1"), ("on", "I3", "S2"), ("in", "I4", "B")])
+        };
+        let reference = Scene::from(&make(&[0, 1, 2, 3, 4, 5, 6, 7]));
+        let mut order: Vec<usize> = (0..8).collect();
+        for step in 0..200 {
+            // A seeded walk through orders (a fixed sequence of swaps).
+            order.swap(step % 8, (step * 5 + 3) % 8);
+            assert_eq!(Scene::from(&make(&order)), reference, "order {order:?}");
+        }
+    }
+
+    #[test]
+    fn the_household_form_is_kept_without_links() {
+        let a = Observation::new(vec![object("Trash", "GREEN", Relation::Held)]);
+        let json = serde_json::to_string(&a).expect("serialises");
+        assert!(json.starts_with('['), "{json}");
+        assert_eq!(serde_json::from_str::<Observation>(&json).expect("parses"), a);
+        let b = linked(
+            vec![object("Cup", "RED", Relation::Next), object("Box", "BROWN", Relation::Next)],
+            &[("in", "Cup", "Box")],
+        );
+        let json = serde_json::to_string(&b).expect("serialises");
+        assert!(json.contains(r#""links":[["in","Cup","Box"]]"#), "{json}");
+        assert_eq!(serde_json::from_str::<Observation>(&json).expect("parses"), b);
+        assert_eq!(serde_json::to_string(&Scene::from(&a)).expect("serialises").chars().next(), Some('['));
     }
 
     #[test]
