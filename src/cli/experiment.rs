@@ -9,9 +9,8 @@ use clap::Args;
 use imitate::learning::curve::{LearningCurve, mean_curve};
 use imitate::learning::experiment::{ExperimentConfig, Progress, run_experiment};
 use imitate::learning::report;
-use imitate::task::catalog::Catalog;
 
-use super::{CliError, NamesChoice, print_json, read_file};
+use super::{CliError, NamesChoice, companion, load_catalog, print_json, read_file};
 
 #[derive(Debug, Args)]
 pub struct ExperimentArgs {
@@ -24,9 +23,17 @@ pub struct ExperimentArgs {
     /// The experiment's seed; the same seed prints the same table.
     #[arg(long, default_value_t = 1)]
     seed: u64,
-    /// A JSON configuration of cases and hyper-parameters (see the README).
+    /// A JSON configuration of cases and hyper-parameters (see the README); with `--domain`,
+    /// default: the domain file's companion `<name>-protocol.json`.
     #[arg(long)]
     config: Option<PathBuf>,
+    /// The domain whose catalog and protocol to run (docs/domains.md); default: the
+    /// household and the report's protocol.
+    #[arg(long)]
+    domain: Option<PathBuf>,
+    /// The catalog of `--domain`'s tasks; default: its companion `<name>-catalog.json`.
+    #[arg(long, requires = "domain")]
+    catalog: Option<PathBuf>,
     /// The reduced protocol for smoke tests: both phases and every group, 2 runs a case.
     #[arg(long)]
     quick: bool,
@@ -62,13 +69,19 @@ pub enum InputChoice {
 }
 
 pub fn run(args: &ExperimentArgs) -> Result<(), CliError> {
-    let mut config = match &args.config {
+    let catalog = load_catalog(args.domain.as_deref(), args.catalog.as_deref())?;
+    let config_path = args.config.clone().or_else(|| args.domain.as_deref().map(|d| companion(d, "protocol")));
+    let mut config = match &config_path {
         Some(path) => serde_json::from_str::<ExperimentConfig>(&read_file(path)?)
             .map_err(|e| format!("{}: not a valid experiment configuration: {e}", path.display()))?,
         None if args.quick => ExperimentConfig::quick(),
         None => ExperimentConfig::report(),
     };
-    if args.quick && args.config.is_some() {
+    if config.learning.links.is_empty() {
+        // The network compares the relations between objects that the domain shows.
+        config.learning.links = catalog.domain().observed_links().map(str::to_owned).collect();
+    }
+    if args.quick && config_path.is_some() {
         let quick = ExperimentConfig::quick();
         config.runs = quick.runs;
         config.phase1 = quick.phase1;
@@ -125,7 +138,7 @@ pub fn run(args: &ExperimentArgs) -> Result<(), CliError> {
     };
     // Learning curves cost a measurement at every network change; only `--out` writes them.
     let curves = args.out.is_some();
-    let result = run_experiment(Catalog::builtin(), &config, args.seed, threads, curves, &progress);
+    let result = run_experiment(&catalog, &config, args.seed, threads, curves, &progress);
     if terminal {
         eprintln!();
     }

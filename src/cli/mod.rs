@@ -17,7 +17,7 @@ mod plan;
 mod serve;
 mod tasks;
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use clap::{Parser, Subcommand, ValueEnum};
@@ -212,6 +212,29 @@ fn load_domain(path: Option<&Path>) -> Result<Arc<Domain>, CliError> {
         None => Ok(Domain::household().clone()),
         Some(path) => Ok(Arc::new(Domain::parse(&read_file(path)?).map_err(|e| format!("{}: {e}", path.display()))?)),
     }
+}
+
+/// The file that accompanies a domain file: `domains/kitchen.json` → `domains/kitchen-catalog.json`.
+fn companion(domain: &Path, what: &str) -> PathBuf {
+    let stem = domain.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+    domain.with_file_name(format!("{stem}-{what}.json"))
+}
+
+/// The catalog of a domain: the built-in household catalog without `--domain`; else
+/// `--catalog FILE`, or the domain file's companion `<name>-catalog.json` beside it.
+fn load_catalog(domain: Option<&Path>, catalog: Option<&Path>) -> Result<Catalog, CliError> {
+    let Some(domain_path) = domain else {
+        return match catalog {
+            None => Ok(Catalog::builtin().clone()),
+            Some(path) => Ok(Catalog::parse(&read_file(path)?).map_err(|e| format!("{}: {e}", path.display()))?),
+        };
+    };
+    let domain = load_domain(Some(domain_path))?;
+    let path = catalog.map_or_else(|| companion(domain_path, "catalog"), Path::to_path_buf);
+    let text = read_file(&path).map_err(|e| {
+        format!("{e} (the catalog of domain {}: give --catalog FILE, or put it beside the domain file)", domain.name)
+    })?;
+    Ok(Catalog::parse_in(&text, &domain).map_err(|e| format!("{}: {e}", path.display()))?)
 }
 
 /// A catalog task by id, or a task file whose worlds are of `domain`.

@@ -2,10 +2,9 @@
 
 use clap::{Args, ValueEnum};
 
-use imitate::task::catalog::Catalog;
 use imitate::task::{Task, TaskSet, TaskSummary};
 
-use super::{CliError, print_json};
+use super::{CliError, load_catalog, print_json};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 enum SetChoice {
@@ -27,10 +26,16 @@ pub struct TasksArgs {
     /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,
+    /// List the catalog of this domain (docs/domains.md); default: the household's.
+    #[arg(long)]
+    domain: Option<std::path::PathBuf>,
+    /// The catalog of `--domain`'s tasks; default: its companion `<name>-catalog.json`.
+    #[arg(long, requires = "domain")]
+    catalog: Option<std::path::PathBuf>,
 }
 
 pub fn run(args: &TasksArgs) -> Result<(), CliError> {
-    let catalog = Catalog::builtin();
+    let catalog = load_catalog(args.domain.as_deref(), args.catalog.as_deref())?;
     let wanted = match args.set {
         SetChoice::Simple => Some(TaskSet::Simple),
         SetChoice::Complex => Some(TaskSet::Complex),

@@ -350,6 +350,12 @@ pub struct Domain {
 }
 
 impl Domain {
+    /// The names of the predicates an observer sees between two objects (a cup IN a
+    /// cupboard), in the file's order: the relations a distance compares.
+    pub fn observed_links(&self) -> impl Iterator<Item = &str> {
+        self.predicates.iter().filter(|p| p.observed && p.arity == 2).map(|p| p.name.as_str())
+    }
+
     /// Parses and checks a domain file.
     pub fn parse(json: &str) -> Result<Self, DomainError> {
         let file: DomainFile = serde_json::from_str(json).map_err(|e| DomainError::Parse(e.to_string()))?;

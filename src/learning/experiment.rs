@@ -242,6 +242,9 @@ pub enum ExperimentError {
         /// The family.
         family: String,
     },
+    /// The domain's hand-coded rules cannot be read.
+    #[error("{0}")]
+    HandCoded(String),
     /// Invalid hyper-parameters.
     #[error(transparent)]
     Config(#[from] ConfigError),
@@ -421,6 +424,11 @@ fn group_scores(
     let mut instances = BTreeMap::new();
     let mut ambiguous = Vec::new();
     for (group, tasks) in groups {
+        if tasks.is_empty() {
+            // A catalog without such instances (another domain's has no feature-decided
+            // group): no score, printed as "–", rather than a mean of nothing.
+            continue;
+        }
         let refs: Vec<&Task> = tasks.iter().collect();
         let summary = evaluate_tasks(&refs, agent, distance, &config.planner())?;
         scores.insert(group.name().to_owned(), summary.normalized_mean);
@@ -456,7 +464,9 @@ pub fn run_once(
 ) -> Result<RunResult, ExperimentError> {
     let started = Instant::now();
     let tasks = case_tasks(catalog, case)?;
-    let agent = AgentSpec::imitator();
+    let domain = catalog.domain();
+    let agent = AgentSpec::imitator_in(domain);
+    let hand_coded = HandCodedDistance::for_domain(domain).map_err(ExperimentError::HandCoded)?;
     let mut learner = Learner::new(agent.clone(), config.learning.clone(), seed)?;
     let mut rng = ChaCha8Rng::seed_from_u64(seed.rotate_left(17) ^ 0x00c0_ffee);
     let mut naming = ChaCha8Rng::seed_from_u64(seed ^ TRAINING_NAMES);
@@ -471,7 +481,7 @@ pub fn run_once(
         ambiguous = left_out;
     };
     record("random", group_scores(&groups, &RandomDistance::new(seed), &agent, &config.learning)?);
-    record("hand-coded", group_scores(&groups, &HandCodedDistance::new(), &agent, &config.learning)?);
+    record("hand-coded", group_scores(&groups, &hand_coded, &agent, &config.learning)?);
 
     let simple: Vec<Vec<Task>> = catalog
         .set(TaskSet::Simple)
@@ -547,8 +557,10 @@ pub struct ExperimentReport {
     /// earned at least 0.95 of what Hand-coded earned, of how many.
     pub decided_pairs: (usize, usize),
     /// In how many runs the 2nd-step network earned the best reward on simple-14 (push the
-    /// toy into the corner with a second object beside it).
-    pub simple_14_learned: usize,
+    /// toy into the corner with a second object beside it); absent (and not printed) for a
+    /// catalog without simple-14, such as another domain's.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub simple_14_learned: Option<usize>,
     /// In how many runs the 2nd-step network earned at least 0.95 of Hand-coded's mean
     /// reward/best in each of the report's groups (simple, complex, new), ambiguous
     /// instances left out.
@@ -600,7 +612,9 @@ pub fn aggregate(runs: &[&RunResult]) -> Aggregate {
         for group in Group::ALL {
             let values: Vec<f64> =
                 runs.iter().filter_map(|r| r.scores.get(distance).and_then(|g| g.get(group.name())).copied()).collect();
-            per_group.insert(group.name().to_owned(), mean_std(&values));
+            if !values.is_empty() || runs.is_empty() {
+                per_group.insert(group.name().to_owned(), mean_std(&values));
+            }
         }
         scores.insert(distance.to_owned(), per_group);
     }
@@ -662,10 +676,11 @@ pub fn run_experiment(
     let all_refs: Vec<&RunResult> = runs.iter().collect();
     let stable_refs: Vec<&RunResult> = runs.iter().filter(|r| r.stable).collect();
     let decided_pairs = pairs_near_hand_coded(&runs, &catalog.decided_group(), 0.95);
-    let simple_14_learned = runs
-        .iter()
-        .filter(|r| r.instances.get("2nd").and_then(|i| i.get("simple-14")).is_some_and(|v| *v > 1.0 - 1e-9))
-        .count();
+    let simple_14_learned = catalog.get("simple-14").is_some().then(|| {
+        runs.iter()
+            .filter(|r| r.instances.get("2nd").and_then(|i| i.get("simple-14")).is_some_and(|v| *v > 1.0 - 1e-9))
+            .count()
+    });
     let runs_near_hand_coded = runs.iter().filter(|r| near_hand_coded(r, 0.95)).count();
     let ambiguous: Vec<String> =
         runs.iter().flat_map(|r| r.ambiguous.iter().cloned()).collect::<BTreeSet<_>>().into_iter().collect();

@@ -76,13 +76,27 @@ fn learned_lines(report: &ExperimentReport) -> String {
     let (met, pairs) = report.decided_pairs;
     let n = report.runs.len();
     let ambiguous = if report.ambiguous.is_empty() { "none".to_owned() } else { report.ambiguous.join(", ") };
-    format!(
-        "feature-decided scenarios: the 2nd step earned at least 0.95 of Hand-coded in {met} of {pairs} (scenario, run) pairs\n\
-         simple-14 learned (the 2nd step earns its best) in {} of {n} runs\n\
-         runs whose 2nd step earned at least 0.95 of Hand-coded in simple, complex and new: {} of {n}\n\
-         ambiguous instances, left out of every score (no distance can tell their best policy from a worse one): {ambiguous}\n",
-        report.simple_14_learned, report.runs_near_hand_coded
-    )
+    let mut out = String::new();
+    // Another domain's catalog may have no feature-decided scenario and no simple-14.
+    if pairs > 0 {
+        let _ = writeln!(
+            out,
+            "feature-decided scenarios: the 2nd step earned at least 0.95 of Hand-coded in {met} of {pairs} (scenario, run) pairs"
+        );
+    }
+    if let Some(learned) = report.simple_14_learned {
+        let _ = writeln!(out, "simple-14 learned (the 2nd step earns its best) in {learned} of {n} runs");
+    }
+    let _ = writeln!(
+        out,
+        "runs whose 2nd step earned at least 0.95 of Hand-coded in simple, complex and new: {} of {n}",
+        report.runs_near_hand_coded
+    );
+    let _ = writeln!(
+        out,
+        "ambiguous instances, left out of every score (no distance can tell their best policy from a worse one): {ambiguous}"
+    );
+    out
 }
 
 fn markdown_table(aggregate: &Aggregate) -> String {

@@ -10,13 +10,14 @@
 //! plays which demonstrated one, for the reward alone.
 
 use std::collections::BTreeMap;
-use std::sync::OnceLock;
+use std::sync::{Arc, OnceLock};
 
 use serde::Deserialize;
 
 use super::reward::{RewardSpec, ScoreRule};
 use super::spec::{DemonstrationSpec, ScriptedDemonstration, TaskSpec};
 use super::{Task, TaskError, TaskKind, TaskSet};
+use crate::domain::Domain;
 use crate::world::{EnvironmentSpec, Features, NamedAction, ObjectSpec, StartSpec};
 
 const CATALOG_JSON: &str = include_str!("catalog/catalog.json");
@@ -24,6 +25,9 @@ const CATALOG_JSON: &str = include_str!("catalog/catalog.json");
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct CatalogFile {
+    /// The name of the domain its tasks are of (absent: the household).
+    #[serde(default)]
+    domain: Option<String>,
     worlds: BTreeMap<String, Vec<ObjectSpec>>,
     instances: Vec<InstanceEntry>,
 }
@@ -80,6 +84,14 @@ pub enum CatalogError {
     /// An instance is not a valid task.
     #[error(transparent)]
     Task(#[from] TaskError),
+    /// The file's tasks are of another domain than the one it is read in.
+    #[error("the catalog's tasks are of domain {file:?}, not of {domain:?}")]
+    OtherDomain {
+        /// The domain the file names.
+        file: String,
+        /// The domain it was read in.
+        domain: String,
+    },
     /// Two instances share an id.
     #[error("two catalog instances are named {0}")]
     DuplicateId(String),
@@ -97,6 +109,7 @@ pub enum CatalogError {
 #[derive(Debug, Clone)]
 pub struct Catalog {
     tasks: Vec<Task>,
+    domain: Arc<Domain>,
 }
 
 impl Catalog {
@@ -110,9 +123,19 @@ impl Catalog {
         })
     }
 
-    /// Parses a catalog file.
+    /// Parses a catalog file of household tasks.
     pub fn parse(json: &str) -> Result<Self, CatalogError> {
+        Self::parse_in(json, Domain::household())
+    }
+
+    /// Parses a catalog file of tasks of `domain` (docs/domains.md): its worlds' objects
+    /// have the domain's kinds, and starts outside the household are written as facts.
+    pub fn parse_in(json: &str, domain: &Arc<Domain>) -> Result<Self, CatalogError> {
         let file: CatalogFile = serde_json::from_str(json)?;
+        let named = file.domain.as_deref().unwrap_or(Domain::household().name.as_str());
+        if named != domain.name {
+            return Err(CatalogError::OtherDomain { file: named.to_owned(), domain: domain.name.clone() });
+        }
         let mut tasks: Vec<Task> = Vec::new();
         for entry in file.instances {
             let objects = file
@@ -154,14 +177,19 @@ impl Catalog {
                         ..RewardSpec::new(score.clone())
                     },
                 };
-                let task = spec.build()?;
+                let task = spec.build_in(domain)?;
                 if tasks.iter().any(|t| t.id == task.id) {
                     return Err(CatalogError::DuplicateId(task.id));
                 }
                 tasks.push(task);
             }
         }
-        Ok(Self { tasks })
+        Ok(Self { tasks, domain: domain.clone() })
+    }
+
+    /// The domain the tasks are of.
+    pub fn domain(&self) -> &Arc<Domain> {
+        &self.domain
     }
 
     /// Every task, in catalog order.
