@@ -9,7 +9,7 @@ use imitate::evaluate::normalize;
 use imitate::planner::{Imitation, PlannerConfig, PolicyStep};
 use imitate::task::Score;
 
-use super::{CliError, DistanceArgs, load_agent_in, load_domain, load_task_in, print_json};
+use super::{CliError, DistanceArgs, load_agent_in, load_catalog, load_domain, load_task_in, print_json};
 
 #[derive(Debug, Args)]
 #[command(group(clap::ArgGroup::new("distance_choice").args(["distance", "network"]).required(true)))]
@@ -20,8 +20,9 @@ pub struct PlanArgs {
     /// A task file (JSON, see the README).
     #[arg(long)]
     task_file: Option<PathBuf>,
-    /// The domain the task file's worlds belong to (docs/domains.md); default: the household.
-    #[arg(long, requires = "task_file")]
+    /// The domain of the task (docs/domains.md): `--task ID` is then a task of the domain's
+    /// catalog (its companion `<name>-catalog.json`); default: the household.
+    #[arg(long)]
     domain: Option<PathBuf>,
     #[command(flatten)]
     distance: DistanceArgs,
@@ -53,7 +54,13 @@ struct PlanReport<'a> {
 
 pub fn run(args: &PlanArgs) -> Result<(), CliError> {
     let domain = load_domain(args.domain.as_deref())?;
-    let task = load_task_in(args.task.as_deref(), args.task_file.as_deref(), &domain)?;
+    let task = match (&args.task, &args.domain) {
+        (Some(id), Some(path)) => load_catalog(Some(path), None)?
+            .get(id)
+            .cloned()
+            .ok_or_else(|| format!("unknown task {id:?}; `imitate tasks --domain {}` lists them", path.display()))?,
+        _ => load_task_in(args.task.as_deref(), args.task_file.as_deref(), &domain)?,
+    };
     let agent = load_agent_in(args.agent.as_deref(), &domain)?;
     let distance = args.distance.build_in(&domain)?;
     let imitation = Imitation::new(&task, &agent)?;

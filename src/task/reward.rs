@@ -354,6 +354,42 @@ mod tests {
     }
 
     #[test]
+    fn state_match_requires_the_parts_links_and_no_other_between_parts() {
+        use crate::world::Link;
+        let link = |p: &str, a: &str, b: &str| Link { predicate: p.into(), from: a.into(), to: b.into() };
+        let objects = |names: [&str; 3]| {
+            state(&[(names[0], Relation::Next), (names[1], Relation::Next), (names[2], Relation::Next)])
+        };
+        let with =
+            |names: [&str; 3], links: Vec<Link>| Observation::with_links(objects(names).objects().to_vec(), links);
+        // The demonstration ends with the mug IN the cupboard, the shelf above it at the same spot.
+        let demo = [
+            with(["Mug", "Cupboard", "Shelf"], vec![link("on", "Mug", "Counter")]),
+            with(["Mug", "Cupboard", "Shelf"], vec![link("in", "Mug", "Cupboard")]),
+        ];
+        let reward = RewardSpec::new(ScoreRule::StateMatch { per_state: 20.0 });
+        let parts: BTreeMap<String, String> = [("Mug", "Cup"), ("Cupboard", "Cabinet"), ("Shelf", "Rack")]
+            .map(|(d, i)| (d.to_owned(), i.to_owned()))
+            .into();
+        let scorer = Scorer::new(&reward, &demo, parts, &["Cup", "Cabinet", "Rack"]);
+        let inside = with(["Cup", "Cabinet", "Rack"], vec![link("in", "Cup", "Cabinet")]);
+        let upon = with(["Cup", "Cabinet", "Rack"], vec![link("on", "Cup", "Rack")]);
+        let both = with(["Cup", "Cabinet", "Rack"], vec![link("in", "Cup", "Cabinet"), link("on", "Cup", "Rack")]);
+        assert!(scorer.matches(&demo[1], &inside));
+        assert_eq!(scorer.task_score(&inside), 20.0);
+        // Next to the same things, but ON the shelf: the relations to the agent agree, the link does not.
+        assert!(!scorer.matches(&demo[1], &upon));
+        assert_eq!(scorer.task_score(&upon), 0.0);
+        // A link between parts that the demonstration does not show spoils the match too.
+        assert!(!scorer.matches(&demo[1], &both));
+        // A link naming an object the state does not have (the counter) is not kept, so the
+        // first state shows no link between parts, and the cup in the cabinet one too many.
+        assert!(demo[0].links().is_empty());
+        assert!(!scorer.matches(&demo[0], &inside));
+        assert!(scorer.matches(&demo[0], &objects(["Cup", "Cabinet", "Rack"])));
+    }
+
+    #[test]
     fn trash_cleaning_gives_the_originals_partial_credit() {
         use Relation::*;
         let r = trash_rule(&["ObjA"]);

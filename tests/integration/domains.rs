@@ -133,3 +133,50 @@ fn evaluate_scores_a_directory_of_kitchen_tasks_under_fresh_names() {
     assert!(random["tasks"]["normalized_mean"].as_f64().expect("a mean") < 0.5);
     fails_with(&["evaluate", "--tasks", dir, "--distance", "hand-coded"], "is not a kind of domain household");
 }
+
+#[test]
+fn on_the_shelf_above_the_cupboard_only_in_or_on_tells_the_two_apart() {
+    // The shelf stands at the cupboard's spot: placing the mug in or on leaves the same
+    // relations to the agent, and only the link the demonstration shows is rewarded.
+    for (task, last) in
+        [("kitchen-stacked-mug-in", "place-in(Cupboard)"), ("kitchen-stacked-plate-on", "place-on(Shelf)")]
+    {
+        let plan = json(&["plan", "--domain", KITCHEN, "--task", task, "--distance", "hand-coded", "--json"]);
+        let actions: Vec<&str> =
+            plan["actions"].as_array().expect("actions").iter().filter_map(Value::as_str).collect();
+        assert_eq!(actions.last(), Some(&last), "{task}: {actions:?}");
+        assert_eq!(plan["score"]["reward"], plan["best"], "{task}");
+    }
+    fails_with(&["plan", "--domain", KITCHEN, "--task", "trash-paper", "--distance", "hand-coded"], "unknown task");
+}
+
+#[test]
+fn the_kitchen_protocol_runs_from_its_domain_file_and_hand_coded_earns_the_best_on_every_group() {
+    let dir = tempfile::tempdir().expect("a temp dir");
+    let out_dir = dir.path().to_str().expect("UTF-8");
+    let args =
+        ["experiment", "--domain", KITCHEN, "--quick", "--runs", "1", "--threads", "1", "--json", "--out", out_dir];
+    let report = json(&args);
+    let all = &report["all"]["scores"];
+    for group in ["simple", "complex", "new"] {
+        assert_eq!(all["hand-coded"][group][0], 1.0, "{group}: {}", all["hand-coded"]);
+        assert!(all["random"][group][0].as_f64().expect("a mean") < 0.5, "{group}");
+    }
+    // The kitchen has no feature-decided scenario and no simple-14: nothing is made up for them.
+    assert!(all["hand-coded"].get("decided").is_none(), "{}", all["hand-coded"]);
+    assert!(report.get("simple_14_learned").is_none());
+    let instances = report["runs"][0]["instances"]["hand-coded"].as_object().expect("instances");
+    assert!(instances.keys().all(|id| id.starts_with("kitchen-") || id.starts_with("eval-")), "{instances:?}");
+    assert!(instances.len() >= 17, "{}", instances.len());
+    // The network compares the kitchen's relations between objects.
+    let networks: Vec<_> = std::fs::read_dir(dir.path().join("networks")).expect("networks").collect();
+    assert_eq!(networks.len(), 1);
+    let network: Value =
+        serde_json::from_str(&std::fs::read_to_string(networks[0].as_ref().expect("an entry").path()).expect("read"))
+            .expect("a network");
+    assert_eq!(network["encoder"]["links"], serde_json::json!(["in", "on"]), "{}", network["encoder"]);
+    // Printed, the table shows the missing group as such.
+    let text = imitate(&["experiment", "--domain", KITCHEN, "--quick", "--runs", "1", "--threads", "1"]);
+    let text = String::from_utf8_lossy(&text.stdout);
+    assert!(text.contains("–") && !text.contains("simple-14"), "{text}");
+}
