@@ -63,12 +63,13 @@ pub(crate) enum LinkMatch {
 
 /// Every link of the two scenes under the assignment `partner` (each observed object's
 /// internal partner, if any): observed links first, then the internal links no observed
-/// link keeps, each with its predicate.
+/// link keeps, each with its predicate and whether it held in its side's first state (a
+/// kept link: on both sides).
 pub(crate) fn link_matches<'s>(
     observed: &'s Scene,
     internal: &'s Scene,
     partner: &[Option<usize>],
-) -> Vec<(&'s str, LinkMatch)> {
+) -> Vec<(&'s str, LinkMatch, bool)> {
     let mut kept = vec![false; internal.links().len()];
     let mut matches = Vec::with_capacity(observed.links().len() + internal.links().len());
     for link in observed.links() {
@@ -78,14 +79,18 @@ pub(crate) fn link_matches<'s>(
             }
             _ => None,
         };
-        if let Some(k) = found {
-            kept[k] = true;
+        match found {
+            Some(k) => {
+                kept[k] = true;
+                let initial = link.initial && internal.links()[k].initial;
+                matches.push((link.predicate.as_str(), LinkMatch::Kept, initial));
+            }
+            None => matches.push((link.predicate.as_str(), LinkMatch::Missing, link.initial)),
         }
-        matches.push((link.predicate.as_str(), if found.is_some() { LinkMatch::Kept } else { LinkMatch::Missing }));
     }
     for (link, kept) in internal.links().iter().zip(kept) {
         if !kept {
-            matches.push((link.predicate.as_str(), LinkMatch::Extra));
+            matches.push((link.predicate.as_str(), LinkMatch::Extra, link.initial));
         }
     }
     matches

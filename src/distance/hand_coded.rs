@@ -277,7 +277,7 @@ impl HandCodedDistance {
         let (mut value, partner) = best_assignment(os.len(), is.len(), pair, left_over, mode == Mode::Carrying)?;
         if mode == Mode::Relations {
             let disagree =
-                link_matches(observed, internal, &partner).iter().filter(|(_, m)| *m != LinkMatch::Kept).count();
+                link_matches(observed, internal, &partner).iter().filter(|(_, m, _)| *m != LinkMatch::Kept).count();
             value.cost += self.rules.mismatch * disagree as f64;
         }
         Some(value)

@@ -51,11 +51,17 @@
 //!    each relation the encoder compares ([`PairEncoder::links`], the domain's observed
 //!    predicates, in order): the links kept (seen between partners on both sides), missing
 //!    (an observed link the partners of its objects do not stand in, or an object of it left
-//!    over) and extra (an internal link no observed link keeps): 3 bins per relation from
-//!    `27·P + 18`, bin `27·P + 18 + 3·link + fate`. The household shows none, so its input has
-//!    no such bin.
+//!    over) and extra (an internal link no observed link keeps), each told apart by whether
+//!    the link held in its side's first state (a kept one: on both sides), as pairs are by
+//!    where they started: 6 bins per relation from `27·P + 18`, bin
+//!    `27·P + 18 + 6·link + 2·fate + initial`. Without that flag the plate put on the shelf,
+//!    matched to the demonstration's plate still on the counter, read exactly like the
+//!    plate left on the counter matched to the one slid onto the shelf (the places swap
+//!    their relations, and values are never recognised), and no network could want the
+//!    first low and the second high. The household shows no link, so its input has no
+//!    such bin.
 //!
-//! That is `27·P + 18 + 3·L` bins; with the report's two attributes, no links and a cap of 3,
+//! That is `27·P + 18 + 6·L` bins; with the report's two attributes, no links and a cap of 3,
 //! `3 · 99 = 297` entries.
 //!
 //! ## The pooled input ([`InputKind::Pooled`], the alternative)
@@ -93,8 +99,9 @@ pub const MAX_ATTRIBUTES: usize = 4;
 /// The most relations between objects an encoder compares.
 pub const MAX_LINKS: usize = 8;
 
-/// Bins per compared relation between objects: kept, missing, extra.
-const LINK_MATCHES: usize = 3;
+/// Bins per compared relation between objects: kept, missing, extra, each as it held in
+/// the side's first state or not.
+const LINK_MATCHES: usize = 6;
 
 /// Relations per side: NEXT, AWAY, HELD.
 use super::matched::RELATIONS;
@@ -479,13 +486,13 @@ impl PairEncoder {
 
     /// Assigned input: the bin of the links of relation `link` (its index among the
     /// compared ones) that fare as `fate` under the assignment.
-    fn link_bin(&self, link: usize, fate: LinkMatch) -> usize {
+    fn link_bin(&self, link: usize, fate: LinkMatch, initial: bool) -> usize {
         let fate = match fate {
             LinkMatch::Kept => 0,
             LinkMatch::Missing => 1,
             LinkMatch::Extra => 2,
         };
-        27 * self.agreements() + 18 + LINK_MATCHES * link + fate
+        27 * self.agreements() + 18 + LINK_MATCHES * link + 2 * fate + usize::from(initial)
     }
 
     /// Pooled input: the bin of an observed and an internal object that agree on `p` (≠ 0)
@@ -600,10 +607,10 @@ impl PairEncoder {
             }
         }
         if !self.links.is_empty() {
-            for (predicate, fate) in link_matches(observed, internal, &partners) {
+            for (predicate, fate, initial) in link_matches(observed, internal, &partners) {
                 // A relation the encoder does not compare is not seen.
                 if let Some(link) = self.links.iter().position(|l| l == predicate) {
-                    counts[self.link_bin(link, fate)] += 1;
+                    counts[self.link_bin(link, fate, initial)] += 1;
                 }
             }
         }
@@ -719,12 +726,12 @@ mod tests {
     #[test]
     fn links_are_counted_kept_missing_or_extra_under_the_assignment() {
         let encoder = PairEncoder::default().with_links(vec!["in".into(), "on".into()]).expect("valid");
-        assert_eq!(encoder.width(), PairEncoder::default().width() + 2 * 3 * DEFAULT_CAP);
+        assert_eq!(encoder.width(), PairEncoder::default().width() + 2 * 6 * DEFAULT_CAP);
         let cup = object("RED", "CERAMIC", Next);
         let cupboard = object("BROWN", "WOOD", Next);
         let shelf = object("WHITE", "METAL", Next);
-        let scene = |links: &[(&str, usize, usize)]| {
-            let links = links.iter().map(|(p, a, b)| ((*p).to_owned(), *a, *b)).collect();
+        let scene = |links: &[(&str, usize, usize, bool)]| {
+            let links = links.iter().map(|(p, a, b, i)| ((*p).to_owned(), *a, *b, *i)).collect();
             Scene::with_links(vec![cup.clone(), cupboard.clone(), shelf.clone()], links)
         };
         let counts = |observed: &Scene, internal: &Scene| {
@@ -732,12 +739,14 @@ mod tests {
             let base = 27 * encoder.agreements() + 18;
             c[base..].to_vec()
         };
-        let inside = scene(&[("in", 0, 1)]);
-        let upon = scene(&[("on", 0, 2)]);
-        // in: kept, missing, extra; on: kept, missing, extra.
-        assert_eq!(counts(&inside, &inside), vec![1, 0, 0, 0, 0, 0]);
-        assert_eq!(counts(&inside, &upon), vec![0, 1, 0, 0, 0, 1]);
-        assert_eq!(counts(&upon, &scene(&[])), vec![0, 0, 0, 0, 1, 0]);
+        let inside = scene(&[("in", 0, 1, false)]);
+        let upon = scene(&[("on", 0, 2, false)]);
+        // Per relation (in, then on): kept, missing, extra, each moved since the start or not.
+        assert_eq!(counts(&inside, &inside), vec![1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0]);
+        assert_eq!(counts(&inside, &upon), vec![0, 0, 1, 0, 0, 0, 0, 0, 0, 0, 1, 0]);
+        assert_eq!(counts(&upon, &scene(&[])), vec![0, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0]);
+        let still = scene(&[("on", 0, 2, true)]);
+        assert_eq!(counts(&still, &still), vec![0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0]);
         // Without links compared, the same scenes encode as before links existed.
         assert_eq!(PairEncoder::default().encode(&inside, &upon), PairEncoder::default().encode(&inside, &inside));
         assert_ne!(encoder.encode(&inside, &upon), encoder.encode(&inside, &inside));
@@ -746,6 +755,29 @@ mod tests {
         let stored = serde_json::to_string(&encoder).expect("serialises");
         assert_eq!(serde_json::from_str::<PairEncoder>(&stored).expect("loads"), encoder);
         assert!(!serde_json::to_string(&PairEncoder::default()).expect("serialises").contains("links"));
+    }
+
+    #[test]
+    fn a_plate_moved_and_a_plate_left_are_told_apart_by_where_their_links_started() {
+        // The plate started on the counter on both sides. Demonstrated on the shelf, internal
+        // still on the counter; or demonstrated still on the counter, internal on the shelf:
+        // the shelf and the counter swap relations, and only whether each link held at the
+        // start tells the far-from-done pair from the one the imitator has moved ahead in.
+        let encoder = PairEncoder::default().with_links(vec!["on".into()]).expect("valid");
+        let plate = started(Next, Away, "WHITE", "PORCELAIN");
+        let (counter_near, counter_far) = (started(Next, Away, "GREY", "STONE"), started(Away, Away, "GREY", "STONE"));
+        let (shelf_near, shelf_far) = (started(Next, Away, "WHITE", "METAL"), started(Away, Away, "WHITE", "METAL"));
+        let on_shelf = |moved: bool| {
+            Scene::with_links(
+                vec![plate.clone(), counter_far.clone(), shelf_near.clone()],
+                vec![("on".into(), 0, 2, !moved)],
+            )
+        };
+        let on_counter = Scene::with_links(
+            vec![plate.clone(), counter_near.clone(), shelf_far.clone()],
+            vec![("on".into(), 0, 1, true)],
+        );
+        assert_ne!(encoder.encode(&on_shelf(true), &on_counter), encoder.encode(&on_counter, &on_shelf(true)));
     }
 
     #[test]

@@ -49,6 +49,9 @@ pub struct SceneLink {
     pub from: usize,
     /// The place of its second object.
     pub to: usize,
+    /// Whether it held in its side's first state (by the side's own names, like an
+    /// object's initial relation): the plate still on the counter it started on, or moved.
+    pub initial: bool,
 }
 
 /// A state as a set of objects with their relations and features: no names, no order.
@@ -88,8 +91,8 @@ impl Scene {
     }
 
     /// A scene from its objects, in any order, and links between them by their places in
-    /// `objects` (predicate, first, second).
-    pub fn with_links(objects: Vec<SceneObject>, links: Vec<(String, usize, usize)>) -> Self {
+    /// `objects` (predicate, first, second, whether it held in the side's first state).
+    pub fn with_links(objects: Vec<SceneObject>, links: Vec<RawLink>) -> Self {
         if links.is_empty() {
             return Self::new(objects);
         }
@@ -100,7 +103,7 @@ impl Scene {
         }
         let mut links: Vec<SceneLink> = links
             .into_iter()
-            .map(|(predicate, from, to)| SceneLink { predicate, from: place[from], to: place[to] })
+            .map(|(predicate, from, to, initial)| SceneLink { predicate, from: place[from], to: place[to], initial })
             .collect();
         links.sort();
         links.dedup();
@@ -138,7 +141,7 @@ impl Scene {
 /// The canonical order of linked objects: by what each object is (its [`SceneObject`]
 /// order), refined by its links to objects of each class until the classes are stable, and
 /// within a class still tied, the order whose links sort first.
-fn canonical_order(objects: &[SceneObject], links: &[(String, usize, usize)]) -> Vec<usize> {
+fn canonical_order(objects: &[SceneObject], links: &[RawLink]) -> Vec<usize> {
     let n = objects.len();
     let mut order: Vec<usize> = (0..n).collect();
     order.sort_by(|&a, &b| objects[a].cmp(&objects[b]));
@@ -148,11 +151,11 @@ fn canonical_order(objects: &[SceneObject], links: &[(String, usize, usize)]) ->
     }
     loop {
         let signature = |i: usize| {
-            let mut s: Vec<(&str, bool, usize)> = links
+            let mut s: Vec<(&str, bool, bool, usize)> = links
                 .iter()
-                .filter_map(|(p, a, b)| match (*a == i, *b == i) {
-                    (true, _) => Some((p.as_str(), true, class[*b])),
-                    (_, true) => Some((p.as_str(), false, class[*a])),
+                .filter_map(|(p, a, b, initial)| match (*a == i, *b == i) {
+                    (true, _) => Some((p.as_str(), *initial, true, class[*b])),
+                    (_, true) => Some((p.as_str(), *initial, false, class[*a])),
                     _ => None,
                 })
                 .collect();
@@ -195,8 +198,8 @@ fn canonical_order(objects: &[SceneObject], links: &[(String, usize, usize)]) ->
         for (p, &i) in order.iter().enumerate() {
             place[i] = p;
         }
-        let mut l: Vec<(&str, usize, usize)> =
-            links.iter().map(|(p, a, b)| (p.as_str(), place[*a], place[*b])).collect();
+        let mut l: Vec<(&str, usize, usize, bool)> =
+            links.iter().map(|(p, a, b, initial)| (p.as_str(), place[*a], place[*b], *initial)).collect();
         l.sort();
         l
     };
@@ -247,14 +250,26 @@ impl Scene {
                 initial: first.relation(&o.name),
             })
             .collect();
-        Scene::with_links(objects, link_places(observation))
+        Scene::with_links(objects, link_places(observation, Some(first)))
     }
 }
 
-/// The links of an observation by the places of their objects in its list.
-fn link_places(observation: &Observation) -> Vec<(String, usize, usize)> {
+/// A link by the places of its objects in a list: predicate, first, second, whether it
+/// held in the side's first state.
+pub type RawLink = (String, usize, usize, bool);
+
+/// The links of an observation by the places of their objects in its list, each marked
+/// with whether it held in `first`.
+fn link_places(observation: &Observation, first: Option<&Observation>) -> Vec<RawLink> {
     let place = |name: &str| observation.objects().iter().position(|o| o.name == name);
-    observation.links().iter().filter_map(|l| Some((l.predicate.clone(), place(&l.from)?, place(&l.to)?))).collect()
+    observation
+        .links()
+        .iter()
+        .filter_map(|l| {
+            let initial = first.is_some_and(|f| f.linked(&l.predicate, &l.from, &l.to));
+            Some((l.predicate.clone(), place(&l.from)?, place(&l.to)?, initial))
+        })
+        .collect()
 }
 
 impl From<&Observation> for Scene {
@@ -265,7 +280,7 @@ impl From<&Observation> for Scene {
             .iter()
             .map(|o| SceneObject { features: o.features.clone(), relation: o.relation, initial: None })
             .collect();
-        Scene::with_links(objects, link_places(observation))
+        Scene::with_links(objects, link_places(observation, None))
     }
 }
 
