@@ -15,9 +15,11 @@ use crate::world::{Action, AgentSpec, Environment, NamedAction, Observation, Sce
 /// Why a task cannot be imitated.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ImitationError {
-    /// The agent lacks actions the task needs: even at any cost it cannot finish the task.
+    /// Even at any cost the agent cannot finish the task: it lacks actions the task needs,
+    /// or (when it has every imitator action of the domain) the imitator's world cannot
+    /// reach what the demonstration shows.
     #[error(
-        "the agent (actions: {actions}) cannot do task {task}: the best task score it can reach is {best_score} of {full_score}; it lacks actions the task needs"
+        "the agent (actions: {actions}) cannot do task {task}: the best task score it can reach is {best_score} of {full_score}; {why}"
     )]
     Incapable {
         /// The task id.
@@ -28,6 +30,8 @@ pub enum ImitationError {
         best_score: f64,
         /// The score of the finished task.
         full_score: f64,
+        /// What is missing, as far as the check can tell.
+        why: String,
     },
     /// The agent names an action the task's domain does not have.
     #[error("task {task}: the agent's action {action} is not an action of domain {domain}")]
@@ -210,11 +214,20 @@ impl<'a> Imitation<'a> {
         let full_score = task.reward.full_score(task.demonstration.states());
         if best.best_task_score + 1e-9 < full_score {
             let actions: Vec<&str> = agent.actions().map(|(name, _)| name).collect();
+            let every_action = AgentSpec::imitator_in(domain).actions().all(|(name, _)| agent.has(name));
+            let why = if every_action {
+                // No action is missing: what the world allows is (a start without a fact
+                // that places an object, an object of a kind no action takes).
+                "the agent has every imitator action of its domain, so the imitator's world cannot reach the                  demonstration's relations: check its start (every fact that holds is listed, an object's place at                  its own spot too) and its objects' kinds"
+            } else {
+                "it lacks actions the task needs"
+            };
             return Err(ImitationError::Incapable {
                 task: task.id.clone(),
                 actions: actions.join(", "),
                 best_score: best.best_task_score,
                 full_score,
+                why: why.to_owned(),
             });
         }
         Ok(Self { task, agent, best_reward: Some(best.reward) })

@@ -180,3 +180,24 @@ fn the_kitchen_protocol_runs_from_its_domain_file_and_hand_coded_earns_the_best_
     let text = String::from_utf8_lossy(&text.stdout);
     assert!(text.contains("–") && !text.contains("simple-14"), "{text}");
 }
+
+#[test]
+fn a_start_that_leaves_out_a_place_is_blamed_on_the_world_not_on_the_agent() {
+    // The cabinet stands nowhere: no action reaches it, whatever the agent can do.
+    let mut task: Value = serde_json::from_str(&std::fs::read_to_string(CUP_TASK).expect("read")).expect("json");
+    let facts = task["environment"]["start"]["facts"].as_array_mut().expect("facts");
+    facts.retain(|f| f != &serde_json::json!(["at", "Cabinet", "Cabinet"]));
+    let dir = tempfile::tempdir().expect("a temp dir");
+    let path = dir.path().join("nowhere.json");
+    std::fs::write(&path, task.to_string()).expect("write");
+    let path = path.to_str().expect("UTF-8");
+    fails_with(&["plan", "--domain", KITCHEN, "--task-file", path, "--distance", "hand-coded"], "check its start");
+    // An agent that lacks place-in is told so.
+    let agent = dir.path().join("agent.json");
+    std::fs::write(&agent, r#"{"actions": {"move": 6, "pick": 4, "place-on": 5}}"#).expect("write");
+    let agent = agent.to_str().expect("UTF-8");
+    fails_with(
+        &["plan", "--domain", KITCHEN, "--task-file", CUP_TASK, "--distance", "hand-coded", "--agent", agent],
+        "it lacks actions the task needs",
+    );
+}
