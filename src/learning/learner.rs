@@ -358,9 +358,14 @@ struct TargetSet {
 
 impl TargetSet {
     /// Sets a target; `overwrite: false` only adds it when the input has none yet.
+    /// The row key of an input: inputs are one-hot blocks, so the active indices identify a
+    /// row exactly.
+    fn key(input: &[f64]) -> Vec<u32> {
+        input.iter().enumerate().filter(|(_, v)| **v != 0.0).map(|(i, _)| i as u32).collect()
+    }
+
     fn set(&mut self, input: &[f64], target: f64, overwrite: bool) {
-        // Inputs are one-hot blocks: the active indices identify a row exactly.
-        let key: Vec<u32> = input.iter().enumerate().filter(|(_, v)| **v != 0.0).map(|(i, _)| i as u32).collect();
+        let key = Self::key(input);
         match self.index.get(&key) {
             Some(&i) if overwrite => {
                 self.targets[i] = target;
@@ -1001,10 +1006,38 @@ impl Learner {
             let derivation = derivation.map_err(|source| ImitationError::Plan { task: id.clone(), source })?;
             let demo = learned.task.demonstration.scenes();
             let start = learned.task.start_observation();
-            for target in &derivation.targets {
-                let internal = Observation::of(&learned.task.environment, &target.pair.0).scene(&start);
-                let input = encoder.encode(&demo[target.pair.1], &internal);
+            // Two pairs the derivation wants apart that the input encodes alike: the network
+            // cannot learn both, the later target replaces the earlier. Said, since it means
+            // the input drops a fact that decides (issue 18); how the learner goes on is unchanged.
+            let mut wanted: HashMap<Vec<u32>, (f64, usize)> = HashMap::new();
+            let mut alike: Vec<(usize, usize)> = Vec::new();
+            let scene = |k: usize| {
+                let pair = &derivation.targets[k].pair;
+                (pair.1, Observation::of(&learned.task.environment, &pair.0).scene(&start))
+            };
+            for (k, target) in derivation.targets.iter().enumerate() {
+                let (observed, internal) = scene(k);
+                let input = encoder.encode(&demo[observed], &internal);
+                if target.changed {
+                    let earlier = wanted.insert(TargetSet::key(input.as_slice()), (target.value, k));
+                    if let Some((_, j)) = earlier.filter(|(v, _)| (v - target.value).abs() > self.config.margin) {
+                        alike.push((j, k));
+                    }
+                }
                 self.targets.set(input.as_slice(), target.value, target.changed);
+            }
+            if let Some(&(j, k)) = alike.first() {
+                let describe = |k: usize| {
+                    let (observed, internal) = scene(k);
+                    format!("{:.1} for [{}] ~ [{}]", derivation.targets[k].value, demo[observed], internal)
+                };
+                tracing::debug!(
+                    task = %id,
+                    pairs = alike.len(),
+                    first = %describe(j),
+                    then = %describe(k),
+                    "the derivation asks for different distances of state pairs the network input encodes alike"
+                );
             }
         }
         Ok(None)
