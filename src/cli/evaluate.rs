@@ -15,7 +15,7 @@ use imitate::task::Task;
 use imitate::task::catalog::{Catalog, GeneraliseKind};
 use imitate::world::AgentSpec;
 
-use super::{CliError, DistanceArgs, NamesChoice, load_agent, load_agent_in, load_domain, load_task_in, print_json};
+use super::{CliError, DistanceArgs, NamesChoice, load_agent_in, load_catalog, load_domain, load_task_in, print_json};
 
 #[derive(Debug, Args)]
 #[command(group(clap::ArgGroup::new("distance_choice").args(["distance", "network", "networks"]).required(true)))]
@@ -31,9 +31,13 @@ pub struct EvaluateArgs {
     /// as tasks of `--domain`.
     #[arg(long, conflicts_with_all = ["networks", "group"])]
     tasks: Option<PathBuf>,
-    /// The domain of `--tasks` (docs/domains.md); default: the household.
-    #[arg(long, requires = "tasks")]
+    /// The domain of `--tasks`, or whose catalog's groups to evaluate (its companion
+    /// `<name>-catalog.json`, docs/domains.md); default: the household.
+    #[arg(long)]
     domain: Option<PathBuf>,
+    /// The catalog of `--domain`'s tasks; default: its companion `<name>-catalog.json`.
+    #[arg(long, requires = "domain", conflicts_with = "tasks")]
+    catalog: Option<PathBuf>,
     /// The group `--networks` scores [default: generalise].
     #[arg(long, value_enum)]
     group: Option<GroupChoice>,
@@ -113,8 +117,10 @@ pub fn run(args: &EvaluateArgs) -> Result<(), CliError> {
     if let Some(dir) = &args.tasks {
         return run_task_files(args, dir);
     }
-    let catalog = Catalog::builtin();
-    let agent = load_agent(args.agent.as_deref())?;
+    let catalog = load_catalog(args.domain.as_deref(), args.catalog.as_deref())?;
+    let catalog = &catalog;
+    let domain = catalog.domain();
+    let agent = load_agent_in(args.agent.as_deref(), domain)?;
     let names = Names::from(args.names);
     if let Some(dir) = &args.networks {
         return run_networks(args, dir, catalog, &agent, names);
@@ -124,9 +130,13 @@ pub fn run(args: &EvaluateArgs) -> Result<(), CliError> {
             "--group chooses the group that --networks DIR scores; without --networks every group is evaluated".into(),
         );
     }
-    let distance = args.distance.build()?;
+    let distance = args.distance.build_in(domain)?;
     let mut summaries = BTreeMap::new();
     for (group, tasks) in groups(catalog, args.case, names, args.names_seed)? {
+        if tasks.is_empty() {
+            // Another domain's catalog may have no decided or generalisation scenarios.
+            continue;
+        }
         let refs: Vec<&Task> = tasks.iter().collect();
         let summary = evaluate_tasks(&refs, &agent, distance.as_ref(), &PlannerConfig::default())?;
         summaries.insert(group.name(), summary);
@@ -135,10 +145,15 @@ pub fn run(args: &EvaluateArgs) -> Result<(), CliError> {
     if args.json {
         return print_json(&report);
     }
-    say!("distance {}, case {}, {}", report.distance, report.case, naming(names, args.names_seed));
+    let of_domain = if domain.name == imitate::domain::Domain::household().name {
+        String::new()
+    } else {
+        format!(", domain {}", domain.name)
+    };
+    say!("distance {}, case {}, {}{of_domain}", report.distance, report.case, naming(names, args.names_seed));
     say!("{:<10} {:>3}  {:>16}  {:>7}  {:>14}  {}", "group", "n", "reward ± std", "best", "reward/best", "ambiguous");
     for group in GROUPS {
-        let g = &report.groups[group.name()];
+        let Some(g) = report.groups.get(group.name()) else { continue };
         say!(
             "{:<10} {:>3}  {:>7.2} ± {:>6.2}  {:>7.2}  {:>5.2} ± {:>5.2}  {}",
             group.name(),
@@ -315,7 +330,8 @@ fn run_networks(
         .unwrap_or_default();
     let refs: Vec<&Task> = tasks.iter().collect();
     let config = PlannerConfig::default();
-    let hand = evaluate_tasks(&refs, agent, &HandCodedDistance::new(), &config)?;
+    let hand_coded = HandCodedDistance::for_domain(catalog.domain())?;
+    let hand = evaluate_tasks(&refs, agent, &hand_coded, &config)?;
     let mut scenarios: Vec<ScenarioScores> = hand
         .instances
         .iter()

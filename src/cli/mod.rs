@@ -137,11 +137,6 @@ pub struct DistanceArgs {
 }
 
 impl DistanceArgs {
-    /// The distance of `--distance` or `--network FILE`.
-    fn build(&self) -> Result<Box<dyn DistanceFunction>, CliError> {
-        self.build_in(Domain::household())
-    }
-
     /// The distance asked for, for tasks of `domain`.
     fn build_in(&self, domain: &Domain) -> Result<Box<dyn DistanceFunction>, CliError> {
         match (self.distance, &self.network) {
@@ -186,11 +181,6 @@ pub fn init_tracing(format: LogFormat) {
 
 fn read_file(path: &Path) -> Result<String, CliError> {
     std::fs::read_to_string(path).map_err(|e| format!("cannot read {}: {e}", path.display()).into())
-}
-
-/// The agent of `--agent FILE`, or the report's imitator.
-fn load_agent(path: Option<&Path>) -> Result<AgentSpec, CliError> {
-    load_agent_in(path, Domain::household())
 }
 
 /// An agent file of `domain`'s actions, or the domain's imitator.

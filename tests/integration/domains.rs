@@ -201,3 +201,16 @@ fn a_start_that_leaves_out_a_place_is_blamed_on_the_world_not_on_the_agent() {
         "it lacks actions the task needs",
     );
 }
+
+#[test]
+fn evaluate_scores_the_groups_of_a_domains_catalog() {
+    let report = json(&["evaluate", "--domain", KITCHEN, "--distance", "hand-coded", "--json"]);
+    let groups = report["groups"].as_object().expect("groups");
+    assert_eq!(groups.keys().map(String::as_str).collect::<Vec<_>>(), ["complex", "new", "simple"]);
+    for (name, group) in groups {
+        assert_eq!(group["normalized_mean"], 1.0, "{name}: {group}");
+        assert!(group["n"].as_u64().expect("n") >= 4, "{name}");
+    }
+    let random = json(&["evaluate", "--domain", KITCHEN, "--distance", "random", "--json"]);
+    assert!(random["groups"]["simple"]["normalized_mean"].as_f64().expect("a mean") < 0.5);
+}
