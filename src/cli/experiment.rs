@@ -70,17 +70,18 @@ pub enum InputChoice {
 
 pub fn run(args: &ExperimentArgs) -> Result<(), CliError> {
     let catalog = load_catalog(args.domain.as_deref(), args.catalog.as_deref())?;
-    let config_path = args.config.clone().or_else(|| args.domain.as_deref().map(|d| companion(d, "protocol")));
+    // A domain's protocol sits beside it; the household's is the report's, built in.
+    let household = catalog.domain().name == imitate::domain::Domain::household().name;
+    let config_path = args
+        .config
+        .clone()
+        .or_else(|| args.domain.as_deref().map(|d| companion(d, "protocol")).filter(|p| !household || p.exists()));
     let mut config = match &config_path {
         Some(path) => serde_json::from_str::<ExperimentConfig>(&read_file(path)?)
             .map_err(|e| format!("{}: not a valid experiment configuration: {e}", path.display()))?,
         None if args.quick => ExperimentConfig::quick(),
         None => ExperimentConfig::report(),
     };
-    if config.learning.links.is_empty() {
-        // The network compares the relations between objects that the domain shows.
-        config.learning.links = catalog.domain().observed_links().map(str::to_owned).collect();
-    }
     if args.quick && config_path.is_some() {
         let quick = ExperimentConfig::quick();
         config.runs = quick.runs;
@@ -96,6 +97,20 @@ pub fn run(args: &ExperimentArgs) -> Result<(), CliError> {
             InputChoice::Assigned => imitate::network::InputKind::Assigned,
             InputChoice::Pooled => imitate::network::InputKind::Pooled,
         };
+    }
+    let shown: Vec<String> = catalog.domain().observed_links().map(str::to_owned).collect();
+    if config.learning.links.is_empty() && !shown.is_empty() {
+        // The network compares the relations between objects that the domain shows; only
+        // the assigned input can.
+        if config.learning.input.kind == imitate::network::InputKind::Assigned {
+            config.learning.links = shown;
+        } else {
+            tracing::warn!(
+                domain = %catalog.domain().name,
+                "the {:?} input does not compare relations between objects: the network will not see them",
+                config.learning.input.kind
+            );
+        }
     }
     if let Some(runs) = args.runs {
         config.runs = runs;

@@ -221,6 +221,11 @@ fn load_catalog(domain: Option<&Path>, catalog: Option<&Path>) -> Result<Catalog
     };
     let domain = load_domain(Some(domain_path))?;
     let path = catalog.map_or_else(|| companion(domain_path, "catalog"), Path::to_path_buf);
+    if catalog.is_none() && !path.exists() && domain.name == Domain::household().name {
+        // A household file (the shipped one, or a copy) without a catalog beside it: the
+        // report's tasks, read in that file.
+        return Ok(Catalog::builtin_in(&domain).map_err(|e| format!("{}: {e}", domain_path.display()))?);
+    }
     let text = read_file(&path).map_err(|e| {
         format!("{e} (the catalog of domain {}: give --catalog FILE, or put it beside the domain file)", domain.name)
     })?;

@@ -287,18 +287,22 @@ impl HandCodedDistance {
     /// best-matching internal object still free.
     fn greedy_assignment(&self, quality: &[Vec<Quality>], observed: &Scene, internal: &Scene) -> f64 {
         let mut taken = vec![false; internal.len()];
+        let mut partners = vec![None; observed.len()];
         let mut cost = 0.0;
         for (k, o) in observed.objects().iter().enumerate() {
             let partner = (0..internal.len()).filter(|&j| !taken[j]).min_by_key(|&j| quality[k][j].rank);
             match partner {
                 Some(j) => {
                     taken[j] = true;
+                    partners[k] = Some(j);
                     cost += self.pair_cost(Mode::Relations, quality[k][j], o, &internal.objects()[j], observed).0;
                 }
                 None => cost += self.rules.mismatch,
             }
         }
-        cost + self.rules.mismatch * taken.iter().filter(|t| !**t).count() as f64
+        let links =
+            link_matches(observed, internal, &partners).iter().filter(|(_, m, _)| *m != LinkMatch::Kept).count();
+        cost + self.rules.mismatch * (taken.iter().filter(|t| !**t).count() + links) as f64
     }
 }
 

@@ -357,13 +357,13 @@ struct TargetSet {
 }
 
 impl TargetSet {
-    /// Sets a target; `overwrite: false` only adds it when the input has none yet.
     /// The row key of an input: inputs are one-hot blocks, so the active indices identify a
     /// row exactly.
     fn key(input: &[f64]) -> Vec<u32> {
         input.iter().enumerate().filter(|(_, v)| **v != 0.0).map(|(i, _)| i as u32).collect()
     }
 
+    /// Sets a target; `overwrite: false` only adds it when the input has none yet.
     fn set(&mut self, input: &[f64], target: f64, overwrite: bool) {
         let key = Self::key(input);
         match self.index.get(&key) {

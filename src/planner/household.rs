@@ -218,7 +218,11 @@ impl<'a> Imitation<'a> {
             let why = if every_action {
                 // No action is missing: what the world allows is (a start without a fact
                 // that places an object, an object of a kind no action takes).
-                "the agent has every imitator action of its domain, so the imitator's world cannot reach the                  demonstration's relations: check its start (every fact that holds is listed, an object's place at                  its own spot too) and its objects' kinds"
+                concat!(
+                    "the agent has every imitator action of its domain, so the imitator's world cannot reach the ",
+                    "demonstration's relations: check its start (every fact that holds is listed, an object's place ",
+                    "at its own spot too) and its objects' kinds"
+                )
             } else {
                 "it lacks actions the task needs"
             };

@@ -123,6 +123,12 @@ impl Catalog {
         })
     }
 
+    /// The built-in catalog read in `domain`: a household domain file of the user's own
+    /// (`--domain domains/household.json`) with the report's tasks.
+    pub fn builtin_in(domain: &Arc<Domain>) -> Result<Self, CatalogError> {
+        Self::parse_in(CATALOG_JSON, domain)
+    }
+
     /// Parses a catalog file of household tasks.
     pub fn parse(json: &str) -> Result<Self, CatalogError> {
         Self::parse_in(json, Domain::household())

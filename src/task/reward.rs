@@ -246,9 +246,12 @@ impl<'a> Scorer<'a> {
         if observed.links().is_empty() && state.links().is_empty() {
             return true;
         }
+        // Like the relations, links are compared between parts only: a demonstrated object
+        // no imitator object plays (possible only for stored tasks matched by equal names)
+        // is not asked for.
         let shown = observed.links().iter().all(|l| match (self.parts.get(&l.from), self.parts.get(&l.to)) {
             (Some(from), Some(to)) => state.linked(&l.predicate, from, to),
-            _ => false,
+            _ => true,
         });
         let played = |name: &str| self.parts.iter().find(|(_, i)| i.as_str() == name).map(|(d, _)| d.as_str());
         let nothing_more = state.links().iter().all(|l| match (played(&l.from), played(&l.to)) {

@@ -79,8 +79,9 @@ impl Serialize for Scene {
 }
 
 /// The most orders of look-alike objects tried to put linked scenes in canonical order; past
-/// it (more than seven objects alike in features, relations and links) the refined order is
-/// kept as it comes.
+/// it (the product of the factorials of the tied classes that stand in links: seven linked
+/// objects alike in features, relations and links, or two classes of five) the refined order
+/// is kept as it comes, and the scene may then depend on how the world lists them.
 const MAX_ORDERS: usize = 5_040;
 
 impl Scene {
@@ -174,21 +175,25 @@ fn canonical_order(objects: &[SceneObject], links: &[RawLink]) -> Vec<usize> {
             break;
         }
     }
-    // Classes still tied: try their orders, keep the one whose links sort first.
+    // Classes still tied: try their orders, keep the one whose links sort first. A class
+    // none of whose objects stands in a link cannot change the links' places (its objects
+    // are alike in everything a scene keeps), so it is left as it is.
+    let linked: Vec<bool> = (0..n).map(|i| links.iter().any(|(_, a, b, _)| *a == i || *b == i)).collect();
     let mut ties: Vec<std::ops::Range<usize>> = Vec::new();
     let mut start = 0;
     for w in 1..=n {
         if w == n || class[order[w]] != class[order[start]] {
-            if w - start > 1 {
+            if w - start > 1 && linked[order[start]] {
                 ties.push(start..w);
             }
             start = w;
         }
     }
+    let factorial = |k: usize| (1..=k).try_fold(1usize, |acc, f| acc.checked_mul(f).filter(|&t| t <= MAX_ORDERS));
     let orders: usize = ties
         .iter()
-        .map(|r| (1..=r.len()).product::<usize>())
-        .try_fold(1usize, |acc, k| acc.checked_mul(k).filter(|&t| t <= MAX_ORDERS))
+        .map(|r| factorial(r.len()))
+        .try_fold(1usize, |acc, k| k.and_then(|k| acc.checked_mul(k)).filter(|&t| t <= MAX_ORDERS))
         .unwrap_or(0);
     if ties.is_empty() || orders == 0 {
         return order;
@@ -382,6 +387,29 @@ mod tests {
         for step in 0..200 {
             // A seeded walk through orders (a fixed sequence of swaps).
             order.swap(step % 8, (step * 5 + 3) % 8);
+            assert_eq!(Scene::from(&make(&order)), reference, "order {order:?}");
+        }
+    }
+
+    #[test]
+    fn look_alikes_without_links_do_not_count_against_the_orders_tried() {
+        // Four red mugs, each in one of four brown cupboards, beside four white plates that
+        // stand in no link: 4!·4! orders are tried (the plates' 4! would have made 13,824,
+        // past the limit, and the listing would have decided).
+        let names: Vec<String> = (0..12).map(|k| format!("O{k}")).collect();
+        let make = |order: &[usize]| {
+            let objects =
+                order.iter().map(|&k| object(&names[k], ["RED", "BROWN", "WHITE"][k / 4], Relation::Away)).collect();
+            let links: Vec<(String, String, String)> =
+                (0..4).map(|k| ("in".to_owned(), names[k].clone(), names[4 + k].clone())).collect();
+            let links: Vec<(&str, &str, &str)> =
+                links.iter().map(|(p, a, b)| (p.as_str(), a.as_str(), b.as_str())).collect();
+            linked(objects, &links)
+        };
+        let reference = Scene::from(&make(&(0..12).collect::<Vec<_>>()));
+        let mut order: Vec<usize> = (0..12).collect();
+        for step in 0..60 {
+            order.swap(step % 12, (step * 7 + 5) % 12);
             assert_eq!(Scene::from(&make(&order)), reference, "order {order:?}");
         }
     }

@@ -214,3 +214,14 @@ fn evaluate_scores_the_groups_of_a_domains_catalog() {
     let random = json(&["evaluate", "--domain", KITCHEN, "--distance", "random", "--json"]);
     assert!(random["groups"]["simple"]["normalized_mean"].as_f64().expect("a mean") < 0.5);
 }
+
+#[test]
+fn the_household_file_given_as_a_domain_runs_the_reports_catalog() {
+    // No household-catalog.json beside it: the report's tasks, read in that file.
+    let household = concat!(env!("CARGO_MANIFEST_DIR"), "/domains/household.json");
+    let plan = json(&["plan", "--domain", household, "--task", "toy-blue", "--distance", "hand-coded", "--json"]);
+    assert_eq!(plan["score"]["reward"], plan["best"]);
+    let listed = imitate(&["tasks", "--domain", household, "--json"]);
+    let tasks: Value = serde_json::from_slice(&listed.stdout).expect("json");
+    assert_eq!(tasks.as_array().map(Vec::len), json(&["tasks", "--json"]).as_array().map(Vec::len));
+}
