@@ -96,6 +96,96 @@ pub(crate) fn link_matches<'s>(
     matches
 }
 
+/// The most reassignments among look-alikes [`keep_most_links`] tries.
+const MAX_REASSIGNMENTS: usize = 720;
+
+/// Among the assignments as good as `partner` by every pair score, the one that keeps the
+/// most links: the partners of objects alike in everything a scene keeps but links (equal
+/// [`SceneObject`]s, on either side) are exchanged, which no pair score can tell, so which
+/// of them the assignment search settled on is a tie-break; links can tell (the red cup IN
+/// the cupboard is the one IN it on the other side). Ties in links go to the first in
+/// canonical order. Past [`MAX_REASSIGNMENTS`] exchanges the assignment is kept.
+pub(crate) fn keep_most_links(observed: &Scene, internal: &Scene, partner: &mut [Option<usize>]) {
+    if observed.links().is_empty() && internal.links().is_empty() {
+        return;
+    }
+    let unkept = |p: &[Option<usize>]| {
+        link_matches(observed, internal, p).iter().filter(|(_, m, _)| *m != LinkMatch::Kept).count()
+    };
+    // Runs of equal objects (a scene is sorted, so look-alikes are adjacent), on each side.
+    let runs = |objects: &[crate::world::SceneObject]| {
+        let mut runs = Vec::new();
+        let mut start = 0;
+        for w in 1..=objects.len() {
+            if w == objects.len() || objects[w] != objects[start] {
+                if w - start > 1 {
+                    runs.push(start..w);
+                }
+                start = w;
+            }
+        }
+        runs
+    };
+    let (observed_runs, internal_runs) = (runs(observed.objects()), runs(internal.objects()));
+    let count = |r: &std::ops::Range<usize>| (1..=r.len()).try_fold(1usize, |a, f| a.checked_mul(f));
+    let total = observed_runs
+        .iter()
+        .chain(&internal_runs)
+        .try_fold(1usize, |acc, r| count(r).and_then(|k| acc.checked_mul(k)))
+        .filter(|&t| t <= MAX_REASSIGNMENTS);
+    let Some(total) = total.filter(|&t| t > 1) else { return };
+    // Each observed object's partner by internal place, and the reverse, so that exchanging
+    // look-alikes of either side is a permutation of places.
+    let base: Vec<Option<usize>> = partner.to_vec();
+    let mut best = (unkept(&base), base.clone());
+    let mut perms: Vec<Vec<usize>> = observed_runs.iter().chain(&internal_runs).map(|r| r.clone().collect()).collect();
+    for _ in 1..total {
+        for p in perms.iter_mut() {
+            if next_permutation(p) {
+                break;
+            }
+        }
+        // Apply: observed look-alikes take each other's partners, internal look-alikes each
+        // other's observed objects.
+        let mut candidate = base.clone();
+        for (run, perm) in observed_runs.iter().zip(&perms) {
+            for (k, &from) in run.clone().zip(perm) {
+                candidate[k] = base[from];
+            }
+        }
+        let mut renamed = vec![0; internal.len()];
+        for (j, slot) in renamed.iter_mut().enumerate() {
+            *slot = j;
+        }
+        for (run, perm) in internal_runs.iter().zip(&perms[observed_runs.len()..]) {
+            for (j, &to) in run.clone().zip(perm) {
+                renamed[j] = to;
+            }
+        }
+        for c in candidate.iter_mut() {
+            *c = c.map(|j| renamed[j]);
+        }
+        let value = unkept(&candidate);
+        if value < best.0 {
+            best = (value, candidate);
+        }
+    }
+    partner.copy_from_slice(&best.1);
+}
+
+/// Steps `items` to its next permutation in lexicographic order; from the last one, back to
+/// the first, returning false.
+fn next_permutation(items: &mut [usize]) -> bool {
+    let Some(i) = items.windows(2).rposition(|w| w[0] < w[1]) else {
+        items.reverse();
+        return false;
+    };
+    let j = items.iter().rposition(|&x| x > items[i]).unwrap_or(i);
+    items.swap(i, j);
+    items[i + 1..].reverse();
+    true
+}
+
 /// The best assignment of `m` first-side objects to `n` second-side ones (`n` ≤
 /// [`MAX_OBJECTS`]): `pair(i, j)` scores pairing them (`None`: they may not be paired), and
 /// every object left without a partner scores `left_over`. With `require_mark`, only

@@ -35,7 +35,9 @@
 use serde::{Deserialize, Serialize};
 
 use super::DistanceFunction;
-use super::assignment::{LinkMatch, MATCH_LEVEL as LEVEL, PairScore, Value, best_assignment, link_matches};
+use super::assignment::{
+    LinkMatch, MATCH_LEVEL as LEVEL, PairScore, Value, best_assignment, keep_most_links, link_matches,
+};
 use crate::domain::Domain;
 use crate::world::{FeatureMatch, Relation, Scene, SceneObject};
 
@@ -274,8 +276,9 @@ impl HandCodedDistance {
             Some(PairScore { rank: quality[k][j].rank, cost, marked })
         };
         let left_over = (LEFT_OVER_RANK, self.rules.mismatch);
-        let (mut value, partner) = best_assignment(os.len(), is.len(), pair, left_over, mode == Mode::Carrying)?;
+        let (mut value, mut partner) = best_assignment(os.len(), is.len(), pair, left_over, mode == Mode::Carrying)?;
         if mode == Mode::Relations {
+            keep_most_links(observed, internal, &mut partner);
             let disagree =
                 link_matches(observed, internal, &partner).iter().filter(|(_, m, _)| *m != LinkMatch::Kept).count();
             value.cost += self.rules.mismatch * disagree as f64;
@@ -357,6 +360,33 @@ mod tests {
 
     fn object(color: &str, texture: &str, relation: Relation) -> SceneObject {
         SceneObject { features: Features::new([("color", color), ("texture", texture)]), relation, initial: None }
+    }
+
+    #[test]
+    fn among_look_alikes_the_assignment_keeps_the_links_whatever_the_listing() {
+        // Demonstrated: red cup IN the brown cupboard, red cup ON the white shelf. Internal:
+        // one red cup IN the cupboard, the other free. Which red cup plays which is not told
+        // by any pair score; the links tell it: one link is not kept (the cup ON the shelf),
+        // not three, in either listing.
+        let d = HandCodedDistance::with_rules(HandCodedRules {
+            wildcards: Vec::new(),
+            carry: Vec::new(),
+            ..HandCodedRules::default()
+        });
+        let cup = || object("RED", "CERAMIC", Relation::Away);
+        let cupboard = || object("BROWN", "WOOD", Relation::Away);
+        let shelf = || object("WHITE", "METAL", Relation::Away);
+        let link = |p: &str, a: usize, b: usize| (p.to_owned(), a, b, false);
+        let observed =
+            Scene::with_links(vec![cup(), cup(), cupboard(), shelf()], vec![link("in", 0, 2), link("on", 1, 3)]);
+        let listings = [
+            Scene::with_links(vec![cup(), cup(), cupboard(), shelf()], vec![link("in", 0, 2)]),
+            Scene::with_links(vec![cup(), cup(), cupboard(), shelf()], vec![link("in", 1, 2)]),
+            Scene::with_links(vec![shelf(), cupboard(), cup(), cup()], vec![link("in", 3, 1)]),
+        ];
+        for internal in &listings {
+            assert_eq!(d.distance(&observed, internal), 20.0, "{internal}");
+        }
     }
 
     #[test]

@@ -87,7 +87,9 @@ use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 
 use super::matched::{MAX_MATCHED_OBJECTS, MatchedLayout};
-use crate::distance::assignment::{LinkMatch, MATCH_LEVEL, MAX_OBJECTS, PairScore, best_assignment, link_matches};
+use crate::distance::assignment::{
+    LinkMatch, MATCH_LEVEL, MAX_OBJECTS, PairScore, best_assignment, keep_most_links, link_matches,
+};
 use crate::world::{Relation, Scene, SceneObject};
 
 /// The version of the layout described in this module, stored in every saved network.
@@ -607,6 +609,8 @@ impl PairEncoder {
             }
         }
         if !self.links.is_empty() {
+            let mut partners = partners.clone();
+            keep_most_links(observed, internal, &mut partners);
             for (predicate, fate, initial) in link_matches(observed, internal, &partners) {
                 // A relation the encoder does not compare is not seen.
                 if let Some(link) = self.links.iter().position(|l| l == predicate) {
