@@ -138,6 +138,20 @@ pub enum TaskError {
     /// The task has an empty id.
     #[error("a task needs a non-empty id")]
     EmptyId,
+    /// An observed demonstration in a domain whose observers see relations between objects:
+    /// its states give only each object's relation to the agent, so no imitator state with
+    /// a link between parts could ever match one.
+    #[error(
+        "task {task}: domain {domain} shows relations between objects ({links}), which an observed demonstration cannot give yet; write the demonstration as a script of the domain's demonstrator actions"
+    )]
+    ObservedWithoutLinks {
+        /// The task id.
+        task: String,
+        /// The domain.
+        domain: String,
+        /// Its observed relations between objects, comma-separated.
+        links: String,
+    },
     /// An environment is invalid.
     #[error("task {task}: {which} environment: {source}")]
     Environment {

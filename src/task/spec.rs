@@ -101,7 +101,17 @@ impl TaskSpec {
         let environment = Environment::in_domain(domain.clone(), self.environment)
             .map_err(|source| TaskError::Environment { task: id.clone(), which: "imitator", source })?;
         let states = match self.demonstration {
-            DemonstrationSpec::Observed { objects, states } => observed_states(&id, &objects, &states)?,
+            DemonstrationSpec::Observed { objects, states } => {
+                let links: Vec<&str> = domain.observed_links().collect();
+                if !links.is_empty() {
+                    return Err(TaskError::ObservedWithoutLinks {
+                        task: id,
+                        domain: domain.name.clone(),
+                        links: links.join(", "),
+                    });
+                }
+                observed_states(&id, &objects, &states)?
+            }
             DemonstrationSpec::Scripted(script) => {
                 let demo_env = Environment::in_domain(domain.clone(), script.environment)
                     .map_err(|source| TaskError::Environment { task: id.clone(), which: "demonstrator", source })?;

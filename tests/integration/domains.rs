@@ -225,3 +225,21 @@ fn the_household_file_given_as_a_domain_runs_the_reports_catalog() {
     let tasks: Value = serde_json::from_slice(&listed.stdout).expect("json");
     assert_eq!(tasks.as_array().map(Vec::len), json(&["tasks", "--json"]).as_array().map(Vec::len));
 }
+
+#[test]
+fn an_observed_demonstration_is_refused_where_the_domain_shows_relations_between_objects() {
+    let mut task: Value = serde_json::from_str(&std::fs::read_to_string(CUP_TASK).expect("read")).expect("json");
+    task["demonstration"] = serde_json::json!({"observed": {
+        "objects": [{"name": "Mug", "features": {"color": "RED", "texture": "CERAMIC"}}],
+        "states": [{"Mug": "NEXT"}, {"Mug": "NEXT"}]
+    }});
+    task["reward"]["correspondence"] = serde_json::json!({"Mug": "Cup"});
+    let dir = tempfile::tempdir().expect("a temp dir");
+    let path = dir.path().join("observed.json");
+    std::fs::write(&path, task.to_string()).expect("write");
+    let path = path.to_str().expect("UTF-8");
+    fails_with(
+        &["plan", "--domain", KITCHEN, "--task-file", path, "--distance", "hand-coded"],
+        "domain kitchen shows relations between objects (in, on), which an observed demonstration cannot give yet",
+    );
+}
