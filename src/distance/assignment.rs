@@ -10,6 +10,7 @@
 //! thousand for the service's limit of eight.
 
 use crate::world::Scene;
+use crate::world::scene::next_permutation;
 
 /// An assignment's quality: lower rank is better; among equal ranks, lower cost.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -171,19 +172,6 @@ pub(crate) fn keep_most_links(observed: &Scene, internal: &Scene, partner: &mut 
         }
     }
     partner.copy_from_slice(&best.1);
-}
-
-/// Steps `items` to its next permutation in lexicographic order; from the last one, back to
-/// the first, returning false.
-fn next_permutation(items: &mut [usize]) -> bool {
-    let Some(i) = items.windows(2).rposition(|w| w[0] < w[1]) else {
-        items.reverse();
-        return false;
-    };
-    let j = items.iter().rposition(|&x| x > items[i]).unwrap_or(i);
-    items.swap(i, j);
-    items[i + 1..].reverse();
-    true
 }
 
 /// The best assignment of `m` first-side objects to `n` second-side ones (`n` ≤

@@ -23,7 +23,7 @@ mod features;
 pub mod household;
 mod observation;
 pub mod reference;
-mod scene;
+pub(crate) mod scene;
 pub mod simulator;
 
 pub use action::{Action, AgentSpec, AgentSpecError, AgentSpecFile, MAX_PARAMETERS, NamedAction};

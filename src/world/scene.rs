@@ -231,7 +231,7 @@ fn canonical_order(objects: &[SceneObject], links: &[RawLink]) -> Vec<usize> {
 
 /// Steps `items` to its next permutation in lexicographic order; from the last one, back to
 /// the first, returning false.
-fn next_permutation(items: &mut [usize]) -> bool {
+pub(crate) fn next_permutation(items: &mut [usize]) -> bool {
     let Some(i) = items.windows(2).rposition(|w| w[0] < w[1]) else {
         items.reverse();
         return false;
