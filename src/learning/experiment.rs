@@ -628,6 +628,26 @@ pub fn aggregate(runs: &[&RunResult]) -> Aggregate {
     }
 }
 
+/// Every task a run practises or is scored on is one the domain's imitator can finish:
+/// said before any learning starts (an impossible task of another domain's catalog would
+/// otherwise fail a run minutes in).
+fn check_capable(catalog: &Catalog, config: &ExperimentConfig) -> Result<(), ExperimentError> {
+    let agent = AgentSpec::imitator_in(catalog.domain());
+    let check = |task: &Task| {
+        crate::planner::Imitation::new(task, &agent).map(|_| ()).map_err(|e| ExperimentError::Learning(e.into()))
+    };
+    for task in catalog.tasks().iter().filter(|t| t.set != TaskSet::EvalGeneralise) {
+        check(task)?;
+    }
+    for case in &config.cases {
+        let tasks = case_tasks(catalog, case)?;
+        for task in tasks.training.iter().flatten().chain(&tasks.new_group) {
+            check(task)?;
+        }
+    }
+    Ok(())
+}
+
 /// Runs the whole protocol on `threads` threads.
 pub fn run_experiment(
     catalog: &Catalog,
@@ -638,6 +658,7 @@ pub fn run_experiment(
     progress: &(dyn Fn(Progress) + Sync),
 ) -> Result<ExperimentReport, ExperimentError> {
     config.validate(catalog)?;
+    check_capable(catalog, config)?;
     let started = Instant::now();
     let jobs: Vec<(&CaseConfig, usize)> =
         config.cases.iter().flat_map(|case| (0..config.runs).map(move |run| (case, run))).collect();

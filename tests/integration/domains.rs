@@ -243,3 +243,32 @@ fn an_observed_demonstration_is_refused_where_the_domain_shows_relations_between
         "domain kitchen shows relations between objects (in, on), which an observed demonstration cannot give yet",
     );
 }
+
+#[test]
+fn an_experiment_refuses_a_catalog_task_the_imitator_cannot_finish_before_it_learns() {
+    let catalog_path = concat!(env!("CARGO_MANIFEST_DIR"), "/domains/kitchen-catalog.json");
+    let mut catalog: Value = serde_json::from_str(&std::fs::read_to_string(catalog_path).expect("read")).expect("json");
+    let objects = catalog["worlds"]["mug"].clone();
+    let instances = catalog["instances"].as_array_mut().expect("instances");
+    // The demonstrator's world is whole; the imitator's cupboard stands nowhere.
+    let mut impossible = instances[0].clone();
+    impossible["id"] = "kitchen-cupboard-nowhere".into();
+    impossible["set"] = "eval-new".into();
+    let mut start = impossible["start"].clone();
+    start["facts"].as_array_mut().expect("facts").retain(|f| f != &serde_json::json!(["at", "Cupboard", "Cupboard"]));
+    impossible["imitator"] = serde_json::json!({"objects": objects, "start": start});
+    instances.push(impossible);
+    let dir = tempfile::tempdir().expect("a temp dir");
+    let path = dir.path().join("catalog.json");
+    std::fs::write(&path, catalog.to_string()).expect("write");
+    let path = path.to_str().expect("UTF-8");
+    let args = ["experiment", "--domain", KITCHEN, "--catalog", path, "--quick", "--threads", "1"];
+    fails_with(&args, "cannot do task kitchen-cupboard-nowhere");
+    // Refused before any run began: no phase was started.
+    let out = imitate(&args);
+    assert!(
+        !String::from_utf8_lossy(&out.stderr).contains("phase started"),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
