@@ -235,14 +235,23 @@ fn load_catalog(domain: Option<&Path>, catalog: Option<&Path>) -> Result<Catalog
 /// A catalog task by id, or a task file whose worlds are of `domain`.
 fn load_task_in(id: Option<&str>, file: Option<&Path>, domain: &Arc<Domain>) -> Result<Task, CliError> {
     match (id, file) {
-        (Some(id), None) => Catalog::builtin()
-            .get(id)
-            .cloned()
-            .ok_or_else(|| format!("unknown task {id:?}; `imitate tasks` lists the catalog").into()),
+        (Some(id), None) => Catalog::builtin().get(id).cloned().ok_or_else(|| {
+            format!("unknown task {id:?}; `imitate tasks` lists the catalog (another domain's: give --domain FILE)")
+                .into()
+        }),
         (None, Some(path)) => {
             let spec: TaskSpec = serde_json::from_str(&read_file(path)?)
                 .map_err(|e| format!("{}: not a valid task: {e}", path.display()))?;
-            Ok(spec.build_in(domain)?)
+            spec.build_in(domain).map_err(|e| match &e {
+                // Kinds the household does not know: most likely a task of another domain.
+                imitate::task::TaskError::Environment {
+                    source: imitate::world::EnvironmentError::UnknownKind(_),
+                    ..
+                } if domain.name == Domain::household().name => {
+                    format!("{e}; a task of another domain? give --domain FILE").into()
+                }
+                _ => e.into(),
+            })
         }
         _ => Err("give either --task ID or --task-file FILE".into()),
     }

@@ -67,7 +67,11 @@ fn a_kitchen_task_is_refused_where_its_world_does_not_fit() {
     // Without --domain the task is read as the household's, whose kinds it does not use.
     fails_with(
         &["plan", "--task-file", CUP_TASK, "--distance", "hand-coded"],
-        "object Rack: \"surface\" is not a kind of domain household",
+        "object Rack: \"surface\" is not a kind of domain household (its kinds: fixed, carriable, disposal); a task of another domain? give --domain FILE",
+    );
+    fails_with(
+        &["plan", "--task", "kitchen-mug-in", "--distance", "hand-coded"],
+        "another domain's: give --domain FILE",
     );
     // The household's way of writing a start does not carry to another domain, and an
     // agent with the household's push is not a kitchen agent.
