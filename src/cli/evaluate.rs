@@ -229,7 +229,7 @@ fn run_task_files(args: &EvaluateArgs, dir: &Path) -> Result<(), CliError> {
 
 fn naming(names: Names, seed: u64) -> String {
     match names {
-        Names::Fresh => format!("fresh names (seed {seed})"),
+        Names::Fresh => format!("fresh names (names seed {seed})"),
         Names::Given => "the catalog's names".to_owned(),
     }
 }
