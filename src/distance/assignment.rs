@@ -105,14 +105,17 @@ const MAX_REASSIGNMENTS: usize = 720;
 /// [`SceneObject`]s, on either side) are exchanged, which no pair score can tell, so which
 /// of them the assignment search settled on is a tie-break; links can tell (the red cup IN
 /// the cupboard is the one IN it on the other side). Ties in links go to the first in
-/// canonical order. Past [`MAX_REASSIGNMENTS`] exchanges the assignment is kept.
-pub(crate) fn keep_most_links(observed: &Scene, internal: &Scene, partner: &mut [Option<usize>]) {
-    if observed.links().is_empty() && internal.links().is_empty() {
-        return;
+/// canonical order. Past [`MAX_REASSIGNMENTS`] exchanges the assignment is kept. Returns
+/// how the links fare under the assignment kept ([`link_matches`]).
+pub(crate) fn keep_most_links<'s>(
+    observed: &'s Scene,
+    internal: &'s Scene,
+    partner: &mut [Option<usize>],
+) -> Vec<(&'s str, LinkMatch, bool)> {
+    let matches = link_matches(observed, internal, partner);
+    if matches.is_empty() {
+        return matches;
     }
-    let unkept = |p: &[Option<usize>]| {
-        link_matches(observed, internal, p).iter().filter(|(_, m, _)| *m != LinkMatch::Kept).count()
-    };
     // Runs of equal objects (a scene is sorted, so look-alikes are adjacent), on each side.
     let runs = |objects: &[crate::world::SceneObject]| {
         let mut runs = Vec::new();
@@ -134,11 +137,11 @@ pub(crate) fn keep_most_links(observed: &Scene, internal: &Scene, partner: &mut 
         .chain(&internal_runs)
         .try_fold(1usize, |acc, r| count(r).and_then(|k| acc.checked_mul(k)))
         .filter(|&t| t <= MAX_REASSIGNMENTS);
-    let Some(total) = total.filter(|&t| t > 1) else { return };
+    let Some(total) = total.filter(|&t| t > 1) else { return matches };
     // Each observed object's partner by internal place, and the reverse, so that exchanging
     // look-alikes of either side is a permutation of places.
     let base: Vec<Option<usize>> = partner.to_vec();
-    let mut best = (unkept(&base), base.clone());
+    let mut best = (unkept(&matches), base.clone(), matches);
     let mut perms: Vec<Vec<usize>> = observed_runs.iter().chain(&internal_runs).map(|r| r.clone().collect()).collect();
     for _ in 1..total {
         for p in perms.iter_mut() {
@@ -154,10 +157,7 @@ pub(crate) fn keep_most_links(observed: &Scene, internal: &Scene, partner: &mut 
                 candidate[k] = base[from];
             }
         }
-        let mut renamed = vec![0; internal.len()];
-        for (j, slot) in renamed.iter_mut().enumerate() {
-            *slot = j;
-        }
+        let mut renamed: Vec<usize> = (0..internal.len()).collect();
         for (run, perm) in internal_runs.iter().zip(&perms[observed_runs.len()..]) {
             for (j, &to) in run.clone().zip(perm) {
                 renamed[j] = to;
@@ -166,12 +166,19 @@ pub(crate) fn keep_most_links(observed: &Scene, internal: &Scene, partner: &mut 
         for c in candidate.iter_mut() {
             *c = c.map(|j| renamed[j]);
         }
-        let value = unkept(&candidate);
+        let matches = link_matches(observed, internal, &candidate);
+        let value = unkept(&matches);
         if value < best.0 {
-            best = (value, candidate);
+            best = (value, candidate, matches);
         }
     }
     partner.copy_from_slice(&best.1);
+    best.2
+}
+
+/// How many of the links under an assignment are not kept.
+pub(crate) fn unkept(matches: &[(&str, LinkMatch, bool)]) -> usize {
+    matches.iter().filter(|(_, m, _)| *m != LinkMatch::Kept).count()
 }
 
 /// The best assignment of `m` first-side objects to `n` second-side ones (`n` ≤

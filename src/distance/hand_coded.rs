@@ -36,7 +36,7 @@ use serde::{Deserialize, Serialize};
 
 use super::DistanceFunction;
 use super::assignment::{
-    LinkMatch, MATCH_LEVEL as LEVEL, PairScore, Value, best_assignment, keep_most_links, link_matches,
+    MATCH_LEVEL as LEVEL, PairScore, Value, best_assignment, keep_most_links, link_matches, unkept,
 };
 use crate::domain::Domain;
 use crate::world::{FeatureMatch, Relation, Scene, SceneObject};
@@ -278,9 +278,7 @@ impl HandCodedDistance {
         let left_over = (LEFT_OVER_RANK, self.rules.mismatch);
         let (mut value, mut partner) = best_assignment(os.len(), is.len(), pair, left_over, mode == Mode::Carrying)?;
         if mode == Mode::Relations {
-            keep_most_links(observed, internal, &mut partner);
-            let disagree =
-                link_matches(observed, internal, &partner).iter().filter(|(_, m, _)| *m != LinkMatch::Kept).count();
+            let disagree = unkept(&keep_most_links(observed, internal, &mut partner));
             value.cost += self.rules.mismatch * disagree as f64;
         }
         Some(value)
@@ -303,8 +301,7 @@ impl HandCodedDistance {
                 None => cost += self.rules.mismatch,
             }
         }
-        let links =
-            link_matches(observed, internal, &partners).iter().filter(|(_, m, _)| *m != LinkMatch::Kept).count();
+        let links = unkept(&link_matches(observed, internal, &partners));
         cost + self.rules.mismatch * (taken.iter().filter(|t| !**t).count() + links) as f64
     }
 }

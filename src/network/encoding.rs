@@ -87,9 +87,7 @@ use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 
 use super::matched::{MAX_MATCHED_OBJECTS, MatchedLayout};
-use crate::distance::assignment::{
-    LinkMatch, MATCH_LEVEL, MAX_OBJECTS, PairScore, best_assignment, keep_most_links, link_matches,
-};
+use crate::distance::assignment::{LinkMatch, MATCH_LEVEL, MAX_OBJECTS, PairScore, best_assignment, keep_most_links};
 use crate::world::{Relation, Scene, SceneObject};
 
 /// The version of the layout described in this module, stored in every saved network.
@@ -610,8 +608,7 @@ impl PairEncoder {
         }
         if !self.links.is_empty() {
             let mut partners = partners.clone();
-            keep_most_links(observed, internal, &mut partners);
-            for (predicate, fate, initial) in link_matches(observed, internal, &partners) {
+            for (predicate, fate, initial) in keep_most_links(observed, internal, &mut partners) {
                 // A relation the encoder does not compare is not seen.
                 if let Some(link) = self.links.iter().position(|l| l == predicate) {
                     counts[self.link_bin(link, fate, initial)] += 1;
