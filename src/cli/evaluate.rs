@@ -145,11 +145,7 @@ pub fn run(args: &EvaluateArgs) -> Result<(), CliError> {
     if args.json {
         return print_json(&report);
     }
-    let of_domain = if domain.name == imitate::domain::Domain::household().name {
-        String::new()
-    } else {
-        format!(", domain {}", domain.name)
-    };
+    let of_domain = if domain.is_household() { String::new() } else { format!(", domain {}", domain.name) };
     say!("distance {}, case {}, {}{of_domain}", report.distance, report.case, naming(names, args.names_seed));
     say!("{:<10} {:>3}  {:>16}  {:>7}  {:>14}  {}", "group", "n", "reward ± std", "best", "reward/best", "ambiguous");
     for group in GROUPS {

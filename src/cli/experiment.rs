@@ -71,7 +71,7 @@ pub enum InputChoice {
 pub fn run(args: &ExperimentArgs) -> Result<(), CliError> {
     let catalog = load_catalog(args.domain.as_deref(), args.catalog.as_deref())?;
     // A domain's protocol sits beside it; the household's is the report's, built in.
-    let household = catalog.domain().name == imitate::domain::Domain::household().name;
+    let household = catalog.domain().is_household();
     let config_path = args
         .config
         .clone()

@@ -221,7 +221,7 @@ fn load_catalog(domain: Option<&Path>, catalog: Option<&Path>) -> Result<Catalog
     };
     let domain = load_domain(Some(domain_path))?;
     let path = catalog.map_or_else(|| companion(domain_path, "catalog"), Path::to_path_buf);
-    if catalog.is_none() && !path.exists() && domain.name == Domain::household().name {
+    if catalog.is_none() && !path.exists() && domain.is_household() {
         // A household file (the shipped one, or a copy) without a catalog beside it: the
         // report's tasks, read in that file.
         return Ok(Catalog::builtin_in(&domain).map_err(|e| format!("{}: {e}", domain_path.display()))?);
@@ -247,9 +247,7 @@ fn load_task_in(id: Option<&str>, file: Option<&Path>, domain: &Arc<Domain>) -> 
                 imitate::task::TaskError::Environment {
                     source: imitate::world::EnvironmentError::UnknownKind(_),
                     ..
-                } if domain.name == Domain::household().name => {
-                    format!("{e}; a task of another domain? give --domain FILE").into()
-                }
+                } if domain.is_household() => format!("{e}; a task of another domain? give --domain FILE").into(),
                 _ => e.into(),
             })
         }

@@ -350,6 +350,12 @@ pub struct Domain {
 }
 
 impl Domain {
+    /// Whether this is the household (the shipped file or a copy under its name), whose
+    /// catalog and protocol are built in.
+    pub fn is_household(&self) -> bool {
+        self.name == Self::household().name
+    }
+
     /// The names of the predicates an observer sees between two objects (a cup IN a
     /// cupboard), in the file's order: the relations a distance compares.
     pub fn observed_links(&self) -> impl Iterator<Item = &str> {
