@@ -268,7 +268,9 @@ fn an_experiment_refuses_a_catalog_task_the_imitator_cannot_finish_before_it_lea
     let path = path.to_str().expect("UTF-8");
     let args = ["experiment", "--domain", KITCHEN, "--catalog", path, "--quick", "--threads", "1"];
     fails_with(&args, "cannot do task kitchen-cupboard-nowhere");
-    // Refused before any run began: no phase was started.
+    // No phase was started. (Before the check, each run's first evaluation refused the task
+    // before its first phase too, so this holds either way; what the check adds is one
+    // refusal before the pool starts, not one per run.)
     let out = imitate(&args);
     assert!(
         !String::from_utf8_lossy(&out.stderr).contains("phase started"),
