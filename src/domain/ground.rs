@@ -22,6 +22,9 @@ pub struct FactState {
 /// How many 64-bit words a state keeps inline: the household's states up to 13 objects.
 const INLINE_WORDS: usize = 4;
 
+/// The most words a state read back may have (a stored state is not trusted to be small).
+const MAX_WORDS: usize = 1 << 16;
+
 /// A state's bits, inline while they fit: the planner clones a state for every successor,
 /// and the built-in household state it stands beside costs one allocation, not two.
 #[derive(Debug, Clone, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -35,6 +38,30 @@ impl FactState {
         let bits =
             if words <= INLINE_WORDS { Bits::Inline([0; INLINE_WORDS]) } else { Bits::Heap(vec![0; words].into()) };
         Self { bits }
+    }
+
+    /// The facts that hold, by bit index, and how many words the state keeps: with those a
+    /// state is written down and read back ([`FactState::from_bits`]) in the same world.
+    pub fn bits(&self) -> (Vec<u32>, usize) {
+        let words = self.words();
+        let set = (0..words.len() * 64).filter(|&bit| self.get(bit)).map(|bit| bit as u32).collect();
+        (set, words.len())
+    }
+
+    /// The state written as [`FactState::bits`] gave it; `None` for a bit past its words.
+    pub fn from_bits(set: &[u32], words: usize) -> Option<Self> {
+        if words == 0 || words > MAX_WORDS {
+            return None;
+        }
+        let mut state = Self::empty(words);
+        let capacity = state.words().len() * 64;
+        for &bit in set {
+            if bit as usize >= capacity {
+                return None;
+            }
+            state.set(bit as usize, true);
+        }
+        Some(state)
     }
 
     fn words(&self) -> &[u64] {

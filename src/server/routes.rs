@@ -57,6 +57,9 @@ routes! {
     GET "/openapi.json" false => openapi_document;
     GET "/v1/catalog" false => list_catalog;
     GET "/v1/catalog/{id}" false => get_catalog_task;
+    POST "/v1/domains" true => create_domain;
+    GET "/v1/domains" false => list_domains;
+    GET "/v1/domains/{id}" false => get_domain;
     POST "/v1/learners" true => create_learner;
     GET "/v1/learners" false => list_learners;
     GET "/v1/learners/{id}" false => get_learner;
@@ -252,6 +255,32 @@ async fn get_catalog_task(
     ApiPath(id): ApiPath<String>,
 ) -> Result<Json<&'static Task>, ApiError> {
     state.service().catalog().get(&id).map(Json).ok_or_else(|| ApiError::NotFound(format!("no catalog task {id:?}")))
+}
+
+/// Stores a domain file: 201 when new, 200 when the same file was stored before (or is the
+/// household's).
+async fn create_domain(
+    State(state): State<AppState>,
+    _: WriteAccess,
+    ApiJson(file): ApiJson<Value>,
+) -> Result<(StatusCode, Json<views::Domain>), ApiError> {
+    let (row, created) = state.service().create_domain(file).await?;
+    Ok((if created { StatusCode::CREATED } else { StatusCode::OK }, Json(views::Domain::from(row))))
+}
+
+async fn list_domains(
+    State(state): State<AppState>,
+    ApiQuery(page): ApiQuery<Page>,
+) -> Result<Json<Vec<views::Domain>>, ApiError> {
+    let (after, limit) = page.checked()?;
+    Ok(Json(state.service().domains(after, limit).await?.into_iter().map(views::Domain::from).collect()))
+}
+
+async fn get_domain(
+    State(state): State<AppState>,
+    ApiPath(id): ApiPath<i64>,
+) -> Result<Json<views::Domain>, ApiError> {
+    Ok(Json(views::Domain::from(state.service().domain(id).await?)))
 }
 
 async fn create_learner(

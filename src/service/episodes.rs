@@ -102,6 +102,24 @@ impl Drop for CancelOnDrop {
     }
 }
 
+/// Refuses a task of another domain than the learner's: its actions, states and network
+/// input are the domain's.
+pub(crate) fn same_domain(learner: &LearnerRow, task: &TaskRow) -> Result<(), ServiceError> {
+    if learner.domain_id == task.domain_id {
+        return Ok(());
+    }
+    Err(ServiceError::Invalid(format!(
+        "task {} is of domain {} ({}), and learner {} learns in domain {} ({}): create the task in its learner's \
+         domain, or a learner in the task's",
+        task.id,
+        task.domain_id,
+        task.task.environment.world().domain().name,
+        learner.id,
+        learner.domain_id,
+        learner.domain_name
+    )))
+}
+
 impl Service {
     /// Runs an episode's search on a blocking thread, counted for `/metrics` while it runs
     /// and by how it gave up, if it did.
@@ -158,6 +176,7 @@ impl Service {
             Err(ServiceError::NotFound(m)) => return Err(ServiceError::Invalid(m)),
             other => other?,
         };
+        same_domain(&learner, &task)?;
         let best = self.checked_best(&learner, &task).await?;
         let version = learner.network_version;
         let network = self.network(learner.id, version).await?;

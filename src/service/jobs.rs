@@ -723,7 +723,7 @@ impl Service {
     /// Queues a practice job: `episodes` episodes of the given tasks, run against the
     /// built-in simulator by a worker.
     pub async fn start_practice(&self, learner_id: i64, request: StartPractice) -> Result<JobRow, ServiceError> {
-        self.learner(learner_id).await?;
+        let learner = self.learner(learner_id).await?;
         let max = self.limits().max_practice_episodes;
         if request.episodes == 0 || request.episodes > max {
             return Err(ServiceError::Invalid(format!("episodes must be between 1 and {max}")));
@@ -733,9 +733,27 @@ impl Service {
         }
         let mut task_ids = Vec::new();
         for &id in &request.task_ids {
-            match self.task(id).await {
+            let task = match self.task(id).await {
                 Err(ServiceError::NotFound(m)) => return Err(ServiceError::Invalid(m)),
-                other => task_ids.push(other?.id),
+                other => other?,
+            };
+            super::episodes::same_domain(&learner, &task)?;
+            task_ids.push(task.id);
+        }
+        if learner.domain_id != crate::storage::domains::HOUSEHOLD_ID {
+            if !request.catalog_ids.is_empty() {
+                return Err(ServiceError::Invalid(format!(
+                    "catalog_ids: the catalog's tasks are the household's, and learner {learner_id} learns in domain \
+                     {} ({}): name its tasks in task_ids",
+                    learner.domain_id, learner.domain_name
+                )));
+            }
+            if task_ids.is_empty() {
+                return Err(ServiceError::Invalid(format!(
+                    "task_ids: learner {learner_id} learns in domain {} ({}), which has no built-in tasks to \
+                     practise by default: name its tasks",
+                    learner.domain_id, learner.domain_name
+                )));
             }
         }
         let catalog_ids: Vec<String> = if request.catalog_ids.is_empty() && request.task_ids.is_empty() {
@@ -751,7 +769,7 @@ impl Service {
             let existing = tasks::find_catalog(&mut tx, id).await?;
             let row = match existing {
                 Some(row) => row,
-                None => tasks::insert(&mut tx, task, Some(id)).await?,
+                None => tasks::insert(&mut tx, task, Some(id), crate::storage::domains::HOUSEHOLD_ID).await?,
             };
             task_ids.push(row.id);
         }

@@ -4,6 +4,7 @@
 //! * [`Service`]: what the API calls; every operation is a few storage transactions around
 //!   numeric work from [`crate::learning`], which runs on blocking threads, never on the
 //!   async runtime's.
+//! * [`domains`]: the domains a client stores and names in tasks and learners.
 //! * [`episodes`]: planning an episode and accepting its reward.
 //! * [`jobs`]: the derivation, retraining and practice jobs.
 //! * [`worker`]: the pool of workers that claim jobs and keep their leases.
@@ -11,6 +12,7 @@
 //! * [`views`]: the JSON shapes the API returns.
 
 mod cache;
+pub mod domains;
 pub mod episodes;
 pub mod jobs;
 pub mod progress;
@@ -32,7 +34,9 @@ use crate::planner::{ImitationError, PlanError, StopReason};
 use crate::storage::{Database, StorageError, learners, networks, tasks};
 use crate::task::catalog::Catalog;
 use crate::task::{Task, TaskSpec};
-use crate::world::AgentSpec;
+use crate::domain::Domain;
+use crate::storage::domains::HOUSEHOLD_ID;
+use crate::world::{AgentSpec, AgentSpecFile};
 
 /// Why an operation failed, in terms the API maps to a status code.
 #[derive(Debug, thiserror::Error)]
@@ -223,9 +227,13 @@ pub struct CreateLearner {
     /// A name for people.
     #[serde(default)]
     pub name: Option<String>,
-    /// Its actions and their costs; the report's imitator (MOVE 6, GRAB 5, DROP 5) if absent.
+    /// Its domain: a stored domain's id; the household (domain 0) if absent.
     #[serde(default)]
-    pub agent: Option<AgentSpec>,
+    pub domain: Option<serde_json::Value>,
+    /// Its actions (of its domain) and their costs; the domain's imitator at the domain's
+    /// costs if absent (the household's: MOVE 6, GRAB 5, DROP 5).
+    #[serde(default)]
+    pub agent: Option<AgentSpecFile>,
     /// Its hyper-parameters and feature vocabulary; omitted fields take the defaults.
     #[serde(default)]
     pub config: Option<LearningConfig>,
@@ -244,6 +252,10 @@ pub struct CreateTask {
     /// A task of the client's: demonstration, environment, and the simulator's reward rule.
     #[serde(default)]
     pub task: Option<TaskSpec>,
+    /// The domain of the client's task: a stored domain's id, or a domain file (stored
+    /// if new); the household (domain 0) if absent.
+    #[serde(default)]
+    pub domain: Option<serde_json::Value>,
 }
 
 /// The service: storage plus the caches that spare repeated work.
@@ -360,9 +372,18 @@ impl Service {
 
     /// Creates a learner with an untrained network (version 0).
     pub async fn create_learner(&self, request: CreateLearner) -> Result<views::Learner, ServiceError> {
-        let config = request.config.unwrap_or_default();
-        self.check_config(&config)?;
-        let agent = request.agent.unwrap_or_else(AgentSpec::imitator);
+        let domain = self.named_domain(request.domain).await?;
+        let mut config = request.config.unwrap_or_default();
+        if config.links.is_empty() {
+            // What the domain shows between objects is what the network must compare.
+            config.links = domain.domain.observed_links().map(str::to_owned).collect();
+        }
+        self.check_config(&config, &domain.domain)?;
+        let agent = match request.agent {
+            None => AgentSpec::imitator_in(&domain.domain),
+            Some(file) => AgentSpec::in_domain(&domain.domain, file.actions)
+                .map_err(|e| ServiceError::Invalid(format!("agent: {e}")))?,
+        };
         ranges::check_agent(&agent).map_err(|e| ServiceError::Invalid(e.to_string()))?;
         let seed = request.seed.unwrap_or(1);
         let name = request.name.unwrap_or_else(|| "learner".to_owned());
@@ -375,22 +396,23 @@ impl Service {
             .await?
             .map_err(|e| ServiceError::Invalid(e.to_string()))?;
         let mut tx = self.db().write().await?;
-        let row = learners::insert(&mut tx, &name, &agent, &config, seed).await?;
+        let row = learners::insert(&mut tx, domain.id, &domain.domain, &name, &agent, &config, seed).await?;
         let stats = serde_json::json!({ "kind": "initial", "hidden_units": hidden, "seed": seed });
         networks::insert_version(&mut tx, row.id, 0, None, None, &network, &stats).await?;
         tx.commit().await?;
-        tracing::info!(learner = row.id, "learner created");
+        tracing::info!(learner = row.id, domain = row.domain_id, "learner created");
         Ok(row)
     }
 
-    fn check_config(&self, config: &LearningConfig) -> Result<(), ServiceError> {
+    fn check_config(&self, config: &LearningConfig, domain: &Domain) -> Result<(), ServiceError> {
         config.validate().map_err(|e| ServiceError::Invalid(format!("invalid learning configuration: {e}")))?;
-        if !config.links.is_empty() {
-            // Relations between objects come with a domain; the service's tasks are the
-            // household's, which shows none (issue 19: the service does not take domains yet).
-            return Err(ServiceError::Invalid(
-                "config.links: this server's tasks are the household's, which shows no relation between objects".into(),
-            ));
+        let shown: Vec<&str> = domain.observed_links().collect();
+        if let Some(link) = config.links.iter().find(|l| !shown.contains(&l.as_str())) {
+            return Err(ServiceError::Invalid(format!(
+                "config.links: {link} is not a relation that domain {} shows between objects (it shows {})",
+                domain.name,
+                if shown.is_empty() { "none".to_owned() } else { shown.join(", ") }
+            )));
         }
         let limits = self.limits();
         ranges::check_learning_config(config, limits).map_err(|e| ServiceError::Invalid(e.to_string()))?;
@@ -425,7 +447,14 @@ impl Service {
 
     /// Creates a task from the catalog or from the client's spec.
     pub async fn create_task(&self, request: CreateTask) -> Result<views::Task, ServiceError> {
+        let domain = self.named_domain(request.domain).await?;
         let (task, catalog_id) = match (request.catalog_id, request.task) {
+            (Some(id), None) if domain.id != HOUSEHOLD_ID => {
+                return Err(ServiceError::Invalid(format!(
+                    "catalog task {id:?} is the household's, not of domain {} ({}): leave out `domain`",
+                    domain.id, domain.name
+                )));
+            }
             (Some(id), None) => {
                 let task = self
                     .catalog()
@@ -434,16 +463,16 @@ impl Service {
                     .clone();
                 (task, Some(id))
             }
-            (None, Some(spec)) => (self.build_task(spec)?, None),
+            (None, Some(spec)) => (self.build_task(spec, &domain.domain)?, None),
             _ => return Err(ServiceError::Invalid("give exactly one of `catalog_id` and `task`".to_owned())),
         };
         let mut tx = self.db().write().await?;
-        let row = tasks::insert(&mut tx, &task, catalog_id.as_deref()).await?;
+        let row = tasks::insert(&mut tx, &task, catalog_id.as_deref(), domain.id).await?;
         tx.commit().await?;
         Ok(views::Task::from(row))
     }
 
-    fn build_task(&self, spec: TaskSpec) -> Result<Task, ServiceError> {
+    fn build_task(&self, spec: TaskSpec, domain: &Arc<Domain>) -> Result<Task, ServiceError> {
         let limits = self.limits();
         if spec.id.chars().count() > 200 {
             return Err(ServiceError::Invalid("a task's id has at most 200 characters".to_owned()));
@@ -463,7 +492,7 @@ impl Service {
                 limits.max_objects
             )));
         }
-        let task = spec.build().map_err(|e| ServiceError::Invalid(e.to_string()))?;
+        let task = spec.build_in(domain).map_err(|e| ServiceError::Invalid(e.to_string()))?;
         ranges::check_task_reward(&task).map_err(|e| ServiceError::Invalid(e.to_string()))?;
         Ok(task)
     }

@@ -39,6 +39,10 @@ pub struct Task {
     pub name: String,
     /// The catalog instance it came from.
     pub catalog_id: Option<String>,
+    /// Its domain's id (0: the built-in household).
+    pub domain_id: i64,
+    /// Its domain's name, for people.
+    pub domain_name: String,
     /// Observed states in the demonstration.
     pub demonstration_length: usize,
     /// Objects in the environment.
@@ -55,10 +59,49 @@ impl From<TaskRow> for Task {
             id: r.id,
             name: r.name,
             catalog_id: r.catalog_id,
+            domain_id: r.domain_id,
+            domain_name: r.task.environment.world().domain().name.clone(),
             demonstration_length: r.task.demonstration.len(),
             n_objects: r.task.n_objects(),
             task: r.task,
             created_at: r.created_at,
+        }
+    }
+}
+
+/// A domain: its id, what its file declares at a glance, and the file itself.
+#[derive(Debug, Clone, Serialize)]
+pub struct Domain {
+    /// Its id (0: the built-in household).
+    pub id: i64,
+    /// The domain's own name.
+    pub name: String,
+    /// What it is, for people.
+    pub description: String,
+    /// The actions an imitator of it may have, with their default costs.
+    pub imitator: crate::world::AgentSpec,
+    /// The demonstrator's actions, with their default costs.
+    pub demonstrator: crate::world::AgentSpec,
+    /// The relations between objects its observers see (and a learner compares).
+    pub observed_links: Vec<String>,
+    /// When it was stored (ms since the epoch; 0 for the household).
+    pub created_at: i64,
+    /// The domain file, as checked.
+    pub file: crate::domain::DomainFile,
+}
+
+impl From<crate::storage::domains::DomainRow> for Domain {
+    fn from(r: crate::storage::domains::DomainRow) -> Self {
+        let d = &r.domain;
+        Self {
+            id: r.id,
+            name: r.name.clone(),
+            description: d.file.description.clone(),
+            imitator: crate::world::AgentSpec::imitator_in(d),
+            demonstrator: crate::world::AgentSpec::demonstrator_in(d),
+            observed_links: d.observed_links().map(str::to_owned).collect(),
+            created_at: r.created_at,
+            file: d.file.clone(),
         }
     }
 }

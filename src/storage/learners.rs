@@ -4,9 +4,13 @@ use serde::Serialize;
 use sqlx::any::AnyRow;
 use sqlx::{AnyConnection, Row};
 
+use std::sync::Arc;
+
+use super::domains::{self, HOUSEHOLD_ID};
 use super::{StorageError, from_json, now_ms, to_json};
+use crate::domain::Domain;
 use crate::learning::{Counters, LearningConfig};
-use crate::world::AgentSpec;
+use crate::world::{AgentSpec, AgentSpecFile};
 
 /// One stored learner.
 #[derive(Debug, Clone, Serialize)]
@@ -15,7 +19,15 @@ pub struct LearnerRow {
     pub id: i64,
     /// A name for people.
     pub name: String,
-    /// Its actions and their costs.
+    /// Its domain's id ([`HOUSEHOLD_ID`] for the built-in household): every task it
+    /// practises is of that domain.
+    pub domain_id: i64,
+    /// Its domain's name, for people (ids name domains: two may share a name).
+    pub domain_name: String,
+    /// Its domain.
+    #[serde(skip)]
+    pub domain: Arc<Domain>,
+    /// Its actions (of its domain) and their costs.
     pub agent: AgentSpec,
     /// Its hyper-parameters.
     pub config: LearningConfig,
@@ -32,7 +44,18 @@ pub struct LearnerRow {
     pub created_at: i64,
 }
 
-fn row(row: &AnyRow) -> Result<LearnerRow, StorageError> {
+/// What every read of learners selects: the learner and its domain's file beside it.
+const SELECT: &str =
+    "SELECT learners.*, domains.spec AS domain_spec FROM learners LEFT JOIN domains ON domains.id = learners.domain_id";
+
+fn row(row: &AnyRow, domain: Option<Arc<Domain>>) -> Result<LearnerRow, StorageError> {
+    let domain = match domain {
+        Some(domain) => domain,
+        None => domains::of_row(row)?,
+    };
+    let agent: AgentSpecFile = from_json("learner agent", row.try_get("agent")?)?;
+    let agent = AgentSpec::in_domain(&domain, agent.actions)
+        .map_err(|e| StorageError::OutOfDomain { what: "learner agent", message: e.to_string() })?;
     let mut counters: Counters = from_json("learner counters", row.try_get("counters")?)?;
     // Training steps (episodes handed out) and p (rewarded episodes) change with every
     // request: they are counted in their own columns as episodes and rewards are written,
@@ -42,7 +65,10 @@ fn row(row: &AnyRow) -> Result<LearnerRow, StorageError> {
     Ok(LearnerRow {
         id: row.try_get("id")?,
         name: row.try_get("name")?,
-        agent: from_json("learner agent", row.try_get("agent")?)?,
+        domain_id: row.try_get::<Option<i64>, _>("domain_id")?.unwrap_or(HOUSEHOLD_ID),
+        domain_name: domain.name.clone(),
+        domain,
+        agent,
         config: from_json("learner config", row.try_get("config")?)?,
         seed: row.try_get::<i64, _>("seed")? as u64,
         network_version: row.try_get("network_version")?,
@@ -52,17 +78,20 @@ fn row(row: &AnyRow) -> Result<LearnerRow, StorageError> {
     })
 }
 
-/// Inserts a learner at network version 0.
+/// Inserts a learner of the domain stored as `domain_id` ([`HOUSEHOLD_ID`]: the
+/// household), `domain`, at network version 0.
 pub async fn insert(
     conn: &mut AnyConnection,
+    domain_id: i64,
+    domain: &Arc<Domain>,
     name: &str,
     agent: &AgentSpec,
     config: &LearningConfig,
     seed: u64,
 ) -> Result<LearnerRow, StorageError> {
     let r = sqlx::query(
-        "INSERT INTO learners (name, agent, config, seed, network_version, counters, explorations, created_at)
-         VALUES ($1, $2, $3, $4, 0, $5, 0, $6) RETURNING *",
+        "INSERT INTO learners (name, agent, config, seed, network_version, counters, explorations, created_at, domain_id)
+         VALUES ($1, $2, $3, $4, 0, $5, 0, $6, $7) RETURNING *",
     )
     .bind(name)
     .bind(to_json(agent))
@@ -70,25 +99,26 @@ pub async fn insert(
     .bind(seed as i64)
     .bind(to_json(&Counters::default()))
     .bind(now_ms())
+    .bind((domain_id != HOUSEHOLD_ID).then_some(domain_id))
     .fetch_one(conn)
     .await?;
-    row(&r)
+    row(&r, Some(domain.clone()))
 }
 
 /// One learner.
 pub async fn get(conn: &mut AnyConnection, id: i64) -> Result<Option<LearnerRow>, StorageError> {
-    let r = sqlx::query("SELECT * FROM learners WHERE id = $1").bind(id).fetch_optional(conn).await?;
-    r.as_ref().map(row).transpose()
+    let r = sqlx::query(&format!("{SELECT} WHERE learners.id = $1")).bind(id).fetch_optional(conn).await?;
+    r.as_ref().map(|r| row(r, None)).transpose()
 }
 
 /// A page of learners, by id.
 pub async fn list(conn: &mut AnyConnection, after: i64, limit: i64) -> Result<Vec<LearnerRow>, StorageError> {
-    let rows = sqlx::query("SELECT * FROM learners WHERE id > $1 ORDER BY id LIMIT $2")
+    let rows = sqlx::query(&format!("{SELECT} WHERE learners.id > $1 ORDER BY learners.id LIMIT $2"))
         .bind(after)
         .bind(limit)
         .fetch_all(conn)
         .await?;
-    rows.iter().map(row).collect()
+    rows.iter().map(|r| row(r, None)).collect()
 }
 
 /// How many learners there are.

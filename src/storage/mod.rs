@@ -25,6 +25,7 @@
 //! LOCKED`. On SQLite the lock is the write transaction itself.
 
 pub mod dialect;
+pub mod domains;
 pub mod episodes;
 pub mod group;
 pub mod jobs;
@@ -104,6 +105,19 @@ pub enum StorageError {
         what: &'static str,
         /// Why.
         source: serde_json::Error,
+    },
+    /// A stored domain file no longer checks (edited by hand, or stored by a release whose
+    /// checks were weaker).
+    #[error("stored domain is invalid: {0}")]
+    BadDomain(String),
+    /// A stored row does not read in its domain: its objects are not of the domain's kinds,
+    /// its agent names actions the domain lacks.
+    #[error("stored {what} does not read in its domain: {message}")]
+    OutOfDomain {
+        /// What was being read.
+        what: &'static str,
+        /// Why.
+        message: String,
     },
     /// The group commit that held this write failed, or the write was abandoned (see
     /// [`group`]): nothing of it was written.

@@ -4,7 +4,11 @@ use serde::Serialize;
 use sqlx::any::AnyRow;
 use sqlx::{AnyConnection, Row};
 
-use super::{StorageError, from_json, now_ms, to_json};
+use std::sync::Arc;
+
+use super::domains::{self, HOUSEHOLD_ID};
+use super::{StorageError, now_ms, to_json};
+use crate::domain::Domain;
 use crate::task::Task;
 
 /// One stored task.
@@ -16,7 +20,9 @@ pub struct TaskRow {
     pub name: String,
     /// The catalog instance it came from, if any.
     pub catalog_id: Option<String>,
-    /// The task itself.
+    /// Its domain's id ([`HOUSEHOLD_ID`] for the built-in household).
+    pub domain_id: i64,
+    /// The task itself, built in its domain.
     pub task: Task,
     /// When it was created (ms since the epoch).
     pub created_at: i64,
@@ -34,49 +40,68 @@ impl TaskRow {
     }
 }
 
-fn row(row: &AnyRow) -> Result<TaskRow, StorageError> {
+/// What every read of tasks selects: the task and its domain's file beside it.
+const SELECT: &str = "SELECT tasks.*, domains.spec AS domain_spec FROM tasks LEFT JOIN domains ON domains.id = tasks.domain_id";
+
+fn row(row: &AnyRow, domain: Option<Arc<Domain>>) -> Result<TaskRow, StorageError> {
+    let domain = match domain {
+        Some(domain) => domain,
+        None => domains::of_row(row)?,
+    };
+    let spec: &str = row.try_get("spec")?;
+    let task = Task::from_json_in(spec, &domain).map_err(|message| StorageError::OutOfDomain { what: "task", message })?;
     Ok(TaskRow {
         id: row.try_get("id")?,
         name: row.try_get("name")?,
         catalog_id: row.try_get("catalog_id")?,
-        task: from_json("task", row.try_get("spec")?)?,
+        domain_id: row.try_get::<Option<i64>, _>("domain_id")?.unwrap_or(HOUSEHOLD_ID),
+        task,
         created_at: row.try_get("created_at")?,
     })
 }
 
-/// Inserts a task.
-pub async fn insert(conn: &mut AnyConnection, task: &Task, catalog_id: Option<&str>) -> Result<TaskRow, StorageError> {
-    let r = sqlx::query("INSERT INTO tasks (name, catalog_id, spec, created_at) VALUES ($1, $2, $3, $4) RETURNING *")
-        .bind(&task.id)
-        .bind(catalog_id)
-        .bind(to_json(task))
-        .bind(now_ms())
-        .fetch_one(conn)
-        .await?;
-    row(&r)
+/// Inserts a task of the domain stored as `domain_id` ([`HOUSEHOLD_ID`]: the household);
+/// the task was built in that domain.
+pub async fn insert(
+    conn: &mut AnyConnection,
+    task: &Task,
+    catalog_id: Option<&str>,
+    domain_id: i64,
+) -> Result<TaskRow, StorageError> {
+    let r = sqlx::query(
+        "INSERT INTO tasks (name, catalog_id, spec, created_at, domain_id) VALUES ($1, $2, $3, $4, $5) RETURNING *",
+    )
+    .bind(&task.id)
+    .bind(catalog_id)
+    .bind(to_json(task))
+    .bind(now_ms())
+    .bind((domain_id != HOUSEHOLD_ID).then_some(domain_id))
+    .fetch_one(conn)
+    .await?;
+    row(&r, Some(task.environment.world().shared_domain().clone()))
 }
 
 /// One task.
 pub async fn get(conn: &mut AnyConnection, id: i64) -> Result<Option<TaskRow>, StorageError> {
-    let r = sqlx::query("SELECT * FROM tasks WHERE id = $1").bind(id).fetch_optional(conn).await?;
-    r.as_ref().map(row).transpose()
+    let r = sqlx::query(&format!("{SELECT} WHERE tasks.id = $1")).bind(id).fetch_optional(conn).await?;
+    r.as_ref().map(|r| row(r, None)).transpose()
 }
 
 /// A page of tasks, by id.
 pub async fn list(conn: &mut AnyConnection, after: i64, limit: i64) -> Result<Vec<TaskRow>, StorageError> {
-    let rows = sqlx::query("SELECT * FROM tasks WHERE id > $1 ORDER BY id LIMIT $2")
+    let rows = sqlx::query(&format!("{SELECT} WHERE tasks.id > $1 ORDER BY tasks.id LIMIT $2"))
         .bind(after)
         .bind(limit)
         .fetch_all(conn)
         .await?;
-    rows.iter().map(row).collect()
+    rows.iter().map(|r| row(r, None)).collect()
 }
 
 /// The first stored task made from a catalog instance.
 pub async fn find_catalog(conn: &mut AnyConnection, catalog_id: &str) -> Result<Option<TaskRow>, StorageError> {
-    let r = sqlx::query("SELECT * FROM tasks WHERE catalog_id = $1 ORDER BY id LIMIT 1")
+    let r = sqlx::query(&format!("{SELECT} WHERE tasks.catalog_id = $1 ORDER BY tasks.id LIMIT 1"))
         .bind(catalog_id)
         .fetch_optional(conn)
         .await?;
-    r.as_ref().map(row).transpose()
+    r.as_ref().map(|r| row(r, None)).transpose()
 }

@@ -331,6 +331,31 @@ pub struct Task {
     pub reward: RewardSpec,
 }
 
+/// A task as stored, before its environment is built in its domain.
+#[derive(Deserialize)]
+struct StoredTask {
+    id: String,
+    set: TaskSet,
+    kind: TaskKind,
+    #[serde(default)]
+    case: Option<u8>,
+    demonstration: Demonstration,
+    environment: EnvironmentSpec,
+    reward: RewardSpec,
+}
+
+impl Task {
+    /// A task read back from its JSON form (what serialising a [`Task`] writes) in `domain`:
+    /// the form does not name its domain, and reading it with serde alone builds the
+    /// environment in the household.
+    pub fn from_json_in(json: &str, domain: &std::sync::Arc<crate::domain::Domain>) -> Result<Task, String> {
+        let stored: StoredTask = serde_json::from_str(json).map_err(|e| e.to_string())?;
+        let environment = Environment::in_domain(domain.clone(), stored.environment).map_err(|e| e.to_string())?;
+        Task::new(stored.id, stored.set, stored.kind, stored.case, stored.demonstration, environment, stored.reward)
+            .map_err(|e| e.to_string())
+    }
+}
+
 /// One line of a catalog listing: what `imitate tasks --json` and `GET /v1/catalog` show.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct TaskSummary<'a> {

@@ -21,16 +21,51 @@ pub use crate::domain::MAX_PARAMETERS;
 /// One action: a schema of the environment's domain and its objects, by index in the
 /// environment.
 ///
-/// Ordered by schema (the domain file's order), then by objects. Stored in the household's
-/// long-standing form (`{"Move": 0}`, `"Drop"`, `{"Push": {"object": 0, "target": 1}}`):
-/// the stored form names the schema by the *household's* names, so only actions of
-/// household environments may be stored (the service stores nothing else so far); users
-/// read and write [`NamedAction`].
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+/// Ordered by schema (the domain file's order), then by objects. A household action is
+/// stored in its long-standing form (`{"Move": 0}`, `"Drop"`, `{"Push": {"object": 0,
+/// "target": 1}}`), which names the schema by the household's names; an action of another
+/// domain as `{"schema": 2, "objects": [0, 3]}`, the schema by its index in the domain file
+/// (a stored domain never changes). Users read and write [`NamedAction`].
+#[derive(Debug, Clone, Copy)]
 pub struct Action {
     schema: u16,
     len: u8,
     args: [u16; MAX_PARAMETERS],
+    /// Whether the action is of a domain other than the household, which decides its stored
+    /// form only: within one environment every action has the same.
+    foreign: bool,
+}
+
+impl Action {
+    fn key(&self) -> (u16, &[u16]) {
+        (self.schema, &self.args[..self.len as usize])
+    }
+}
+
+impl PartialEq for Action {
+    fn eq(&self, other: &Self) -> bool {
+        self.key() == other.key()
+    }
+}
+
+impl Eq for Action {}
+
+impl PartialOrd for Action {
+    fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+impl Ord for Action {
+    fn cmp(&self, other: &Self) -> std::cmp::Ordering {
+        self.key().cmp(&other.key())
+    }
+}
+
+impl std::hash::Hash for Action {
+    fn hash<H: std::hash::Hasher>(&self, state: &mut H) {
+        self.key().hash(state);
+    }
 }
 
 impl Action {
@@ -44,7 +79,13 @@ impl Action {
         for (slot, &object) in args.iter_mut().zip(objects) {
             *slot = u16::try_from(object).ok()?;
         }
-        Some(Self { schema: u16::try_from(schema).ok()?, len: objects.len() as u8, args })
+        Some(Self { schema: u16::try_from(schema).ok()?, len: objects.len() as u8, args, foreign: false })
+    }
+
+    /// The same action marked as one of a domain other than the household (`foreign`) or
+    /// not, which decides how it is stored.
+    pub fn of_household(self, household: bool) -> Self {
+        Self { foreign: !household, ..self }
     }
 
     /// The schema, by its index in the domain.
@@ -93,6 +134,12 @@ impl Serialize for Action {
     fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
         let domain = Domain::household();
         let objects: Vec<usize> = self.objects().collect();
+        if self.foreign {
+            let mut map = serializer.serialize_map(Some(2))?;
+            map.serialize_entry("schema", &self.schema)?;
+            map.serialize_entry("objects", &objects)?;
+            return map.end();
+        }
         match (self.name(domain), objects.as_slice()) {
             ("move", [t]) => serializer.serialize_newtype_variant("Action", 0, "Move", t),
             ("grab", [o]) => serializer.serialize_newtype_variant("Action", 1, "Grab", o),
@@ -139,6 +186,9 @@ impl<'de> Deserialize<'de> for Action {
                 let Some(name) = map.next_key::<String>()? else {
                     return Err(de::Error::custom("an action needs its name"));
                 };
+                if name == "schema" {
+                    return foreign(map);
+                }
                 let objects: Vec<usize> = match name.as_str() {
                     "Move" | "Grab" => vec![map.next_value::<usize>()?],
                     "Push" => {
@@ -156,6 +206,21 @@ impl<'de> Deserialize<'de> for Action {
 
         deserializer.deserialize_any(StoredAction)
     }
+}
+
+/// The rest of a stored action of another domain, after its `schema` key.
+fn foreign<'de, A: MapAccess<'de>>(mut map: A) -> Result<Action, A::Error> {
+    let schema: usize = map.next_value()?;
+    if map.next_key::<String>()?.as_deref() != Some("objects") {
+        return Err(de::Error::custom("a stored action's schema is followed by its objects"));
+    }
+    let objects: Vec<usize> = map.next_value()?;
+    if map.next_key::<String>()?.is_some() {
+        return Err(de::Error::custom("a stored action has a schema and objects only"));
+    }
+    Action::new(schema, &objects)
+        .map(|action| action.of_household(false))
+        .ok_or_else(|| de::Error::custom("a stored action has too many objects or an index too large"))
 }
 
 /// A stored action of the household domain.
@@ -203,7 +268,9 @@ impl NamedAction {
                 env.index_of(name).ok_or_else(|| format!("refers to {name:?}, which is not in the environment"))
             })
             .collect::<Result<Vec<_>, _>>()?;
-        Action::new(schema, &objects).ok_or_else(|| "has too many objects".to_owned())
+        Action::new(schema, &objects)
+            .map(|action| action.of_household(env.start().is_household()))
+            .ok_or_else(|| "has too many objects".to_owned())
     }
 }
 

@@ -58,6 +58,11 @@ impl WorldState {
         Self { facts, ..*self }
     }
 
+    /// Whether the state is one of the household's (see [`WorldState::places`]).
+    pub fn is_household(&self) -> bool {
+        self.household
+    }
+
     /// The household's place form of this state; `None` for a state of another domain.
     pub fn places(&self) -> Option<reference::PlaceState> {
         self.household.then(|| household::places(&self.facts, self.objects as usize))
@@ -85,23 +90,51 @@ impl Ord for WorldState {
     }
 }
 
+/// A state of a domain other than the household, as stored: the facts that hold by bit
+/// index in its grounded world (fixed by the domain and the environment's objects, which
+/// never change once stored), how many words of bits it keeps, and how many objects.
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct StoredFacts {
+    facts: Vec<u32>,
+    words: usize,
+    objects: u16,
+}
+
 impl Serialize for WorldState {
-    /// In the household's place form, as stored paths have always been written. A state of
-    /// another domain is refused: it would lose its facts (storage does not know domains yet).
+    /// A household state in its place form, as stored paths have always been written;
+    /// another domain's state as its facts ([`StoredFacts`]).
     fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
         match self.places() {
             Some(places) => places.serialize(serializer),
-            None => Err(serde::ser::Error::custom("only household states can be stored so far")),
+            None => {
+                let (facts, words) = self.facts.bits();
+                StoredFacts { facts, words, objects: self.objects }.serialize(serializer)
+            }
         }
     }
 }
 
 impl<'de> Deserialize<'de> for WorldState {
     fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
-        let places = reference::PlaceState::deserialize(deserializer)?;
-        let objects = places.positions.len();
-        let facts = household::facts_of(&places).map_err(serde::de::Error::custom)?;
-        Ok(Self::new(facts, objects, true))
+        #[derive(Deserialize)]
+        #[serde(untagged)]
+        enum Stored {
+            Facts(StoredFacts),
+            Places(reference::PlaceState),
+        }
+        match Stored::deserialize(deserializer)? {
+            Stored::Places(places) => {
+                let objects = places.positions.len();
+                let facts = household::facts_of(&places).map_err(serde::de::Error::custom)?;
+                Ok(Self::new(facts, objects, true))
+            }
+            Stored::Facts(stored) => {
+                let facts = FactState::from_bits(&stored.facts, stored.words)
+                    .ok_or_else(|| serde::de::Error::custom("a stored state's fact lies past its words"))?;
+                Ok(Self { facts, objects: stored.objects, household: false })
+            }
+        }
     }
 }
 

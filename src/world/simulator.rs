@@ -32,9 +32,10 @@ pub fn why_not(env: &Environment, state: &WorldState, action: &Action) -> Option
 pub fn successors(env: &Environment, agent: &AgentSpec, state: &WorldState) -> Vec<(Action, WorldState, f64)> {
     let mut out = Vec::new();
     env.world().successors(&household::actions(env.world().domain(), agent), state.facts(), &mut out);
+    let household = state.is_household();
     out.into_iter()
         .filter_map(|(action, next, cost)| {
-            Some((Action::new(action.action, &action.args)?, state.with_facts(next), cost))
+            Some((Action::new(action.action, &action.args)?.of_household(household), state.with_facts(next), cost))
         })
         .collect()
 }
