@@ -9,7 +9,8 @@ package_name_override: imitate_api
 post_hooks:
   - ruff check --fix-only .
   - ruff format .
-# NamedAction is a oneOf of four anonymous variants, which would be NamedActionType0..3.
+# NamedAction is an anyOf of anonymous variants, which would be NamedActionType0..5 (the
+# household's four, and another domain's action with objects, or without: a plain string).
 class_overrides:
   NamedActionType0:
     class_name: MoveAction
@@ -23,6 +24,9 @@ class_overrides:
   NamedActionType3:
     class_name: PushAction
     module_name: push_action
+  NamedActionType4:
+    class_name: DomainAction
+    module_name: domain_action
 # The other anonymous variants and inline objects would be named by position
 # (ScoreRuleType1, ScoreRuleType1Rule, DemonstrationSpecType0, JobResultType0, ErrorError):
 # names that say what they are, also in reprs and tracebacks.

@@ -276,10 +276,7 @@ async fn list_domains(
     Ok(Json(state.service().domains(after, limit).await?.into_iter().map(views::Domain::from).collect()))
 }
 
-async fn get_domain(
-    State(state): State<AppState>,
-    ApiPath(id): ApiPath<i64>,
-) -> Result<Json<views::Domain>, ApiError> {
+async fn get_domain(State(state): State<AppState>, ApiPath(id): ApiPath<i64>) -> Result<Json<views::Domain>, ApiError> {
     Ok(Json(views::Domain::from(state.service().domain(id).await?)))
 }
 

@@ -28,14 +28,14 @@ use serde::Deserialize;
 
 use cache::BoundedCache;
 
+use crate::domain::Domain;
 use crate::learning::{LearningConfig, LearningError};
 use crate::network::DistanceNetwork;
 use crate::planner::{ImitationError, PlanError, StopReason};
+use crate::storage::domains::HOUSEHOLD_ID;
 use crate::storage::{Database, StorageError, learners, networks, tasks};
 use crate::task::catalog::Catalog;
 use crate::task::{Task, TaskSpec};
-use crate::domain::Domain;
-use crate::storage::domains::HOUSEHOLD_ID;
 use crate::world::{AgentSpec, AgentSpecFile};
 
 /// Why an operation failed, in terms the API maps to a status code.
@@ -396,7 +396,7 @@ impl Service {
             .await?
             .map_err(|e| ServiceError::Invalid(e.to_string()))?;
         let mut tx = self.db().write().await?;
-        let row = learners::insert(&mut tx, domain.id, &domain.domain, &name, &agent, &config, seed).await?;
+        let row = learners::insert(&mut tx, &domain, &name, &agent, &config, seed).await?;
         let stats = serde_json::json!({ "kind": "initial", "hidden_units": hidden, "seed": seed });
         networks::insert_version(&mut tx, row.id, 0, None, None, &network, &stats).await?;
         tx.commit().await?;

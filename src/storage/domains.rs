@@ -39,7 +39,12 @@ pub struct DomainRow {
 impl DomainRow {
     /// The built-in household, as a row.
     pub fn household() -> Self {
-        Self { id: HOUSEHOLD_ID, name: Domain::household().name.clone(), domain: Domain::household().clone(), created_at: 0 }
+        Self {
+            id: HOUSEHOLD_ID,
+            name: Domain::household().name.clone(),
+            domain: Domain::household().clone(),
+            created_at: 0,
+        }
     }
 }
 

@@ -532,6 +532,7 @@ mod tests {
 
     use super::*;
     use crate::learning::LearningConfig;
+    use crate::storage::domains::DomainRow;
     use crate::storage::{Database, learners};
     use crate::world::AgentSpec;
 
@@ -539,9 +540,16 @@ mod tests {
         let dir = tempfile::tempdir().expect("temp dir");
         let db = crate::storage::test_database(dir.path()).await;
         let mut tx = db.write().await.expect("tx");
-        let learner = learners::insert(&mut tx, "l", &AgentSpec::imitator(), &LearningConfig::default(), 1)
-            .await
-            .expect("learner");
+        let learner = learners::insert(
+            &mut tx,
+            &DomainRow::household(),
+            "l",
+            &AgentSpec::imitator(),
+            &LearningConfig::default(),
+            1,
+        )
+        .await
+        .expect("learner");
         tx.commit().await.expect("commit");
         (dir, db, learner.id)
     }

@@ -6,7 +6,7 @@ use sqlx::{AnyConnection, Row};
 
 use std::sync::Arc;
 
-use super::domains::{self, HOUSEHOLD_ID};
+use super::domains::{self, DomainRow, HOUSEHOLD_ID};
 use super::{StorageError, from_json, now_ms, to_json};
 use crate::domain::Domain;
 use crate::learning::{Counters, LearningConfig};
@@ -78,12 +78,10 @@ fn row(row: &AnyRow, domain: Option<Arc<Domain>>) -> Result<LearnerRow, StorageE
     })
 }
 
-/// Inserts a learner of the domain stored as `domain_id` ([`HOUSEHOLD_ID`]: the
-/// household), `domain`, at network version 0.
+/// Inserts a learner of `domain` at network version 0.
 pub async fn insert(
     conn: &mut AnyConnection,
-    domain_id: i64,
-    domain: &Arc<Domain>,
+    domain: &DomainRow,
     name: &str,
     agent: &AgentSpec,
     config: &LearningConfig,
@@ -99,10 +97,10 @@ pub async fn insert(
     .bind(seed as i64)
     .bind(to_json(&Counters::default()))
     .bind(now_ms())
-    .bind((domain_id != HOUSEHOLD_ID).then_some(domain_id))
+    .bind((domain.id != HOUSEHOLD_ID).then_some(domain.id))
     .fetch_one(conn)
     .await?;
-    row(&r, Some(domain.clone()))
+    row(&r, Some(domain.domain.clone()))
 }
 
 /// One learner.

@@ -393,6 +393,7 @@ mod tests {
 
     use super::*;
     use crate::learning::LearningConfig;
+    use crate::storage::domains::DomainRow;
     use crate::world::AgentSpec;
 
     /// Two transactions that update two learners' rows in opposite orders deadlock; the one
@@ -410,9 +411,16 @@ mod tests {
         let mut ids = Vec::new();
         let mut tx = db.write().await.expect("tx");
         for name in ["a", "b"] {
-            let learner = learners::insert(&mut tx, name, &AgentSpec::imitator(), &LearningConfig::default(), 1)
-                .await
-                .expect("learner");
+            let learner = learners::insert(
+                &mut tx,
+                &DomainRow::household(),
+                name,
+                &AgentSpec::imitator(),
+                &LearningConfig::default(),
+                1,
+            )
+            .await
+            .expect("learner");
             ids.push(learner.id);
         }
         tx.commit().await.expect("commit");

@@ -41,7 +41,8 @@ impl TaskRow {
 }
 
 /// What every read of tasks selects: the task and its domain's file beside it.
-const SELECT: &str = "SELECT tasks.*, domains.spec AS domain_spec FROM tasks LEFT JOIN domains ON domains.id = tasks.domain_id";
+const SELECT: &str =
+    "SELECT tasks.*, domains.spec AS domain_spec FROM tasks LEFT JOIN domains ON domains.id = tasks.domain_id";
 
 fn row(row: &AnyRow, domain: Option<Arc<Domain>>) -> Result<TaskRow, StorageError> {
     let domain = match domain {
@@ -49,7 +50,8 @@ fn row(row: &AnyRow, domain: Option<Arc<Domain>>) -> Result<TaskRow, StorageErro
         None => domains::of_row(row)?,
     };
     let spec: &str = row.try_get("spec")?;
-    let task = Task::from_json_in(spec, &domain).map_err(|message| StorageError::OutOfDomain { what: "task", message })?;
+    let task =
+        Task::from_json_in(spec, &domain).map_err(|message| StorageError::OutOfDomain { what: "task", message })?;
     Ok(TaskRow {
         id: row.try_get("id")?,
         name: row.try_get("name")?,

@@ -463,14 +463,25 @@ mod tests {
             .expect("an environment")
         };
         // Ordered by facts, not by the household's place form (which cannot tell IN from ON),
-        // and not stored: storage knows household states only.
+        // and stored as facts, which read back as the same state.
         let inside = Environment::in_domain(kitchen.clone(), spec("in")).expect("valid");
         let on = Environment::in_domain(kitchen, spec("on")).expect("valid");
         assert_eq!(inside.start().places(), None);
         assert_ne!(inside.start(), on.start());
         assert_ne!(inside.start().cmp(on.start()), std::cmp::Ordering::Equal);
         assert_eq!(inside.start().cmp(inside.start()), std::cmp::Ordering::Equal);
-        assert!(serde_json::to_string(inside.start()).is_err());
+        let stored = serde_json::to_string(inside.start()).expect("stored");
+        assert_eq!(&serde_json::from_str::<WorldState>(&stored).expect("read back"), inside.start());
+        assert_ne!(
+            &serde_json::from_str::<WorldState>(&serde_json::to_string(on.start()).expect("stored"))
+                .expect("read back"),
+            inside.start()
+        );
+        // A household state keeps its long-standing place form.
+        let household = Environment::new(futon_spec()).expect("valid");
+        let stored = serde_json::to_string(household.start()).expect("stored");
+        assert!(stored.contains("positions"), "{stored}");
+        assert_eq!(&serde_json::from_str::<WorldState>(&stored).expect("read back"), household.start());
     }
 
     #[test]

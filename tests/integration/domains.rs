@@ -131,7 +131,7 @@ fn evaluate_scores_a_directory_of_kitchen_tasks_under_fresh_names() {
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/domains/kitchen-tasks");
     let hand = json(&["evaluate", "--domain", KITCHEN, "--tasks", dir, "--distance", "hand-coded", "--json"]);
     assert_eq!(hand["domain"], "kitchen");
-    assert_eq!(hand["tasks"]["n"], 3);
+    assert_eq!(hand["tasks"]["n"], 5);
     assert_eq!(hand["tasks"]["normalized_mean"], 1.0, "{}", hand["tasks"]);
     let random = json(&["evaluate", "--domain", KITCHEN, "--tasks", dir, "--distance", "random", "--json"]);
     assert!(random["tasks"]["normalized_mean"].as_f64().expect("a mean") < 0.5);

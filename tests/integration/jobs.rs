@@ -7,6 +7,7 @@ use std::time::Duration;
 
 use crate::common::service::{create_catalog_task, create_learner, fresh_database, simulate, spawn, wait_for};
 use imitate::learning::LearningConfig;
+use imitate::storage::domains::DomainRow;
 use imitate::storage::jobs::{self, JobKind, JobStatus};
 use imitate::storage::{Database, learners};
 use imitate::world::AgentSpec;
@@ -39,7 +40,9 @@ async fn database_with_learner() -> (tempfile::TempDir, Database, i64) {
     let db = Database::open(&fresh_database(dir.path())).await.expect("opens");
     let mut tx = db.write().await.expect("tx");
     let learner =
-        learners::insert(&mut tx, "l", &AgentSpec::imitator(), &LearningConfig::default(), 1).await.expect("learner");
+        learners::insert(&mut tx, &DomainRow::household(), "l", &AgentSpec::imitator(), &LearningConfig::default(), 1)
+            .await
+            .expect("learner");
     tx.commit().await.expect("commit");
     (dir, db, learner.id)
 }

@@ -23,4 +23,5 @@ mod openapi;
 mod planning;
 mod reference;
 mod schema;
+mod service_domains;
 mod service_learning;

@@ -3,6 +3,7 @@
 //! learner stored with options since retired still reads.
 
 use imitate::learning::LearningConfig;
+use imitate::storage::domains::DomainRow;
 use imitate::storage::{Database, learners};
 use imitate::world::AgentSpec;
 
@@ -14,10 +15,26 @@ async fn a_configuration_stored_before_an_option_existed_keeps_the_earlier_behav
     let dir = tempfile::tempdir().expect("temp dir");
     let db = Database::open(dir.path().join("imitate.db").to_str().expect("utf-8 path")).await.expect("open");
     let mut tx = db.write().await.expect("begin");
-    let current =
-        learners::insert(&mut tx, "new", &AgentSpec::imitator(), &LearningConfig::default(), 1).await.expect("insert");
-    let old =
-        learners::insert(&mut tx, "old", &AgentSpec::imitator(), &LearningConfig::default(), 2).await.expect("insert");
+    let current = learners::insert(
+        &mut tx,
+        &DomainRow::household(),
+        "new",
+        &AgentSpec::imitator(),
+        &LearningConfig::default(),
+        1,
+    )
+    .await
+    .expect("insert");
+    let old = learners::insert(
+        &mut tx,
+        &DomainRow::household(),
+        "old",
+        &AgentSpec::imitator(),
+        &LearningConfig::default(),
+        2,
+    )
+    .await
+    .expect("insert");
     // The row as the first release wrote it: every option it knew, none added since.
     let mut stored = serde_json::to_value(LearningConfig::default()).expect("json");
     let stored_fields = stored.as_object_mut().expect("an object");
@@ -58,7 +75,9 @@ async fn a_network_of_the_name_tied_encoding_is_refused_with_its_version() {
     let db = Database::open(dir.path().join("imitate.db").to_str().expect("utf-8 path")).await.expect("open");
     let mut tx = db.write().await.expect("begin");
     let config = LearningConfig::default();
-    let learner = learners::insert(&mut tx, "old", &AgentSpec::imitator(), &config, 1).await.expect("insert");
+    let learner = learners::insert(&mut tx, &DomainRow::household(), "old", &AgentSpec::imitator(), &config, 1)
+        .await
+        .expect("insert");
     let network = DistanceNetwork::mlp(config.encoder().expect("valid"), 4, 1).expect("a network");
     networks::insert_version(&mut tx, learner.id, 0, None, None, &network, &serde_json::json!({}))
         .await

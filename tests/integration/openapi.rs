@@ -321,3 +321,47 @@ fn every_numeric_setting_documents_the_range_the_server_checks() {
     }
     assert!(wrong.is_empty(), "ranges:\n  {}", wrong.join("\n  "));
 }
+
+#[test]
+fn the_domain_file_schema_is_the_one_of_openapi_domain_schema_json_but_for_what_nests() {
+    // `POST /v1/domains` takes what `imitate domain check` reads: the document carries
+    // `openapi/domain.schema.json` with its `$defs` as components `DomainFile_*`.
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/openapi/domain.schema.json");
+    let mut schema: Value = serde_json::from_str(&std::fs::read_to_string(path).expect("read")).expect("JSON");
+    fn refs_as_components(value: &mut Value) {
+        match value {
+            Value::Object(map) => {
+                for (key, v) in map.iter_mut() {
+                    match v.as_str().and_then(|s| s.strip_prefix("#/$defs/")) {
+                        Some(name) if key == "$ref" => {
+                            *v = Value::from(format!("#/components/schemas/DomainFile_{name}"))
+                        }
+                        _ => refs_as_components(v),
+                    }
+                }
+            }
+            Value::Array(items) => items.iter_mut().for_each(refs_as_components),
+            _ => {}
+        }
+    }
+    refs_as_components(&mut schema);
+    let object = schema.as_object_mut().expect("an object");
+    let defs = object.remove("$defs").expect("$defs");
+    for key in ["$schema", "$id", "title"] {
+        object.remove(key);
+    }
+    let doc = document();
+    let components = &doc["components"]["schemas"];
+    assert_eq!(components["DomainFile"], schema, "components.schemas.DomainFile");
+    for (name, def) in defs.as_object().expect("$defs is an object") {
+        let component = &components[format!("DomainFile_{name}")];
+        if ["condition", "effect"].contains(&name.as_str()) {
+            // They nest, which the Python client's generator cannot follow: the document
+            // says they are single-key objects and leaves their inside to the schema file.
+            assert_eq!(component["type"], "object", "DomainFile_{name}");
+            assert!(component["description"].as_str().is_some_and(|d| d.contains("domain.schema.json")));
+        } else {
+            assert_eq!(component, def, "components.schemas.DomainFile_{name}");
+        }
+    }
+}

@@ -21,6 +21,7 @@ const SQLITE: &[(i64, &str)] = &[
     (7, "d47faa5ab578449c0b8a4558722ead6c24f13d3d6da2bd913d3578f87134bafd80e4983fdbcc91d7d2892fec6fbb4362"),
     (8, "5ae5cab648ebf196140efa202008c30d034c600239cf4096c14757285f2ce7bbe82fccf182ba94e463cf4e49e1ad8800"),
     (9, "c93d5d5e07d145cec80cceee12f5f5efb0e19ebb7b80aba707e1977c43dc6ff2d9663fb92120dfef40ae3ac2d1a17831"),
+    (10, "50f845f1a90d25beeafe828c87f153ad082d21c8d227f3438175719fa2205a843ab521b6a1084af51aa9d0eb5b90a394"),
 ];
 
 /// PostgreSQL's, likewise. 0001 was edited in place after it was first applied, twice (for
@@ -32,6 +33,7 @@ const POSTGRES: &[(i64, &str)] = &[
     (1, "6653b38d831fc9e0711e8afaced8358e16e35acdc85b8f7044fbaa4b4b0fa3538a8ec606ca09f1c405ed92f0a49c68ba"),
     (2, "e7e5e202f98b251e1a3d037214061ac84e3c6dd5bdd12dd228bab7e3d450d5b71c9337bb1facdd49c742df91a89ef271"),
     (3, "e8479dcb5dbbeb88adab2d17b25740d0d2b8391bf219d930351c481d69718382a07ddaa0e2579d7bacdc58eaf748695a"),
+    (4, "b2bc53a8a2fc5466ba5f4f7441efbab32583341c7ee0b827151622deb944eb43a0e3dac62395e7a9e5d71025398fad2c"),
 ];
 
 fn checksums(migrator: &sqlx::migrate::Migrator) -> Vec<(i64, String)> {

@@ -17,6 +17,8 @@ gives everything. Names that the generator would have made up from positions
 (`ScoreRuleType1`) are set in clients/python/generator-config.yaml.
 """
 
+from enum import StrEnum
+
 from imitate_api.models import (
     ActionCosts,
     AgentSpec,
@@ -24,6 +26,9 @@ from imitate_api.models import (
     Counters,
     CreateEpisodeMode,
     DemonstratedObject,
+    Domain,
+    DomainAction,
+    DomainFile,
     DropAction,
     Environment,
     Episode,
@@ -48,7 +53,6 @@ from imitate_api.models import (
     LearningConfigInput,
     LearningConfigInputEncoding,
     LearningConfigInputEncodingKind,
-    Mobility,
     MoveAction,
     NetworkDocument,
     NetworkDocumentModel,
@@ -92,8 +96,19 @@ from imitate_api.models import (
 from ._client import Imitate
 from ._errors import ImitateError
 
+
+class Mobility(StrEnum):
+    """The household's object kinds. An object's kind is a string of its domain (the
+    kitchen's `item`, `container`, `surface`); these are the household's, kept under the
+    name the client always gave them."""
+
+    FIXED = "fixed"
+    CARRIABLE = "carriable"
+    DISPOSAL = "disposal"
+
+
 # A policy's actions, as `Episode.policy` holds them.
-Action = MoveAction | GrabAction | DropAction | PushAction
+Action = MoveAction | GrabAction | DropAction | PushAction | DomainAction | str
 # A task's reward rule, as `RewardSpec.score` holds it.
 ScoreRule = StateMatchRule | TrashCleaningRule | ToyCollectionRule
 
@@ -108,6 +123,9 @@ __all__ = [
     "Counters",
     "CreateEpisodeMode",
     "DemonstratedObject",
+    "Domain",
+    "DomainAction",
+    "DomainFile",
     "DropAction",
     "Environment",
     "Episode",

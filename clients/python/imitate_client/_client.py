@@ -17,6 +17,7 @@ import httpx
 
 from imitate_api import AuthenticatedClient, Client
 from imitate_api.api.catalog import get_catalog_task, list_catalog
+from imitate_api.api.domains import create_domain, get_domain, list_domains
 from imitate_api.api.episodes import create_episode, get_episode, list_episodes, post_reward
 from imitate_api.api.jobs import get_job, list_jobs, start_practice
 from imitate_api.api.learners import create_learner, get_learner, get_progress, list_learners
@@ -31,6 +32,8 @@ from imitate_api.models import (
     CreateLearner,
     CreateTaskFromCatalog,
     CreateTaskFromSpec,
+    Domain,
+    DomainFile,
     Episode,
     Error,
     Health,
@@ -64,6 +67,15 @@ T = TypeVar("T")
 def _id(value: Any) -> int:
     """An id, from an id or from a model that has one (a Learner, a TaskView, a Job, …)."""
     return value if isinstance(value, int) else int(value.id)
+
+
+def _domain(value: Any) -> Any:
+    """What a request says of its domain: UNSET (the household), an id, or a domain file."""
+    if value is None:
+        return UNSET
+    if isinstance(value, (int, Domain)):
+        return _id(value)
+    return value if isinstance(value, DomainFile) else DomainFile.from_dict(value)
 
 
 class Imitate:
@@ -157,6 +169,25 @@ class Imitate:
         """One catalog task in full (demonstration, environment, reward)."""
         return self._call(get_catalog_task, "GET /v1/catalog/{id}", id=catalog_id)
 
+    # --- domains
+
+    def create_domain(self, file: DomainFile | dict[str, Any]) -> Domain:
+        """Stores a domain file (`domains/*.json`, as `imitate domain check` reads it), or finds
+        the same file stored before; its ``id`` names it in tasks and learners. A fault in the
+        file is an `ImitateError` (422) that names it."""
+        body = file if isinstance(file, DomainFile) else DomainFile.from_dict(file)
+        return self._call(create_domain, "POST /v1/domains", body=body)
+
+    def get_domain(self, domain: int | Domain) -> Domain:
+        """One domain; 0 is the built-in household."""
+        return self._call(get_domain, "GET /v1/domains/{id}", id=_id(domain))
+
+    def domains(self, *, page_size: int = PAGE_SIZE) -> Iterator[Domain]:
+        """Every stored domain, in id order (the built-in household, 0, is not listed)."""
+        return self._pages(
+            lambda after, limit: self._call(list_domains, "GET /v1/domains", after=after, limit=limit), page_size
+        )
+
     # --- learners
 
     def create_learner(
@@ -166,9 +197,13 @@ class Imitate:
         seed: int | None = None,
         agent: AgentSpec | dict[str, Any] | None = None,
         config: LearningConfigInput | dict[str, Any] | None = None,
+        domain: int | Domain | None = None,
     ) -> Learner:
-        """A new learner (the report's imitator and constants unless ``agent`` and ``config``)."""
+        """A new learner (the report's imitator and constants unless ``agent`` and ``config``);
+        of ``domain`` (an id or a stored `Domain`; the household if None), whose imitator it is
+        unless ``agent`` says otherwise."""
         body = CreateLearner(
+            domain=_domain(domain),
             name=UNSET if name is None else name,
             seed=UNSET if seed is None else seed,
             agent=UNSET if agent is None else agent if isinstance(agent, AgentSpec) else AgentSpec.from_dict(agent),
@@ -195,14 +230,26 @@ class Imitate:
 
     # --- tasks
 
-    def create_task(self, catalog_id: str | None = None, *, spec: TaskSpec | dict[str, Any] | None = None) -> TaskView:
-        """Stores a task: a catalog instance by id, or a task of your own (``spec``)."""
+    def create_task(
+        self,
+        catalog_id: str | None = None,
+        *,
+        spec: TaskSpec | dict[str, Any] | None = None,
+        domain: int | Domain | DomainFile | dict[str, Any] | None = None,
+    ) -> TaskView:
+        """Stores a task: a catalog instance by id, or a task of your own (``spec``) of
+        ``domain`` (a stored domain or its id, or a domain file, stored if new; the household
+        if None)."""
         if (catalog_id is None) == (spec is None):
             raise ValueError("give either a catalog_id or a spec")
         if spec is None:
+            if domain is not None:
+                raise ValueError("catalog tasks are the household's: give no domain")
             body: CreateTaskFromCatalog | CreateTaskFromSpec = CreateTaskFromCatalog(catalog_id=catalog_id)
         else:
-            body = CreateTaskFromSpec(task=spec if isinstance(spec, TaskSpec) else TaskSpec.from_dict(spec))
+            body = CreateTaskFromSpec(
+                task=spec if isinstance(spec, TaskSpec) else TaskSpec.from_dict(spec), domain=_domain(domain)
+            )
         return self._call(create_task, "POST /v1/tasks", body=body)
 
     def get_task(self, task: int | TaskView) -> TaskView:

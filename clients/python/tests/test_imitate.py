@@ -3,6 +3,8 @@ write token and without one."""
 
 from __future__ import annotations
 
+import json
+import pathlib
 import re
 import socket
 import threading
@@ -13,6 +15,7 @@ import pytest
 
 import imitate_client
 from imitate_client import (
+    Domain,
     Episode,
     EpisodeMode,
     Imitate,
@@ -221,6 +224,37 @@ def test_a_task_of_ones_own_is_created_from_a_dict(server):
             imitate.create_task()
         with pytest.raises(ValueError):
             imitate.create_task("simple-00", spec=spec)
+
+
+def test_a_domain_of_ones_own_serves_its_tasks_and_learners(server):
+    url, token = server
+    root = pathlib.Path(__file__).resolve().parents[3]
+    kitchen = json.loads((root / "domains" / "kitchen.json").read_text())
+    cup = json.loads((root / "domains" / "kitchen-tasks" / "cup-in-cupboard.json").read_text())
+    with Imitate(url, token) as imitate:
+        domain = imitate.create_domain(kitchen)
+        assert isinstance(domain, Domain) and domain.name == "kitchen" and domain.id > 0
+        assert domain.observed_links == ["in", "on"]
+        # The file as served (a DomainFile) stores as the same domain; the household is 0.
+        assert imitate.create_domain(imitate.get_domain(domain).file).id == domain.id
+        assert imitate.get_domain(0).name == "household"
+        assert domain.id in [d.id for d in imitate.domains()]
+        task = imitate.create_task(spec=cup, domain=domain)
+        assert (task.domain_id, task.domain_name) == (domain.id, "kitchen")
+        inline = imitate.create_task(spec=cup, domain=kitchen)
+        assert inline.domain_id == domain.id
+        learner = imitate.create_learner("kitchen", domain=domain.id)
+        assert learner.domain_id == domain.id
+        assert sorted(learner.agent.actions.to_dict()) == ["move", "pick", "place-in", "place-on"]
+        episode = imitate.plan_episode(learner, task, "explore")
+        assert episode.task_id == task.id
+        broken = dict(kitchen, imitator=["slide-into", "fly"])
+        with pytest.raises(ImitateError) as refused:
+            imitate.create_domain(broken)
+        assert refused.value.status == 422 and "fly" in refused.value.message
+        with pytest.raises(ImitateError) as refused:
+            imitate.plan_episode(imitate.create_learner("household"), task)
+        assert refused.value.status == 422 and "learns in domain 0 (household)" in refused.value.message
 
 
 def test_public_names_say_what_they_are():

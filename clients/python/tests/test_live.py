@@ -14,6 +14,8 @@ import time
 import pytest
 from conftest import REPO
 
+from imitate_client import Mobility
+
 from imitate_api import AuthenticatedClient, Client
 from imitate_api.api.episodes import create_episode, post_reward
 from imitate_api.api.learners import create_learner, get_learner, get_progress
@@ -34,7 +36,6 @@ from imitate_api.models import (
     GrabAction,
     JobCounts,
     Learner,
-    Mobility,
     MoveAction,
     ObjectSpec,
     PostReward,

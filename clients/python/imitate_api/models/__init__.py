@@ -11,6 +11,22 @@ from .create_task_from_catalog import CreateTaskFromCatalog
 from .create_task_from_spec import CreateTaskFromSpec
 from .dashboard_asset_name import DashboardAssetName
 from .demonstrated_object import DemonstratedObject
+from .domain import Domain
+from .domain_action import DomainAction
+from .domain_file import DomainFile
+from .domain_file_actions_item import DomainFileActionsItem
+from .domain_file_actions_item_parameters_item import DomainFileActionsItemParametersItem
+from .domain_file_agent_relation import DomainFileAgentRelation
+from .domain_file_agent_relation_rules_item import DomainFileAgentRelationRulesItem
+from .domain_file_condition import DomainFileCondition
+from .domain_file_constants_item import DomainFileConstantsItem
+from .domain_file_effect import DomainFileEffect
+from .domain_file_features import DomainFileFeatures
+from .domain_file_hand_coded import DomainFileHandCoded
+from .domain_file_hand_coded_carry_item import DomainFileHandCodedCarryItem
+from .domain_file_hand_coded_wildcards_item import DomainFileHandCodedWildcardsItem
+from .domain_file_kinds_item import DomainFileKindsItem
+from .domain_file_predicates_item import DomainFilePredicatesItem
 from .drop_action import DropAction
 from .environment import Environment
 from .episode import Episode
@@ -37,7 +53,6 @@ from .learning_config_encoding_kind import LearningConfigEncodingKind
 from .learning_config_input import LearningConfigInput
 from .learning_config_input_encoding import LearningConfigInputEncoding
 from .learning_config_input_encoding_kind import LearningConfigInputEncodingKind
-from .mobility import Mobility
 from .move_action import MoveAction
 from .network_document import NetworkDocument
 from .network_document_model import NetworkDocumentModel
@@ -47,6 +62,7 @@ from .network_stats import NetworkStats
 from .network_version import NetworkVersion
 from .network_version_stats import NetworkVersionStats
 from .object_spec import ObjectSpec
+from .observation_with_links import ObservationWithLinks
 from .observed_demonstration import ObservedDemonstration
 from .observed_demonstration_spec import ObservedDemonstrationSpec
 from .observed_object import ObservedObject
@@ -92,6 +108,22 @@ __all__ = (
     "CreateTaskFromSpec",
     "DashboardAssetName",
     "DemonstratedObject",
+    "Domain",
+    "DomainAction",
+    "DomainFile",
+    "DomainFileActionsItem",
+    "DomainFileActionsItemParametersItem",
+    "DomainFileAgentRelation",
+    "DomainFileAgentRelationRulesItem",
+    "DomainFileCondition",
+    "DomainFileConstantsItem",
+    "DomainFileEffect",
+    "DomainFileFeatures",
+    "DomainFileHandCoded",
+    "DomainFileHandCodedCarryItem",
+    "DomainFileHandCodedWildcardsItem",
+    "DomainFileKindsItem",
+    "DomainFilePredicatesItem",
     "DropAction",
     "Environment",
     "Episode",
@@ -118,7 +150,6 @@ __all__ = (
     "LearningConfigInput",
     "LearningConfigInputEncoding",
     "LearningConfigInputEncodingKind",
-    "Mobility",
     "MoveAction",
     "NetworkDocument",
     "NetworkDocumentModel",
@@ -128,6 +159,7 @@ __all__ = (
     "NetworkVersion",
     "NetworkVersionStats",
     "ObjectSpec",
+    "ObservationWithLinks",
     "ObservedDemonstration",
     "ObservedDemonstrationSpec",
     "ObservedObject",

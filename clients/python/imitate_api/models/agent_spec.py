@@ -14,11 +14,12 @@ T = TypeVar("T", bound="AgentSpec")
 
 @_attrs_define
 class AgentSpec:
-    """An agent's actions and their costs, e.g. `{"actions": {"move": 6, "grab": 5, "drop": 5}}`.
+    """An agent's actions (of its domain) and their costs, e.g. `{"actions": {"move": 6, "grab": 5, "drop": 5}}`.
 
     Attributes:
-        actions (ActionCosts): Each action kind the agent has, with its cost: a finite number from 0 to 1000 (the
-            report's imitator pays 5 and 6).
+        actions (ActionCosts): Each action of its domain the agent has, with its cost: a finite number from 0 to 1000
+            (the report's imitator pays 5 and 6). The household's actions are move, grab, drop and push; another domain's
+            are those its file lists.
     """
 
     actions: ActionCosts

@@ -11,6 +11,7 @@ from ..models.episode_mode import EpisodeMode
 from ..models.episode_status import EpisodeStatus
 
 if TYPE_CHECKING:
+    from ..models.domain_action import DomainAction
     from ..models.grab_action import GrabAction
     from ..models.move_action import MoveAction
     from ..models.push_action import PushAction
@@ -33,9 +34,10 @@ class Episode:
         sigma (float): σ of exploration (0 for exploit).
         search_seed (int): The seed of the sampled distances (below 2^53): with the network version, σ and the learner's
             `observed_weight_spread`, it reproduces the search.
-        policy (list[DropAction | GrabAction | MoveAction | PushAction]): The policy to execute, in order.
-        greedy_policy (list[DropAction | GrabAction | MoveAction | PushAction]): The greedy policy at the time (equal to
-            `policy` for exploit).
+        policy (list[DomainAction | DropAction | GrabAction | MoveAction | PushAction | str]): The policy to execute, in
+            order.
+        greedy_policy (list[DomainAction | DropAction | GrabAction | MoveAction | PushAction | str]): The greedy policy
+            at the time (equal to `policy` for exploit).
         total_cost (float): The policy's cost: action costs plus distances.
         nodes_expanded (int): Nodes A* expanded.
         reward (float | None): The reward, once posted.
@@ -52,8 +54,8 @@ class Episode:
     network_version: int
     sigma: float
     search_seed: int
-    policy: list[DropAction | GrabAction | MoveAction | PushAction]
-    greedy_policy: list[DropAction | GrabAction | MoveAction | PushAction]
+    policy: list[DomainAction | DropAction | GrabAction | MoveAction | PushAction | str]
+    greedy_policy: list[DomainAction | DropAction | GrabAction | MoveAction | PushAction | str]
     total_cost: float
     nodes_expanded: int
     reward: float | None
@@ -63,8 +65,10 @@ class Episode:
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
+        from ..models.domain_action import DomainAction  # noqa: PLC0415
         from ..models.grab_action import GrabAction  # noqa: PLC0415
         from ..models.move_action import MoveAction  # noqa: PLC0415
+        from ..models.push_action import PushAction  # noqa: PLC0415
 
         id = self.id
 
@@ -91,9 +95,12 @@ class Episode:
                 policy_item = policy_item_data.to_dict()
             elif isinstance(policy_item_data, DropAction):
                 policy_item = policy_item_data.value
-            else:
+            elif isinstance(policy_item_data, PushAction):
                 policy_item = policy_item_data.to_dict()
-
+            elif isinstance(policy_item_data, DomainAction):
+                policy_item = policy_item_data.to_dict()
+            else:
+                policy_item = policy_item_data
             policy.append(policy_item)
 
         greedy_policy = []
@@ -105,9 +112,12 @@ class Episode:
                 greedy_policy_item = greedy_policy_item_data.to_dict()
             elif isinstance(greedy_policy_item_data, DropAction):
                 greedy_policy_item = greedy_policy_item_data.value
-            else:
+            elif isinstance(greedy_policy_item_data, PushAction):
                 greedy_policy_item = greedy_policy_item_data.to_dict()
-
+            elif isinstance(greedy_policy_item_data, DomainAction):
+                greedy_policy_item = greedy_policy_item_data.to_dict()
+            else:
+                greedy_policy_item = greedy_policy_item_data
             greedy_policy.append(greedy_policy_item)
 
         total_cost = self.total_cost
@@ -152,6 +162,7 @@ class Episode:
 
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
+        from ..models.domain_action import DomainAction  # noqa: PLC0415
         from ..models.grab_action import GrabAction  # noqa: PLC0415
         from ..models.move_action import MoveAction  # noqa: PLC0415
         from ..models.push_action import PushAction  # noqa: PLC0415
@@ -177,7 +188,9 @@ class Episode:
         _policy = d.pop("policy")
         for policy_item_data in _policy:
 
-            def _parse_policy_item(data: object) -> DropAction | GrabAction | MoveAction | PushAction:
+            def _parse_policy_item(
+                data: object,
+            ) -> DomainAction | DropAction | GrabAction | MoveAction | PushAction | str:
                 try:
                     if not isinstance(data, dict):
                         raise TypeError()
@@ -202,11 +215,23 @@ class Episode:
                     return componentsschemas_named_action_type_2
                 except (TypeError, ValueError, AttributeError, KeyError):
                     pass
-                if not isinstance(data, dict):
-                    raise TypeError()
-                componentsschemas_named_action_type_3 = PushAction.from_dict(data)
+                try:
+                    if not isinstance(data, dict):
+                        raise TypeError()
+                    componentsschemas_named_action_type_3 = PushAction.from_dict(data)
 
-                return componentsschemas_named_action_type_3
+                    return componentsschemas_named_action_type_3
+                except (TypeError, ValueError, AttributeError, KeyError):
+                    pass
+                try:
+                    if not isinstance(data, dict):
+                        raise TypeError()
+                    componentsschemas_named_action_type_4 = DomainAction.from_dict(data)
+
+                    return componentsschemas_named_action_type_4
+                except (TypeError, ValueError, AttributeError, KeyError):
+                    pass
+                return cast(DomainAction | DropAction | GrabAction | MoveAction | PushAction | str, data)
 
             policy_item = _parse_policy_item(policy_item_data)
 
@@ -216,7 +241,9 @@ class Episode:
         _greedy_policy = d.pop("greedy_policy")
         for greedy_policy_item_data in _greedy_policy:
 
-            def _parse_greedy_policy_item(data: object) -> DropAction | GrabAction | MoveAction | PushAction:
+            def _parse_greedy_policy_item(
+                data: object,
+            ) -> DomainAction | DropAction | GrabAction | MoveAction | PushAction | str:
                 try:
                     if not isinstance(data, dict):
                         raise TypeError()
@@ -241,11 +268,23 @@ class Episode:
                     return componentsschemas_named_action_type_2
                 except (TypeError, ValueError, AttributeError, KeyError):
                     pass
-                if not isinstance(data, dict):
-                    raise TypeError()
-                componentsschemas_named_action_type_3 = PushAction.from_dict(data)
+                try:
+                    if not isinstance(data, dict):
+                        raise TypeError()
+                    componentsschemas_named_action_type_3 = PushAction.from_dict(data)
 
-                return componentsschemas_named_action_type_3
+                    return componentsschemas_named_action_type_3
+                except (TypeError, ValueError, AttributeError, KeyError):
+                    pass
+                try:
+                    if not isinstance(data, dict):
+                        raise TypeError()
+                    componentsschemas_named_action_type_4 = DomainAction.from_dict(data)
+
+                    return componentsschemas_named_action_type_4
+                except (TypeError, ValueError, AttributeError, KeyError):
+                    pass
+                return cast(DomainAction | DropAction | GrabAction | MoveAction | PushAction | str, data)
 
             greedy_policy_item = _parse_greedy_policy_item(greedy_policy_item_data)
 

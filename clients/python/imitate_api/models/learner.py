@@ -22,13 +22,16 @@ class Learner:
     Attributes:
         id (int): Its id.
         name (str): Its name.
-        agent (AgentSpec): An agent's actions and their costs, e.g. `{"actions": {"move": 6, "grab": 5, "drop": 5}}`.
+        agent (AgentSpec): An agent's actions (of its domain) and their costs, e.g. `{"actions": {"move": 6, "grab": 5,
+            "drop": 5}}`.
         config (LearningConfig): A learner's hyper-parameters, as stored.
         seed (int): Its seed.
         network_version (int): The current network version.
         counters (Counters): Table 4.1's counters.
         explorations (int): Exploratory episodes handed out so far.
         created_at (int): Milliseconds since the Unix epoch.
+        domain_id (int): Its domain's id (0: the built-in household).
+        domain_name (str): Its domain's name, for people.
     """
 
     id: int
@@ -40,6 +43,8 @@ class Learner:
     counters: Counters
     explorations: int
     created_at: int
+    domain_id: int
+    domain_name: str
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
@@ -61,6 +66,10 @@ class Learner:
 
         created_at = self.created_at
 
+        domain_id = self.domain_id
+
+        domain_name = self.domain_name
+
         field_dict: dict[str, Any] = {}
         field_dict.update(self.additional_properties)
         field_dict.update(
@@ -74,6 +83,8 @@ class Learner:
                 "counters": counters,
                 "explorations": explorations,
                 "created_at": created_at,
+                "domain_id": domain_id,
+                "domain_name": domain_name,
             }
         )
 
@@ -104,6 +115,10 @@ class Learner:
 
         created_at = d.pop("created_at")
 
+        domain_id = d.pop("domain_id")
+
+        domain_name = d.pop("domain_name")
+
         learner = cls(
             id=id,
             name=name,
@@ -114,6 +129,8 @@ class Learner:
             counters=counters,
             explorations=explorations,
             created_at=created_at,
+            domain_id=domain_id,
+            domain_name=domain_name,
         )
 
         learner.additional_properties = d

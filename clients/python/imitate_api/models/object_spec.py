@@ -6,7 +6,7 @@ from typing import TYPE_CHECKING, Any, TypeVar
 from attrs import define as _attrs_define
 from attrs import field as _attrs_field
 
-from ..models.mobility import Mobility
+from ..types import UNSET, Unset
 
 if TYPE_CHECKING:
     from ..models.features import Features
@@ -17,18 +17,23 @@ T = TypeVar("T", bound="ObjectSpec")
 
 @_attrs_define
 class ObjectSpec:
-    """One object of an environment.
+    """One object of an environment. Its kind is written `mobility` (as the server writes it, and household task files
+    always have) or `kind`: exactly one of the two.
 
-    Attributes:
-        name (str): The object's name in its environment: a label the actions and reward rules use, never compared with
-            the demonstration's names.
-        features (Features): What an object looks like: attribute → value, e.g. `{"color": "RED", "texture": "WOOD"}`.
-        mobility (Mobility): How an object may be handled.
+        Attributes:
+            name (str): The object's name in its environment: a label the actions and reward rules use, never compared with
+                the demonstration's names.
+            features (Features): What an object looks like: attribute → value, e.g. `{"color": "RED", "texture": "WOOD"}`.
+            mobility (str | Unset): The object's kind in its domain: the household's are `fixed`, `carriable` and
+                `disposal`; another domain's are those its file declares as observed.
+            kind (str | Unset): The object's kind in its domain: the household's are `fixed`, `carriable` and `disposal`;
+                another domain's are those its file declares as observed.
     """
 
     name: str
     features: Features
-    mobility: Mobility
+    mobility: str | Unset = UNSET
+    kind: str | Unset = UNSET
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
@@ -36,7 +41,9 @@ class ObjectSpec:
 
         features = self.features.to_dict()
 
-        mobility = self.mobility.value
+        mobility = self.mobility
+
+        kind = self.kind
 
         field_dict: dict[str, Any] = {}
         field_dict.update(self.additional_properties)
@@ -44,9 +51,12 @@ class ObjectSpec:
             {
                 "name": name,
                 "features": features,
-                "mobility": mobility,
             }
         )
+        if mobility is not UNSET:
+            field_dict["mobility"] = mobility
+        if kind is not UNSET:
+            field_dict["kind"] = kind
 
         return field_dict
 
@@ -59,12 +69,15 @@ class ObjectSpec:
 
         features = Features.from_dict(d.pop("features"))
 
-        mobility = Mobility(d.pop("mobility"))
+        mobility = d.pop("mobility", UNSET)
+
+        kind = d.pop("kind", UNSET)
 
         object_spec = cls(
             name=name,
             features=features,
             mobility=mobility,
+            kind=kind,
         )
 
         object_spec.additional_properties = d

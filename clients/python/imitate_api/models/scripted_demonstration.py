@@ -1,13 +1,14 @@
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import TYPE_CHECKING, Any, TypeVar
+from typing import TYPE_CHECKING, Any, TypeVar, cast
 
 from attrs import define as _attrs_define
 
 from ..models.drop_action import DropAction
 
 if TYPE_CHECKING:
+    from ..models.domain_action import DomainAction
     from ..models.environment import Environment
     from ..models.grab_action import GrabAction
     from ..models.move_action import MoveAction
@@ -22,15 +23,18 @@ class ScriptedDemonstration:
     """
     Attributes:
         environment (Environment): An environment: its objects and its start.
-        actions (list[DropAction | GrabAction | MoveAction | PushAction]): The demonstrator's actions (PUSH allowed).
+        actions (list[DomainAction | DropAction | GrabAction | MoveAction | PushAction | str]): The demonstrator's
+            actions (PUSH allowed).
     """
 
     environment: Environment
-    actions: list[DropAction | GrabAction | MoveAction | PushAction]
+    actions: list[DomainAction | DropAction | GrabAction | MoveAction | PushAction | str]
 
     def to_dict(self) -> dict[str, Any]:
+        from ..models.domain_action import DomainAction  # noqa: PLC0415
         from ..models.grab_action import GrabAction  # noqa: PLC0415
         from ..models.move_action import MoveAction  # noqa: PLC0415
+        from ..models.push_action import PushAction  # noqa: PLC0415
 
         environment = self.environment.to_dict()
 
@@ -43,9 +47,12 @@ class ScriptedDemonstration:
                 actions_item = actions_item_data.to_dict()
             elif isinstance(actions_item_data, DropAction):
                 actions_item = actions_item_data.value
-            else:
+            elif isinstance(actions_item_data, PushAction):
                 actions_item = actions_item_data.to_dict()
-
+            elif isinstance(actions_item_data, DomainAction):
+                actions_item = actions_item_data.to_dict()
+            else:
+                actions_item = actions_item_data
             actions.append(actions_item)
 
         field_dict: dict[str, Any] = {}
@@ -61,6 +68,7 @@ class ScriptedDemonstration:
 
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
+        from ..models.domain_action import DomainAction  # noqa: PLC0415
         from ..models.environment import Environment  # noqa: PLC0415
         from ..models.grab_action import GrabAction  # noqa: PLC0415
         from ..models.move_action import MoveAction  # noqa: PLC0415
@@ -73,7 +81,9 @@ class ScriptedDemonstration:
         _actions = d.pop("actions")
         for actions_item_data in _actions:
 
-            def _parse_actions_item(data: object) -> DropAction | GrabAction | MoveAction | PushAction:
+            def _parse_actions_item(
+                data: object,
+            ) -> DomainAction | DropAction | GrabAction | MoveAction | PushAction | str:
                 try:
                     if not isinstance(data, dict):
                         raise TypeError()
@@ -98,11 +108,23 @@ class ScriptedDemonstration:
                     return componentsschemas_named_action_type_2
                 except (TypeError, ValueError, AttributeError, KeyError):
                     pass
-                if not isinstance(data, dict):
-                    raise TypeError()
-                componentsschemas_named_action_type_3 = PushAction.from_dict(data)
+                try:
+                    if not isinstance(data, dict):
+                        raise TypeError()
+                    componentsschemas_named_action_type_3 = PushAction.from_dict(data)
 
-                return componentsschemas_named_action_type_3
+                    return componentsschemas_named_action_type_3
+                except (TypeError, ValueError, AttributeError, KeyError):
+                    pass
+                try:
+                    if not isinstance(data, dict):
+                        raise TypeError()
+                    componentsschemas_named_action_type_4 = DomainAction.from_dict(data)
+
+                    return componentsschemas_named_action_type_4
+                except (TypeError, ValueError, AttributeError, KeyError):
+                    pass
+                return cast(DomainAction | DropAction | GrabAction | MoveAction | PushAction | str, data)
 
             actions_item = _parse_actions_item(actions_item_data)
 

@@ -23,11 +23,15 @@ class StartSpec:
         holding (None | str | Unset): The object the agent starts holding.
         beside (StartSpecBeside | Unset): Carriable objects that start at another object's place: object → the one it is
             beside.
+        facts (list[list[str]] | Unset): In a domain other than the household, the facts that hold at the start, each a
+            predicate and its arguments (objects or constants by name), e.g. `["on", "Cup", "Table"]`. The household's start
+            is written with the other fields.
     """
 
     agent_next_to: None | str | Unset = UNSET
     holding: None | str | Unset = UNSET
     beside: StartSpecBeside | Unset = UNSET
+    facts: list[list[str]] | Unset = UNSET
 
     def to_dict(self) -> dict[str, Any]:
         agent_next_to: None | str | Unset
@@ -46,6 +50,14 @@ class StartSpec:
         if not isinstance(self.beside, Unset):
             beside = self.beside.to_dict()
 
+        facts: list[list[str]] | Unset = UNSET
+        if not isinstance(self.facts, Unset):
+            facts = []
+            for facts_item_data in self.facts:
+                facts_item = facts_item_data
+
+                facts.append(facts_item)
+
         field_dict: dict[str, Any] = {}
 
         field_dict.update({})
@@ -55,6 +67,8 @@ class StartSpec:
             field_dict["holding"] = holding
         if beside is not UNSET:
             field_dict["beside"] = beside
+        if facts is not UNSET:
+            field_dict["facts"] = facts
 
         return field_dict
 
@@ -89,10 +103,20 @@ class StartSpec:
         else:
             beside = StartSpecBeside.from_dict(_beside)
 
+        _facts = d.pop("facts", UNSET)
+        facts: list[list[str]] | Unset = UNSET
+        if _facts is not UNSET:
+            facts = []
+            for facts_item_data in _facts:
+                facts_item = cast(list[str], facts_item_data)
+
+                facts.append(facts_item)
+
         start_spec = cls(
             agent_next_to=agent_next_to,
             holding=holding,
             beside=beside,
+            facts=facts,
         )
 
         return start_spec

@@ -12,6 +12,7 @@ from ..types import UNSET, Unset
 
 if TYPE_CHECKING:
     from ..models.environment import Environment
+    from ..models.observation_with_links import ObservationWithLinks
     from ..models.observed_object import ObservedObject
     from ..models.reward_spec import RewardSpec
 
@@ -27,7 +28,8 @@ class Task:
         id (str): The instance's id, e.g. `trash-cotton`.
         set_ (TaskSet): The catalog set of a task; `custom` for a client's own.
         kind (TaskKind): The kind of task; `custom` for a client's own.
-        demonstration (list[list[ObservedObject]]): The observed states the imitator is shown, in order.
+        demonstration (list[list[ObservedObject] | ObservationWithLinks]): The observed states the imitator is shown, in
+            order.
         environment (Environment): An environment: its objects and its start.
         reward (RewardSpec): A task's reward function.
         case (int | Unset): For evaluation instances: the case (1–3) they test; absent otherwise.
@@ -36,7 +38,7 @@ class Task:
     id: str
     set_: TaskSet
     kind: TaskKind
-    demonstration: list[list[ObservedObject]]
+    demonstration: list[list[ObservedObject] | ObservationWithLinks]
     environment: Environment
     reward: RewardSpec
     case: int | Unset = UNSET
@@ -51,10 +53,15 @@ class Task:
 
         demonstration = []
         for demonstration_item_data in self.demonstration:
-            demonstration_item = []
-            for componentsschemas_observation_item_data in demonstration_item_data:
-                componentsschemas_observation_item = componentsschemas_observation_item_data.to_dict()
-                demonstration_item.append(componentsschemas_observation_item)
+            demonstration_item: dict[str, Any] | list[dict[str, Any]]
+            if isinstance(demonstration_item_data, list):
+                demonstration_item = []
+                for componentsschemas_observed_objects_item_data in demonstration_item_data:
+                    componentsschemas_observed_objects_item = componentsschemas_observed_objects_item_data.to_dict()
+                    demonstration_item.append(componentsschemas_observed_objects_item)
+
+            else:
+                demonstration_item = demonstration_item_data.to_dict()
 
             demonstration.append(demonstration_item)
 
@@ -84,6 +91,7 @@ class Task:
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
         from ..models.environment import Environment  # noqa: PLC0415
+        from ..models.observation_with_links import ObservationWithLinks  # noqa: PLC0415
         from ..models.observed_object import ObservedObject  # noqa: PLC0415
         from ..models.reward_spec import RewardSpec  # noqa: PLC0415
 
@@ -97,12 +105,30 @@ class Task:
         demonstration = []
         _demonstration = d.pop("demonstration")
         for demonstration_item_data in _demonstration:
-            demonstration_item = []
-            _demonstration_item = demonstration_item_data
-            for componentsschemas_observation_item_data in _demonstration_item:
-                componentsschemas_observation_item = ObservedObject.from_dict(componentsschemas_observation_item_data)
 
-                demonstration_item.append(componentsschemas_observation_item)
+            def _parse_demonstration_item(data: object) -> list[ObservedObject] | ObservationWithLinks:
+                try:
+                    if not isinstance(data, list):
+                        raise TypeError()
+                    componentsschemas_observation_type_0 = []
+                    _componentsschemas_observation_type_0 = data
+                    for componentsschemas_observed_objects_item_data in _componentsschemas_observation_type_0:
+                        componentsschemas_observed_objects_item = ObservedObject.from_dict(
+                            componentsschemas_observed_objects_item_data
+                        )
+
+                        componentsschemas_observation_type_0.append(componentsschemas_observed_objects_item)
+
+                    return componentsschemas_observation_type_0
+                except (TypeError, ValueError, AttributeError, KeyError):
+                    pass
+                if not isinstance(data, dict):
+                    raise TypeError()
+                componentsschemas_observation_type_1 = ObservationWithLinks.from_dict(data)
+
+                return componentsschemas_observation_type_1
+
+            demonstration_item = _parse_demonstration_item(demonstration_item_data)
 
             demonstration.append(demonstration_item)
 

@@ -25,6 +25,8 @@ class TaskView:
         n_objects (int): Objects in the environment.
         task (Task): A task: demonstration, the imitator's environment and the reward rule.
         created_at (int): Milliseconds since the Unix epoch.
+        domain_id (int): Its domain's id (0: the built-in household).
+        domain_name (str): Its domain's name, for people.
     """
 
     id: int
@@ -34,6 +36,8 @@ class TaskView:
     n_objects: int
     task: Task
     created_at: int
+    domain_id: int
+    domain_name: str
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
@@ -52,6 +56,10 @@ class TaskView:
 
         created_at = self.created_at
 
+        domain_id = self.domain_id
+
+        domain_name = self.domain_name
+
         field_dict: dict[str, Any] = {}
         field_dict.update(self.additional_properties)
         field_dict.update(
@@ -63,6 +71,8 @@ class TaskView:
                 "n_objects": n_objects,
                 "task": task,
                 "created_at": created_at,
+                "domain_id": domain_id,
+                "domain_name": domain_name,
             }
         )
 
@@ -92,6 +102,10 @@ class TaskView:
 
         created_at = d.pop("created_at")
 
+        domain_id = d.pop("domain_id")
+
+        domain_name = d.pop("domain_name")
+
         task_view = cls(
             id=id,
             name=name,
@@ -100,6 +114,8 @@ class TaskView:
             n_objects=n_objects,
             task=task,
             created_at=created_at,
+            domain_id=domain_id,
+            domain_name=domain_name,
         )
 
         task_view.additional_properties = d
