@@ -5,7 +5,7 @@
 // no host but the server, and that it says so when the server goes away. Screenshots go to
 // target/browser-test/. Every wait is bounded; the whole test takes well under two minutes.
 import { spawn } from "node:child_process";
-import { mkdtempSync, mkdirSync, writeFileSync, rmSync } from "node:fs";
+import { mkdtempSync, mkdirSync, readFileSync, writeFileSync, rmSync } from "node:fs";
 import { tmpdir } from "node:os";
 import { join, resolve, dirname } from "node:path";
 import { fileURLToPath } from "node:url";
@@ -114,6 +114,36 @@ try {
   await page.waitForTimeout(2500); // the next poll redraws the charts at the new width
   await page.screenshot({ path: join(out, "dashboard-phone.png"), fullPage: true });
   console.log(`learner #${learner.id}: ${first} → ${later} points on the learning curve, network version ${version}`);
+
+  // A learner of another domain: the page names its domain, and its practice takes the
+  // stored tasks of that domain (the built-in catalog is the household's).
+  const post = async (path, body, expected) => {
+    const r = await fetch(`${base}${path}`, {
+      method: "POST", headers: { "content-type": "application/json", authorization: `Bearer ${TOKEN}` },
+      body: JSON.stringify(body),
+    });
+    if (r.status !== expected) fail(`POST ${path} answered ${r.status}: ${await r.text()}`);
+    return r.json();
+  };
+  const kitchen = await post("/v1/domains", JSON.parse(readFileSync(join(root, "domains/kitchen.json"), "utf8")), 201);
+  for (const file of ["pick-cup.json", "place-held-cup-in-cabinet.json"]) {
+    const task = JSON.parse(readFileSync(join(root, "domains/kitchen-tasks", file), "utf8"));
+    await post("/v1/tasks", { task, domain: kitchen.id }, 201);
+  }
+  const cook = await post("/v1/learners", { name: "kitchen-robot", domain: kitchen.id }, 201);
+  await page.setViewportSize({ width: 1280, height: 900 });
+  await waitFor("the kitchen learner to be listed with its domain", async () =>
+    (await page.textContent("[data-testid=learner-list]")).includes(`kitchen-robot (#${cook.id}) · kitchen`), 15_000);
+  await page.click("text=kitchen-robot");
+  await waitFor("the kitchen learner's domain", async () =>
+    (await page.textContent("[data-testid=domain]")) === `kitchen (#${kitchen.id})`, 15_000);
+  await page.fill("#practice-episodes", "20");
+  await page.click("[data-testid=start-practice]");
+  await waitFor("the kitchen practice job to be queued", async () =>
+    /practice job #\d+ queued \(20 episodes\)/.test(await page.textContent("[data-testid=practice-message]")), 10_000);
+  const practice = (await (await fetch(`${base}/v1/jobs?learner_id=${cook.id}`)).json()).filter((j) => j.kind === "practice");
+  if (practice.length !== 1 || practice[0].payload.task_ids.length !== 2) fail(`the kitchen practice: ${JSON.stringify(practice)}`);
+  await page.screenshot({ path: join(out, "dashboard-kitchen.png"), fullPage: true });
 
   // The server goes away: the page says so.
   child.kill("SIGKILL");

@@ -5,7 +5,7 @@
 
 const POLL_MS = 2000;
 const MOVING_AVERAGE = 20;
-const state = { learnerId: null, token: null, lastOk: null, lastRender: null };
+const state = { learnerId: null, learner: null, token: null, lastOk: null, lastRender: null };
 
 const $ = (id) => document.getElementById(id);
 const SVG = "http://www.w3.org/2000/svg";
@@ -142,7 +142,9 @@ function renderLearners(learners) {
     const li = document.createElement("li");
     const b = document.createElement("button");
     b.type = "button";
-    b.textContent = `${l.name} (#${l.id}) · v${l.network_version}`;
+    // The household is every learner's domain unless it says otherwise: name only the others.
+    const domain = l.domain_id ? ` · ${l.domain_name}` : "";
+    b.textContent = `${l.name} (#${l.id})${domain} · v${l.network_version}`;
     b.setAttribute("aria-current", String(l.id === state.learnerId));
     b.addEventListener("click", () => select(l.id));
     li.appendChild(b);
@@ -154,6 +156,8 @@ function renderLearners(learners) {
 function renderProgress(p, learner, jobs) {
   $("learner").hidden = false;
   $("learner-name").textContent = `${learner.name} (#${learner.id})`;
+  $("domain").textContent = `${learner.domain_name} (#${learner.domain_id})`;
+  state.learner = learner;
   $("version").textContent = p.network_version;
   $("sigma").textContent = p.sigma.toFixed(2);
   $("p").textContent = p.practical_experiences;
@@ -285,6 +289,20 @@ async function refresh() {
   }
 }
 
+// The ids of the stored tasks of a domain, page after page (a practice job takes 1000).
+async function domainTasks(domainId) {
+  const ids = [];
+  for (let after = 0; ids.length < 1000;) {
+    const response = await fetch(`/v1/tasks?after=${after}&limit=1000`);
+    if (!response.ok) throw new Error(`listing tasks answered ${response.status}`);
+    const page = await response.json();
+    for (const t of page) if (t.domain_id === domainId && ids.length < 1000) ids.push(t.id);
+    if (page.length < 1000) break;
+    after = page[page.length - 1].id;
+  }
+  return ids;
+}
+
 async function startPractice(event) {
   event.preventDefault();
   const message = $("practice-message");
@@ -295,8 +313,20 @@ async function startPractice(event) {
   message.className = "message";
   message.textContent = "starting…";
   try {
+    const request = { episodes };
+    const learner = state.learner;
+    if (learner && learner.id === state.learnerId && learner.domain_id) {
+      // The built-in catalog is the household's: a learner of another domain practises the
+      // stored tasks of its domain.
+      request.task_ids = await domainTasks(learner.domain_id);
+      if (request.task_ids.length === 0) {
+        message.className = "message error";
+        message.textContent = `no task of domain ${learner.domain_name} (#${learner.domain_id}) is stored: POST /v1/tasks with "domain": ${learner.domain_id}`;
+        return;
+      }
+    }
     const response = await fetch(`/v1/learners/${state.learnerId}/practice`, {
-      method: "POST", headers, body: JSON.stringify({ episodes }),
+      method: "POST", headers, body: JSON.stringify(request),
     });
     const body = await response.json().catch(() => ({}));
     if (response.status === 401) {
