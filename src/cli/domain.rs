@@ -40,6 +40,7 @@ fn check(args: &CheckArgs) -> Result<(), CliError> {
     // The hand-coded distance's rules are the distance's to read; a file whose rules it
     // cannot read is refused here rather than at the first plan.
     HandCodedRules::of_domain(&domain).map_err(|e| format!("{shown}: {e}"))?;
+    imitate::world::check_observable(&domain).map_err(|e| format!("{shown}: {e}"))?;
     let names = |list: &[usize]| list.iter().map(|&a| domain.actions[a].name.as_str()).collect::<Vec<_>>().join(", ");
     let kinds: Vec<&str> = domain.kinds.iter().filter(|k| k.observed).map(|k| k.name.as_str()).collect();
     let predicates: Vec<String> = domain

@@ -362,6 +362,41 @@ impl Domain {
         self.predicates.iter().filter(|p| p.observed && p.arity == 2).map(|p| p.name.as_str())
     }
 
+    /// An upper bound on the variable bindings the interpreter tries to list the successors
+    /// of one state by `actions` and to read every object's relation to the agent, in a
+    /// world of `objects` objects: each parameter ranges over the objects, every other
+    /// variable over the objects and the constants. Conditions prune far below it; a server
+    /// refuses a domain past its limit, since one state could otherwise take minutes.
+    pub fn bindings_per_state(&self, actions: &[ActionId], objects: usize) -> u128 {
+        let universe = (objects + self.constants.len()) as u128;
+        let power = |base: u128, exp: usize| (0..exp).fold(1u128, |acc, _| acc.saturating_mul(base));
+        let acting = actions.iter().filter_map(|&id| self.actions.get(id)).map(|a| {
+            let parameters = a.parameters.len();
+            power(objects as u128, parameters).saturating_mul(power(universe, a.slots.saturating_sub(parameters)))
+        });
+        let relating =
+            self.rules.iter().map(|r| (objects as u128).saturating_mul(power(universe, r.slots.saturating_sub(1))));
+        acting.chain(relating).fold(0u128, u128::saturating_add)
+    }
+
+    /// The bindings one action of schema `id` tries once its parameters are bound (as a
+    /// scripted demonstration applies it): its other variables over objects and constants.
+    pub fn bindings_per_application(&self, id: ActionId, objects: usize) -> u128 {
+        let universe = (objects + self.constants.len()) as u128;
+        self.actions.get(id).map_or(0, |a| {
+            (0..a.slots.saturating_sub(a.parameters.len())).fold(1u128, |acc, _| acc.saturating_mul(universe))
+        })
+    }
+
+    /// How many facts a state of a world of `objects` objects can hold: its size in bits.
+    pub fn state_bits(&self, objects: usize) -> u128 {
+        let universe = (objects + self.constants.len()) as u128;
+        self.predicates
+            .iter()
+            .map(|p| (0..p.arity).fold(1u128, |acc, _| acc.saturating_mul(universe)))
+            .fold(0u128, u128::saturating_add)
+    }
+
     /// Parses and checks a domain file.
     pub fn parse(json: &str) -> Result<Self, DomainError> {
         let file: DomainFile = serde_json::from_str(json).map_err(|e| DomainError::Parse(e.to_string()))?;
@@ -712,6 +747,21 @@ pub(crate) mod tests {
 
     use super::*;
     use crate::domain::HOUSEHOLD_JSON;
+
+    /// The bounds a server checks a domain against, for the shipped domains with 8 objects
+    /// (`docs/domains.md` quotes the kitchen's).
+    #[test]
+    fn the_shipped_domains_bind_few_variables_per_state() {
+        let kitchen = Domain::parse(include_str!("../../domains/kitchen.json")).expect("valid");
+        let bindings = kitchen.bindings_per_state(&kitchen.imitator, 8);
+        assert!(bindings < 3_000, "{bindings}");
+        assert_eq!(kitchen.state_bits(8), 261);
+        for file in [HOUSEHOLD_JSON, include_str!("../../domains/workshop.json")] {
+            let domain = Domain::parse(file).expect("valid");
+            assert!(domain.bindings_per_state(&domain.imitator, 8) < 100_000, "{}", domain.name);
+            assert!(domain.demonstrator.iter().all(|&a| domain.bindings_per_application(a, 8) < 10_000_000));
+        }
+    }
 
     fn household() -> Value {
         serde_json::from_str(HOUSEHOLD_JSON).expect("json")

@@ -22,6 +22,12 @@ pub struct FactState {
 /// How many 64-bit words a state keeps inline: the household's states up to 13 objects.
 const INLINE_WORDS: usize = 4;
 
+/// The version of the bit layout [`GroundWorld::new`] gives a world's facts (predicates in
+/// the file's order, each over the universe of objects then constants). A state stored as
+/// its bits ([`FactState::bits`]) names it, and one stored under another is refused when read:
+/// change it with the layout.
+pub const LAYOUT: u32 = 1;
+
 /// The most words a state read back may have (a stored state is not trusted to be small).
 const MAX_WORDS: usize = 1 << 16;
 

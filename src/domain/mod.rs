@@ -26,7 +26,7 @@ use std::sync::{Arc, OnceLock};
 
 pub use check::{ActionId, Domain, DomainError, KindId, MAX_PARAMETERS};
 pub use file::DomainFile;
-pub use ground::{FactState, GroundAction, GroundError, GroundWorld};
+pub use ground::{FactState, GroundAction, GroundError, GroundWorld, LAYOUT};
 
 /// The household domain file, compiled in.
 pub const HOUSEHOLD_JSON: &str = include_str!("../../domains/household.json");

@@ -102,22 +102,36 @@ impl Drop for CancelOnDrop {
     }
 }
 
-/// Refuses a task of another domain than the learner's: its actions, states and network
-/// input are the domain's.
-pub(crate) fn same_domain(learner: &LearnerRow, task: &TaskRow) -> Result<(), ServiceError> {
-    if learner.domain_id == task.domain_id {
-        return Ok(());
+/// Refuses a task the learner cannot learn: one of another domain than the learner's (its
+/// actions, states and network input are the domain's), or one whose objects carry none of
+/// the attributes the learner's network compares (nothing would tell its parts apart).
+pub(crate) fn check_fits(learner: &LearnerRow, task: &TaskRow) -> Result<(), ServiceError> {
+    if learner.domain_id != task.domain_id {
+        return Err(ServiceError::Invalid(format!(
+            "task {} is of domain {} ({}), and learner {} learns in domain {} ({}): create the task in its \
+             learner's domain, or a learner in the task's",
+            task.id,
+            task.domain_id,
+            task.task.environment.world().domain().name,
+            learner.id,
+            learner.domain_id,
+            learner.domain_name
+        )));
     }
-    Err(ServiceError::Invalid(format!(
-        "task {} is of domain {} ({}), and learner {} learns in domain {} ({}): create the task in its learner's \
-         domain, or a learner in the task's",
-        task.id,
-        task.domain_id,
-        task.task.environment.world().domain().name,
-        learner.id,
-        learner.domain_id,
-        learner.domain_name
-    )))
+    let compared: Vec<&str> = learner.config.vocabulary.attributes().iter().map(|a| a.name.as_str()).collect();
+    let carried: std::collections::BTreeSet<&str> =
+        task.task.environment.objects().iter().flat_map(|o| o.features.iter().map(|(a, _)| a)).collect();
+    if !carried.is_empty() && !carried.iter().any(|a| compared.contains(a)) {
+        return Err(ServiceError::Invalid(format!(
+            "task {}'s objects carry {}, and learner {} compares {} only: create a learner whose \
+             config.vocabulary names the attributes its tasks' objects carry",
+            task.id,
+            carried.into_iter().collect::<Vec<_>>().join(", "),
+            learner.id,
+            compared.join(", ")
+        )));
+    }
+    Ok(())
 }
 
 impl Service {
@@ -176,7 +190,7 @@ impl Service {
             Err(ServiceError::NotFound(m)) => return Err(ServiceError::Invalid(m)),
             other => other?,
         };
-        same_domain(&learner, &task)?;
+        check_fits(&learner, &task)?;
         let best = self.checked_best(&learner, &task).await?;
         let version = learner.network_version;
         let network = self.network(learner.id, version).await?;

@@ -737,7 +737,7 @@ impl Service {
                 Err(ServiceError::NotFound(m)) => return Err(ServiceError::Invalid(m)),
                 other => other?,
             };
-            super::episodes::same_domain(&learner, &task)?;
+            super::episodes::check_fits(&learner, &task)?;
             task_ids.push(task.id);
         }
         if learner.domain_id != crate::storage::domains::HOUSEHOLD_ID {

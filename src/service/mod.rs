@@ -32,7 +32,6 @@ use crate::domain::Domain;
 use crate::learning::{LearningConfig, LearningError};
 use crate::network::DistanceNetwork;
 use crate::planner::{ImitationError, PlanError, StopReason};
-use crate::storage::domains::HOUSEHOLD_ID;
 use crate::storage::{Database, StorageError, learners, networks, tasks};
 use crate::task::catalog::Catalog;
 use crate::task::{Task, TaskSpec};
@@ -372,17 +371,19 @@ impl Service {
 
     /// Creates a learner with an untrained network (version 0).
     pub async fn create_learner(&self, request: CreateLearner) -> Result<views::Learner, ServiceError> {
-        let domain = self.named_domain(request.domain).await?;
+        let named = self.named_domain(request.domain).await?;
+        let domain = named.domain().clone();
         let mut config = request.config.unwrap_or_default();
         if config.links.is_empty() {
             // What the domain shows between objects is what the network must compare.
-            config.links = domain.domain.observed_links().map(str::to_owned).collect();
+            config.links = domain.observed_links().map(str::to_owned).collect();
         }
-        self.check_config(&config, &domain.domain)?;
+        self.check_config(&config, &domain)?;
         let agent = match request.agent {
-            None => AgentSpec::imitator_in(&domain.domain),
-            Some(file) => AgentSpec::in_domain(&domain.domain, file.actions)
-                .map_err(|e| ServiceError::Invalid(format!("agent: {e}")))?,
+            None => AgentSpec::imitator_in(&domain),
+            Some(file) => {
+                AgentSpec::in_domain(&domain, file.actions).map_err(|e| ServiceError::Invalid(format!("agent: {e}")))?
+            }
         };
         ranges::check_agent(&agent).map_err(|e| ServiceError::Invalid(e.to_string()))?;
         let seed = request.seed.unwrap_or(1);
@@ -396,6 +397,7 @@ impl Service {
             .await?
             .map_err(|e| ServiceError::Invalid(e.to_string()))?;
         let mut tx = self.db().write().await?;
+        let domain = named.store(self, &mut tx).await?;
         let row = learners::insert(&mut tx, &domain, &name, &agent, &config, seed).await?;
         let stats = serde_json::json!({ "kind": "initial", "hidden_units": hidden, "seed": seed });
         networks::insert_version(&mut tx, row.id, 0, None, None, &network, &stats).await?;
@@ -447,12 +449,12 @@ impl Service {
 
     /// Creates a task from the catalog or from the client's spec.
     pub async fn create_task(&self, request: CreateTask) -> Result<views::Task, ServiceError> {
-        let domain = self.named_domain(request.domain).await?;
+        let named = self.named_domain(request.domain).await?;
         let (task, catalog_id) = match (request.catalog_id, request.task) {
-            (Some(id), None) if domain.id != HOUSEHOLD_ID => {
+            (Some(id), None) if !named.is_household() => {
                 return Err(ServiceError::Invalid(format!(
-                    "catalog task {id:?} is the household's, not of domain {} ({}): leave out `domain`",
-                    domain.id, domain.name
+                    "catalog task {id:?} is the household's, not of domain {}: leave out `domain`",
+                    named.domain().name
                 )));
             }
             (Some(id), None) => {
@@ -463,10 +465,16 @@ impl Service {
                     .clone();
                 (task, Some(id))
             }
-            (None, Some(spec)) => (self.build_task(spec, &domain.domain)?, None),
+            (None, Some(spec)) => {
+                let domain = named.domain().clone();
+                let service = self.clone();
+                // A scripted demonstration runs the domain's actions and rules: off the runtime.
+                (tokio::task::spawn_blocking(move || service.build_task(spec, &domain)).await??, None)
+            }
             _ => return Err(ServiceError::Invalid("give exactly one of `catalog_id` and `task`".to_owned())),
         };
         let mut tx = self.db().write().await?;
+        let domain = named.store(self, &mut tx).await?;
         let row = tasks::insert(&mut tx, &task, catalog_id.as_deref(), domain.id).await?;
         tx.commit().await?;
         Ok(views::Task::from(row))
@@ -492,7 +500,16 @@ impl Service {
                 limits.max_objects
             )));
         }
-        let task = spec.build_in(domain).map_err(|e| ServiceError::Invalid(e.to_string()))?;
+        let task =
+            spec.build_in(domain).map_err(|e| match &e {
+                // Kinds the household does not know: most likely a task of another domain.
+                crate::task::TaskError::Environment {
+                    source: crate::world::EnvironmentError::UnknownKind(_), ..
+                } if domain.is_household() => ServiceError::Invalid(format!(
+                    "{e}; a task of another domain? name it: \"domain\": its id (POST /v1/domains stores one)"
+                )),
+                _ => ServiceError::Invalid(e.to_string()),
+            })?;
         ranges::check_task_reward(&task).map_err(|e| ServiceError::Invalid(e.to_string()))?;
         Ok(task)
     }

@@ -49,15 +49,18 @@ pub enum Lock {
     Learner(i64),
     /// The tasks made from catalog instances (found or inserted once).
     Catalog,
+    /// The stored domains (each file found or inserted once, whichever process stores it).
+    Domains,
 }
 
 impl Lock {
-    /// The advisory lock key: learners have positive ids, so the catalog takes a negative
-    /// key no learner can have.
+    /// The advisory lock key: learners have positive ids, so the catalog and the domains
+    /// take negative keys no learner can have.
     fn key(self) -> i64 {
         match self {
             Lock::Learner(id) => id,
             Lock::Catalog => -1,
+            Lock::Domains => -2,
         }
     }
 }

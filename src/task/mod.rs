@@ -23,7 +23,7 @@ mod spec;
 
 pub use execute::{ExecuteError, Execution};
 pub use reward::{PartsError, RewardSpec, Score, ScoreRule, Scorer};
-pub use spec::{DemonstrationSpec, ObservedObjectSpec, ScriptedDemonstration, TaskSpec};
+pub use spec::{DemonstrationSpec, ObservedObjectSpec, ObservedStateSpec, ScriptedDemonstration, TaskSpec};
 
 use std::collections::BTreeMap;
 use std::fmt;
@@ -142,7 +142,7 @@ pub enum TaskError {
     /// its states give only each object's relation to the agent, so no imitator state with
     /// a link between parts could ever match one.
     #[error(
-        "task {task}: domain {domain} shows relations between objects ({links}), which an observed demonstration cannot give yet; write the demonstration as a script of the domain's demonstrator actions"
+        "task {task}: domain {domain} shows relations between objects ({links}), and no state of the observed demonstration gives one: write each state as {{\"relations\": {{…}}, \"links\": [[\"in\", \"Mug\", \"Cupboard\"], …]}} with the links that hold in it, or the demonstration as a script of the domain's demonstrator actions"
     )]
     ObservedWithoutLinks {
         /// The task id.
@@ -151,6 +151,19 @@ pub enum TaskError {
         domain: String,
         /// Its observed relations between objects, comma-separated.
         links: String,
+    },
+    /// An observed state gives a link the domain does not show, or between objects the
+    /// state does not have.
+    #[error("task {task}: observed state {state}: link {link}: {problem}")]
+    BadLink {
+        /// The task id.
+        task: String,
+        /// The state's index.
+        state: usize,
+        /// The link as written.
+        link: String,
+        /// What is wrong with it.
+        problem: String,
     },
     /// An environment is invalid.
     #[error("task {task}: {which} environment: {source}")]

@@ -8,7 +8,7 @@ use super::{Demonstration, RewardSpec, Task, TaskError, TaskKind, TaskSet, demon
 use std::sync::Arc;
 
 use crate::domain::Domain;
-use crate::world::{Environment, EnvironmentSpec, Features, NamedAction, Observation, ObservedObject, Relation};
+use crate::world::{Environment, EnvironmentSpec, Features, Link, NamedAction, Observation, ObservedObject, Relation};
 
 /// A task as written in a file: `imitate plan --task-file FILE.json` reads one.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -50,11 +50,52 @@ pub enum DemonstrationSpec {
     Observed {
         /// The demonstration's objects and what they look like.
         objects: Vec<ObservedObjectSpec>,
-        /// Each observed state: present object → `NEXT`, `AWAY` or `HELD`.
-        states: Vec<BTreeMap<String, Relation>>,
+        /// Each observed state: present object → `NEXT`, `AWAY` or `HELD`; in a domain whose
+        /// observers see relations between objects, with the links that hold.
+        states: Vec<ObservedStateSpec>,
     },
     /// A scripted demonstrator run.
     Scripted(ScriptedDemonstration),
+}
+
+/// One observed state as written: each present object's relation to the agent, and, in a
+/// domain that shows relations between objects, the links that hold (`{"relations": {"Mug":
+/// "NEXT", …}, "links": [["on", "Mug", "Counter"]]}`); without links, the relations alone
+/// (`{"Mug": "NEXT", …}`, the household's form).
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum ObservedStateSpec {
+    /// Relations and links.
+    Linked {
+        /// Present object → `NEXT`, `AWAY` or `HELD`.
+        relations: BTreeMap<String, Relation>,
+        /// Each link: an observed predicate of the domain and its two objects, by name.
+        #[serde(default)]
+        links: Vec<Link>,
+    },
+    /// Relations only.
+    Relations(BTreeMap<String, Relation>),
+}
+
+impl ObservedStateSpec {
+    fn relations(&self) -> &BTreeMap<String, Relation> {
+        match self {
+            ObservedStateSpec::Linked { relations, .. } | ObservedStateSpec::Relations(relations) => relations,
+        }
+    }
+
+    fn links(&self) -> &[Link] {
+        match self {
+            ObservedStateSpec::Linked { links, .. } => links,
+            ObservedStateSpec::Relations(_) => &[],
+        }
+    }
+}
+
+impl From<BTreeMap<String, Relation>> for ObservedStateSpec {
+    fn from(relations: BTreeMap<String, Relation>) -> Self {
+        ObservedStateSpec::Relations(relations)
+    }
 }
 
 /// An object of an observed demonstration.
@@ -102,15 +143,17 @@ impl TaskSpec {
             .map_err(|source| TaskError::Environment { task: id.clone(), which: "imitator", source })?;
         let states = match self.demonstration {
             DemonstrationSpec::Observed { objects, states } => {
-                let links: Vec<&str> = domain.observed_links().collect();
-                if !links.is_empty() {
+                let shown: Vec<&str> = domain.observed_links().collect();
+                if !shown.is_empty() && states.iter().all(|s| s.links().is_empty()) {
+                    // No state can be matched then: every item of such a domain stands in
+                    // or on something unless it is held.
                     return Err(TaskError::ObservedWithoutLinks {
                         task: id,
                         domain: domain.name.clone(),
-                        links: links.join(", "),
+                        links: shown.join(", "),
                     });
                 }
-                observed_states(&id, &objects, &states)?
+                observed_states(&id, &objects, &states, &shown)?
             }
             DemonstrationSpec::Scripted(script) => {
                 let demo_env = Environment::in_domain(domain.clone(), script.environment)
@@ -126,13 +169,15 @@ impl TaskSpec {
 fn observed_states(
     task: &str,
     objects: &[ObservedObjectSpec],
-    states: &[BTreeMap<String, Relation>],
+    states: &[ObservedStateSpec],
+    shown: &[&str],
 ) -> Result<Vec<Observation>, TaskError> {
     states
         .iter()
         .enumerate()
-        .map(|(state_idx, relations)| {
-            relations
+        .map(|(state_idx, state)| {
+            let observed = state
+                .relations()
                 .iter()
                 .map(|(name, relation)| {
                     let object = objects.iter().find(|o| &o.name == name).ok_or_else(|| TaskError::UnknownObject {
@@ -142,8 +187,29 @@ fn observed_states(
                     })?;
                     Ok(ObservedObject { name: name.clone(), features: object.features.clone(), relation: *relation })
                 })
-                .collect::<Result<Vec<_>, _>>()
-                .map(Observation::new)
+                .collect::<Result<Vec<_>, _>>()?;
+            for link in state.links() {
+                let bad = |problem: String| TaskError::BadLink {
+                    task: task.to_owned(),
+                    state: state_idx,
+                    link: format!("[{:?}, {:?}, {:?}]", link.predicate, link.from, link.to),
+                    problem,
+                };
+                if !shown.contains(&link.predicate.as_str()) {
+                    return Err(bad(if shown.is_empty() {
+                        "the domain shows no relation between objects".to_owned()
+                    } else {
+                        format!("{} is not a relation the domain shows (it shows {})", link.predicate, shown.join(", "))
+                    }));
+                }
+                if let Some(absent) = [&link.from, &link.to].into_iter().find(|n| !state.relations().contains_key(*n)) {
+                    return Err(bad(format!("{absent:?} is not present in this state")));
+                }
+                if link.from == link.to {
+                    return Err(bad("an object stands in no relation to itself".to_owned()));
+                }
+            }
+            Ok(Observation::with_links(observed, state.links().to_vec()))
         })
         .collect()
 }
@@ -162,6 +228,69 @@ mod tests {
                 "reward": {{"score": {{"rule": "state-match", "per_state": 20}}}}}}"#
         );
         serde_json::from_str(&text).expect("a task file")
+    }
+
+    /// The kitchen's cup-in-cupboard task, its demonstration observed instead of scripted.
+    fn observed_kitchen(states: serde_json::Value) -> Result<crate::task::Task, TaskError> {
+        let mut task: serde_json::Value =
+            serde_json::from_str(include_str!("../../domains/kitchen-tasks/cup-in-cupboard.json"))
+                .expect("the kitchen task");
+        // An observed object is its name and features: what an observer sees, not its kind.
+        let objects: Vec<serde_json::Value> = task["demonstration"]["scripted"]["environment"]["objects"]
+            .as_array()
+            .expect("objects")
+            .iter()
+            .map(|o| serde_json::json!({"name": o["name"], "features": o["features"]}))
+            .collect();
+        task["demonstration"] = serde_json::json!({"observed": {"objects": objects, "states": states}});
+        let spec: TaskSpec = serde_json::from_value(task).expect("a task file");
+        let kitchen = std::sync::Arc::new(
+            crate::domain::Domain::parse(include_str!("../../domains/kitchen.json")).expect("the kitchen"),
+        );
+        spec.build_in(&kitchen)
+    }
+
+    #[test]
+    fn an_observed_demonstration_with_links_is_the_one_the_demonstrator_would_give() {
+        let kitchen = std::sync::Arc::new(
+            crate::domain::Domain::parse(include_str!("../../domains/kitchen.json")).expect("the kitchen"),
+        );
+        let scripted: TaskSpec = serde_json::from_str(include_str!("../../domains/kitchen-tasks/cup-in-cupboard.json"))
+            .expect("the kitchen task");
+        let scripted = scripted.build_in(&kitchen).expect("valid");
+        let observed = observed_kitchen(serde_json::json!([
+            {"relations": {"Mug": "NEXT", "Counter": "NEXT", "Cupboard": "AWAY", "Shelf": "AWAY"},
+             "links": [["on", "Mug", "Counter"]]},
+            {"relations": {"Mug": "NEXT", "Counter": "AWAY", "Cupboard": "NEXT", "Shelf": "AWAY"},
+             "links": [["in", "Mug", "Cupboard"]]}
+        ]))
+        .expect("valid");
+        assert_eq!(observed.demonstration, scripted.demonstration);
+        // Without any link, no imitator state could match it: refused, saying how to write one.
+        let refused = observed_kitchen(serde_json::json!([
+            {"Mug": "NEXT", "Counter": "NEXT", "Cupboard": "AWAY", "Shelf": "AWAY"},
+            {"Mug": "NEXT", "Counter": "AWAY", "Cupboard": "NEXT", "Shelf": "AWAY"}
+        ]))
+        .expect_err("refused");
+        assert!(refused.to_string().contains("\"links\": [[\"in\""), "{refused}");
+        // A link the kitchen does not show, or to an object absent from the state.
+        for (link, fault) in [
+            (
+                serde_json::json!(["beside", "Mug", "Counter"]),
+                "beside is not a relation the domain shows (it shows in, on)",
+            ),
+            (serde_json::json!(["on", "Mug", "Table"]), "\"Table\" is not present in this state"),
+            (serde_json::json!(["on", "Mug", "Mug"]), "an object stands in no relation to itself"),
+        ] {
+            let refused = observed_kitchen(serde_json::json!([
+                {"relations": {"Mug": "NEXT", "Counter": "NEXT", "Cupboard": "AWAY", "Shelf": "AWAY"}, "links": [link]},
+                {"relations": {"Mug": "NEXT", "Counter": "AWAY", "Cupboard": "NEXT", "Shelf": "AWAY"},
+                 "links": [["in", "Mug", "Cupboard"]]}
+            ]))
+            .expect_err("refused");
+            assert!(refused.to_string().contains(fault), "{refused}");
+            assert!(refused.to_string().contains("observed state 0"), "{refused}");
+        }
     }
 
     #[test]

@@ -186,8 +186,8 @@ impl<'de> Deserialize<'de> for Action {
                 let Some(name) = map.next_key::<String>()? else {
                     return Err(de::Error::custom("an action needs its name"));
                 };
-                if name == "schema" {
-                    return foreign(map);
+                if name == "schema" || name == "objects" {
+                    return foreign(&name, map);
                 }
                 let objects: Vec<usize> = match name.as_str() {
                     "Move" | "Grab" => vec![map.next_value::<usize>()?],
@@ -208,16 +208,22 @@ impl<'de> Deserialize<'de> for Action {
     }
 }
 
-/// The rest of a stored action of another domain, after its `schema` key.
-fn foreign<'de, A: MapAccess<'de>>(mut map: A) -> Result<Action, A::Error> {
-    let schema: usize = map.next_value()?;
-    if map.next_key::<String>()?.as_deref() != Some("objects") {
-        return Err(de::Error::custom("a stored action's schema is followed by its objects"));
+/// The rest of a stored action of another domain, after its first key (`schema` or
+/// `objects`: whatever re-wrote the document may have sorted its keys).
+fn foreign<'de, A: MapAccess<'de>>(first: &str, mut map: A) -> Result<Action, A::Error> {
+    let (mut schema, mut objects): (Option<usize>, Option<Vec<usize>>) = (None, None);
+    let mut key = Some(first.to_owned());
+    while let Some(k) = key {
+        match k.as_str() {
+            "schema" if schema.is_none() => schema = Some(map.next_value()?),
+            "objects" if objects.is_none() => objects = Some(map.next_value()?),
+            _ => return Err(de::Error::custom("a stored action has a schema and objects, once each")),
+        }
+        key = map.next_key::<String>()?;
     }
-    let objects: Vec<usize> = map.next_value()?;
-    if map.next_key::<String>()?.is_some() {
-        return Err(de::Error::custom("a stored action has a schema and objects only"));
-    }
+    let (Some(schema), Some(objects)) = (schema, objects) else {
+        return Err(de::Error::custom("a stored action has a schema and objects"));
+    };
     Action::new(schema, &objects)
         .map(|action| action.of_household(false))
         .ok_or_else(|| de::Error::custom("a stored action has too many objects or an index too large"))

@@ -92,10 +92,13 @@ impl Ord for WorldState {
 
 /// A state of a domain other than the household, as stored: the facts that hold by bit
 /// index in its grounded world (fixed by the domain and the environment's objects, which
-/// never change once stored), how many words of bits it keeps, and how many objects.
+/// never change once stored, and by the grounding's layout, which it names), how many
+/// words of bits it keeps, and how many objects.
 #[derive(Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct StoredFacts {
+    /// The grounding's bit layout ([`crate::domain::LAYOUT`]) the bits are in.
+    layout: u32,
     facts: Vec<u32>,
     words: usize,
     objects: u16,
@@ -109,7 +112,7 @@ impl Serialize for WorldState {
             Some(places) => places.serialize(serializer),
             None => {
                 let (facts, words) = self.facts.bits();
-                StoredFacts { facts, words, objects: self.objects }.serialize(serializer)
+                StoredFacts { layout: crate::domain::LAYOUT, facts, words, objects: self.objects }.serialize(serializer)
             }
         }
     }
@@ -130,6 +133,13 @@ impl<'de> Deserialize<'de> for WorldState {
                 Ok(Self::new(facts, objects, true))
             }
             Stored::Facts(stored) => {
+                if stored.layout != crate::domain::LAYOUT {
+                    return Err(serde::de::Error::custom(format!(
+                        "a stored state's facts are in bit layout {}; this release reads layout {}",
+                        stored.layout,
+                        crate::domain::LAYOUT
+                    )));
+                }
                 let facts = FactState::from_bits(&stored.facts, stored.words)
                     .ok_or_else(|| serde::de::Error::custom("a stored state's fact lies past its words"))?;
                 Ok(Self { facts, objects: stored.objects, household: false })
@@ -272,14 +282,7 @@ impl Environment {
         let kinds: Vec<&str> = objects.iter().map(|o| o.mobility.as_str()).collect();
         let world = GroundWorld::new(domain.clone(), &kinds)?;
         let is_household = Arc::ptr_eq(&domain, Domain::household()) || *domain == **Domain::household();
-        if let Some(value) = domain.relation_values.iter().find(|v| !matches!(v.as_str(), "NEXT" | "AWAY" | "HELD")) {
-            // An observation shows NEXT, AWAY and HELD only, so far: an object in another
-            // relation would vanish from what every distance sees.
-            return Err(EnvironmentError::StartForm(format!(
-                "domain {}: relation value {value} cannot be observed yet (only NEXT, AWAY and HELD)",
-                domain.name
-            )));
-        }
+        check_observable(&domain).map_err(EnvironmentError::StartForm)?;
         let facts = if is_household {
             if !start_spec.facts.is_empty() {
                 return Err(EnvironmentError::StartForm(
@@ -343,6 +346,20 @@ impl Environment {
             }
         }
         Self::in_domain(self.world.shared_domain().clone(), EnvironmentSpec { objects, start: self.start_spec.clone() })
+    }
+}
+
+/// Whether what `domain` says of an object's relation to the agent can be observed: an
+/// observation shows NEXT, AWAY and HELD only, so far, and an object in another relation
+/// would vanish from what every distance sees. Every world of such a domain is refused; a
+/// domain file is checked for it before it is stored.
+pub fn check_observable(domain: &Domain) -> Result<(), String> {
+    match domain.relation_values.iter().find(|v| !matches!(v.as_str(), "NEXT" | "AWAY" | "HELD")) {
+        Some(value) => Err(format!(
+            "domain {}: relation value {value} cannot be observed yet (only NEXT, AWAY and HELD)",
+            domain.name
+        )),
+        None => Ok(()),
     }
 }
 

@@ -27,7 +27,9 @@ pub(crate) mod scene;
 pub mod simulator;
 
 pub use action::{Action, AgentSpec, AgentSpecError, AgentSpecFile, MAX_PARAMETERS, NamedAction};
-pub use environment::{Environment, EnvironmentError, EnvironmentSpec, ObjectSpec, StartSpec, WorldState};
+pub use environment::{
+    Environment, EnvironmentError, EnvironmentSpec, ObjectSpec, StartSpec, WorldState, check_observable,
+};
 pub use features::{FeatureMatch, Features};
 pub use observation::{Link, Observation, ObservedObject, Relation};
 pub use scene::{Scene, SceneLink, SceneObject};

@@ -110,13 +110,35 @@ async fn bad_domains_and_tasks_out_of_their_learners_domain_are_refused_and_noth
     let mut copy = kitchen();
     copy["domain"] = json!("household");
     refused(c, "/v1/domains", &copy, "is the built-in domain 0").await;
-    // A task whose inline domain is broken stores neither.
+    refused(c, "/v1/domains", &json!({ "domain": kitchen() }), "not wrapped in {\"domain\"").await;
+    // What `imitate domain check` refuses beside the file's own consistency: a relation to
+    // the agent no observation can show, hand-coded rules the distance cannot read.
+    let mut inside = kitchen();
+    inside["agent_relation"]["values"] = json!(["NEXT", "AWAY", "HELD", "INSIDE"]);
+    refused(c, "/v1/domains", &inside, "relation value INSIDE cannot be observed yet").await;
+    let mut rules = kitchen();
+    rules["hand_coded"] = json!({ "carry": [{ "subject": {}, "place": {} }] });
+    refused(c, "/v1/domains", &rules, "missing field `cost`").await;
+    // A relation rule that binds five variables by kind alone: every one of them ranges
+    // over every object and constant, for every object, in every state a search expands.
+    let mut slow = kitchen();
+    slow["agent_relation"]["rules"][0]["when"] = json!([
+        { "kind": ["?a", "item"] }, { "kind": ["?b", "item"] }, { "kind": ["?c", "item"] },
+        { "kind": ["?d", "item"] }, { "kind": ["?e", "item"] }, { "fact": ["held", "?object"] }
+    ]);
+    refused(c, "/v1/domains", &slow, "variable bindings; this server allows at most 100000").await;
+    // A task whose inline domain is broken stores neither; nor one whose domain is fine
+    // and whose task is not, nor a learner refused for its configuration.
     refused(c, "/v1/tasks", &json!({ "task": kitchen_task("pick-cup.json"), "domain": broken }), "INSIDE").await;
+    let mut orphan = kitchen_task("pick-cup.json");
+    orphan["reward"]["correspondence"]["Mug"] = json!("Nothing");
+    refused(c, "/v1/tasks", &json!({ "task": orphan, "domain": kitchen() }), "Nothing").await;
+    refused(c, "/v1/learners", &json!({ "domain": kitchen(), "config": { "hidden_units": 0 } }), "hidden_units").await;
     assert_eq!(c.get_ok("/v1/domains").await, json!([]));
     assert_eq!(c.get_ok("/v1/tasks").await, json!([]));
 
     // A kitchen task read as the household's; a domain that is not stored.
-    refused(c, "/v1/tasks", &json!({ "task": kitchen_task("pick-cup.json") }), "is not a kind of domain household")
+    refused(c, "/v1/tasks", &json!({ "task": kitchen_task("pick-cup.json") }), "a task of another domain? name it")
         .await;
     refused(c, "/v1/tasks", &json!({ "task": kitchen_task("pick-cup.json"), "domain": 99 }), "no domain 99").await;
     refused(c, "/v1/learners", &json!({ "domain": "kitchen" }), "name domains by id").await;
@@ -157,5 +179,25 @@ async fn bad_domains_and_tasks_out_of_their_learners_domain_are_refused_and_noth
     )
     .await;
     refused(c, &format!("/v1/learners/{kitchen_learner}/practice"), &json!({ "episodes": 10 }), "name its tasks").await;
+    // Objects described by attributes the learner does not compare: nothing tells them apart.
+    let mut shapes = kitchen_task("pick-cup.json");
+    for side in ["environment", "demonstration"] {
+        let objects = if side == "environment" {
+            &mut shapes["environment"]["objects"]
+        } else {
+            &mut shapes["demonstration"]["scripted"]["environment"]["objects"]
+        };
+        for (i, object) in objects.as_array_mut().expect("objects").iter_mut().enumerate() {
+            object["features"] = json!({ "shape": format!("S{i}") });
+        }
+    }
+    let shapes = c.post_ok("/v1/tasks", &json!({ "task": shapes, "domain": domain }), 201).await;
+    refused(
+        c,
+        &format!("/v1/learners/{kitchen_learner}/episodes"),
+        &json!({ "task_id": shapes["id"] }),
+        "objects carry shape, and learner",
+    )
+    .await;
     assert_eq!(c.get_ok("/v1/jobs").await, json!([]));
 }

@@ -66,7 +66,8 @@ from .observation_with_links import ObservationWithLinks
 from .observed_demonstration import ObservedDemonstration
 from .observed_demonstration_spec import ObservedDemonstrationSpec
 from .observed_object import ObservedObject
-from .observed_state import ObservedState
+from .observed_relations import ObservedRelations
+from .observed_state_with_links import ObservedStateWithLinks
 from .openapi_document_response_200 import OpenapiDocumentResponse200
 from .post_reward import PostReward
 from .progress import Progress
@@ -163,7 +164,8 @@ __all__ = (
     "ObservedDemonstration",
     "ObservedDemonstrationSpec",
     "ObservedObject",
-    "ObservedState",
+    "ObservedRelations",
+    "ObservedStateWithLinks",
     "OpenapiDocumentResponse200",
     "PostReward",
     "Progress",

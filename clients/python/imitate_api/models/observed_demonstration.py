@@ -7,7 +7,8 @@ from attrs import define as _attrs_define
 
 if TYPE_CHECKING:
     from ..models.demonstrated_object import DemonstratedObject
-    from ..models.observed_state import ObservedState
+    from ..models.observed_relations import ObservedRelations
+    from ..models.observed_state_with_links import ObservedStateWithLinks
 
 
 T = TypeVar("T", bound="ObservedDemonstration")
@@ -18,13 +19,17 @@ class ObservedDemonstration:
     """
     Attributes:
         objects (list[DemonstratedObject]):
-        states (list[ObservedState]): Each observed state: present object → relation.
+        states (list[ObservedRelations | ObservedStateWithLinks]): Each observed state: present object → relation; in a
+            domain that shows relations between objects (the kitchen's IN and ON), `{"relations": {…}, "links": [["in",
+            "Mug", "Cupboard"], …]}`.
     """
 
     objects: list[DemonstratedObject]
-    states: list[ObservedState]
+    states: list[ObservedRelations | ObservedStateWithLinks]
 
     def to_dict(self) -> dict[str, Any]:
+        from ..models.observed_state_with_links import ObservedStateWithLinks  # noqa: PLC0415
+
         objects = []
         for objects_item_data in self.objects:
             objects_item = objects_item_data.to_dict()
@@ -32,7 +37,12 @@ class ObservedDemonstration:
 
         states = []
         for states_item_data in self.states:
-            states_item = states_item_data.to_dict()
+            states_item: dict[str, Any]
+            if isinstance(states_item_data, ObservedStateWithLinks):
+                states_item = states_item_data.to_dict()
+            else:
+                states_item = states_item_data.to_dict()
+
             states.append(states_item)
 
         field_dict: dict[str, Any] = {}
@@ -49,7 +59,8 @@ class ObservedDemonstration:
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
         from ..models.demonstrated_object import DemonstratedObject  # noqa: PLC0415
-        from ..models.observed_state import ObservedState  # noqa: PLC0415
+        from ..models.observed_relations import ObservedRelations  # noqa: PLC0415
+        from ..models.observed_state_with_links import ObservedStateWithLinks  # noqa: PLC0415
 
         d = dict(src_dict)
         objects = []
@@ -62,7 +73,23 @@ class ObservedDemonstration:
         states = []
         _states = d.pop("states")
         for states_item_data in _states:
-            states_item = ObservedState.from_dict(states_item_data)
+
+            def _parse_states_item(data: object) -> ObservedRelations | ObservedStateWithLinks:
+                try:
+                    if not isinstance(data, dict):
+                        raise TypeError()
+                    states_item_type_0 = ObservedStateWithLinks.from_dict(data)
+
+                    return states_item_type_0
+                except (TypeError, ValueError, AttributeError, KeyError):
+                    pass
+                if not isinstance(data, dict):
+                    raise TypeError()
+                states_item_type_1 = ObservedRelations.from_dict(data)
+
+                return states_item_type_1
+
+            states_item = _parse_states_item(states_item_data)
 
             states.append(states_item)
 

@@ -98,10 +98,12 @@ def sync_detailed(
 ) -> Response[Domain | Error]:
     """Store a domain file
 
-     The file is checked as `imitate domain check` checks it; 422 names the fault, and nothing is stored.
-    A domain is never changed once stored. 201 for a new domain, 200 when the same file (as checked) was
-    stored before, or is the household's own (domain 0); a file named `household` that is not the
-    household's is refused.
+     The file is checked as `imitate domain check` checks it, and against the work it could cause with
+    this server's most objects (at most 100,000 variable bindings to list one state's imitator actions
+    and relations, 10,000,000 to apply a demonstrator action, 65,536 facts a state); 422 names the
+    fault, and nothing is stored. A domain is never changed once stored. 201 for a new domain, 200 when
+    the same file (as checked) was stored before, or is the household's own (domain 0); a file named
+    `household` that is not the household's is refused.
 
     Args:
         body (DomainFile): A domain of imitate: object kinds, constants, predicates, the agent
@@ -135,10 +137,12 @@ def sync(
 ) -> Domain | Error | None:
     """Store a domain file
 
-     The file is checked as `imitate domain check` checks it; 422 names the fault, and nothing is stored.
-    A domain is never changed once stored. 201 for a new domain, 200 when the same file (as checked) was
-    stored before, or is the household's own (domain 0); a file named `household` that is not the
-    household's is refused.
+     The file is checked as `imitate domain check` checks it, and against the work it could cause with
+    this server's most objects (at most 100,000 variable bindings to list one state's imitator actions
+    and relations, 10,000,000 to apply a demonstrator action, 65,536 facts a state); 422 names the
+    fault, and nothing is stored. A domain is never changed once stored. 201 for a new domain, 200 when
+    the same file (as checked) was stored before, or is the household's own (domain 0); a file named
+    `household` that is not the household's is refused.
 
     Args:
         body (DomainFile): A domain of imitate: object kinds, constants, predicates, the agent
@@ -167,10 +171,12 @@ async def asyncio_detailed(
 ) -> Response[Domain | Error]:
     """Store a domain file
 
-     The file is checked as `imitate domain check` checks it; 422 names the fault, and nothing is stored.
-    A domain is never changed once stored. 201 for a new domain, 200 when the same file (as checked) was
-    stored before, or is the household's own (domain 0); a file named `household` that is not the
-    household's is refused.
+     The file is checked as `imitate domain check` checks it, and against the work it could cause with
+    this server's most objects (at most 100,000 variable bindings to list one state's imitator actions
+    and relations, 10,000,000 to apply a demonstrator action, 65,536 facts a state); 422 names the
+    fault, and nothing is stored. A domain is never changed once stored. 201 for a new domain, 200 when
+    the same file (as checked) was stored before, or is the household's own (domain 0); a file named
+    `household` that is not the household's is refused.
 
     Args:
         body (DomainFile): A domain of imitate: object kinds, constants, predicates, the agent
@@ -202,10 +208,12 @@ async def asyncio(
 ) -> Domain | Error | None:
     """Store a domain file
 
-     The file is checked as `imitate domain check` checks it; 422 names the fault, and nothing is stored.
-    A domain is never changed once stored. 201 for a new domain, 200 when the same file (as checked) was
-    stored before, or is the household's own (domain 0); a file named `household` that is not the
-    household's is refused.
+     The file is checked as `imitate domain check` checks it, and against the work it could cause with
+    this server's most objects (at most 100,000 variable bindings to list one state's imitator actions
+    and relations, 10,000,000 to apply a demonstrator action, 65,536 facts a state); 422 names the
+    fault, and nothing is stored. A domain is never changed once stored. 201 for a new domain, 200 when
+    the same file (as checked) was stored before, or is the household's own (domain 0); a file named
+    `household` that is not the household's is refused.
 
     Args:
         body (DomainFile): A domain of imitate: object kinds, constants, predicates, the agent

@@ -8,11 +8,13 @@ from attrs import field as _attrs_field
 
 from ..models.relation import Relation
 
-T = TypeVar("T", bound="ObservedState")
+T = TypeVar("T", bound="ObservedRelations")
 
 
 @_attrs_define
-class ObservedState:
+class ObservedRelations:
+    """An observed state: present object → its relation to the agent."""
+
     additional_properties: dict[str, Relation] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
@@ -26,7 +28,7 @@ class ObservedState:
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
         d = dict(src_dict)
-        observed_state = cls()
+        observed_relations = cls()
 
         additional_properties = {}
         for prop_name, prop_dict in d.items():
@@ -34,8 +36,8 @@ class ObservedState:
 
             additional_properties[prop_name] = additional_property
 
-        observed_state.additional_properties = additional_properties
-        return observed_state
+        observed_relations.additional_properties = additional_properties
+        return observed_relations
 
     @property
     def additional_keys(self) -> list[str]:
