@@ -16,40 +16,14 @@ use std::hint::black_box;
 
 use imitate::distance::{HandCodedDistance, RandomDistance};
 use imitate::planner::{Imitation, PlannerConfig};
+use imitate::task::Task;
 use imitate::task::catalog::Catalog;
-use imitate::task::{Task, TaskSpec};
 use imitate::world::reference::{self, PlaceState};
 use imitate::world::{AgentSpec, WorldState, household, simulator};
 
-/// Trash cleaning with `pieces` pieces of trash, a bin and an obstacle.
-fn trash_task(pieces: usize) -> Task {
-    const TEXTURES: [&str; 6] = ["PAPER", "METAL", "GLASS", "STONE", "WOOD", "COTTON"];
-    let mut objects = vec![
-        serde_json::json!({"name": "Bin", "features": {"color": "BLACK", "texture": "PLASTIC"}, "mobility": "disposal"}),
-        serde_json::json!({"name": "Obstacle", "features": {"color": "RED", "texture": "WOOD"}, "mobility": "fixed"}),
-    ];
-    let mut script = Vec::new();
-    let mut trash = Vec::new();
-    for (i, texture) in TEXTURES.iter().take(pieces).enumerate() {
-        let name = format!("Trash{i}");
-        objects.push(serde_json::json!({"name": name, "features": {"color": "GREEN", "texture": texture}, "mobility": "carriable"}));
-        script.extend([
-            serde_json::json!({"move": name}),
-            serde_json::json!({"grab": name}),
-            serde_json::json!({"move": "Bin"}),
-            serde_json::json!("drop"),
-        ]);
-        trash.push(name);
-    }
-    let spec = serde_json::json!({
-        "id": format!("trash-{}-objects", pieces + 2),
-        "demonstration": {"scripted": {"environment": {"objects": objects}, "actions": script}},
-        "environment": {"objects": objects},
-        "reward": {"score": {"rule": "trash-cleaning", "trash": trash, "bin": "Bin", "per_piece": 80}},
-    });
-    let spec: TaskSpec = serde_json::from_value(spec).expect("a task file");
-    spec.build().expect("a valid task")
-}
+#[path = "common/worlds.rs"]
+mod worlds;
+use worlds::trash_task;
 
 fn plan_many_objects(c: &mut Criterion) {
     let agent = AgentSpec::imitator();
