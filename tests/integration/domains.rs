@@ -231,21 +231,41 @@ fn the_household_file_given_as_a_domain_runs_the_reports_catalog() {
 }
 
 #[test]
-fn an_observed_demonstration_is_refused_where_the_domain_shows_relations_between_objects() {
-    let mut task: Value = serde_json::from_str(&std::fs::read_to_string(CUP_TASK).expect("read")).expect("json");
-    task["demonstration"] = serde_json::json!({"observed": {
-        "objects": [{"name": "Mug", "features": {"color": "RED", "texture": "CERAMIC"}}],
-        "states": [{"Mug": "NEXT"}, {"Mug": "NEXT"}]
-    }});
-    task["reward"]["correspondence"] = serde_json::json!({"Mug": "Cup"});
+fn an_observed_demonstration_gives_its_links_where_the_domain_shows_relations_between_objects() {
     let dir = tempfile::tempdir().expect("a temp dir");
-    let path = dir.path().join("observed.json");
-    std::fs::write(&path, task.to_string()).expect("write");
-    let path = path.to_str().expect("UTF-8");
+    let observed = |states: Value| {
+        let mut task: Value = serde_json::from_str(&std::fs::read_to_string(CUP_TASK).expect("read")).expect("json");
+        let objects: Vec<Value> = task["demonstration"]["scripted"]["environment"]["objects"]
+            .as_array()
+            .expect("objects")
+            .iter()
+            .map(|o| serde_json::json!({"name": o["name"], "features": o["features"]}))
+            .collect();
+        task["demonstration"] = serde_json::json!({"observed": {"objects": objects, "states": states}});
+        let path = dir.path().join(format!("observed-{}.json", states.to_string().len()));
+        std::fs::write(&path, task.to_string()).expect("write");
+        path.to_str().expect("UTF-8").to_owned()
+    };
+    // Without links no imitator state could match it: refused, saying how to write one.
+    let bare = observed(serde_json::json!([
+        {"Mug": "NEXT", "Counter": "NEXT", "Cupboard": "AWAY", "Shelf": "AWAY"},
+        {"Mug": "NEXT", "Counter": "AWAY", "Cupboard": "NEXT", "Shelf": "AWAY"}
+    ]));
     fails_with(
-        &["plan", "--domain", KITCHEN, "--task-file", path, "--distance", "hand-coded"],
-        "domain kitchen shows relations between objects (in, on), which an observed demonstration cannot give yet",
+        &["plan", "--domain", KITCHEN, "--task-file", &bare, "--distance", "hand-coded"],
+        "domain kitchen shows relations between objects (in, on), and no state of the observed demonstration gives one",
     );
+    // With them, the slide as an observer saw it is imitated as the script is.
+    let linked = observed(serde_json::json!([
+        {"relations": {"Mug": "NEXT", "Counter": "NEXT", "Cupboard": "AWAY", "Shelf": "AWAY"},
+         "links": [["on", "Mug", "Counter"]]},
+        {"relations": {"Mug": "NEXT", "Counter": "AWAY", "Cupboard": "NEXT", "Shelf": "AWAY"},
+         "links": [["in", "Mug", "Cupboard"]]}
+    ]));
+    let plan = json(&["plan", "--domain", KITCHEN, "--task-file", &linked, "--distance", "hand-coded", "--json"]);
+    let actions: Vec<&str> = plan["actions"].as_array().expect("actions").iter().filter_map(Value::as_str).collect();
+    assert_eq!(actions, ["pick(Cup)", "move(Cabinet)", "place-in(Cabinet)"]);
+    assert_eq!(plan["score"]["reward"], plan["best"]);
 }
 
 #[test]
