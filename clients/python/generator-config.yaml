@@ -72,9 +72,6 @@ class_overrides:
   ToyCollectionRuleRule:
     class_name: ToyCollectionRuleKind
     module_name: toy_collection_rule_kind
-  ObservedDemonstrationStatesItem:
-    class_name: ObservedState
-    module_name: observed_state
   DashboardAssetAsset:
     class_name: DashboardAssetName
     module_name: dashboard_asset_name

@@ -66,7 +66,7 @@ from .observation_with_links import ObservationWithLinks
 from .observed_demonstration import ObservedDemonstration
 from .observed_demonstration_spec import ObservedDemonstrationSpec
 from .observed_object import ObservedObject
-from .observed_relations import ObservedRelations
+from .observed_state import ObservedState
 from .observed_state_with_links import ObservedStateWithLinks
 from .openapi_document_response_200 import OpenapiDocumentResponse200
 from .post_reward import PostReward
@@ -164,7 +164,7 @@ __all__ = (
     "ObservedDemonstration",
     "ObservedDemonstrationSpec",
     "ObservedObject",
-    "ObservedRelations",
+    "ObservedState",
     "ObservedStateWithLinks",
     "OpenapiDocumentResponse200",
     "PostReward",

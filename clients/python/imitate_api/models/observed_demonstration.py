@@ -7,7 +7,7 @@ from attrs import define as _attrs_define
 
 if TYPE_CHECKING:
     from ..models.demonstrated_object import DemonstratedObject
-    from ..models.observed_relations import ObservedRelations
+    from ..models.observed_state import ObservedState
     from ..models.observed_state_with_links import ObservedStateWithLinks
 
 
@@ -19,13 +19,13 @@ class ObservedDemonstration:
     """
     Attributes:
         objects (list[DemonstratedObject]):
-        states (list[ObservedRelations | ObservedStateWithLinks]): Each observed state: present object → relation; in a
+        states (list[ObservedState | ObservedStateWithLinks]): Each observed state: present object → relation; in a
             domain that shows relations between objects (the kitchen's IN and ON), `{"relations": {…}, "links": [["in",
             "Mug", "Cupboard"], …]}`.
     """
 
     objects: list[DemonstratedObject]
-    states: list[ObservedRelations | ObservedStateWithLinks]
+    states: list[ObservedState | ObservedStateWithLinks]
 
     def to_dict(self) -> dict[str, Any]:
         from ..models.observed_state_with_links import ObservedStateWithLinks  # noqa: PLC0415
@@ -59,7 +59,7 @@ class ObservedDemonstration:
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
         from ..models.demonstrated_object import DemonstratedObject  # noqa: PLC0415
-        from ..models.observed_relations import ObservedRelations  # noqa: PLC0415
+        from ..models.observed_state import ObservedState  # noqa: PLC0415
         from ..models.observed_state_with_links import ObservedStateWithLinks  # noqa: PLC0415
 
         d = dict(src_dict)
@@ -74,7 +74,7 @@ class ObservedDemonstration:
         _states = d.pop("states")
         for states_item_data in _states:
 
-            def _parse_states_item(data: object) -> ObservedRelations | ObservedStateWithLinks:
+            def _parse_states_item(data: object) -> ObservedState | ObservedStateWithLinks:
                 try:
                     if not isinstance(data, dict):
                         raise TypeError()
@@ -85,7 +85,7 @@ class ObservedDemonstration:
                     pass
                 if not isinstance(data, dict):
                     raise TypeError()
-                states_item_type_1 = ObservedRelations.from_dict(data)
+                states_item_type_1 = ObservedState.from_dict(data)
 
                 return states_item_type_1
 

@@ -8,7 +8,7 @@ from attrs import define as _attrs_define
 from ..types import UNSET, Unset
 
 if TYPE_CHECKING:
-    from ..models.observed_relations import ObservedRelations
+    from ..models.observed_state import ObservedState
 
 
 T = TypeVar("T", bound="ObservedStateWithLinks")
@@ -20,12 +20,12 @@ class ObservedStateWithLinks:
     the links that hold between present objects.
 
         Attributes:
-            relations (ObservedRelations): An observed state: present object → its relation to the agent.
+            relations (ObservedState): An observed state: present object → its relation to the agent.
             links (list[list[str]] | Unset): Each link: an observed relation of the domain and its two objects, by name,
                 e.g. `["in", "Mug", "Cupboard"]`.
     """
 
-    relations: ObservedRelations
+    relations: ObservedState
     links: list[list[str]] | Unset = UNSET
 
     def to_dict(self) -> dict[str, Any]:
@@ -53,10 +53,10 @@ class ObservedStateWithLinks:
 
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
-        from ..models.observed_relations import ObservedRelations  # noqa: PLC0415
+        from ..models.observed_state import ObservedState  # noqa: PLC0415
 
         d = dict(src_dict)
-        relations = ObservedRelations.from_dict(d.pop("relations"))
+        relations = ObservedState.from_dict(d.pop("relations"))
 
         _links = d.pop("links", UNSET)
         links: list[list[str]] | Unset = UNSET

@@ -8,11 +8,11 @@ from attrs import field as _attrs_field
 
 from ..models.relation import Relation
 
-T = TypeVar("T", bound="ObservedRelations")
+T = TypeVar("T", bound="ObservedState")
 
 
 @_attrs_define
-class ObservedRelations:
+class ObservedState:
     """An observed state: present object → its relation to the agent."""
 
     additional_properties: dict[str, Relation] = _attrs_field(init=False, factory=dict)
@@ -28,7 +28,7 @@ class ObservedRelations:
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
         d = dict(src_dict)
-        observed_relations = cls()
+        observed_state = cls()
 
         additional_properties = {}
         for prop_name, prop_dict in d.items():
@@ -36,8 +36,8 @@ class ObservedRelations:
 
             additional_properties[prop_name] = additional_property
 
-        observed_relations.additional_properties = additional_properties
-        return observed_relations
+        observed_state.additional_properties = additional_properties
+        return observed_state
 
     @property
     def additional_keys(self) -> list[str]:
