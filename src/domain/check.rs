@@ -324,6 +324,12 @@ pub struct Rule {
     pub when: Vec<Condition>,
 }
 
+/// `base` to the power `exp`, saturating: a bound past `u128` is as refused as one just
+/// past a limit.
+fn power(base: u128, exp: usize) -> u128 {
+    (0..exp).fold(1u128, |acc, _| acc.saturating_mul(base))
+}
+
 /// A checked domain, ready to ground over a world's objects.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Domain {
@@ -368,8 +374,7 @@ impl Domain {
     /// variable over the objects and the constants. Conditions prune far below it; a server
     /// refuses a domain past its limit, since one state could otherwise take minutes.
     pub fn bindings_per_state(&self, actions: &[ActionId], objects: usize) -> u128 {
-        let universe = (objects + self.constants.len()) as u128;
-        let power = |base: u128, exp: usize| (0..exp).fold(1u128, |acc, _| acc.saturating_mul(base));
+        let universe = self.universe(objects);
         let acting = actions.iter().filter_map(|&id| self.actions.get(id)).map(|a| {
             let parameters = a.parameters.len();
             power(objects as u128, parameters).saturating_mul(power(universe, a.slots.saturating_sub(parameters)))
@@ -382,19 +387,19 @@ impl Domain {
     /// The bindings one action of schema `id` tries once its parameters are bound (as a
     /// scripted demonstration applies it): its other variables over objects and constants.
     pub fn bindings_per_application(&self, id: ActionId, objects: usize) -> u128 {
-        let universe = (objects + self.constants.len()) as u128;
-        self.actions.get(id).map_or(0, |a| {
-            (0..a.slots.saturating_sub(a.parameters.len())).fold(1u128, |acc, _| acc.saturating_mul(universe))
-        })
+        self.actions.get(id).map_or(0, |a| power(self.universe(objects), a.slots.saturating_sub(a.parameters.len())))
     }
 
     /// How many facts a state of a world of `objects` objects can hold: its size in bits.
     pub fn state_bits(&self, objects: usize) -> u128 {
-        let universe = (objects + self.constants.len()) as u128;
-        self.predicates
-            .iter()
-            .map(|p| (0..p.arity).fold(1u128, |acc, _| acc.saturating_mul(universe)))
-            .fold(0u128, u128::saturating_add)
+        let universe = self.universe(objects);
+        self.predicates.iter().map(|p| power(universe, p.arity)).fold(0u128, u128::saturating_add)
+    }
+
+    /// How many things a variable can stand for in a world of `objects` objects: the
+    /// objects and the constants.
+    fn universe(&self, objects: usize) -> u128 {
+        (objects + self.constants.len()) as u128
     }
 
     /// Parses and checks a domain file.

@@ -51,17 +51,17 @@ impl NamedDomain {
     }
 
     /// The stored row, storing a new file in `tx` (the caller's write, which commits it
-    /// with what it creates).
-    pub(crate) async fn store(self, service: &Service, tx: &mut WriteTx) -> Result<DomainRow, ServiceError> {
+    /// with what it creates); `true` when the file was not stored before.
+    pub(crate) async fn store(self, service: &Service, tx: &mut WriteTx) -> Result<(DomainRow, bool), ServiceError> {
         match self {
-            NamedDomain::Stored(row) => Ok(row),
+            NamedDomain::Stored(row) => Ok((row, false)),
             NamedDomain::New(domain) => {
                 service.db().lock(tx, Lock::Domains).await?;
                 let (row, created) = domains::find_or_insert(tx, &domain).await?;
                 if created {
                     tracing::info!(domain = row.id, name = %row.name, "domain stored");
                 }
-                Ok(row)
+                Ok((row, created))
             }
         }
     }
@@ -71,17 +71,14 @@ impl Service {
     /// Checks a domain file and stores it; `true` when it was not stored before. The
     /// household's own file (the same, as checked) finds domain 0.
     pub async fn create_domain(&self, file: serde_json::Value) -> Result<(DomainRow, bool), ServiceError> {
-        let domain = match self.checked_domain(file)? {
-            NamedDomain::Stored(row) => return Ok((row, false)),
-            NamedDomain::New(domain) => domain,
-        };
-        let mut tx = self.db().write_for(Lock::Domains).await?;
-        let (row, created) = domains::find_or_insert(&mut tx, &domain).await?;
-        tx.commit().await?;
-        if created {
-            tracing::info!(domain = row.id, name = %row.name, "domain stored");
+        let named = self.checked_domain(file)?;
+        if let NamedDomain::Stored(row) = named {
+            return Ok((row, false));
         }
-        Ok((row, created))
+        let mut tx = self.db().write().await?;
+        let stored = named.store(self, &mut tx).await?;
+        tx.commit().await?;
+        Ok(stored)
     }
 
     /// A domain file checked for this server; the household's own file is domain 0.

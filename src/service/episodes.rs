@@ -115,7 +115,7 @@ pub(crate) fn check_fits(learner: &LearnerRow, task: &TaskRow) -> Result<(), Ser
             task.task.environment.world().domain().name,
             learner.id,
             learner.domain_id,
-            learner.domain_name
+            learner.domain.name
         )));
     }
     let compared: Vec<&str> = learner.config.vocabulary.attributes().iter().map(|a| a.name.as_str()).collect();

@@ -745,14 +745,14 @@ impl Service {
                 return Err(ServiceError::Invalid(format!(
                     "catalog_ids: the catalog's tasks are the household's, and learner {learner_id} learns in domain \
                      {} ({}): name its tasks in task_ids",
-                    learner.domain_id, learner.domain_name
+                    learner.domain_id, learner.domain.name
                 )));
             }
             if task_ids.is_empty() {
                 return Err(ServiceError::Invalid(format!(
                     "task_ids: learner {learner_id} learns in domain {} ({}), which has no built-in tasks to \
                      practise by default: name its tasks",
-                    learner.domain_id, learner.domain_name
+                    learner.domain_id, learner.domain.name
                 )));
             }
         }

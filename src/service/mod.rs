@@ -397,7 +397,7 @@ impl Service {
             .await?
             .map_err(|e| ServiceError::Invalid(e.to_string()))?;
         let mut tx = self.db().write().await?;
-        let domain = named.store(self, &mut tx).await?;
+        let (domain, _) = named.store(self, &mut tx).await?;
         let row = learners::insert(&mut tx, &domain, &name, &agent, &config, seed).await?;
         let stats = serde_json::json!({ "kind": "initial", "hidden_units": hidden, "seed": seed });
         networks::insert_version(&mut tx, row.id, 0, None, None, &network, &stats).await?;
@@ -474,7 +474,7 @@ impl Service {
             _ => return Err(ServiceError::Invalid("give exactly one of `catalog_id` and `task`".to_owned())),
         };
         let mut tx = self.db().write().await?;
-        let domain = named.store(self, &mut tx).await?;
+        let (domain, _) = named.store(self, &mut tx).await?;
         let row = tasks::insert(&mut tx, &task, catalog_id.as_deref(), domain.id).await?;
         tx.commit().await?;
         Ok(views::Task::from(row))

@@ -22,10 +22,9 @@ pub struct LearnerRow {
     /// Its domain's id ([`HOUSEHOLD_ID`] for the built-in household): every task it
     /// practises is of that domain.
     pub domain_id: i64,
-    /// Its domain's name, for people (ids name domains: two may share a name).
-    pub domain_name: String,
-    /// Its domain.
-    #[serde(skip)]
+    /// Its domain, shown by its name (`domain_name`, for people: ids name domains, and two
+    /// may share a name).
+    #[serde(rename = "domain_name", serialize_with = "domain_name")]
     pub domain: Arc<Domain>,
     /// Its actions (of its domain) and their costs.
     pub agent: AgentSpec,
@@ -42,6 +41,10 @@ pub struct LearnerRow {
     pub explorations: i64,
     /// When it was created (ms since the epoch).
     pub created_at: i64,
+}
+
+fn domain_name<S: serde::Serializer>(domain: &Arc<Domain>, serializer: S) -> Result<S::Ok, S::Error> {
+    serializer.serialize_str(&domain.name)
 }
 
 /// What every read of learners selects: the learner and its domain's file beside it.
@@ -66,7 +69,6 @@ fn row(row: &AnyRow, domain: Option<Arc<Domain>>) -> Result<LearnerRow, StorageE
         id: row.try_get("id")?,
         name: row.try_get("name")?,
         domain_id: row.try_get::<Option<i64>, _>("domain_id")?.unwrap_or(HOUSEHOLD_ID),
-        domain_name: domain.name.clone(),
         domain,
         agent,
         config: from_json("learner config", row.try_get("config")?)?,

@@ -360,12 +360,13 @@ struct StoredTask {
 impl Task {
     /// A task read back from its JSON form (what serialising a [`Task`] writes) in `domain`:
     /// the form does not name its domain, and reading it with serde alone builds the
-    /// environment in the household.
+    /// environment in the household. As with serde, only the environment is built again:
+    /// the task was validated when it was stored.
     pub fn from_json_in(json: &str, domain: &std::sync::Arc<crate::domain::Domain>) -> Result<Task, String> {
-        let stored: StoredTask = serde_json::from_str(json).map_err(|e| e.to_string())?;
-        let environment = Environment::in_domain(domain.clone(), stored.environment).map_err(|e| e.to_string())?;
-        Task::new(stored.id, stored.set, stored.kind, stored.case, stored.demonstration, environment, stored.reward)
-            .map_err(|e| e.to_string())
+        let StoredTask { id, set, kind, case, demonstration, environment, reward } =
+            serde_json::from_str(json).map_err(|e| e.to_string())?;
+        let environment = Environment::in_domain(domain.clone(), environment).map_err(|e| e.to_string())?;
+        Ok(Task { id, set, kind, case, demonstration, environment, reward })
     }
 }
 

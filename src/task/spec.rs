@@ -92,12 +92,6 @@ impl ObservedStateSpec {
     }
 }
 
-impl From<BTreeMap<String, Relation>> for ObservedStateSpec {
-    fn from(relations: BTreeMap<String, Relation>) -> Self {
-        ObservedStateSpec::Relations(relations)
-    }
-}
-
 /// An object of an observed demonstration.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
