@@ -200,8 +200,40 @@ fn load_agent_in(path: Option<&Path>, domain: &Domain) -> Result<AgentSpec, CliE
 fn load_domain(path: Option<&Path>) -> Result<Arc<Domain>, CliError> {
     match path {
         None => Ok(Domain::household().clone()),
-        Some(path) => Ok(Arc::new(Domain::parse(&read_file(path)?).map_err(|e| format!("{}: {e}", path.display()))?)),
+        Some(path) => Ok(Arc::new(read_domain(path)?)),
     }
+}
+
+/// The domain of a file: a domain file, or a PDDL domain description (a JSON object with
+/// `pddl`, docs/domains.md), whose PDDL files are read into a domain file first.
+fn read_domain(path: &Path) -> Result<Domain, CliError> {
+    let text = read_file(path)?;
+    let shown = path.display();
+    match read_pddl_description(path, &text)? {
+        Some(file) => Domain::new(file).map_err(|e| format!("{shown}: {e}").into()),
+        None => Domain::parse(&text).map_err(|e| format!("{shown}: {e}").into()),
+    }
+}
+
+/// The domain file a PDDL domain description stands for; `None` for any other file, which
+/// is left to the domain file's own reader (and its messages).
+fn read_pddl_description(path: &Path, text: &str) -> Result<Option<imitate::domain::DomainFile>, CliError> {
+    use imitate::domain::pddl::{PddlDomainFile, PddlSource, import};
+    let shown = path.display().to_string();
+    let is_description = serde_json::from_str::<serde_json::Value>(text).is_ok_and(|v| v.get("pddl").is_some());
+    if !is_description {
+        return Ok(None);
+    }
+    let description: PddlDomainFile = serde_json::from_str(text)
+        .map_err(|e| format!("{shown}: not a PDDL domain description (docs/domains.md, *PDDL domains*): {e}"))?;
+    let base = path.parent().unwrap_or(Path::new("."));
+    let mut texts = Vec::new();
+    for file in &description.pddl {
+        let pddl_path = base.join(file);
+        texts.push((pddl_path.display().to_string(), read_file(&pddl_path)?));
+    }
+    let sources: Vec<PddlSource<'_>> = texts.iter().map(|(name, text)| PddlSource { name, text }).collect();
+    Ok(Some(import(&shown, &description, &sources).map_err(|e| e.to_string())?))
 }
 
 /// The file that accompanies a domain file: `domains/kitchen.json` → `domains/kitchen-catalog.json`.

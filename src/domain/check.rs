@@ -6,7 +6,8 @@ use std::collections::BTreeSet;
 use super::file::{ActionFile, ConditionFile, DomainFile, EffectFile, RuleFile};
 
 /// The most arguments a predicate may have: states are bit sets over every grounding, so a
-/// predicate of arity k over N things takes N^k bits.
+/// predicate of arity k over N things takes N^k bits. A predicate of arity 0 (PDDL's
+/// `(handempty)`) is one bit.
 pub const MAX_ARITY: usize = 2;
 
 /// The most parameters an action may have: a grounded action is kept, small and `Copy`, in
@@ -433,7 +434,7 @@ impl Domain {
         }
         let mut predicates = Vec::new();
         for p in &file.predicates {
-            if p.arity == 0 || p.arity > MAX_ARITY {
+            if p.arity > MAX_ARITY {
                 return Err(DomainError::Arity {
                     place: format!("predicate {}", p.name),
                     predicate: p.name.clone(),

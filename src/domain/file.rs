@@ -74,7 +74,7 @@ pub struct ConstantFile {
 pub struct PredicateFile {
     /// Its name.
     pub name: String,
-    /// How many arguments its facts have (1 or 2).
+    /// How many arguments its facts have (0, 1 or 2).
     pub arity: usize,
     /// What a fact of it means, for people.
     #[serde(default, skip_serializing_if = "String::is_empty")]

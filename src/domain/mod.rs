@@ -7,6 +7,8 @@
 //!   without a world: undeclared names, wrong arities, unbound variables, an action that
 //!   requires a fact and its absence or adds and deletes one, bad costs.
 //! * [`ground`] interprets a domain over one world's objects: states, successors, relations.
+//! * [`pddl`] reads PDDL domain files (STRIPS with typing and action costs) into a domain
+//!   file, with a description of what PDDL does not say (what an observer sees).
 //!
 //! The household world of the report is the first domain file, `domains/household.json`;
 //! `crate::world` grounds it over each environment and maps its actions and relations to
@@ -18,6 +20,7 @@
 pub mod check;
 pub mod file;
 pub mod ground;
+pub mod pddl;
 
 #[cfg(test)]
 mod fuzz;

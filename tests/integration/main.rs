@@ -20,6 +20,7 @@ mod migrations;
 mod net_cli;
 mod observability;
 mod openapi;
+mod pddl;
 mod planning;
 mod reference;
 mod schema;
