@@ -55,11 +55,15 @@ pub struct FeatureWildcard {
 
 /// "An object like `subject` that the demonstrator is NEXT to, while a place like `place` is
 /// still AWAY from the demonstrator, may be HELD by the imitator instead; meanwhile the other
-/// objects' relations are not counted."
+/// objects' relations are not counted." Without a place, the object may be held until the
+/// demonstrator's stands in a link it did not start in (put on or in something new): where
+/// the imitator must lift what the demonstrator shifts in one motion (the blocks world).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct CarryRule {
-    /// The place the object is being brought to.
-    pub place: FeatureMatch,
+    /// The place the object is being brought to; absent: until the object is placed anew.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub place: Option<FeatureMatch>,
     /// The objects that may be carried instead of pushed.
     pub subject: FeatureMatch,
     /// The distance charged for carrying instead of being next to it.
@@ -131,7 +135,7 @@ impl Default for HandCodedRules {
                     ignore: vec!["color".into()],
                 },
             ],
-            carry: vec![CarryRule { place: corner, subject: plastic, cost: 1.0 }],
+            carry: vec![CarryRule { place: Some(corner), subject: plastic, cost: 1.0 }],
             feature_patterns: true,
         }
     }
@@ -230,25 +234,26 @@ impl HandCodedDistance {
     }
 
     /// The carry rule that lets `i` be held where `o` was NEXT, if one applies.
-    fn carrying(&self, o: &SceneObject, i: &SceneObject, observed: &Scene) -> Option<&CarryRule> {
+    fn carrying(&self, k: usize, i: &SceneObject, observed: &Scene) -> Option<&CarryRule> {
+        let o = &observed.objects()[k];
         if o.relation != Relation::Next || i.relation != Relation::Held {
             return None;
         }
+        let placed_anew = || observed.links().iter().any(|l| l.from == k && !l.initial);
         self.rules.carry.iter().find(|rule| {
             rule.subject.matches(&o.features)
-                && observed.objects().iter().any(|p| p.relation == Relation::Away && rule.place.matches(&p.features))
+                && match &rule.place {
+                    Some(place) => {
+                        observed.objects().iter().any(|p| p.relation == Relation::Away && place.matches(&p.features))
+                    }
+                    None => !placed_anew(),
+                }
         })
     }
 
-    /// The cost of pairing `o` with `i`, and whether the pair is carried.
-    fn pair_cost(
-        &self,
-        mode: Mode,
-        quality: Quality,
-        o: &SceneObject,
-        i: &SceneObject,
-        observed: &Scene,
-    ) -> (f64, bool) {
+    /// The cost of pairing observed object `k` with `i`, and whether the pair is carried.
+    fn pair_cost(&self, mode: Mode, quality: Quality, k: usize, i: &SceneObject, observed: &Scene) -> (f64, bool) {
+        let o = &observed.objects()[k];
         if quality.features == Match::None {
             return (self.rules.mismatch, false);
         }
@@ -257,7 +262,7 @@ impl HandCodedDistance {
             Mode::Relations => (self.rules.mismatch, false),
             // Carrying stands for the whole push: the demonstrator walks with the object,
             // so where the other objects are relative to the agent is not counted.
-            Mode::Carrying => self.carrying(o, i, observed).map_or((0.0, false), |rule| (rule.cost, true)),
+            Mode::Carrying => self.carrying(k, i, observed).map_or((0.0, false), |rule| (rule.cost, true)),
         }
     }
 
@@ -272,7 +277,7 @@ impl HandCodedDistance {
     ) -> Option<Value> {
         let (os, is) = (observed.objects(), internal.objects());
         let pair = |k: usize, j: usize| {
-            let (cost, marked) = self.pair_cost(mode, quality[k][j], &os[k], &is[j], observed);
+            let (cost, marked) = self.pair_cost(mode, quality[k][j], k, &is[j], observed);
             Some(PairScore { rank: quality[k][j].rank, cost, marked })
         };
         let left_over = (LEFT_OVER_RANK, self.rules.mismatch);
@@ -290,13 +295,13 @@ impl HandCodedDistance {
         let mut taken = vec![false; internal.len()];
         let mut partners = vec![None; observed.len()];
         let mut cost = 0.0;
-        for (k, o) in observed.objects().iter().enumerate() {
+        for k in 0..observed.len() {
             let partner = (0..internal.len()).filter(|&j| !taken[j]).min_by_key(|&j| quality[k][j].rank);
             match partner {
                 Some(j) => {
                     taken[j] = true;
                     partners[k] = Some(j);
-                    cost += self.pair_cost(Mode::Relations, quality[k][j], o, &internal.objects()[j], observed).0;
+                    cost += self.pair_cost(Mode::Relations, quality[k][j], k, &internal.objects()[j], observed).0;
                 }
                 None => cost += self.rules.mismatch,
             }

@@ -146,3 +146,27 @@ fn what_imitate_does_not_read_is_refused_with_the_file_and_the_construct_named()
         assert!(String::from_utf8_lossy(&out.stderr).contains(message), "{what}");
     }
 }
+
+#[test]
+fn the_blocks_world_read_from_pddl_stacks_with_the_robots_operators_where_the_person_shifted() {
+    let blocks = concat!(env!("CARGO_MANIFEST_DIR"), "/domains/pddl/blocks.json");
+    let tasks = concat!(env!("CARGO_MANIFEST_DIR"), "/domains/pddl/blocks-tasks");
+    assert!(stdout(&["domain", "check", blocks]).contains("handempty/0"));
+    let plan = |task: &str| {
+        let task = format!("{tasks}/{task}.json");
+        json(&["plan", "--domain", blocks, "--task-file", &task, "--distance", "hand-coded", "--json"])
+    };
+    // The person shifted a block in one motion; the robot lifts and stacks it, and its
+    // world lists a green block more, in another order.
+    let stack = plan("stack-red-on-blue");
+    let actions: Vec<&str> = stack["actions"].as_array().expect("actions").iter().filter_map(Value::as_str).collect();
+    assert_eq!(actions, ["pick-up(Red)", "stack(Red, Blue)"]);
+    assert_eq!(stack["score"]["reward"], stack["best"]);
+    let over = plan("move-red-from-yellow-onto-blue");
+    let actions: Vec<&str> = over["actions"].as_array().expect("actions").iter().filter_map(Value::as_str).collect();
+    assert_eq!(actions, ["unstack(Red, Yellow)", "stack(Red, Blue)"]);
+    // Taking a block off onto the table the robot can do (the exhaustive search's best: 20
+    // for the end, less unstack and put-down), though what the observer sees of it, a link
+    // gone, is not yet told apart from a block still in the hand (docs/domains.md).
+    assert_eq!(plan("take-red-off-blue")["best"], 18.0);
+}
