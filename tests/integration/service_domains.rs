@@ -2,7 +2,8 @@
 //! it, and a practice job teaches a kitchen learner to put the cup in the cupboard, where
 //! the demonstrator slid the mug and the imitator must pick, carry and place. Refusals name
 //! their fault and store nothing. The database holds household rows first, so no id of the
-//! kitchen's coincides with one its test would assume.
+//! kitchen's coincides with one its test would assume. A blocks world read from PDDL goes the
+//! same way: imported on the command line, stored, practised.
 
 use std::time::Duration;
 
@@ -96,6 +97,49 @@ async fn a_practice_job_teaches_a_kitchen_learner_to_put_the_cup_in_the_cupboard
         assert_eq!(&after["policy"], policy, "task {task}");
         // The stored episode reads back in its domain.
         assert_eq!(&c.get_ok(&format!("/v1/episodes/{}", after["id"])).await["policy"], policy);
+    }
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_practice_job_teaches_the_blocks_world_read_from_pddl_even_what_hand_coded_misses() {
+    let server = spawn(2).await;
+    let c = &server.client;
+    create_learner(c, json!({})).await;
+    // What a user does: `imitate domain import` the PDDL description, POST what it prints.
+    let description = concat!(env!("CARGO_MANIFEST_DIR"), "/domains/pddl/blocks.json");
+    let file = crate::common::json(&["domain", "import", description]);
+    let stored = c.post_ok("/v1/domains", &file, 201).await;
+    let domain = stored["id"].as_i64().expect("a domain id");
+    assert_eq!(stored["imitator"]["actions"], json!({"pick-up": 1.0, "put-down": 1.0, "stack": 1.0, "unstack": 1.0}));
+    let mut tasks = Vec::new();
+    for name in ["stack-red-on-blue", "move-red-from-yellow-onto-blue", "take-red-off-blue"] {
+        let path = format!("{}/domains/pddl/blocks-tasks/{name}.json", env!("CARGO_MANIFEST_DIR"));
+        let task: Value = serde_json::from_str(&std::fs::read_to_string(&path).expect("a task")).expect("JSON");
+        let task = c.post_ok("/v1/tasks", &json!({ "task": task, "domain": domain }), 201).await;
+        tasks.push(task["id"].as_i64().expect("a task id"));
+    }
+    let learner = c.post_ok("/v1/learners", &json!({ "name": "arm", "seed": 1, "domain": domain }), 201).await;
+    let id = learner["id"].as_i64().expect("a learner id");
+    let job = c
+        .post_ok(&format!("/v1/learners/{id}/practice"), &json!({ "task_ids": tasks, "episodes": 300, "seed": 1 }), 202)
+        .await;
+    let job = wait_for(c, &format!("/v1/jobs/{}", job["id"]), Duration::from_secs(900), |j| {
+        j["status"] == "succeeded" || j["status"] == "failed"
+    })
+    .await;
+    assert_eq!(job["status"], "succeeded", "{job}");
+    // The person shifted each block in one motion; the robot lifts it first. The third is
+    // the one the hand-coded distance misses (docs/domains.md): learned, it puts the block down.
+    let expected = [
+        json!([{ "pick-up": "Red" }, { "stack": ["Red", "Blue"] }]),
+        json!([{ "unstack": ["Red", "Yellow"] }, { "stack": ["Red", "Blue"] }]),
+        json!([{ "unstack": ["Red", "Blue"] }, { "put-down": "Red" }]),
+    ];
+    for (task, policy) in tasks.iter().zip(&expected) {
+        let after = c
+            .post_ok(&format!("/v1/learners/{id}/episodes"), &json!({ "task_id": task, "mode": "exploit" }), 201)
+            .await;
+        assert_eq!(&after["policy"], policy, "task {task}");
     }
 }
 
