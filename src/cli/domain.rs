@@ -29,7 +29,8 @@ pub struct ImportArgs {
 
 #[derive(Debug, Args)]
 pub struct CheckArgs {
-    /// The domain file (JSON, docs/domains.md); absent: the built-in household domain.
+    /// The domain file (JSON, docs/domains.md) or PDDL domain description (JSON naming PDDL
+    /// files, docs/domains.md *PDDL domains*); absent: the built-in household domain.
     file: Option<PathBuf>,
 }
 
@@ -46,7 +47,7 @@ fn import(args: &ImportArgs) -> Result<(), CliError> {
     let Some(file) = read_pddl_description(&args.file, &text)? else {
         return Err(format!("{shown}: not a PDDL domain description: it names no \"pddl\" files").into());
     };
-    let domain = Domain::new(file.clone()).map_err(|e| format!("{shown}: {e}"))?;
+    let domain = Domain::new(file.clone()).map_err(|e| format!("{shown} (with its PDDL files): {e}"))?;
     checked(&shown, &domain)?;
     print_json(&file)
 }

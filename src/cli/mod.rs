@@ -210,7 +210,8 @@ fn read_domain(path: &Path) -> Result<Domain, CliError> {
     let text = read_file(path)?;
     let shown = path.display();
     match read_pddl_description(path, &text)? {
-        Some(file) => Domain::new(file).map_err(|e| format!("{shown}: {e}").into()),
+        // A fault the checker finds is in the PDDL files or in the description: name both.
+        Some(file) => Domain::new(file).map_err(|e| format!("{shown} (with its PDDL files): {e}").into()),
         None => Domain::parse(&text).map_err(|e| format!("{shown}: {e}").into()),
     }
 }
@@ -230,7 +231,9 @@ fn read_pddl_description(path: &Path, text: &str) -> Result<Option<imitate::doma
     let mut texts = Vec::new();
     for file in &description.pddl {
         let pddl_path = base.join(file);
-        texts.push((pddl_path.display().to_string(), read_file(&pddl_path)?));
+        let pddl_text = std::fs::read_to_string(&pddl_path)
+            .map_err(|e| format!("{shown}: cannot read its PDDL file {}: {e}", pddl_path.display()))?;
+        texts.push((pddl_path.display().to_string(), pddl_text));
     }
     let sources: Vec<PddlSource<'_>> = texts.iter().map(|(name, text)| PddlSource { name, text }).collect();
     Ok(Some(import(&shown, &description, &sources).map_err(|e| e.to_string())?))

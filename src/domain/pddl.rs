@@ -72,7 +72,7 @@ pub struct PddlDomainFile {
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub unobserved: Vec<String>,
     /// For an action, the parameters that are its arguments as users see them, in the order
-    /// the action lists them; an action not named here has all its parameters as arguments.
+    /// users write them; an action not named here has all its parameters as arguments.
     #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
     pub arguments: BTreeMap<String, Vec<String>>,
     /// The imitator's actions, when they are not those of the first file.
@@ -98,6 +98,16 @@ pub enum PddlError {
         line: u32,
         /// The start of that form.
         near: String,
+    },
+    /// Parentheses that do not pair, or text after the domain.
+    #[error("{file}: line {line}: {message}")]
+    Syntax {
+        /// The file.
+        file: String,
+        /// The line at fault.
+        line: usize,
+        /// What is wrong there.
+        message: String,
     },
     /// A PDDL construct outside the subset read.
     #[error("{file}: {place}: {construct} is not supported ({hint})")]
@@ -153,25 +163,48 @@ pub fn import(
             ),
         ));
     }
+    // PDDL's names are read lowercased; so are the description's names of them.
+    let lower = |list: &[String]| list.iter().map(|n| n.to_lowercase()).collect::<Vec<_>>();
+    let description = &PddlDomainFile {
+        observed: lower(&description.observed),
+        unobserved: lower(&description.unobserved),
+        arguments: description.arguments.iter().map(|(k, v)| (k.to_lowercase(), v.clone())).collect(),
+        imitator: description.imitator.as_deref().map(lower),
+        demonstrator: description.demonstrator.as_deref().map(lower),
+        ..description.clone()
+    };
     let mut read = Vec::new();
     for source in sources {
-        let domain = pddl::Domain::from_str(source.text).map_err(|e| parse_error(source.name, &e))?;
-        read.push(Read::new(source.name, &domain, description)?);
+        read.push(Read::new(source.name, &parse(source)?, description)?);
     }
     let first = &read[0];
     let last = &read[read.len() - 1];
-    if first.declarations != last.declarations {
-        return Err(invalid(
-            "pddl",
-            format!(
-                "{} and {} declare different types, constants or predicates; the two sides act in one world, so declare them alike",
-                first.file, last.file
-            ),
-        ));
+    let (ours, theirs) = (&first.declarations, &last.declarations);
+    for (what, differ) in [
+        ("types", ours.kinds != theirs.kinds),
+        ("constants", ours.constants != theirs.constants),
+        ("predicates", ours.predicates != theirs.predicates),
+    ] {
+        if differ {
+            return Err(invalid(
+                "pddl",
+                format!(
+                    "{} and {} declare different {what}; the two sides act in one world, so declare them alike",
+                    first.file, last.file
+                ),
+            ));
+        }
     }
     for name in &description.observed {
-        if !first.declarations.predicates.iter().any(|(p, _)| p == name) {
-            return Err(invalid("observed", format!("{name} is not a predicate of {}", first.file)));
+        match first.declarations.predicates.iter().find(|(p, _)| p == name) {
+            None => return Err(invalid("observed", format!("{name} is not a predicate of {}", first.file))),
+            Some((_, arity)) if *arity != 2 => {
+                return Err(invalid(
+                    "observed",
+                    format!("{name} has {arity} argument(s); an observer sees facts between two objects"),
+                ));
+            }
+            Some(_) => {}
         }
     }
     for name in &description.unobserved {
@@ -236,6 +269,65 @@ pub fn import(
         demonstrator: description.demonstrator.clone().unwrap_or_else(|| names(last)),
         hand_coded: description.hand_coded.clone(),
     })
+}
+
+/// Parses one PDDL file. PDDL is case-insensitive, so the text is read lowercased (names
+/// too: a constant `Floor` is `floor` in task files). Parentheses are paired first, since
+/// the parser only says which top-level form it could not read, and whatever follows the
+/// domain's closing parenthesis is refused rather than left unread (a stray `)` would
+/// otherwise drop every action after it).
+fn parse(source: &PddlSource<'_>) -> Result<pddl::Domain, PddlError> {
+    let text = source.text.to_lowercase();
+    let syntax = |line: usize, message: String| PddlError::Syntax { file: source.name.to_owned(), line, message };
+    let mut open = Vec::new();
+    // Where the first top-level form, (define …), closed: a stray ) inside it shows there.
+    let mut closed_at = None;
+    for (n, line) in text.lines().enumerate() {
+        let code = line.split(';').next().unwrap_or("");
+        for (at, c) in code.char_indices() {
+            match c {
+                // A section, (:action …) or (:predicates …), opens (define …) only: one
+                // opening deeper means a ) is missing in the form before it.
+                '(' if code[at + 1..].trim_start().starts_with(':') && open.len() > 1 => {
+                    return Err(syntax(
+                        open[1],
+                        format!("a ) is missing in the form opened here: line {} opens a section inside it", n + 1),
+                    ));
+                }
+                '(' => open.push(n + 1),
+                ')' => {
+                    if open.pop().is_none() {
+                        let early =
+                            closed_at.map_or(String::new(), |l| format!(" (define …) already closed at line {l}:"));
+                        return Err(syntax(
+                            n + 1,
+                            format!("this ) closes nothing;{early} a parenthesis too many before it"),
+                        ));
+                    }
+                    if open.is_empty() {
+                        closed_at.get_or_insert(n + 1);
+                    }
+                }
+                _ => {}
+            }
+        }
+    }
+    // The innermost ( left open is where a ) is missing, near enough.
+    if let Some(line) = open.last() {
+        return Err(syntax(*line, "the ( opened here is never closed".into()));
+    }
+    let (rest, domain) = pddl::Domain::parse(text.as_str()).map_err(|e| parse_error(source.name, &e))?;
+    let unread: Vec<&str> =
+        rest.fragment().lines().map(|l| l.split(';').next().unwrap_or("").trim()).filter(|l| !l.is_empty()).collect();
+    if let Some(first) = unread.first() {
+        let line = rest.location_line() as usize
+            + rest.fragment().lines().position(|l| l.split(';').next().unwrap_or("").trim() == *first).unwrap_or(0);
+        return Err(syntax(
+            line,
+            format!("`{first}` follows the end of the domain; did a parenthesis close (define …) early?"),
+        ));
+    }
+    Ok(domain)
 }
 
 fn parse_error(file: &str, error: &nom::Err<pddl::parsers::ParseError<'_>>) -> PddlError {
@@ -399,7 +491,11 @@ impl Read {
                 arguments: description.arguments.get(&action.symbol().to_string()),
                 costs,
             };
-            actions.push(context.read(action)?);
+            let action = context.read(action)?;
+            if actions.iter().any(|a: &ActionFile| a.name == action.name) {
+                return Err(invalid(&format!("action {}", action.name), "it is declared twice".into()));
+            }
+            actions.push(action);
         }
         Ok(Self {
             file: file.to_owned(),
@@ -545,24 +641,32 @@ impl ActionContext<'_> {
             let kinds = self.kinds(&variable, typed.type_())?;
             parameters.push((variable, kinds));
         }
-        let is_argument = |variable: &str| match self.arguments {
-            None => true,
-            Some(list) => list.iter().any(|a| a.strip_prefix('?').unwrap_or(a) == variable.trim_start_matches('?')),
-        };
-        if let Some(list) = self.arguments {
-            for a in list {
-                let a = if a.starts_with('?') { a.clone() } else { format!("?{a}") };
-                if !parameters.iter().any(|(v, _)| *v == a) {
+        // The description's arguments, as variables (`?` optional, case as PDDL's: none).
+        let arguments: Option<Vec<String>> = self
+            .arguments
+            .map(|list| list.iter().map(|a| format!("?{}", a.trim_start_matches('?').to_lowercase())).collect());
+        if let Some(list) = &arguments {
+            for (k, a) in list.iter().enumerate() {
+                if !parameters.iter().any(|(v, _)| v == a) {
                     return Err(
                         self.invalid(format!("the description names {a} as an argument, which is not a parameter"))
                     );
                 }
+                if list[..k].contains(a) {
+                    return Err(self.invalid(format!("the description names {a} as an argument twice")));
+                }
             }
         }
+        let is_argument = |variable: &str| arguments.as_ref().is_none_or(|list| list.iter().any(|a| a == variable));
+        // Arguments in the description's order, which is how users write the action.
+        let ordered: Vec<&(String, Vec<String>)> = match &arguments {
+            None => parameters.iter().collect(),
+            Some(list) => list.iter().filter_map(|a| parameters.iter().find(|(v, _)| v == a)).collect(),
+        };
         let observed: Vec<&String> =
             self.types.kinds.iter().filter(|k| !self.unobserved.contains(k.as_str())).collect();
         let mut shown = Vec::new();
-        for (variable, kinds) in parameters.iter().filter(|(v, _)| is_argument(v)) {
+        for (variable, kinds) in ordered {
             if let Some(hidden) = kinds.iter().find(|k| self.unobserved.contains(k.as_str())) {
                 return Err(self.invalid(format!(
                     "argument {variable} can stand for a thing of kind {hidden}, which is never observed; \
@@ -654,7 +758,10 @@ impl ActionContext<'_> {
                     ));
                 }
                 PrimitiveEffect::AssignObjectFluent(..) => {
-                    return Err(self.unsupported("an object fluent (:object-fluents)", "write the fact a predicate"));
+                    return Err(self.unsupported(
+                        "an object fluent (:object-fluents), or a misspelt effect",
+                        "an effect is (p …), (not (p …)) or (increase (total-cost) N)",
+                    ));
                 }
             }
         }
@@ -814,7 +921,10 @@ impl ActionContext<'_> {
                 }
                 Ok(variable)
             }
-            Term::Function(_) => Err(self.unsupported("a function term (:object-fluents)", "name the object")),
+            Term::Function(_) => Err(self.unsupported(
+                "a (…) where an argument stands: a function term (:object-fluents), or a misspelt not",
+                "an argument is a ?variable or a constant",
+            )),
         }
     }
 }
@@ -995,12 +1105,46 @@ mod tests {
         );
         refused(&[&with("(holding ?x)))\n", "(holding ?z)))\n")], "?z is neither a parameter");
         refused(&[BLOCKS, &with("(not (= ?x ?y))", "(clear ?x)")], "action stack is written differently");
-        refused(&[BLOCKS, &with("(handempty)", "(empty)")], "declare different types, constants or predicates");
+        refused(&[BLOCKS, &with("(handempty)", "(empty)")], "declare different predicates");
         refused(&[BLOCKS, BLOCKS, BLOCKS], "3 PDDL files are named");
         refused(
             &[&with("(:types block)", "(:types block disk) (:constants table - object)")],
             "constant table: its type object",
         );
+    }
+
+    #[test]
+    fn pddl_is_read_case_insensitively_and_nothing_after_the_domain_is_left_unread() {
+        let upper = BLOCKS
+            .replace("(define", "(DEFINE")
+            .replace("(:action stack", "(:ACTION STACK")
+            .replace("(and (holding ?x) (clear ?y)", "(AND (HOLDING ?X) (CLEAR ?Y)");
+        let mut d = description();
+        d.arguments.insert("Stack".into(), vec!["?Y".into(), "x".into()]);
+        let file = read(&d, &[&upper]).expect("read");
+        // The description's order is the arguments' order: stack(?y, ?x).
+        let names: Vec<&str> = file.actions[2].parameters.iter().map(|p| p.name.as_str()).collect();
+        assert_eq!(names, ["?y", "?x"]);
+        for (text, expected) in [
+            (
+                BLOCKS.replacen("(ontable ?x) (handempty))", "(ontable ?x) (handempty)))", 1),
+                "line 18: this ) closes nothing; (define …) already closed at line 9",
+            ),
+            (
+                BLOCKS.replacen("(:action pick-up", "((:action pick-up", 1),
+                "line 7: a ) is missing in the form opened here",
+            ),
+            (format!("{BLOCKS}\n (:action fly"), "line 19: the ( opened here is never closed"),
+            (format!("{BLOCKS}\n ; a comment is fine\n"), ""),
+            (format!("{BLOCKS}\n (:action fly)"), "`(:action fly)` follows the end of the domain"),
+        ] {
+            assert_ne!(text, BLOCKS, "the change applies");
+            match read(&description(), &[&text]) {
+                Ok(_) => assert!(expected.is_empty(), "accepted, expected {expected:?}"),
+                Err(e) => assert!(!expected.is_empty() && e.to_string().contains(expected), "{expected:?}: {e}"),
+            }
+        }
+        refused(&[&BLOCKS.replace("(:action put-down", "(:action pick-up")], "action pick-up: it is declared twice");
     }
 
     #[test]
@@ -1010,6 +1154,8 @@ mod tests {
             (serde_json::json!({"unobserved": ["table"]}), "unobserved: table is not a kind"),
             (serde_json::json!({"arguments": {"fly": ["?x"]}}), "arguments: fly is not an action"),
             (serde_json::json!({"arguments": {"stack": ["?z"]}}), "names ?z as an argument, which is not a parameter"),
+            (serde_json::json!({"arguments": {"stack": ["?x", "x"]}}), "names ?x as an argument twice"),
+            (serde_json::json!({"observed": ["clear"]}), "observed: clear has 1 argument(s)"),
         ] {
             let mut d = serde_json::to_value(description()).expect("json");
             for (key, value) in change.as_object().expect("an object") {

@@ -106,11 +106,16 @@ type Change = fn(String) -> String;
 
 #[test]
 fn what_imitate_does_not_read_is_refused_with_the_file_and_the_construct_named() {
-    let cases: [(&str, Change, &str); 5] = [
+    let cases: [(&str, Change, &str); 6] = [
         (
             "a parse error",
-            |s| s.replace("(agent-at ?here) (not", "(agent-at ?here (not"),
+            |s| s.replacen(":precondition (and (at ?target", ":precondtion (and (at ?target", 1),
             "kitchen-imitator.pddl: not a PDDL domain: the parser stops at line 16, at `(:action move`",
+        ),
+        (
+            "a parenthesis missing",
+            |s| s.replace("(agent-at ?here) (not", "(agent-at ?here (not"),
+            "kitchen-imitator.pddl: line 16: a ) is missing in the form opened here: line 21 opens a section inside it",
         ),
         (
             "a requirement",
