@@ -59,7 +59,6 @@ pub struct FeatureWildcard {
 /// demonstrator's stands in a link it did not start in (put on or in something new): where
 /// the imitator must lift what the demonstrator shifts in one motion (the blocks world).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
 pub struct CarryRule {
     /// The place the object is being brought to; absent: until the object is placed anew.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -72,7 +71,8 @@ pub struct CarryRule {
 
 /// The rules of a hand-coded distance. In a domain file (`"hand_coded"`), a field left out
 /// takes the value of a distance without rules: mismatch 20, no wildcard, no carry rule,
-/// twins matched.
+/// twins matched, no match by shared attributes. A domain file without `"hand_coded"` gets
+/// [`HandCodedRules::rule_free`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct HandCodedRules {
@@ -89,6 +89,11 @@ pub struct HandCodedRules {
     /// objects with a twin on the other side.
     #[serde(default = "yes")]
     pub feature_patterns: bool,
+    /// Whether objects that agree on some attribute, though on fewer than all, match
+    /// partially (below a wildcard's or twins' match): the cup whose colour changed is still
+    /// the CERAMIC one. On in the rules of a domain that gives none.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub shared_attributes: bool,
 }
 
 fn default_mismatch() -> f64 {
@@ -106,12 +111,23 @@ impl HandCodedRules {
             Some(rules) => {
                 serde_json::from_value(rules.clone()).map_err(|e| format!("domain {}: hand_coded: {e}", domain.name))
             }
-            None => Ok(Self {
-                mismatch: default_mismatch(),
-                wildcards: Vec::new(),
-                carry: Vec::new(),
-                feature_patterns: true,
-            }),
+            None => Ok(Self::rule_free()),
+        }
+    }
+}
+
+impl HandCodedRules {
+    /// The rules of a domain whose file gives none, naming no look of any domain: objects
+    /// that agree on some attribute match partially, and any object may be held where the
+    /// demonstrator's was NEXT until that one is placed anew (the carry of a demonstrator
+    /// who shifts in one motion what the imitator lifts first).
+    pub fn rule_free() -> Self {
+        Self {
+            mismatch: default_mismatch(),
+            wildcards: Vec::new(),
+            carry: vec![CarryRule { place: None, subject: FeatureMatch::default(), cost: 1.0 }],
+            feature_patterns: true,
+            shared_attributes: true,
         }
     }
 }
@@ -137,6 +153,7 @@ impl Default for HandCodedRules {
             ],
             carry: vec![CarryRule { place: Some(corner), subject: plastic, cost: 1.0 }],
             feature_patterns: true,
+            shared_attributes: false,
         }
     }
 }
@@ -152,6 +169,8 @@ pub struct HandCodedDistance {
 enum Match {
     Exact,
     Partial,
+    /// Some attributes agree ([`HandCodedRules::shared_attributes`]).
+    Shared,
     None,
 }
 
@@ -173,6 +192,8 @@ impl Quality {
         let level = match features {
             Match::Exact => 0,
             Match::Partial => LEVEL,
+            // Below a partial match, above leaving both objects without a partner.
+            Match::Shared => LEVEL + LEVEL / 2,
             Match::None => 3 * LEVEL,
         };
         Self { features, rank: level + u32::from(started_apart) }
@@ -230,7 +251,13 @@ impl HandCodedDistance {
                 && o.features.equal_except(&i.features, &w.ignore.iter().map(String::as_str).collect::<Vec<_>>())
         });
         let twins = self.rules.feature_patterns && Self::has_twin(o, observed) && Self::has_twin(i, internal);
-        if wildcard || twins { Match::Partial } else { Match::None }
+        if wildcard || twins {
+            Match::Partial
+        } else if self.rules.shared_attributes && o.features.iter().any(|(a, v)| i.features.get(a) == Some(v)) {
+            Match::Shared
+        } else {
+            Match::None
+        }
     }
 
     /// The carry rule that lets `i` be held where `o` was NEXT, if one applies.
@@ -341,12 +368,14 @@ mod domain_tests {
     use super::*;
 
     #[test]
-    fn the_household_file_carries_the_reports_rules_and_a_domain_without_rules_has_none() {
+    fn the_household_file_carries_the_reports_rules_and_a_domain_without_rules_the_rule_free_ones() {
         assert_eq!(HandCodedRules::of_domain(Domain::household()), Ok(HandCodedRules::default()));
         let mut file = Domain::household().file.clone();
         file.hand_coded = None;
         let bare = HandCodedRules::of_domain(&Domain::new(file.clone()).expect("valid")).expect("rules");
-        assert!(bare.carry.is_empty() && bare.wildcards.is_empty());
+        assert!(bare.wildcards.is_empty() && bare.shared_attributes);
+        // Its one carry rule names no look and no place.
+        assert_eq!(bare.carry, [CarryRule { place: None, subject: FeatureMatch::default(), cost: 1.0 }]);
         file.hand_coded = Some(serde_json::json!({"carry": [{"place": {}, "subject": {}}]}));
         let error = HandCodedRules::of_domain(&Domain::new(file).expect("valid")).expect_err("no cost");
         assert!(error.contains("hand_coded") && error.contains("cost"), "{error}");

@@ -220,6 +220,28 @@ fn evaluate_scores_the_groups_of_a_domains_catalog() {
 }
 
 #[test]
+fn without_rules_of_its_own_the_hand_coded_distance_earns_the_best_on_every_kitchen_group() {
+    // The kitchen's file names looks in its rules (the cupboard's BROWN/WOOD); the rules of
+    // a domain that gives none name no look of any domain, and do as well.
+    let mut kitchen: Value = serde_json::from_str(&std::fs::read_to_string(KITCHEN).expect("read")).expect("json");
+    kitchen.as_object_mut().expect("an object").remove("hand_coded");
+    let dir = tempfile::tempdir().expect("a temp dir");
+    let path = dir.path().join("kitchen.json");
+    std::fs::write(&path, kitchen.to_string()).expect("write");
+    let catalog = concat!(env!("CARGO_MANIFEST_DIR"), "/domains/kitchen-catalog.json");
+    let path = path.to_str().expect("UTF-8");
+    let report = json(&["evaluate", "--domain", path, "--catalog", catalog, "--distance", "hand-coded", "--json"]);
+    let groups = report["groups"].as_object().expect("groups");
+    assert_eq!(groups.len(), 3);
+    for (name, group) in groups {
+        assert_eq!(group["normalized_mean"], 1.0, "{name}: {group}");
+    }
+    let tasks = concat!(env!("CARGO_MANIFEST_DIR"), "/domains/kitchen-tasks");
+    let report = json(&["evaluate", "--domain", path, "--tasks", tasks, "--distance", "hand-coded", "--json"]);
+    assert_eq!(report["tasks"]["normalized_mean"], 1.0, "{report}");
+}
+
+#[test]
 fn the_household_file_given_as_a_domain_runs_the_reports_catalog() {
     // No household-catalog.json beside it: the report's tasks, read in that file.
     let household = concat!(env!("CARGO_MANIFEST_DIR"), "/domains/household.json");

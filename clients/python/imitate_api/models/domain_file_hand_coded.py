@@ -24,12 +24,14 @@ class DomainFileHandCoded:
         wildcards (list[DomainFileHandCodedWildcardsItem] | Unset):
         carry (list[DomainFileHandCodedCarryItem] | Unset):
         feature_patterns (bool | Unset):
+        shared_attributes (bool | Unset):
     """
 
     mismatch: float | Unset = UNSET
     wildcards: list[DomainFileHandCodedWildcardsItem] | Unset = UNSET
     carry: list[DomainFileHandCodedCarryItem] | Unset = UNSET
     feature_patterns: bool | Unset = UNSET
+    shared_attributes: bool | Unset = UNSET
 
     def to_dict(self) -> dict[str, Any]:
         mismatch = self.mismatch
@@ -50,6 +52,8 @@ class DomainFileHandCoded:
 
         feature_patterns = self.feature_patterns
 
+        shared_attributes = self.shared_attributes
+
         field_dict: dict[str, Any] = {}
 
         field_dict.update({})
@@ -61,6 +65,8 @@ class DomainFileHandCoded:
             field_dict["carry"] = carry
         if feature_patterns is not UNSET:
             field_dict["feature_patterns"] = feature_patterns
+        if shared_attributes is not UNSET:
+            field_dict["shared_attributes"] = shared_attributes
 
         return field_dict
 
@@ -92,11 +98,14 @@ class DomainFileHandCoded:
 
         feature_patterns = d.pop("feature_patterns", UNSET)
 
+        shared_attributes = d.pop("shared_attributes", UNSET)
+
         domain_file_hand_coded = cls(
             mismatch=mismatch,
             wildcards=wildcards,
             carry=carry,
             feature_patterns=feature_patterns,
+            shared_attributes=shared_attributes,
         )
 
         return domain_file_hand_coded
