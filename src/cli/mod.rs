@@ -227,6 +227,10 @@ fn read_pddl_description(path: &Path, text: &str) -> Result<Option<imitate::doma
     }
     let description: PddlDomainFile = serde_json::from_str(text)
         .map_err(|e| format!("{shown}: not a PDDL domain description (docs/domains.md, *PDDL domains*): {e}"))?;
+    if !(1..=2).contains(&description.pddl.len()) {
+        let n = description.pddl.len();
+        return Err(format!("{shown}: pddl: {n} PDDL files are named; name one (both sides' actions) or two (the imitator's, then the demonstrator's)").into());
+    }
     let base = path.parent().unwrap_or(Path::new("."));
     let mut texts = Vec::new();
     for file in &description.pddl {

@@ -48,6 +48,14 @@ const READ: [Requirement; 6] = [
     Requirement::ExistentialPreconditions,
 ];
 
+/// How deep forms may nest: the parser recurses, and a domain of the subset read needs a
+/// handful of levels.
+const MAX_DEPTH: usize = 64;
+
+/// The most types a file may declare: kinds are at most 64, and the type tree is walked
+/// pairwise.
+const MAX_TYPES: usize = 256;
+
 /// A PDDL domain description: the PDDL files and what PDDL cannot say.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -294,6 +302,9 @@ fn parse(source: &PddlSource<'_>) -> Result<pddl::Domain, PddlError> {
                         format!("a ) is missing in the form opened here: line {} opens a section inside it", n + 1),
                     ));
                 }
+                '(' if open.len() == MAX_DEPTH => {
+                    return Err(syntax(n + 1, format!("forms nest deeper than {MAX_DEPTH} here")));
+                }
                 '(' => open.push(n + 1),
                 ')' => {
                     if open.pop().is_none() {
@@ -396,8 +407,8 @@ impl Types {
     }
 }
 
-/// A literal of a precondition, before it is ordered.
-enum Literal_ {
+/// A part of a precondition, before the parts are ordered.
+enum Part {
     Fact(Vec<String>),
     NotFact(Vec<String>),
     Distinct(String, String),
@@ -448,26 +459,39 @@ impl Read {
         }
         let types = types(file, domain)?;
         let mut constants = Vec::new();
+        let unobserved: BTreeSet<&str> = description.unobserved.iter().map(String::as_str).collect();
         for constant in domain.constants().iter() {
             let name = constant.value().to_string();
-            let kind = single_type(constant.type_()).and_then(|t| types.kinds_of(&t)).ok_or_else(|| {
-                invalid(&format!("constant {name}"), format!("its type {} is not declared", constant.type_()))
-            })?;
-            let [kind] = kind.as_slice() else {
+            let place = format!("constant {name}");
+            let Some(written) = single_type(constant.type_()) else {
+                return Err(unsupported(&place, "a constant of (either …) types", "give it one type"));
+            };
+            // A kind is a type without subtypes, and a constant has one: a constant of a
+            // type with subtypes would take the kind of none of them in PDDL.
+            if !types.kinds.contains(&written) {
+                let message = match types.kinds_of(&written) {
+                    None => format!("its type {written} is not declared"),
+                    Some(kinds) => format!(
+                        "its type {written} has subtypes ({}); a constant is of a type without subtypes here, one of its own if need be",
+                        kinds.join(", ")
+                    ),
+                };
+                return Err(invalid(&place, message));
+            }
+            // Constants are never arguments and never observed: an argument ranges over a
+            // task's observed objects, so a constant of an observed kind would be missed.
+            if !unobserved.contains(written.as_str()) {
                 return Err(invalid(
-                    &format!("constant {name}"),
+                    &place,
                     format!(
-                        "its type {} stands for several kinds ({}); give it one of them",
-                        constant.type_(),
-                        kind.join(", ")
+                        "it is of kind {written}, which is observed; list {written} in the description's \"unobserved\" (a constant is never an argument or seen), or make the thing an object of each task"
                     ),
                 ));
-            };
-            constants.push((name, kind.clone()));
+            }
+            constants.push((name, written));
         }
         let predicates: Vec<(String, usize)> =
             domain.predicates().iter().map(|p| (p.name().to_string(), p.variables().len())).collect();
-        let unobserved: BTreeSet<&str> = description.unobserved.iter().map(String::as_str).collect();
         let mut actions = Vec::new();
         for structure in domain.structure().iter() {
             let action = match structure {
@@ -490,6 +514,7 @@ impl Read {
                 unobserved: &unobserved,
                 arguments: description.arguments.get(&action.symbol().to_string()),
                 costs,
+                renamed: std::cell::Cell::new(0),
             };
             let action = context.read(action)?;
             if actions.iter().any(|a: &ActionFile| a.name == action.name) {
@@ -515,6 +540,13 @@ fn single_type(t: &Type) -> Option<String> {
 }
 
 fn types(file: &str, domain: &pddl::Domain) -> Result<Types, PddlError> {
+    if domain.types().len() > MAX_TYPES {
+        return Err(PddlError::Invalid {
+            file: file.to_owned(),
+            place: ":types".into(),
+            message: format!("{} types are declared; at most {MAX_TYPES} are read", domain.types().len()),
+        });
+    }
     let mut parents: Vec<(String, String)> = Vec::new();
     for typed in domain.types().iter() {
         let name = typed.value().to_string();
@@ -569,6 +601,10 @@ fn types(file: &str, domain: &pddl::Domain) -> Result<Types, PddlError> {
     Ok(Types { parents, kinds })
 }
 
+/// The variables in scope: each as written, and as the domain file names it (a variable of
+/// `exists` gets a name of its own, so that it neither captures nor leaks).
+type Scope = Vec<(String, String)>;
+
 /// What reading one action needs.
 struct ActionContext<'a> {
     file: &'a str,
@@ -577,6 +613,8 @@ struct ActionContext<'a> {
     unobserved: &'a BTreeSet<&'a str>,
     arguments: Option<&'a Vec<String>>,
     costs: bool,
+    /// How many `exists` variables have been renamed.
+    renamed: std::cell::Cell<usize>,
 }
 
 impl ActionContext<'_> {
@@ -591,6 +629,13 @@ impl ActionContext<'_> {
             construct: construct.to_owned(),
             hint: hint.to_owned(),
         }
+    }
+
+    fn forall_refused(&self) -> PddlError {
+        self.unsupported(
+            "forall in a precondition (:universal-preconditions)",
+            "for \"nothing is held\" write (not (exists (?x) (held ?x)))",
+        )
     }
 
     fn invalid(&self, message: String) -> PddlError {
@@ -678,7 +723,7 @@ impl ActionContext<'_> {
             shown.push(ParameterFile { name: variable.clone(), kinds });
         }
 
-        let mut scope: Vec<String> = parameters.iter().map(|(v, _)| v.clone()).collect();
+        let mut scope: Scope = parameters.iter().map(|(v, _)| (v.clone(), v.clone())).collect();
         let mut literals = Vec::new();
         let mut exists_tests = Vec::new();
         for precondition in action.precondition().iter() {
@@ -690,21 +735,18 @@ impl ActionContext<'_> {
                     return Err(self.unsupported("a preference (:preferences)", "a precondition holds or not"));
                 }
                 PreconditionGoalDefinition::Forall(..) => {
-                    return Err(self.unsupported(
-                        "forall in a precondition (:universal-preconditions)",
-                        "for \"nothing is held\" write (not (exists (?x) (held ?x)))",
-                    ));
+                    return Err(self.forall_refused());
                 }
             }
         }
         let mut require = Vec::new();
         for literal in &literals {
-            if let Literal_::Fact(fact) = literal {
+            if let Part::Fact(fact) = literal {
                 require.push(ConditionFile::Fact(fact.clone()));
             }
         }
         for (variable, kinds) in parameters.iter().filter(|(v, _)| !is_argument(v)) {
-            let named = literals.iter().any(|l| matches!(l, Literal_::Fact(f) if f[1..].contains(variable)));
+            let named = literals.iter().any(|l| matches!(l, Part::Fact(f) if f[1..].contains(variable)));
             if !named {
                 return Err(self.invalid(format!(
                     "parameter {variable} is not an argument, so a positive precondition must name it (as (at ?item {variable}) would)"
@@ -715,16 +757,16 @@ impl ActionContext<'_> {
         require.extend(exists_tests);
         for literal in literals {
             match literal {
-                Literal_::Fact(_) => {}
-                Literal_::NotFact(fact) | Literal_::NotExists(fact) => {
+                Part::Fact(_) => {}
+                Part::NotFact(fact) | Part::NotExists(fact) => {
                     require.push(ConditionFile::Not(Box::new(ConditionFile::Fact(fact))))
                 }
-                Literal_::Distinct(a, b) => require.push(ConditionFile::Distinct([a, b])),
+                Part::Distinct(a, b) => require.push(ConditionFile::Distinct([a, b])),
             }
         }
 
         // Effects name parameters only: what exists binds stays in the precondition.
-        let names: Vec<String> = parameters.iter().map(|(v, _)| v.clone()).collect();
+        let names: Scope = parameters.iter().map(|(v, _)| (v.clone(), v.clone())).collect();
         let mut effects = Vec::new();
         let mut cost = None::<f64>;
         for effect in action.effect().iter().flat_map(|e| e.iter()) {
@@ -765,6 +807,11 @@ impl ActionContext<'_> {
                 }
             }
         }
+        // PDDL applies deletions first, so a fact the action both adds and deletes holds
+        // after it; a domain file refuses such a pair, so the deletion goes.
+        let added: Vec<Vec<String>> =
+            effects.iter().filter_map(|e| if let EffectFile::Add(f) = e { Some(f.clone()) } else { None }).collect();
+        effects.retain(|e| !matches!(e, EffectFile::Delete(f) if added.contains(f)));
         // Without :action-costs every action costs one step, as a PDDL planner counts; with
         // it, an action that increases nothing costs nothing.
         let cost = cost.unwrap_or(if self.costs { 0.0 } else { 1.0 });
@@ -774,8 +821,8 @@ impl ActionContext<'_> {
     fn goal(
         &self,
         goal: &GoalDefinition,
-        scope: &mut Vec<String>,
-        literals: &mut Vec<Literal_>,
+        scope: &mut Scope,
+        literals: &mut Vec<Part>,
         exists_tests: &mut Vec<ConditionFile>,
     ) -> Result<(), PddlError> {
         match goal {
@@ -795,14 +842,15 @@ impl ActionContext<'_> {
                 GoalDefinition::Exists(variables, body) => {
                     let mut inner_scope = scope.clone();
                     for typed in variables.iter() {
-                        let variable = self.fresh(typed.value().to_string(), scope)?;
-                        if self.kinds(&variable, typed.type_())?.len() != self.types.kinds.len() {
+                        let written = typed.value().to_string();
+                        if self.kinds(&written, typed.type_())?.len() != self.types.kinds.len() {
                             return Err(self.unsupported(
                                 "a typed variable in (not (exists …))",
                                 "leave it untyped: the atom it is in says what it can be",
                             ));
                         }
-                        inner_scope.push(variable);
+                        let ours = self.fresh(&written);
+                        inner_scope.push((written, ours));
                     }
                     let atom = match &**body {
                         GoalDefinition::AtomicFormula(atom) | GoalDefinition::Literal(Literal::AtomicFormula(atom)) => {
@@ -816,7 +864,7 @@ impl ActionContext<'_> {
                         }
                     };
                     match self.positive(atom, &inner_scope)? {
-                        Literal_::Fact(fact) => literals.push(Literal_::NotExists(fact)),
+                        Part::Fact(fact) => literals.push(Part::NotExists(fact)),
                         _ => return Err(self.unsupported("an equality under exists", "compare parameters")),
                     }
                 }
@@ -828,24 +876,27 @@ impl ActionContext<'_> {
                 }
             },
             GoalDefinition::Exists(variables, body) => {
+                let outer = scope.len();
                 let mut added = Vec::new();
                 for typed in variables.iter() {
-                    let variable = self.fresh(typed.value().to_string(), scope)?;
-                    let kinds = self.kinds(&variable, typed.type_())?;
-                    scope.push(variable.clone());
-                    added.push((variable, kinds));
+                    let written = typed.value().to_string();
+                    let kinds = self.kinds(&written, typed.type_())?;
+                    let ours = self.fresh(&written);
+                    scope.push((written.clone(), ours.clone()));
+                    added.push((written, ours, kinds));
                 }
                 let before = literals.len();
                 self.goal(body, scope, literals, exists_tests)?;
-                for (variable, kinds) in added {
-                    let named =
-                        literals[before..].iter().any(|l| matches!(l, Literal_::Fact(f) if f[1..].contains(&variable)));
+                // What exists binds is seen inside it only.
+                scope.truncate(outer);
+                for (written, ours, kinds) in added {
+                    let named = literals[before..].iter().any(|l| matches!(l, Part::Fact(f) if f[1..].contains(&ours)));
                     if !named {
                         return Err(
-                            self.invalid(format!("exists binds {variable}, which no positive atom inside names"))
+                            self.invalid(format!("exists binds {written}, which no positive atom inside names"))
                         );
                     }
-                    exists_tests.extend(self.type_tests(&variable, &kinds));
+                    exists_tests.extend(self.type_tests(&ours, &kinds));
                 }
             }
             GoalDefinition::Or(_) => {
@@ -855,10 +906,7 @@ impl ActionContext<'_> {
                 return Err(self.unsupported("imply (:disjunctive-preconditions)", "write one action per case"));
             }
             GoalDefinition::ForAll(..) => {
-                return Err(self.unsupported(
-                    "forall in a precondition (:universal-preconditions)",
-                    "for \"nothing is held\" write (not (exists (?x) (held ?x)))",
-                ));
+                return Err(self.forall_refused());
             }
             GoalDefinition::FluentComparison(_) => {
                 return Err(self.unsupported("a numeric comparison (:numeric-fluents)", "conditions are facts"));
@@ -867,18 +915,17 @@ impl ActionContext<'_> {
         Ok(())
     }
 
-    /// A variable of `exists`, which may not hide one already in scope (a domain file's
-    /// variables have one scope per action).
-    fn fresh(&self, variable: String, scope: &[String]) -> Result<String, PddlError> {
-        if scope.contains(&variable) {
-            return Err(self.invalid(format!("exists rebinds {variable}; give it a name of its own")));
-        }
-        Ok(variable)
+    /// The domain file's name for a variable of `exists`: its own, since a domain file's
+    /// variables have one scope per action.
+    fn fresh(&self, written: &str) -> String {
+        let n = self.renamed.get() + 1;
+        self.renamed.set(n);
+        format!("{written}~{n}")
     }
 
-    fn positive(&self, atom: &AtomicFormula<Term>, scope: &[String]) -> Result<Literal_, PddlError> {
+    fn positive(&self, atom: &AtomicFormula<Term>, scope: &[(String, String)]) -> Result<Part, PddlError> {
         match atom {
-            AtomicFormula::Predicate(p) => Ok(Literal_::Fact(self.fact(p.predicate(), p.values(), scope)?)),
+            AtomicFormula::Predicate(p) => Ok(Part::Fact(self.fact(p.predicate(), p.values(), scope)?)),
             AtomicFormula::Equality(_) => {
                 Err(self
                     .unsupported("(= a b) that must hold", "use the same variable twice; only (not (= ?a ?b)) is read"))
@@ -886,23 +933,32 @@ impl ActionContext<'_> {
         }
     }
 
-    fn negative(&self, atom: &AtomicFormula<Term>, scope: &[String]) -> Result<Literal_, PddlError> {
+    fn negative(&self, atom: &AtomicFormula<Term>, scope: &[(String, String)]) -> Result<Part, PddlError> {
         match atom {
-            AtomicFormula::Predicate(p) => Ok(Literal_::NotFact(self.fact(p.predicate(), p.values(), scope)?)),
+            AtomicFormula::Predicate(p) => Ok(Part::NotFact(self.fact(p.predicate(), p.values(), scope)?)),
             AtomicFormula::Equality(e) => {
-                Ok(Literal_::Distinct(self.term(e.first(), scope)?, self.term(e.second(), scope)?))
+                Ok(Part::Distinct(self.term(e.first(), scope)?, self.term(e.second(), scope)?))
             }
         }
     }
 
-    fn effect_fact(&self, atom: &AtomicFormula<Term>, parameters: &[String]) -> Result<Vec<String>, PddlError> {
+    fn effect_fact(
+        &self,
+        atom: &AtomicFormula<Term>,
+        parameters: &[(String, String)],
+    ) -> Result<Vec<String>, PddlError> {
         match atom {
             AtomicFormula::Predicate(p) => self.fact(p.predicate(), p.values(), parameters),
             AtomicFormula::Equality(_) => Err(self.invalid("an equality is not an effect".into())),
         }
     }
 
-    fn fact(&self, predicate: &pddl::Predicate, values: &[Term], scope: &[String]) -> Result<Vec<String>, PddlError> {
+    fn fact(
+        &self,
+        predicate: &pddl::Predicate,
+        values: &[Term],
+        scope: &[(String, String)],
+    ) -> Result<Vec<String>, PddlError> {
         let mut fact = vec![predicate.to_string()];
         for value in values {
             fact.push(self.term(value, scope)?);
@@ -910,16 +966,19 @@ impl ActionContext<'_> {
         Ok(fact)
     }
 
-    fn term(&self, term: &Term, scope: &[String]) -> Result<String, PddlError> {
+    fn term(&self, term: &Term, scope: &[(String, String)]) -> Result<String, PddlError> {
         match term {
             // A constant; the domain checker refuses one that is not declared.
             Term::Name(name) => Ok(name.to_string()),
             Term::Variable(v) => {
                 let variable = v.to_string();
-                if !scope.contains(&variable) {
-                    return Err(self.invalid(format!("{variable} is neither a parameter nor bound by exists")));
+                // The innermost binding: an exists may reuse a name.
+                match scope.iter().rev().find(|(written, _)| *written == variable) {
+                    Some((_, ours)) => Ok(ours.clone()),
+                    None => Err(self.invalid(format!(
+                        "{variable} is not a parameter here, nor bound by an enclosing exists (effects see parameters only)"
+                    ))),
                 }
-                Ok(variable)
             }
             Term::Function(_) => Err(self.unsupported(
                 "a (…) where an argument stands: a function term (:object-fluents), or a misspelt not",
@@ -1069,14 +1128,74 @@ mod tests {
         assert_eq!(take.require[1], ConditionFile::Kind(["?s".into(), "shelf".into()]));
         assert_eq!(
             take.require[2],
-            ConditionFile::Not(Box::new(ConditionFile::Fact(vec!["held".into(), "?x".into()])))
+            ConditionFile::Not(Box::new(ConditionFile::Fact(vec!["held".into(), "?x~1".into()])))
         );
-        assert_eq!(file.actions[1].require[1], ConditionFile::Kind(["?c".into(), "cup".into()]));
+        assert_eq!(file.actions[1].require[1], ConditionFile::Kind(["?c~1".into(), "cup".into()]));
         Domain::new(file).expect("valid");
         // Under not, a typed variable would need a test inside the not: refused, not dropped.
         let typed = text.replace("(exists (?x) (held ?x))", "(exists (?x - cup) (held ?x))");
         let e = read(&d, &[&typed]).expect_err("refused");
         assert!(e.to_string().contains("a typed variable in (not (exists …)) is not supported"), "{e}");
+    }
+
+    #[test]
+    fn an_exists_variable_neither_captures_an_earlier_one_nor_outlives_its_exists() {
+        // "Nothing is held and something is clear": the two ?x are two variables.
+        let text = BLOCKS.replacen(
+            "(and (clear ?x) (ontable ?x) (handempty))",
+            "(and (clear ?x) (ontable ?x) (not (exists (?y) (holding ?y))) (exists (?y) (clear ?y)))",
+            1,
+        );
+        let file = read(&description(), &[&text]).expect("read");
+        let require = &file.actions[0].require;
+        assert!(require.contains(&ConditionFile::Fact(vec!["clear".into(), "?y~2".into()])), "{require:?}");
+        assert!(
+            require.contains(&ConditionFile::Not(Box::new(ConditionFile::Fact(vec!["holding".into(), "?y~1".into()])))),
+            "{require:?}"
+        );
+        // After its exists, ?y is free again: PDDL refuses it, and so do we.
+        let leak = BLOCKS.replacen(
+            "(and (clear ?x) (ontable ?x) (handempty))",
+            "(and (clear ?x) (exists (?y) (on ?x ?y)) (holding ?y))",
+            1,
+        );
+        refused(&[&leak], "?y is not a parameter here");
+    }
+
+    #[test]
+    fn a_constant_is_of_a_kind_without_subtypes_that_is_never_observed() {
+        let table = |t: &str| {
+            BLOCKS.replace("(:types block)", &format!("(:types block - thing thing) (:constants table - {t})"))
+        };
+        refused(&[&table("thing")], "constant table: its type thing has subtypes (block)");
+        refused(&[&table("block")], "constant table: it is of kind block, which is observed");
+        let mut d = description();
+        d.unobserved.push("spot".into());
+        let text = BLOCKS.replace("(:types block)", "(:types block spot) (:constants table - spot)");
+        let file = read(&d, &[&text]).expect("read");
+        assert_eq!(file.constants, [ConstantFile { name: "table".into(), kind: "spot".into() }]);
+    }
+
+    #[test]
+    fn a_fact_added_and_deleted_holds_after_the_action_as_in_pddl() {
+        let text = BLOCKS.replacen("(holding ?x)))\n", "(holding ?x) (not (holding ?x))))\n", 1);
+        let file = read(&description(), &[&text]).expect("read");
+        let effects = &file.actions[0].effects;
+        assert!(effects.contains(&EffectFile::Add(vec!["holding".into(), "?x".into()])), "{effects:?}");
+        assert!(!effects.contains(&EffectFile::Delete(vec!["holding".into(), "?x".into()])), "{effects:?}");
+        Domain::new(file).expect("valid");
+    }
+
+    #[test]
+    fn deep_nesting_and_huge_type_trees_are_refused_before_the_parser_recurses() {
+        let deep = BLOCKS.replacen(
+            "(and (clear ?x) (ontable ?x) (handempty))",
+            &format!("{}(clear ?x){}", "(and ".repeat(10_000), ")".repeat(10_000)),
+            1,
+        );
+        refused(&[&deep], "forms nest deeper than 64 here");
+        let types: String = (0..4_000).map(|i| format!("t{i} - t{} ", i + 1)).collect();
+        refused(&[&BLOCKS.replace("(:types block)", &format!("(:types block {types})"))], "at most 256 are read");
     }
 
     #[test]
@@ -1101,9 +1220,9 @@ mod tests {
         );
         refused(
             &[&with("(clear ?x) (ontable ?x)", "(clear ?x) (ontable ?z)")],
-            "?z is neither a parameter nor bound by exists",
+            "?z is not a parameter here, nor bound by an enclosing exists",
         );
-        refused(&[&with("(holding ?x)))\n", "(holding ?z)))\n")], "?z is neither a parameter");
+        refused(&[&with("(holding ?x)))\n", "(holding ?z)))\n")], "?z is not a parameter here");
         refused(&[BLOCKS, &with("(not (= ?x ?y))", "(clear ?x)")], "action stack is written differently");
         refused(&[BLOCKS, &with("(handempty)", "(empty)")], "declare different predicates");
         refused(&[BLOCKS, BLOCKS, BLOCKS], "3 PDDL files are named");
