@@ -13,6 +13,7 @@ use super::{household, reference};
 
 /// One object of an environment.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(try_from = "ObjectSpecFile")]
 pub struct ObjectSpec {
     /// The object's name: a label local to its environment, which the agent's actions and
     /// the reward rules use. It says nothing about the object's role, and nothing ties it
@@ -24,8 +25,40 @@ pub struct ObjectSpec {
     /// `fixed`: a place such as a sofa; `carriable`: trash, a toy, a futon; `disposal`: a bin
     /// that removes what is dropped at it). Written `mobility`, as task files always have;
     /// `kind` is read too.
-    #[serde(alias = "kind")]
     pub mobility: String,
+}
+
+/// An object as a task file writes it: its kind as `kind` or as `mobility`, so that an
+/// object without either is refused with both names, not with serde's "missing field".
+#[derive(Deserialize)]
+struct ObjectSpecFile {
+    name: String,
+    features: Features,
+    #[serde(default)]
+    mobility: Option<String>,
+    #[serde(default)]
+    kind: Option<String>,
+}
+
+impl TryFrom<ObjectSpecFile> for ObjectSpec {
+    type Error = String;
+
+    fn try_from(file: ObjectSpecFile) -> Result<Self, String> {
+        let mobility = match (file.kind, file.mobility) {
+            (Some(kind), None) | (None, Some(kind)) => kind,
+            (Some(kind), Some(mobility)) if kind == mobility => kind,
+            (Some(_), Some(_)) => {
+                return Err(format!("object {}: kind and mobility differ; write one of them", file.name));
+            }
+            (None, None) => {
+                return Err(format!(
+                    "object {}: it has no kind (\"kind\": one of its domain's kinds; the household's task files write \"mobility\")",
+                    file.name
+                ));
+            }
+        };
+        Ok(Self { name: file.name, features: file.features, mobility })
+    }
 }
 
 /// The physical state: which objects are present and which facts of the environment's
@@ -412,6 +445,22 @@ impl From<Environment> for EnvironmentSpec {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn an_object_gives_its_kind_as_kind_or_mobility_and_one_without_is_told_both_names() {
+        let read = |json: serde_json::Value| serde_json::from_value::<ObjectSpec>(json).map_err(|e| e.to_string());
+        let features = serde_json::json!({"color": "RED"});
+        for key in ["kind", "mobility"] {
+            let object = read(serde_json::json!({"name": "Cup", "features": features, key: "item"})).expect("read");
+            assert_eq!(object.mobility, "item");
+            // Written back the household's way, as stored tasks always were.
+            assert_eq!(serde_json::to_value(&object).expect("json")["mobility"], "item");
+        }
+        let error = read(serde_json::json!({"name": "Cup", "features": features})).expect_err("no kind");
+        assert!(error.contains("object Cup: it has no kind") && error.contains("mobility"), "{error}");
+        let both = serde_json::json!({"name": "Cup", "features": features, "kind": "item", "mobility": "fixed"});
+        assert!(read(both).expect_err("two kinds").contains("kind and mobility differ"));
+    }
 
     pub(crate) fn futon_spec() -> EnvironmentSpec {
         let object = |name: &str, color: &str, texture: &str, mobility: &str| ObjectSpec {

@@ -199,6 +199,9 @@ async fn a_reward_is_accepted_once() {
 #[tokio::test]
 async fn metrics_are_prometheus_text() {
     let server = spawn(1).await;
+    // One request answered before the scrape, so the request counter has a 2xx series
+    // whether this test runs alone in its process (nextest) or after others (cargo test).
+    server.client.get_ok("/v1/learners").await;
     let response = server.client.http().get(format!("{}/metrics", server.client.base)).send().await.expect("answered");
     assert_eq!(response.status(), 200);
     let text = response.text().await.expect("text");
