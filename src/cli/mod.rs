@@ -219,18 +219,17 @@ fn read_domain(path: &Path) -> Result<Domain, CliError> {
 /// The domain file a PDDL domain description stands for; `None` for any other file, which
 /// is left to the domain file's own reader (and its messages).
 fn read_pddl_description(path: &Path, text: &str) -> Result<Option<imitate::domain::DomainFile>, CliError> {
-    use imitate::domain::pddl::{PddlDomainFile, PddlSource, import};
+    use imitate::domain::pddl::{PddlDomainFile, PddlSource, check_file_count, import};
     let shown = path.display().to_string();
     let is_description = serde_json::from_str::<serde_json::Value>(text).is_ok_and(|v| v.get("pddl").is_some());
     if !is_description {
         return Ok(None);
     }
+    // Read again from the text, not from the value above: serde's message then gives the
+    // line and column of a fault.
     let description: PddlDomainFile = serde_json::from_str(text)
         .map_err(|e| format!("{shown}: not a PDDL domain description (docs/domains.md, *PDDL domains*): {e}"))?;
-    if !(1..=2).contains(&description.pddl.len()) {
-        let n = description.pddl.len();
-        return Err(format!("{shown}: pddl: {n} PDDL files are named; name one (both sides' actions) or two (the imitator's, then the demonstrator's)").into());
-    }
+    check_file_count(&shown, description.pddl.len()).map_err(|e| e.to_string())?;
     let base = path.parent().unwrap_or(Path::new("."));
     let mut texts = Vec::new();
     for file in &description.pddl {

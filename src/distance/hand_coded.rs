@@ -114,9 +114,7 @@ impl HandCodedRules {
             None => Ok(Self::rule_free()),
         }
     }
-}
 
-impl HandCodedRules {
     /// The rules of a domain whose file gives none, naming no look of any domain: objects
     /// that agree on some attribute match partially, and any object may be held where the
     /// demonstrator's was NEXT until that one is placed anew (the carry of a demonstrator

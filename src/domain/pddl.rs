@@ -141,6 +141,36 @@ pub enum PddlError {
     },
 }
 
+impl PddlError {
+    fn invalid(file: &str, place: &str, message: String) -> Self {
+        Self::Invalid { file: file.to_owned(), place: place.to_owned(), message }
+    }
+
+    fn unsupported(file: &str, place: &str, construct: &str, hint: &str) -> Self {
+        Self::Unsupported {
+            file: file.to_owned(),
+            place: place.to_owned(),
+            construct: construct.to_owned(),
+            hint: hint.to_owned(),
+        }
+    }
+}
+
+/// A PDDL domain names one file (both sides' actions) or two (the imitator's, then the
+/// demonstrator's); checked before any is read.
+pub fn check_file_count(description_name: &str, count: usize) -> Result<(), PddlError> {
+    if (1..=2).contains(&count) {
+        return Ok(());
+    }
+    Err(PddlError::invalid(
+        description_name,
+        "pddl",
+        format!(
+            "{count} PDDL files are named; name one (both sides' actions) or two (the imitator's, then the demonstrator's)"
+        ),
+    ))
+}
+
 /// One PDDL file: what users call it and its text.
 #[derive(Debug, Clone, Copy)]
 pub struct PddlSource<'a> {
@@ -157,20 +187,8 @@ pub fn import(
     description: &PddlDomainFile,
     sources: &[PddlSource<'_>],
 ) -> Result<DomainFile, PddlError> {
-    let invalid = |place: &str, message: String| PddlError::Invalid {
-        file: description_name.to_owned(),
-        place: place.to_owned(),
-        message,
-    };
-    if !(1..=2).contains(&sources.len()) {
-        return Err(invalid(
-            "pddl",
-            format!(
-                "{} PDDL files are named; name one (both sides' actions) or two (the imitator's, then the demonstrator's)",
-                sources.len()
-            ),
-        ));
-    }
+    let invalid = |place: &str, message: String| PddlError::invalid(description_name, place, message);
+    check_file_count(description_name, sources.len())?;
     // PDDL's names are read lowercased; so are the description's names of them.
     let lower = |list: &[String]| list.iter().map(|n| n.to_lowercase()).collect::<Vec<_>>();
     let description = &PddlDomainFile {
@@ -291,7 +309,7 @@ fn parse(source: &PddlSource<'_>) -> Result<pddl::Domain, PddlError> {
     // Where the first top-level form, (define …), closed: a stray ) inside it shows there.
     let mut closed_at = None;
     for (n, line) in text.lines().enumerate() {
-        let code = line.split(';').next().unwrap_or("");
+        let code = code(line);
         for (at, c) in code.char_indices() {
             match c {
                 // A section, (:action …) or (:predicates …), opens (define …) only: one
@@ -328,17 +346,19 @@ fn parse(source: &PddlSource<'_>) -> Result<pddl::Domain, PddlError> {
         return Err(syntax(*line, "the ( opened here is never closed".into()));
     }
     let (rest, domain) = pddl::Domain::parse(text.as_str()).map_err(|e| parse_error(source.name, &e))?;
-    let unread: Vec<&str> =
-        rest.fragment().lines().map(|l| l.split(';').next().unwrap_or("").trim()).filter(|l| !l.is_empty()).collect();
-    if let Some(first) = unread.first() {
-        let line = rest.location_line() as usize
-            + rest.fragment().lines().position(|l| l.split(';').next().unwrap_or("").trim() == *first).unwrap_or(0);
+    let unread = rest.fragment().lines().enumerate().map(|(n, l)| (n, code(l).trim())).find(|(_, l)| !l.is_empty());
+    if let Some((n, first)) = unread {
         return Err(syntax(
-            line,
+            rest.location_line() as usize + n,
             format!("`{first}` follows the end of the domain; did a parenthesis close (define …) early?"),
         ));
     }
     Ok(domain)
+}
+
+/// A line without its comment.
+fn code(line: &str) -> &str {
+    line.split(';').next().unwrap_or("")
 }
 
 fn parse_error(file: &str, error: &nom::Err<pddl::parsers::ParseError<'_>>) -> PddlError {
@@ -374,8 +394,8 @@ struct Read {
 
 /// The type tree of a file.
 struct Types {
-    /// Every declared type and its parent (`object` at the root).
-    parents: Vec<(String, String)>,
+    /// Every declared type's parent (`object` at the root).
+    parent: BTreeMap<String, String>,
     /// The kinds: types without subtypes.
     kinds: Vec<String>,
 }
@@ -386,7 +406,7 @@ impl Types {
         if name == "object" {
             return Some(self.kinds.clone());
         }
-        if !self.parents.iter().any(|(t, _)| t == name) {
+        if !self.parent.contains_key(name) {
             return None;
         }
         Some(self.kinds.iter().filter(|k| self.descends(k, name)).cloned().collect())
@@ -399,8 +419,8 @@ impl Types {
             if at == ancestor {
                 return true;
             }
-            match self.parents.iter().find(|(t, _)| *t == at) {
-                Some((_, parent)) => at = parent.clone(),
+            match self.parent.get(&at) {
+                Some(parent) => at = parent.clone(),
                 None => return false,
             }
         }
@@ -412,22 +432,18 @@ enum Part {
     Fact(Vec<String>),
     NotFact(Vec<String>),
     Distinct(String, String),
-    NotExists(Vec<String>),
+}
+
+/// Whether a positive fact among `parts` names `variable`, which binds it.
+fn binds(parts: &[Part], variable: &str) -> bool {
+    parts.iter().any(|p| matches!(p, Part::Fact(f) if f[1..].iter().any(|a| a == variable)))
 }
 
 impl Read {
     fn new(file: &str, domain: &pddl::Domain, description: &PddlDomainFile) -> Result<Self, PddlError> {
-        let unsupported = |place: &str, construct: &str, hint: &str| PddlError::Unsupported {
-            file: file.to_owned(),
-            place: place.to_owned(),
-            construct: construct.to_owned(),
-            hint: hint.to_owned(),
-        };
-        let invalid = |place: &str, message: String| PddlError::Invalid {
-            file: file.to_owned(),
-            place: place.to_owned(),
-            message,
-        };
+        let unsupported =
+            |place: &str, construct: &str, hint: &str| PddlError::unsupported(file, place, construct, hint);
+        let invalid = |place: &str, message: String| PddlError::invalid(file, place, message);
         for requirement in domain.requirements().iter() {
             if !READ.contains(requirement) {
                 return Err(unsupported(
@@ -541,11 +557,8 @@ fn single_type(t: &Type) -> Option<String> {
 
 fn types(file: &str, domain: &pddl::Domain) -> Result<Types, PddlError> {
     if domain.types().len() > MAX_TYPES {
-        return Err(PddlError::Invalid {
-            file: file.to_owned(),
-            place: ":types".into(),
-            message: format!("{} types are declared; at most {MAX_TYPES} are read", domain.types().len()),
-        });
+        let message = format!("{} types are declared; at most {MAX_TYPES} are read", domain.types().len());
+        return Err(PddlError::invalid(file, ":types", message));
     }
     let mut parents: Vec<(String, String)> = Vec::new();
     for typed in domain.types().iter() {
@@ -553,18 +566,12 @@ fn types(file: &str, domain: &pddl::Domain) -> Result<Types, PddlError> {
         if name == "object" {
             continue;
         }
-        let parent = single_type(typed.type_()).ok_or_else(|| PddlError::Unsupported {
-            file: file.to_owned(),
-            place: format!("type {name}"),
-            construct: "(either …) as a parent type".into(),
-            hint: "give each type one parent".into(),
+        let place = format!("type {name}");
+        let parent = single_type(typed.type_()).ok_or_else(|| {
+            PddlError::unsupported(file, &place, "(either …) as a parent type", "give each type one parent")
         })?;
         if parents.iter().any(|(t, _)| *t == name) {
-            return Err(PddlError::Invalid {
-                file: file.to_owned(),
-                place: format!("type {name}"),
-                message: "it is declared twice".into(),
-            });
+            return Err(PddlError::invalid(file, &place, "it is declared twice".into()));
         }
         parents.push((name, parent));
     }
@@ -577,28 +584,26 @@ fn types(file: &str, domain: &pddl::Domain) -> Result<Types, PddlError> {
         .into_iter()
         .collect();
     parents.extend(implicit.into_iter().map(|p| (p, "object".to_owned())));
-    for (name, _) in &parents {
-        let mut at = name.clone();
-        for _ in 0..=parents.len() {
-            match parents.iter().find(|(t, _)| *t == at) {
-                Some((_, parent)) => at = parent.clone(),
+    let parent: BTreeMap<String, String> = parents.iter().cloned().collect();
+    for name in parent.keys() {
+        let mut at = name;
+        for _ in 0..=parent.len() {
+            match parent.get(at) {
+                Some(up) => at = up,
                 None => break,
             }
         }
         if at != "object" {
-            return Err(PddlError::Invalid {
-                file: file.to_owned(),
-                place: format!("type {name}"),
-                message: "its parents form a cycle".into(),
-            });
+            return Err(PddlError::invalid(file, &format!("type {name}"), "its parents form a cycle".into()));
         }
     }
-    let mut kinds: Vec<String> =
-        parents.iter().filter(|(t, _)| !parents.iter().any(|(_, p)| p == t)).map(|(t, _)| t.clone()).collect();
+    let inner: BTreeSet<&String> = parent.values().collect();
+    // In the order declared, which is the order of the domain file's kinds.
+    let mut kinds: Vec<String> = parents.iter().filter(|(t, _)| !inner.contains(t)).map(|(t, _)| t.clone()).collect();
     if kinds.is_empty() {
         kinds.push("object".into());
     }
-    Ok(Types { parents, kinds })
+    Ok(Types { parent, kinds })
 }
 
 /// The variables in scope: each as written, and as the domain file names it (a variable of
@@ -623,12 +628,7 @@ impl ActionContext<'_> {
     }
 
     fn unsupported(&self, construct: &str, hint: &str) -> PddlError {
-        PddlError::Unsupported {
-            file: self.file.to_owned(),
-            place: self.place(),
-            construct: construct.to_owned(),
-            hint: hint.to_owned(),
-        }
+        PddlError::unsupported(self.file, &self.place(), construct, hint)
     }
 
     fn forall_refused(&self) -> PddlError {
@@ -639,7 +639,7 @@ impl ActionContext<'_> {
     }
 
     fn invalid(&self, message: String) -> PddlError {
-        PddlError::Invalid { file: self.file.to_owned(), place: self.place(), message }
+        PddlError::invalid(self.file, &self.place(), message)
     }
 
     /// The kinds a typed variable's type stands for.
@@ -746,8 +746,7 @@ impl ActionContext<'_> {
             }
         }
         for (variable, kinds) in parameters.iter().filter(|(v, _)| !is_argument(v)) {
-            let named = literals.iter().any(|l| matches!(l, Part::Fact(f) if f[1..].contains(variable)));
-            if !named {
+            if !binds(&literals, variable) {
                 return Err(self.invalid(format!(
                     "parameter {variable} is not an argument, so a positive precondition must name it (as (at ?item {variable}) would)"
                 )));
@@ -758,15 +757,23 @@ impl ActionContext<'_> {
         for literal in literals {
             match literal {
                 Part::Fact(_) => {}
-                Part::NotFact(fact) | Part::NotExists(fact) => {
-                    require.push(ConditionFile::Not(Box::new(ConditionFile::Fact(fact))))
-                }
+                Part::NotFact(fact) => require.push(ConditionFile::Not(Box::new(ConditionFile::Fact(fact)))),
                 Part::Distinct(a, b) => require.push(ConditionFile::Distinct([a, b])),
             }
         }
 
-        // Effects name parameters only: what exists binds stays in the precondition.
-        let names: Scope = parameters.iter().map(|(v, _)| (v.clone(), v.clone())).collect();
+        // Effects name parameters only: every exists has taken its variables out of
+        // `scope` again, so the parameters are what is left.
+        let (effects, cost) = self.effects(action, &scope)?;
+        Ok(ActionFile { name: self.name.clone(), parameters: shown, cost, require, effects })
+    }
+
+    /// The effects and the cost of an action whose parameters are `parameters`.
+    fn effects(
+        &self,
+        action: &pddl::ActionDefinition,
+        parameters: &Scope,
+    ) -> Result<(Vec<EffectFile>, f64), PddlError> {
         let mut effects = Vec::new();
         let mut cost = None::<f64>;
         for effect in action.effect().iter().flat_map(|e| e.iter()) {
@@ -782,9 +789,11 @@ impl ActionContext<'_> {
                 }
             };
             match primitive {
-                PrimitiveEffect::AtomicFormula(atom) => effects.push(EffectFile::Add(self.effect_fact(atom, &names)?)),
+                PrimitiveEffect::AtomicFormula(atom) => {
+                    effects.push(EffectFile::Add(self.effect_fact(atom, parameters)?))
+                }
                 PrimitiveEffect::NotAtomicFormula(atom) => {
-                    effects.push(EffectFile::Delete(self.effect_fact(atom, &names)?))
+                    effects.push(EffectFile::Delete(self.effect_fact(atom, parameters)?))
                 }
                 PrimitiveEffect::AssignNumericFluent(AssignOp::Increase, head, FluentExpression::Number(n))
                     if total_cost(head) =>
@@ -815,7 +824,7 @@ impl ActionContext<'_> {
         // Without :action-costs every action costs one step, as a PDDL planner counts; with
         // it, an action that increases nothing costs nothing.
         let cost = cost.unwrap_or(if self.costs { 0.0 } else { 1.0 });
-        Ok(ActionFile { name: self.name.clone(), parameters: shown, cost, require, effects })
+        Ok((effects, cost))
     }
 
     fn goal(
@@ -839,35 +848,7 @@ impl ActionContext<'_> {
                 GoalDefinition::AtomicFormula(atom) | GoalDefinition::Literal(Literal::AtomicFormula(atom)) => {
                     literals.push(self.negative(atom, scope)?);
                 }
-                GoalDefinition::Exists(variables, body) => {
-                    let mut inner_scope = scope.clone();
-                    for typed in variables.iter() {
-                        let written = typed.value().to_string();
-                        if self.kinds(&written, typed.type_())?.len() != self.types.kinds.len() {
-                            return Err(self.unsupported(
-                                "a typed variable in (not (exists …))",
-                                "leave it untyped: the atom it is in says what it can be",
-                            ));
-                        }
-                        let ours = self.fresh(&written);
-                        inner_scope.push((written, ours));
-                    }
-                    let atom = match &**body {
-                        GoalDefinition::AtomicFormula(atom) | GoalDefinition::Literal(Literal::AtomicFormula(atom)) => {
-                            atom
-                        }
-                        _ => {
-                            return Err(self.unsupported(
-                                "(not (exists …)) over anything but one atom",
-                                "write (not (exists (?x) (held ?x))), one atom",
-                            ));
-                        }
-                    };
-                    match self.positive(atom, &inner_scope)? {
-                        Part::Fact(fact) => literals.push(Part::NotExists(fact)),
-                        _ => return Err(self.unsupported("an equality under exists", "compare parameters")),
-                    }
-                }
+                GoalDefinition::Exists(variables, body) => literals.push(self.not_exists(variables, body, scope)?),
                 _ => {
                     return Err(self.unsupported(
                         "not of anything but an atom, an equality or exists over one atom",
@@ -890,8 +871,7 @@ impl ActionContext<'_> {
                 // What exists binds is seen inside it only.
                 scope.truncate(outer);
                 for (written, ours, kinds) in added {
-                    let named = literals[before..].iter().any(|l| matches!(l, Part::Fact(f) if f[1..].contains(&ours)));
-                    if !named {
+                    if !binds(&literals[before..], &ours) {
                         return Err(
                             self.invalid(format!("exists binds {written}, which no positive atom inside names"))
                         );
@@ -913,6 +893,38 @@ impl ActionContext<'_> {
             }
         }
         Ok(())
+    }
+
+    /// `(not (exists (?v …) atom))`: the atom's absence for every value of its own variables,
+    /// which a domain file says as `not` of a fact whose variables nothing bound before.
+    fn not_exists(
+        &self,
+        variables: &pddl::TypedVariables,
+        body: &GoalDefinition,
+        scope: &Scope,
+    ) -> Result<Part, PddlError> {
+        let mut inner_scope = scope.clone();
+        for typed in variables.iter() {
+            let written = typed.value().to_string();
+            if self.kinds(&written, typed.type_())?.len() != self.types.kinds.len() {
+                return Err(self.unsupported(
+                    "a typed variable in (not (exists …))",
+                    "leave it untyped: the atom it is in says what it can be",
+                ));
+            }
+            let ours = self.fresh(&written);
+            inner_scope.push((written, ours));
+        }
+        let (GoalDefinition::AtomicFormula(atom) | GoalDefinition::Literal(Literal::AtomicFormula(atom))) = body else {
+            return Err(self.unsupported(
+                "(not (exists …)) over anything but one atom",
+                "write (not (exists (?x) (held ?x))), one atom",
+            ));
+        };
+        match self.positive(atom, &inner_scope)? {
+            Part::Fact(fact) => Ok(Part::NotFact(fact)),
+            _ => Err(self.unsupported("an equality under exists", "compare parameters")),
+        }
     }
 
     /// The domain file's name for a variable of `exists`: its own, since a domain file's

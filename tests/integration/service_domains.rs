@@ -21,6 +21,16 @@ fn kitchen() -> Value {
     serde_json::from_str(KITCHEN).expect("the kitchen's domain file")
 }
 
+/// Runs a practice job of `learner` to its end, which must be success.
+async fn practise(c: &Client, learner: i64, body: Value) {
+    let job = c.post_ok(&format!("/v1/learners/{learner}/practice"), &body, 202).await;
+    let job = wait_for(c, &format!("/v1/jobs/{}", job["id"]), Duration::from_secs(900), |j| {
+        j["status"] == "succeeded" || j["status"] == "failed"
+    })
+    .await;
+    assert_eq!(job["status"], "succeeded", "{job}");
+}
+
 async fn refused(c: &Client, path: &str, body: &Value, fault: &str) {
     let (status, answer) = c.post(path, body).await;
     assert_eq!(status, 422, "POST {path}: {answer}");
@@ -76,14 +86,7 @@ async fn a_practice_job_teaches_a_kitchen_learner_to_put_the_cup_in_the_cupboard
     let before = c.post_ok(&episodes, &json!({ "task_id": tasks[2], "mode": "exploit" }), 201).await;
     assert_eq!(before["policy"], json!([]), "the untrained network sees no better state than the start");
 
-    let job = c
-        .post_ok(&format!("/v1/learners/{id}/practice"), &json!({ "task_ids": tasks, "episodes": 200, "seed": 1 }), 202)
-        .await;
-    let job = wait_for(c, &format!("/v1/jobs/{}", job["id"]), Duration::from_secs(900), |j| {
-        j["status"] == "succeeded" || j["status"] == "failed"
-    })
-    .await;
-    assert_eq!(job["status"], "succeeded", "{job}");
+    practise(c, id, json!({ "task_ids": tasks, "episodes": 200, "seed": 1 })).await;
 
     let learner = c.get_ok(&format!("/v1/learners/{id}")).await;
     assert!(learner["network_version"].as_i64().is_some_and(|v| v >= 1), "{learner}");
@@ -120,14 +123,7 @@ async fn a_practice_job_teaches_the_blocks_world_read_from_pddl_even_what_hand_c
     }
     let learner = c.post_ok("/v1/learners", &json!({ "name": "arm", "seed": 1, "domain": domain }), 201).await;
     let id = learner["id"].as_i64().expect("a learner id");
-    let job = c
-        .post_ok(&format!("/v1/learners/{id}/practice"), &json!({ "task_ids": tasks, "episodes": 300, "seed": 1 }), 202)
-        .await;
-    let job = wait_for(c, &format!("/v1/jobs/{}", job["id"]), Duration::from_secs(900), |j| {
-        j["status"] == "succeeded" || j["status"] == "failed"
-    })
-    .await;
-    assert_eq!(job["status"], "succeeded", "{job}");
+    practise(c, id, json!({ "task_ids": tasks, "episodes": 300, "seed": 1 })).await;
     // The person shifted each block in one motion; the robot lifts it first. The third is
     // the one the hand-coded distance misses (docs/domains.md): learned, it puts the block down.
     let expected = [
