@@ -245,6 +245,76 @@ pub(crate) fn best_assignment(
     Some((value, partners))
 }
 
+/// Every assignment of `m` first-side objects to `n` second-side ones whose rank is the
+/// least (costs are not looked at), at most `limit` of them: the candidates a description
+/// must show when ranks cannot choose, since settling a tie by which assignment comes first
+/// would settle it by the order the objects sort in, and so by how their values are spelt.
+/// `pair` and `left_over` are as for [`best_assignment`]. Second-side objects that
+/// `interchangeable` says are alike in everything are tried once per class (the first one
+/// free): exchanging them changes nothing a pair score or a scene shows but links, which
+/// [`keep_most_links`] settles. With more than `limit` assignments, the first `limit` in
+/// the search's order are returned and the flag is set.
+pub(crate) fn least_rank_assignments(
+    m: usize,
+    n: usize,
+    pair: impl Fn(usize, usize) -> Option<PairScore>,
+    left_over: u32,
+    interchangeable: impl Fn(usize, usize) -> bool,
+    limit: usize,
+) -> (Vec<Vec<Option<usize>>>, bool) {
+    assert!(n <= MAX_OBJECTS, "assignment over {n} objects; at most {MAX_OBJECTS}");
+    let states = 1usize << n;
+    let ranks: Vec<Vec<Option<u32>>> = (0..m).map(|i| (0..n).map(|j| pair(i, j).map(|s| s.rank)).collect()).collect();
+    // rest[i][mask]: the least rank that objects i.. can add when `mask` is taken, counting
+    // the second side's objects left over at the end.
+    let mut rest = vec![vec![0u32; states]; m + 1];
+    for (mask, r) in rest[m].iter_mut().enumerate() {
+        *r = (n as u32 - mask.count_ones()) * left_over;
+    }
+    for i in (0..m).rev() {
+        for mask in 0..states {
+            let mut least = left_over + rest[i + 1][mask];
+            for j in (0..n).filter(|j| mask & (1 << j) == 0) {
+                if let Some(rank) = ranks[i][j] {
+                    least = least.min(rank + rest[i + 1][mask | (1 << j)]);
+                }
+            }
+            rest[i][mask] = least;
+        }
+    }
+    // A second-side object is tried only if no interchangeable one before it is still free.
+    let first_free = |j: usize, mask: usize| (0..j).all(|k| mask & (1 << k) != 0 || !interchangeable(k, j));
+    let mut found = Vec::new();
+    let mut truncated = false;
+    let mut partners = vec![None; m];
+    let mut stack: Vec<(usize, usize, usize)> = vec![(0, 0, 0)];
+    // Depth-first over (object, taken mask, next choice: 0 = left over, 1 + j = pair j).
+    while let Some((i, mask, choice)) = stack.pop() {
+        if i == m {
+            if found.len() == limit {
+                truncated = true;
+                break;
+            }
+            found.push(partners.clone());
+            continue;
+        }
+        let Some((next, partner, to)) = (choice..=n).find_map(|c| {
+            if c == 0 {
+                return (left_over + rest[i + 1][mask] == rest[i][mask]).then_some((c, None, mask));
+            }
+            let j = c - 1;
+            let rank = ranks[i][j].filter(|_| mask & (1 << j) == 0 && first_free(j, mask))?;
+            (rank + rest[i + 1][mask | (1 << j)] == rest[i][mask]).then_some((c, Some(j), mask | (1 << j)))
+        }) else {
+            continue;
+        };
+        stack.push((i, mask, next + 1));
+        partners[i] = partner;
+        stack.push((i + 1, to, 0));
+    }
+    (found, truncated)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -279,5 +349,30 @@ mod tests {
         let (_, partners) = best_assignment(2, 2, marked, (4, 20.0), true).expect("a marked one");
         assert_eq!(partners, [Some(1), Some(0)]);
         assert!(best_assignment(1, 1, |_, _| score(0, 0.0), (4, 20.0), true).is_none());
+    }
+
+    #[test]
+    fn every_least_rank_assignment_is_listed_once_per_class_of_interchangeable_objects() {
+        // Observed 0 agrees equally with internal 0 and 1 (rank 1); 2 is a worse match.
+        let ranks = [[Some(1), Some(1), Some(3)]];
+        let pair = |i: usize, j: usize| ranks[i][j].map(|rank| PairScore { rank, cost: j as f64, marked: false });
+        let (all, truncated) = least_rank_assignments(1, 3, pair, 4, |_, _| false, 16);
+        // Left-over ranks: the two internal objects without a partner cost 8 each time.
+        assert_eq!(all, [vec![Some(0)], vec![Some(1)]]);
+        assert!(!truncated);
+        let (one, _) = least_rank_assignments(1, 3, pair, 4, |a, b| a + b == 1, 16);
+        assert_eq!(one, [vec![Some(0)]]);
+        let (cut, truncated) = least_rank_assignments(1, 3, pair, 4, |_, _| false, 1);
+        assert_eq!(cut.len(), 1);
+        assert!(truncated);
+    }
+
+    #[test]
+    fn leaving_objects_over_is_listed_when_it_ranks_as_well() {
+        // Pairing costs exactly what leaving both over does: both are least.
+        let (all, _) = least_rank_assignments(1, 1, |_, _| score(8, 0.0), 4, |_, _| false, 16);
+        assert_eq!(all, [vec![None], vec![Some(0)]]);
+        let (empty, _) = least_rank_assignments(0, 0, |_, _| None, 4, |_, _| false, 16);
+        assert_eq!(empty, [Vec::<Option<usize>>::new()]);
     }
 }

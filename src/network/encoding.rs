@@ -81,13 +81,13 @@
 //! across the two sides by name (object slots in name order, and a summary of each named
 //! object's relation on both sides); it is no longer read.
 
-use std::collections::BTreeSet;
+use std::collections::{BTreeMap, BTreeSet};
 
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 
 use super::matched::{MAX_MATCHED_OBJECTS, MatchedLayout};
-use crate::distance::assignment::{LinkMatch, MATCH_LEVEL, MAX_OBJECTS, PairScore, best_assignment, keep_most_links};
+use crate::distance::assignment::{LinkMatch, MATCH_LEVEL, MAX_OBJECTS, PairScore, keep_most_links, least_rank_assignments};
 use crate::world::{Relation, Scene, SceneObject};
 
 /// The version of the layout described in this module, stored in every saved network.
@@ -98,6 +98,10 @@ pub const MAX_ATTRIBUTES: usize = 4;
 
 /// The most relations between objects an encoder compares.
 pub const MAX_LINKS: usize = 8;
+
+/// The most assignments tied in rank the assigned input reads (past it, the first ones in
+/// the search's order: a world of more look-alikes than the report's ever has).
+const MAX_TIED: usize = 64;
 
 /// Bins per compared relation between objects: kept, missing, extra, each as it held in
 /// the side's first state or not.
@@ -568,25 +572,63 @@ impl PairEncoder {
     }
 
     fn assigned_counts(&self, observed: &Scene, internal: &Scene) -> Vec<usize> {
-        let mut counts = vec![0; self.n_bins()];
         let (os, is) = (observed.objects(), internal.objects());
+        // Beyond the exact search's size (the service allows 8 objects, the search 16),
+        // every object reads as left over.
+        if is.len() > MAX_OBJECTS {
+            return self.counts_under(observed, internal, &vec![None; os.len()]);
+        }
         let k = self.attributes.len() as u32;
         let pair = |a: usize, b: usize| {
             let p = self.agreement(&os[a], &is[b]);
             (p != 0).then(|| PairScore {
                 rank: MATCH_LEVEL * (k - p.count_ones()) + u32::from(started_alike(&os[a], &is[b]).is_none()),
-                cost: f64::from(u8::from(os[a].relation != is[b].relation)),
+                cost: 0.0,
                 marked: false,
             })
         };
-        // Beyond the exact search's size (the service allows 8 objects, the search 16),
-        // every object reads as left over.
-        let partners = (is.len() <= MAX_OBJECTS)
-            .then(|| best_assignment(os.len(), is.len(), pair, (MATCH_LEVEL * (k + 1), 1.0), false))
-            .flatten()
-            .map_or_else(|| vec![None; os.len()], |(_, partners)| partners);
+        let (candidates, _) =
+            least_rank_assignments(os.len(), is.len(), pair, MATCH_LEVEL * (k + 1), |a, b| is[a] == is[b], MAX_TIED);
+        // Assignments that pair every observed object with partners it agrees with in the
+        // same way are one reading of the state pair; of each, the one whose pairs differ in
+        // fewest relations (two pieces of trash: the held one stands for the held one).
+        // Readings that differ in what the pairs agree on are what the ranks could not
+        // choose between (the trash agrees on colour, the decoy beside it on texture): the
+        // input shows them all, bin by bin the most any of them counts, so that which
+        // attribute identifies a part is left for the network to learn and no reading is
+        // chosen by the order the objects sort in.
+        let mut readings: BTreeMap<Vec<Option<(usize, Option<Relation>)>>, (usize, Vec<Vec<Option<usize>>>)> =
+            BTreeMap::new();
+        for partners in candidates {
+            let reading = partners
+                .iter()
+                .enumerate()
+                .map(|(a, p)| p.map(|b| (self.agreement(&os[a], &is[b]), started_alike(&os[a], &is[b]))))
+                .collect();
+            let differ = partners.iter().enumerate().filter(|(a, p)| p.is_some_and(|b| os[*a].relation != is[b].relation)).count();
+            let entry = readings.entry(reading).or_insert((differ, Vec::new()));
+            if differ < entry.0 {
+                *entry = (differ, Vec::new());
+            }
+            if differ == entry.0 {
+                entry.1.push(partners);
+            }
+        }
+        let mut counts = vec![0; self.n_bins()];
+        for partners in readings.into_values().flat_map(|(_, kept)| kept) {
+            for (most, count) in counts.iter_mut().zip(self.counts_under(observed, internal, &partners)) {
+                *most = (*most).max(count);
+            }
+        }
+        counts
+    }
+
+    /// The bins of one assignment (each observed object's partner, if any).
+    fn counts_under(&self, observed: &Scene, internal: &Scene, partners: &[Option<usize>]) -> Vec<usize> {
+        let mut counts = vec![0; self.n_bins()];
+        let (os, is) = (observed.objects(), internal.objects());
         let mut taken = vec![false; is.len()];
-        for (o, partner) in os.iter().zip(&partners) {
+        for (o, partner) in os.iter().zip(partners) {
             let Some(j) = *partner else {
                 counts[self.left_over_bin(0, o.relation)] += 1;
                 continue;
@@ -607,7 +649,7 @@ impl PairEncoder {
             }
         }
         if !self.links.is_empty() {
-            let mut partners = partners.clone();
+            let mut partners = partners.to_vec();
             for (predicate, fate, initial) in keep_most_links(observed, internal, &mut partners) {
                 // A relation the encoder does not compare is not seen.
                 if let Some(link) = self.links.iter().position(|l| l == predicate) {
@@ -871,6 +913,77 @@ mod tests {
             let unheard_of = Scene::new(vec![object("GREEN", "VELVET", Next), object("BLACK", "PLASTIC", Away)]);
             assert_eq!(encoder.encode(&observed, &metal), encoder.encode(&observed, &unheard_of));
         }
+    }
+
+    /// A random scene: 1 to 4 objects, values drawn from three of each attribute.
+    fn random_scene(rng: &mut impl rand::Rng) -> Scene {
+        use rand::RngExt;
+        let relations = [Next, Away, Held];
+        let objects = (0..rng.random_range(1..=4))
+            .map(|_| {
+                let color = ["C0", "C1", "C2"][rng.random_range(0..3)];
+                let texture = ["T0", "T1", "T2"][rng.random_range(0..3)];
+                let initial = rng.random_bool(0.7).then(|| relations[rng.random_range(0..3)]);
+                SceneObject { initial, ..object(color, texture, relations[rng.random_range(0..3)]) }
+            })
+            .collect();
+        Scene::new(objects)
+    }
+
+    /// The scene with every value spelt anew: `spell` maps each old value to its new one.
+    fn respelt(scene: &Scene, spell: &BTreeMap<String, String>) -> Scene {
+        Scene::new(
+            scene
+                .objects()
+                .iter()
+                .map(|o| {
+                    let value = |a: &str| spell[o.features.get(a).expect("set")].clone();
+                    SceneObject {
+                        features: Features::new([("color", value("color")), ("texture", value("texture"))]),
+                        ..o.clone()
+                    }
+                })
+                .collect(),
+        )
+    }
+
+    #[test]
+    fn the_input_does_not_depend_on_how_values_are_spelt() {
+        use rand::{SeedableRng, seq::SliceRandom};
+        // Scenes sort their objects by value, so an assignment tie settled by sort order
+        // would follow the spelling: the trash agreeing on colour and the decoy on texture
+        // would read one way as RED, another as ZRED.
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        let encoder = PairEncoder::default();
+        for _ in 0..2_000 {
+            let (observed, internal) = (random_scene(&mut rng), random_scene(&mut rng));
+            let mut spellings: Vec<String> = (0..6).map(|v| format!("V{v}")).collect();
+            spellings.shuffle(&mut rng);
+            let spell: BTreeMap<String, String> =
+                ["C0", "C1", "C2", "T0", "T1", "T2"].iter().map(|v| v.to_string()).zip(spellings).collect();
+            assert_eq!(
+                encoder.encode(&observed, &internal),
+                encoder.encode(&respelt(&observed, &spell), &respelt(&internal, &spell)),
+                "{observed:?} against {internal:?}, spelt {spell:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn a_tie_between_look_alikes_shows_both_pairings() {
+        // The demonstrator holds the green paper trash; the imitator's trash is green metal,
+        // and a red paper decoy stands beside it: each agrees on one attribute.
+        let encoder = PairEncoder::default();
+        let observed = Scene::new(vec![object("GREEN", "PAPER", Held)]);
+        let holding_decoy = Scene::new(vec![object("GREEN", "METAL", Next), object("RED", "PAPER", Held)]);
+        let counts = encoder.counts(&observed, &holding_decoy);
+        let (colour, texture) = (0b01, 0b10);
+        assert_eq!(counts[encoder.settled_bin(Held, texture)], 1, "the decoy, held like the trash");
+        assert_eq!(counts[encoder.unsettled_bin(Held, Next, colour, None)], 1, "the trash, not held");
+        assert_eq!(counts[encoder.left_over_bin(1, Held)], 1);
+        assert_eq!(counts[encoder.left_over_bin(1, Next)], 1);
+        let holding_trash = Scene::new(vec![object("GREEN", "METAL", Held), object("RED", "PAPER", Next)]);
+        assert_ne!(encoder.counts(&observed, &holding_trash), counts);
     }
 
     #[test]
