@@ -979,7 +979,6 @@ impl Learner {
         run.rounds += 1;
         let failing: Vec<String> = failing.into_iter().map(|lost| lost.task_id).collect();
         tracing::trace!(round = run.rounds, ?failing, "verification failed");
-        let encoder = self.network.encoder().clone();
         let derivation_config = DerivationConfig {
             margin: self.config.margin,
             max_rounds: self.config.max_derivations,
@@ -1017,7 +1016,7 @@ impl Learner {
             };
             for (k, target) in derivation.targets.iter().enumerate() {
                 let (observed, internal) = scene(k);
-                let input = encoder.encode(&demo[observed], &internal);
+                let input = self.network.input(&demo[observed], &internal);
                 if target.changed {
                     let earlier = wanted.insert(TargetSet::key(input.as_slice()), (target.value, k));
                     if let Some((_, j)) = earlier.filter(|(v, _)| (v - target.value).abs() > self.config.margin) {

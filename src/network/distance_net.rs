@@ -326,19 +326,38 @@ impl DistanceFunction for DistanceNetwork {
         if internals.is_empty() {
             return Vec::new();
         }
-        let inputs = self.encoder.encode_batch(observed, internals);
-        self.model
-            .predict(&inputs)
-            .iter()
-            .map(|&distance| {
-                if distance.is_finite() {
-                    distance
-                } else {
-                    tracing::warn!(distance, "the network produced a non-finite distance");
-                    NON_FINITE_DISTANCE
-                }
-            })
-            .collect()
+        let (inputs, owners) = self.encoder.encode_readings(observed, internals);
+        // A pair read several ways is as near as its nearest reading: the pairing that the
+        // network finds most alike is the one it is judged under, so targets derived for the
+        // pair teach that reading, and a wrong pairing that looks near is what they raise.
+        let mut nearest = vec![f64::INFINITY; internals.len()];
+        for (&owner, &distance) in owners.iter().zip(self.model.predict(&inputs).iter()) {
+            let distance = if distance.is_finite() {
+                distance
+            } else {
+                tracing::warn!(distance, "the network produced a non-finite distance");
+                NON_FINITE_DISTANCE
+            };
+            nearest[owner] = nearest[owner].min(distance);
+        }
+        nearest
+    }
+}
+
+impl DistanceNetwork {
+    /// The input a pair is judged under: of its [readings](PairEncoder::readings), the one
+    /// of least distance (the first of them on a tie). A target derived for the pair is a
+    /// target for this input.
+    pub fn input(&self, observed: &Scene, internal: &Scene) -> nalgebra::DVector<f64> {
+        let (inputs, _) = self.encoder.encode_readings(observed, &[internal]);
+        let distances = self.model.predict(&inputs);
+        let mut best = 0;
+        for (row, distance) in distances.iter().enumerate() {
+            if distance.is_finite() && (!distances[best].is_finite() || *distance < distances[best]) {
+                best = row;
+            }
+        }
+        inputs.row(best).transpose()
     }
 }
 
@@ -388,6 +407,30 @@ mod tests {
         }
         assert!(network.distances(&observed, &[]).is_empty());
         assert_eq!(network.name(), "network");
+    }
+
+    #[test]
+    fn a_pair_read_two_ways_is_as_near_as_its_nearer_reading() {
+        let object = |color: &str, texture: &str, relation| SceneObject {
+            features: Features::new([("color", color), ("texture", texture)]),
+            relation,
+            initial: None,
+        };
+        // The green metal trash agrees with the demonstrated green paper on colour, the red
+        // paper decoy on texture: two readings.
+        let observed = Scene::new(vec![object("GREEN", "PAPER", Relation::Held)]);
+        let internal =
+            Scene::new(vec![object("GREEN", "METAL", Relation::Next), object("RED", "PAPER", Relation::Held)]);
+        for seed in 0..4 {
+            let network = DistanceNetwork::mlp(PairEncoder::default(), 6, seed).expect("valid network");
+            let (rows, owners) = network.encoder().encode_readings(&observed, &[&internal]);
+            assert_eq!(owners, [0, 0]);
+            let each = network.model.predict(&rows);
+            let nearest = each.iter().copied().fold(f64::INFINITY, f64::min);
+            assert_eq!(network.distance(&observed, &internal).to_bits(), nearest.to_bits());
+            let row = (0..2).find(|&r| each[r].to_bits() == nearest.to_bits()).expect("a nearest row");
+            assert_eq!(network.input(&observed, &internal), rows.row(row).transpose());
+        }
     }
 
     #[test]

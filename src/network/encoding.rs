@@ -24,11 +24,18 @@
 //!
 //! ## The assigned input ([`InputKind::Assigned`], the default)
 //!
-//! The input describes one *assignment* of the observed objects to the internal ones: each
-//! object paired with at most one of the other side, the assignment that agrees best as a
-//! whole (most attributes agreed on, then pairs that started alike, then fewest relations
-//! that differ; the search of `distance::assignment`). No rule says which attribute matters: the
-//! network learns that from which pairs it is shown. In order, the bins are:
+//! The input describes an *assignment* of the observed objects to the internal ones: each
+//! object paired with at most one of the other side, an assignment that agrees best as a
+//! whole (most attributes agreed on, then pairs that started alike; the search of
+//! `distance::assignment`). No rule says which attribute matters: the network learns that
+//! from which pairs it is shown. Where several assignments agree equally well but in
+//! different ways (the trash agrees with the demonstrated trash on colour, the decoy beside
+//! it on texture), each is a *reading* of the state pair, an input of its own
+//! ([`PairEncoder::readings`]), and the network judges the pair under the reading it finds
+//! nearest: taking the first would settle the tie by the order scenes sort their objects in,
+//! that is by how values are spelt. Assignments that agree in the same way, pair by pair, are
+//! one reading, of which those whose pairs differ in fewest relations count (of two pieces of
+//! trash alike in everything, the held one stands for the held one). In order, the bins are:
 //!
 //! 1. **unsettled pairs**, whose relations differ: by (ordered relation pair, agreement,
 //!    start), `24·P` bins, bin `(pair·P + p − 1)·4 + start`, the six ordered relation pairs
@@ -87,7 +94,9 @@ use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 
 use super::matched::{MAX_MATCHED_OBJECTS, MatchedLayout};
-use crate::distance::assignment::{LinkMatch, MATCH_LEVEL, MAX_OBJECTS, PairScore, keep_most_links, least_rank_assignments};
+use crate::distance::assignment::{
+    LinkMatch, MATCH_LEVEL, MAX_OBJECTS, PairScore, keep_most_links, least_rank_assignments,
+};
 use crate::world::{Relation, Scene, SceneObject};
 
 /// The version of the layout described in this module, stored in every saved network.
@@ -518,15 +527,25 @@ impl PairEncoder {
             - 1
     }
 
-    /// The count of every bin.
+    /// The count of every bin, under the first of the state pair's [`readings`](Self::readings).
     pub fn counts(&self, observed: &Scene, internal: &Scene) -> Vec<usize> {
+        self.readings(observed, internal).swap_remove(0)
+    }
+
+    /// The counts of every bin under each reading of the state pair, at least one, in order
+    /// of the counts (so in an order that follows what the pairs show, never how values are
+    /// spelt or objects listed). Only the assigned input can have several: one per way of
+    /// pairing the objects that the ranks cannot choose between (see the module
+    /// documentation); [`crate::network::DistanceNetwork`] reads a pair as the reading it
+    /// finds nearest.
+    pub fn readings(&self, observed: &Scene, internal: &Scene) -> Vec<Vec<usize>> {
         match self.input.kind {
-            InputKind::Assigned => self.assigned_counts(observed, internal),
-            InputKind::Pooled => self.pooled_counts(observed, internal),
+            InputKind::Assigned => self.assigned_readings(observed, internal),
+            InputKind::Pooled => vec![self.pooled_counts(observed, internal)],
             InputKind::Matched => {
                 let mut counts = vec![0; self.n_bins()];
                 self.write_matched(observed, internal, |i| counts[i] = 1);
-                counts
+                vec![counts]
             }
         }
     }
@@ -571,12 +590,12 @@ impl PairEncoder {
         }
     }
 
-    fn assigned_counts(&self, observed: &Scene, internal: &Scene) -> Vec<usize> {
+    fn assigned_readings(&self, observed: &Scene, internal: &Scene) -> Vec<Vec<usize>> {
         let (os, is) = (observed.objects(), internal.objects());
         // Beyond the exact search's size (the service allows 8 objects, the search 16),
         // every object reads as left over.
         if is.len() > MAX_OBJECTS {
-            return self.counts_under(observed, internal, &vec![None; os.len()]);
+            return vec![self.counts_under(observed, internal, &vec![None; os.len()])];
         }
         let k = self.attributes.len() as u32;
         let pair = |a: usize, b: usize| {
@@ -593,19 +612,21 @@ impl PairEncoder {
         // same way are one reading of the state pair; of each, the one whose pairs differ in
         // fewest relations (two pieces of trash: the held one stands for the held one).
         // Readings that differ in what the pairs agree on are what the ranks could not
-        // choose between (the trash agrees on colour, the decoy beside it on texture): the
-        // input shows them all, bin by bin the most any of them counts, so that which
-        // attribute identifies a part is left for the network to learn and no reading is
-        // chosen by the order the objects sort in.
-        let mut readings: BTreeMap<Vec<Option<(usize, Option<Relation>)>>, (usize, Vec<Vec<Option<usize>>>)> =
-            BTreeMap::new();
+        // choose between (the trash agrees on colour, the decoy beside it on texture): each
+        // is an input of its own, so that which attribute identifies a part is left for the
+        // network to learn and no reading is chosen by the order the objects sort in.
+        let mut readings: BTreeMap<Vec<PairReading>, (usize, Vec<Partners>)> = BTreeMap::new();
         for partners in candidates {
             let reading = partners
                 .iter()
                 .enumerate()
                 .map(|(a, p)| p.map(|b| (self.agreement(&os[a], &is[b]), started_alike(&os[a], &is[b]))))
                 .collect();
-            let differ = partners.iter().enumerate().filter(|(a, p)| p.is_some_and(|b| os[*a].relation != is[b].relation)).count();
+            let differ = partners
+                .iter()
+                .enumerate()
+                .filter(|(a, p)| p.is_some_and(|b| os[*a].relation != is[b].relation))
+                .count();
             let entry = readings.entry(reading).or_insert((differ, Vec::new()));
             if differ < entry.0 {
                 *entry = (differ, Vec::new());
@@ -614,13 +635,12 @@ impl PairEncoder {
                 entry.1.push(partners);
             }
         }
-        let mut counts = vec![0; self.n_bins()];
-        for partners in readings.into_values().flat_map(|(_, kept)| kept) {
-            for (most, count) in counts.iter_mut().zip(self.counts_under(observed, internal, &partners)) {
-                *most = (*most).max(count);
-            }
-        }
-        counts
+        let counts: BTreeSet<Vec<usize>> = readings
+            .into_values()
+            .flat_map(|(_, kept)| kept)
+            .map(|partners| self.counts_under(observed, internal, &partners))
+            .collect();
+        counts.into_iter().collect()
     }
 
     /// The bins of one assignment (each observed object's partner, if any).
@@ -706,19 +726,46 @@ impl PairEncoder {
         counts
     }
 
-    fn write(&self, observed: &Scene, internal: &Scene, mut set_one: impl FnMut(usize)) {
+    fn write(&self, observed: &Scene, internal: &Scene, set_one: impl FnMut(usize)) {
         if self.input.kind == InputKind::Matched {
             return self.write_matched(observed, internal, set_one);
         }
+        self.write_counts(&self.counts(observed, internal), set_one);
+    }
+
+    /// Writes one reading's counts as thermometers (the matched input's counts are its
+    /// entries).
+    fn write_counts(&self, counts: &[usize], mut set_one: impl FnMut(usize)) {
+        if self.input.kind == InputKind::Matched {
+            return counts.iter().enumerate().filter(|(_, c)| **c > 0).for_each(|(i, _)| set_one(i));
+        }
         let cap = self.input.cap;
-        for (bin, &count) in self.counts(observed, internal).iter().enumerate() {
+        for (bin, &count) in counts.iter().enumerate() {
             for t in 0..count.min(cap) {
                 set_one(bin * cap + t);
             }
         }
     }
 
-    /// Encodes one state pair.
+    /// Encodes each reading of many state pairs of one observed state: the rows, and for
+    /// each row the index of its internal state in `internals`.
+    pub fn encode_readings(&self, observed: &Scene, internals: &[&Scene]) -> (DMatrix<f64>, Vec<usize>) {
+        let mut owners = Vec::with_capacity(internals.len());
+        let mut readings = Vec::with_capacity(internals.len());
+        for (k, internal) in internals.iter().enumerate() {
+            for counts in self.readings(observed, internal) {
+                owners.push(k);
+                readings.push(counts);
+            }
+        }
+        let mut inputs = DMatrix::zeros(readings.len(), self.width());
+        for (row, counts) in readings.iter().enumerate() {
+            self.write_counts(counts, |i| inputs[(row, i)] = 1.0);
+        }
+        (inputs, owners)
+    }
+
+    /// Encodes one state pair (its first reading).
     pub fn encode(&self, observed: &Scene, internal: &Scene) -> DVector<f64> {
         let mut input = DVector::zeros(self.width());
         self.write(observed, internal, |i| input[i] = 1.0);
@@ -734,6 +781,13 @@ impl PairEncoder {
         inputs
     }
 }
+
+/// How an observed object is paired in a reading: its partner's agreement with it and the
+/// relation both started in, or no partner.
+type PairReading = Option<(usize, Option<Relation>)>;
+
+/// Each observed object's partner, if any.
+type Partners = Vec<Option<usize>>;
 
 /// The relation two objects both started in, if they started alike.
 fn started_alike(a: &SceneObject, b: &SceneObject) -> Option<Relation> {
@@ -962,28 +1016,36 @@ mod tests {
             let spell: BTreeMap<String, String> =
                 ["C0", "C1", "C2", "T0", "T1", "T2"].iter().map(|v| v.to_string()).zip(spellings).collect();
             assert_eq!(
-                encoder.encode(&observed, &internal),
-                encoder.encode(&respelt(&observed, &spell), &respelt(&internal, &spell)),
+                encoder.readings(&observed, &internal),
+                encoder.readings(&respelt(&observed, &spell), &respelt(&internal, &spell)),
                 "{observed:?} against {internal:?}, spelt {spell:?}"
             );
         }
     }
 
     #[test]
-    fn a_tie_between_look_alikes_shows_both_pairings() {
+    fn a_tie_between_look_alikes_is_read_both_ways() {
         // The demonstrator holds the green paper trash; the imitator's trash is green metal,
         // and a red paper decoy stands beside it: each agrees on one attribute.
         let encoder = PairEncoder::default();
         let observed = Scene::new(vec![object("GREEN", "PAPER", Held)]);
         let holding_decoy = Scene::new(vec![object("GREEN", "METAL", Next), object("RED", "PAPER", Held)]);
-        let counts = encoder.counts(&observed, &holding_decoy);
+        let readings = encoder.readings(&observed, &holding_decoy);
+        assert_eq!(readings.len(), 2);
         let (colour, texture) = (0b01, 0b10);
-        assert_eq!(counts[encoder.settled_bin(Held, texture)], 1, "the decoy, held like the trash");
-        assert_eq!(counts[encoder.unsettled_bin(Held, Next, colour, None)], 1, "the trash, not held");
-        assert_eq!(counts[encoder.left_over_bin(1, Held)], 1);
-        assert_eq!(counts[encoder.left_over_bin(1, Next)], 1);
-        let holding_trash = Scene::new(vec![object("GREEN", "METAL", Held), object("RED", "PAPER", Next)]);
-        assert_ne!(encoder.counts(&observed, &holding_trash), counts);
+        let decoy = readings
+            .iter()
+            .find(|c| c[encoder.settled_bin(Held, texture)] == 1)
+            .expect("the decoy, held like the trash");
+        assert_eq!(decoy[encoder.left_over_bin(1, Next)], 1);
+        let trash = readings
+            .iter()
+            .find(|c| c[encoder.unsettled_bin(Held, Next, colour, None)] == 1)
+            .expect("the trash, not held");
+        assert_eq!(trash[encoder.left_over_bin(1, Held)], 1);
+        // Two pieces of trash alike in everything are one reading: the held one stands for the held one.
+        let two = Scene::new(vec![object("GREEN", "METAL", Next), object("GREEN", "METAL", Held)]);
+        assert_eq!(encoder.readings(&observed, &two).len(), 1);
     }
 
     #[test]
