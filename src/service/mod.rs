@@ -31,7 +31,7 @@ use cache::BoundedCache;
 use crate::domain::Domain;
 use crate::learning::{LearningConfig, LearningError};
 use crate::network::DistanceNetwork;
-use crate::planner::{ImitationError, PlanError, StopReason};
+use crate::planner::{Imitation, ImitationError, PlanError, StopReason};
 use crate::storage::{Database, StorageError, learners, networks, tasks};
 use crate::task::catalog::Catalog;
 use crate::task::{Task, TaskSpec};
@@ -511,6 +511,13 @@ impl Service {
                 _ => ServiceError::Invalid(e.to_string()),
             })?;
         ranges::check_task_reward(&task).map_err(|e| ServiceError::Invalid(e.to_string()))?;
+        // Said when the task is posted, not when a learner first plans it: if the domain's
+        // imitator with every action it has cannot reach what the demonstration shows, no
+        // learner's agent can (an agent has a subset of those actions).
+        let imitator = AgentSpec::imitator_in(domain);
+        if let Err(e @ ImitationError::Incapable { .. }) = Imitation::new(&task, &imitator) {
+            return Err(ServiceError::Invalid(e.to_string()));
+        }
         Ok(task)
     }
 

@@ -174,6 +174,14 @@ async fn bad_domains_and_tasks_out_of_their_learners_domain_are_refused_and_noth
     orphan["reward"]["correspondence"]["Mug"] = json!("Nothing");
     refused(c, "/v1/tasks", &json!({ "task": orphan, "domain": kitchen() }), "Nothing").await;
     refused(c, "/v1/learners", &json!({ "domain": kitchen(), "config": { "hidden_units": 0 } }), "hidden_units").await;
+    // A task no imitator of its domain can do, said when it is posted: the cabinet stands
+    // nowhere, so no action reaches it.
+    let mut nowhere = kitchen_task("cup-in-cupboard.json");
+    nowhere["environment"]["start"]["facts"]
+        .as_array_mut()
+        .expect("facts")
+        .retain(|f| f != &json!(["at", "Cabinet", "Cabinet"]));
+    refused(c, "/v1/tasks", &json!({ "task": nowhere, "domain": kitchen() }), "check its start").await;
     assert_eq!(c.get_ok("/v1/domains").await, json!([]));
     assert_eq!(c.get_ok("/v1/tasks").await, json!([]));
 
