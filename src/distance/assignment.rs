@@ -185,30 +185,38 @@ pub(crate) fn unkept(matches: &[(&str, LinkMatch, bool)]) -> usize {
 /// [`MAX_OBJECTS`]): `pair(i, j)` scores pairing them (`None`: they may not be paired), and
 /// every object left without a partner scores `left_over`. With `require_mark`, only
 /// assignments with at least one marked pair count, and `None` is returned if there is none.
-/// The assignment gives each first-side object its partner, if any.
+/// The assignment gives each first-side object its partner, if any; the flag says whether
+/// another assignment is exactly as good (the one returned is then the first the search met,
+/// which follows the order the objects sort in).
 pub(crate) fn best_assignment(
     m: usize,
     n: usize,
     pair: impl Fn(usize, usize) -> Option<PairScore>,
     left_over: (u32, f64),
     require_mark: bool,
-) -> Option<(Value, Vec<Option<usize>>)> {
+) -> Option<(Value, Vec<Option<usize>>, bool)> {
     assert!(n <= MAX_OBJECTS, "assignment over {n} objects; at most {MAX_OBJECTS}");
     let states = 1usize << n;
     let index = |mask: usize, marked: usize| mask * 2 + marked;
     // best[k][state]: the best value after the first k objects; how[k][state] the choice.
     let mut best: Vec<Vec<Option<Value>>> = vec![vec![None; 2 * states]; m + 1];
     let mut how: Vec<Vec<(usize, Option<usize>)>> = vec![vec![(0, None); 2 * states]; m + 1];
+    // tied[k][state]: whether two ways reach that value.
+    let mut tied: Vec<Vec<bool>> = vec![vec![false; 2 * states]; m + 1];
     best[0][index(0, 0)] = Some(Value::ZERO);
     for i in 0..m {
         for mask in 0..states {
             for marked in 0..2 {
                 let from = index(mask, marked);
                 let Some(value) = best[i][from] else { continue };
+                let tied_from = tied[i][from];
                 let mut offer = |to: usize, v: Value, partner: Option<usize>| {
                     if v.better_than(best[i + 1][to]) {
                         best[i + 1][to] = Some(v);
                         how[i + 1][to] = (from, partner);
+                        tied[i + 1][to] = tied_from;
+                    } else if best[i + 1][to] == Some(v) {
+                        tied[i + 1][to] = true;
                     }
                 };
                 offer(from, value.plus(left_over.0, left_over.1), None);
@@ -222,6 +230,7 @@ pub(crate) fn best_assignment(
         }
     }
     let mut answer: Option<(Value, usize)> = None;
+    let mut answer_tied = false;
     for mask in 0..states {
         for marked in 0..2 {
             if require_mark && marked == 0 {
@@ -232,6 +241,9 @@ pub(crate) fn best_assignment(
             let total = value.plus(left * left_over.0, f64::from(left) * left_over.1);
             if total.better_than(answer.map(|(v, _)| v)) {
                 answer = Some((total, index(mask, marked)));
+                answer_tied = tied[m][index(mask, marked)];
+            } else if answer.map(|(v, _)| v) == Some(total) {
+                answer_tied = true;
             }
         }
     }
@@ -242,7 +254,7 @@ pub(crate) fn best_assignment(
         partners[i] = partner;
         state = from;
     }
-    Some((value, partners))
+    Some((value, partners, answer_tied))
 }
 
 /// Every assignment of `m` first-side objects to `n` second-side ones whose rank is the
@@ -327,17 +339,22 @@ mod tests {
     fn the_best_assignment_ranks_before_it_costs() {
         // Object 0 matches 1 better (rank 0) but dearer; 1 can only go with 0.
         let ranks = [[score(1, 0.0), score(0, 5.0)], [score(0, 0.0), None]];
-        let (value, partners) = best_assignment(2, 2, |i, j| ranks[i][j], (4, 20.0), false).expect("some assignment");
+        let (value, partners, tied) =
+            best_assignment(2, 2, |i, j| ranks[i][j], (4, 20.0), false).expect("some assignment");
         assert_eq!(partners, [Some(1), Some(0)]);
         assert_eq!(value, Value { rank: 0, cost: 5.0 });
+        assert!(!tied);
+        // Two objects equally good for one: a tie, said.
+        let (_, _, tied) = best_assignment(1, 2, |_, _| score(0, 0.0), (4, 20.0), false).expect("some");
+        assert!(tied);
     }
 
     #[test]
     fn objects_may_be_left_over_on_either_side() {
-        let (value, partners) = best_assignment(1, 3, |_, j| score(j as u32, 0.0), (4, 20.0), false).expect("some");
+        let (value, partners, _) = best_assignment(1, 3, |_, j| score(j as u32, 0.0), (4, 20.0), false).expect("some");
         assert_eq!(partners, [Some(0)]);
         assert_eq!(value, Value { rank: 8, cost: 40.0 });
-        let (value, partners) = best_assignment(2, 0, |_, _| None, (4, 20.0), false).expect("some");
+        let (value, partners, _) = best_assignment(2, 0, |_, _| None, (4, 20.0), false).expect("some");
         assert_eq!(partners, [None, None]);
         assert_eq!(value.rank, 8);
     }
@@ -346,7 +363,7 @@ mod tests {
     fn a_required_mark_excludes_unmarked_assignments() {
         let marked =
             |i: usize, j: usize| Some(PairScore { rank: u32::from(i != j), cost: 0.0, marked: i == 1 && j == 0 });
-        let (_, partners) = best_assignment(2, 2, marked, (4, 20.0), true).expect("a marked one");
+        let (_, partners, _) = best_assignment(2, 2, marked, (4, 20.0), true).expect("a marked one");
         assert_eq!(partners, [Some(1), Some(0)]);
         assert!(best_assignment(1, 1, |_, _| score(0, 0.0), (4, 20.0), true).is_none());
     }

@@ -36,7 +36,8 @@ use serde::{Deserialize, Serialize};
 
 use super::DistanceFunction;
 use super::assignment::{
-    MATCH_LEVEL as LEVEL, PairScore, Value, best_assignment, keep_most_links, link_matches, unkept,
+    MATCH_LEVEL as LEVEL, PairScore, Value, best_assignment, keep_most_links, least_rank_assignments, link_matches,
+    unkept,
 };
 use crate::domain::Domain;
 use crate::world::{FeatureMatch, Relation, Scene, SceneObject};
@@ -201,6 +202,10 @@ impl Quality {
 /// Scenes with more internal objects than this are matched greedily: the exact assignment
 /// is a search over subsets of them. The service allows 8.
 const MAX_EXACT_OBJECTS: usize = 12;
+
+/// The most assignments tied by every pair score whose links are compared (past it, the
+/// first in the search's order).
+const MAX_TIED: usize = 64;
 const _: () = assert!(MAX_EXACT_OBJECTS <= super::assignment::MAX_OBJECTS);
 
 /// Whether the carry rule is being applied to an assignment.
@@ -306,10 +311,36 @@ impl HandCodedDistance {
             Some(PairScore { rank: quality[k][j].rank, cost, marked })
         };
         let left_over = (LEFT_OVER_RANK, self.rules.mismatch);
-        let (mut value, mut partner) = best_assignment(os.len(), is.len(), pair, left_over, mode == Mode::Carrying)?;
+        let (mut value, mut partner, tied) =
+            best_assignment(os.len(), is.len(), pair, left_over, mode == Mode::Carrying)?;
         if mode == Mode::Relations {
-            let disagree = unkept(&keep_most_links(observed, internal, &mut partner));
-            value.cost += self.rules.mismatch * disagree as f64;
+            let links = |partner: &mut [Option<usize>]| {
+                self.rules.mismatch * unkept(&keep_most_links(observed, internal, partner)) as f64
+            };
+            let mut disagree = links(&mut partner);
+            if disagree > 0.0 && tied {
+                // Other assignments as good by every pair score may keep more links (the
+                // blue ceramic cup IN the cupboard or the red porcelain dish beside it, for
+                // the red ceramic mug IN it): the search kept the one whose objects sort
+                // first, by how their values are spelt. Among them, the links decide.
+                let (tied, _) =
+                    least_rank_assignments(os.len(), is.len(), pair, LEFT_OVER_RANK, |a, b| is[a] == is[b], MAX_TIED);
+                for mut other in tied {
+                    let (mut rank, mut cost) = (0, 0.0);
+                    for (k, j) in other.iter().enumerate() {
+                        let score = j.and_then(|j| pair(k, j));
+                        let (r, c) = score.map_or(left_over, |s| (s.rank, s.cost));
+                        (rank, cost) = (rank + r, cost + c);
+                    }
+                    let paired = other.iter().flatten().count() as u32;
+                    rank += (is.len() as u32 - paired) * left_over.0;
+                    cost += f64::from(is.len() as u32 - paired) * left_over.1;
+                    if (Value { rank, cost }) == value {
+                        disagree = disagree.min(links(&mut other));
+                    }
+                }
+            }
+            value.cost += disagree;
         }
         Some(value)
     }
@@ -415,6 +446,32 @@ mod tests {
         ];
         for internal in &listings {
             assert_eq!(d.distance(&observed, internal), 20.0, "{internal}");
+        }
+    }
+
+    #[test]
+    fn a_tie_between_partial_matches_is_settled_by_the_links_not_by_spelling() {
+        // Demonstrated: the red ceramic mug IN the cupboard. Internal: a blue ceramic cup IN
+        // the cupboard and a red porcelain dish beside it. Rule-free, each shares one
+        // attribute with the mug; only the link says the cup is the one IN the cupboard,
+        // however the cup's colour is spelt (BLUE sorts before RED, ZBLUE after).
+        let d = HandCodedDistance::with_rules(HandCodedRules::rule_free());
+        let link = |p: &str, a: usize, b: usize| (p.to_owned(), a, b, false);
+        let observed = Scene::with_links(
+            vec![object("RED", "CERAMIC", Relation::Away), object("BROWN", "WOOD", Relation::Away)],
+            vec![link("in", 0, 1)],
+        );
+        for blue in ["BLUE", "ZBLUE"] {
+            let internal = Scene::with_links(
+                vec![
+                    object(blue, "CERAMIC", Relation::Away),
+                    object("RED", "PORCELAIN", Relation::Away),
+                    object("BROWN", "WOOD", Relation::Away),
+                ],
+                vec![link("in", 0, 2)],
+            );
+            // The dish left over, and nothing else.
+            assert_eq!(d.distance(&observed, &internal), d.rules.mismatch, "{blue}: {internal}");
         }
     }
 
