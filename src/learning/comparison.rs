@@ -1,6 +1,8 @@
 //! What an episode's reward means for learning (Fig. 4.2, "better than R̄ₖ"), decided in one
 //! place for the experiment's learner ([`crate::learning::Learner::step`]) and the service's
-//! reward post: both explore and compare, and must do so by the same rule.
+//! reward post: both explore and compare, and must do so by the same rule. The exploring half
+//! is one function too ([`crate::learning::exploration::Exploration::search`]); the service
+//! only splits the step across two requests, the episode's and its reward's.
 //!
 //! * A greedy episode whose reward beats the task's best becomes the task's best policy: the
 //!   network already yields it, so nothing needs learning. Only if it was planned by the

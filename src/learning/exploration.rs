@@ -13,7 +13,7 @@ use std::collections::HashMap;
 
 use rand::{Rng, RngExt};
 
-use crate::planner::PairDistance;
+use crate::planner::{Imitation, ImitationError, PairDistance, Plan, PlannerConfig, Stop};
 use crate::world::WorldState;
 
 /// A state-pair distance drawn from N(mean, σ) around another state-pair distance, each
@@ -120,6 +120,28 @@ impl Exploration {
     pub fn draw<R: Rng + ?Sized>(&self, n_observed: usize, rng: &mut R) -> (f64, ObservedWeights) {
         let sigma = if self.spread_sigma { self.sigma * rng.random::<f64>() } else { self.sigma };
         (sigma, ObservedWeights::draw(self.weight_spread, n_observed, rng))
+    }
+
+    /// One exploratory search, the sampled plan of a step (§4.3.1): draws this search's σ and
+    /// observed weights from `rng`, then plans with distances sampled around `mean`, each pair
+    /// drawn from the same generator the first time A* asks for it. The experiment's
+    /// [`crate::learning::Learner::step`] and the service's exploratory episode both plan
+    /// this way, so that one seed explores alike in both.
+    pub fn search<P, R>(
+        &self,
+        imitation: &Imitation<'_>,
+        mean: &mut P,
+        rng: &mut R,
+        planner: &PlannerConfig,
+        stop: &Stop,
+    ) -> Result<Plan, ImitationError>
+    where
+        P: PairDistance<WorldState>,
+        R: Rng,
+    {
+        let (sigma, weights) = self.draw(imitation.task().demonstration.len(), rng);
+        let mut sampled = SampledDistance::new(mean, sigma, rng).with_weights(weights);
+        imitation.plan_with_until(&mut sampled, planner, stop)
     }
 }
 

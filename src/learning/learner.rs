@@ -35,13 +35,12 @@ use serde::{Deserialize, Serialize};
 use super::comparison::{Comparison, Verdict};
 use super::config::{ConfigError, LearningConfig};
 use super::derivation::{DerivationConfig, PathPair, derive, policy_path};
-use super::exploration::SampledDistance;
 use crate::network::{
     Dataset, DatasetError, DistanceNetwork, NetworkError, NoObserver, ScgConfig, StopConditions, StopReason,
     TrainingError,
 };
 use crate::planner::household::ObservedDistance;
-use crate::planner::{Imitation, ImitationError, PairDistance, Plan};
+use crate::planner::{Imitation, ImitationError, PairDistance, Plan, Stop};
 use crate::task::{ExecuteError, Task};
 use crate::world::{Action, AgentSpec, Observation, WorldState};
 
@@ -835,9 +834,7 @@ impl Learner {
         let imitation = checked_imitation(&mut self.best_rewards, task, &self.agent)?;
         let mut mean =
             ObservedDistance::with_cache(task, &self.network, take_cache(&mut self.means, task, self.version));
-        let (search_sigma, weights) = exploration.draw(task.demonstration.len(), &mut self.rng);
-        let mut sampled = SampledDistance::new(&mut mean, search_sigma, &mut self.rng).with_weights(weights);
-        let explored = imitation.plan_with(&mut sampled, &self.config.planner());
+        let explored = exploration.search(&imitation, &mut mean, &mut self.rng, &self.config.planner(), &Stop::never());
         self.means.insert(task.id.clone(), (self.version, mean.into_cache()));
         let explored = explored?;
         let explored_reward = if explored.actions == current.actions {

@@ -13,7 +13,6 @@ use super::jobs::DerivationPayload;
 use super::{Service, ServiceError, views};
 use crate::learning::comparison::{Comparison, Verdict};
 use crate::learning::derivation::policy_path;
-use crate::learning::exploration::SampledDistance;
 use crate::planner::household::ObservedDistance;
 use crate::planner::{Imitation, ImitationError, Plan, Stop};
 use crate::storage::episodes::{self, EpisodeMode, NewEpisode, PreparedEpisode};
@@ -231,11 +230,14 @@ impl Service {
                     let plan = self
                         .plan_blocking(move || {
                             let mut rng = ChaCha8Rng::seed_from_u64(seed);
-                            let (search_sigma, weights) = exploration.draw(t.demonstration.len(), &mut rng);
                             let mut mean = ObservedDistance::new(&t, &*network);
-                            let mut sampled =
-                                SampledDistance::new(&mut mean, search_sigma, &mut rng).with_weights(weights);
-                            Imitation::checked(&t, &agent, best).plan_with_until(&mut sampled, &planner, &stop)
+                            exploration.search(
+                                &Imitation::checked(&t, &agent, best),
+                                &mut mean,
+                                &mut rng,
+                                &planner,
+                                &stop,
+                            )
                         })
                         .await?;
                     (plan, sigma, seed, Some(n))
