@@ -5,10 +5,12 @@ use std::collections::HashMap;
 
 use serde::Serialize;
 
-use super::astar::{self, PairDistance, PlanError, PlannerConfig, Search, StatePairSpace, Stop, ZeroHeuristic};
+use super::astar::{
+    self, PairDistance, PlanError, PlannerConfig, Search, StatePairSpace, Stop, StopReason, ZeroHeuristic,
+};
 use crate::distance::DistanceFunction;
 use crate::task::Task;
-use crate::task::best::{BestError, best_reward};
+use crate::task::best::{BestError, best_reward_until};
 
 use crate::world::{Action, AgentSpec, Environment, NamedAction, Observation, Scene, WorldState, simulator};
 
@@ -42,6 +44,16 @@ pub enum ImitationError {
         action: String,
         /// The task's domain.
         domain: String,
+    },
+    /// The capability check's exhaustive search gave up: its [`Stop`] fired.
+    #[error("task {task}: the check of what the agent can reach gave up after {states} states: {reason}")]
+    CheckGaveUp {
+        /// The task id.
+        task: String,
+        /// Why.
+        reason: StopReason,
+        /// How many states it had reached.
+        states: usize,
     },
     /// The search failed.
     #[error("task {task}: {source}")]
@@ -195,6 +207,12 @@ impl<'a> Imitation<'a> {
     /// and the check is skipped: A* still plans, since it explores only what the
     /// demonstration leads it to.
     pub fn new(task: &'a Task, agent: &'a AgentSpec) -> Result<Self, ImitationError> {
+        Self::new_until(task, agent, &Stop::never())
+    }
+
+    /// [`Imitation::new`], whose exhaustive search gives up when `stop` fires
+    /// ([`ImitationError::CheckGaveUp`]): a request whose client left need not wait for it.
+    pub fn new_until(task: &'a Task, agent: &'a AgentSpec, stop: &Stop) -> Result<Self, ImitationError> {
         let domain = task.environment.world().domain();
         if let Some((action, _)) = agent.actions().find(|(name, _)| domain.action(name).is_none()) {
             // The simulator would quietly leave the action out.
@@ -204,11 +222,14 @@ impl<'a> Imitation<'a> {
                 domain: domain.name.clone(),
             });
         }
-        let best = match best_reward(task, agent) {
+        let best = match best_reward_until(task, agent, stop) {
             Ok(best) => best,
             Err(BestError::TooLarge { .. }) => {
                 tracing::info!(task = %task.id, "too many reachable states to find the best reward; planning without it");
                 return Ok(Self { task, agent, best_reward: None });
+            }
+            Err(BestError::Stopped { reason, states, .. }) => {
+                return Err(ImitationError::CheckGaveUp { task: task.id.clone(), reason, states });
             }
         };
         let full_score = task.reward.full_score(task.demonstration.states());

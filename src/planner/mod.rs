@@ -9,6 +9,7 @@ pub mod astar;
 pub mod household;
 
 pub use astar::{
-    NodeId, PairDistance, PlanError, PlannerConfig, Search, SearchNode, StatePairSpace, Stop, StopReason, ZeroHeuristic,
+    NodeId, PairDistance, PlanError, PlannerConfig, STOP_CHECK_INTERVAL, Search, SearchNode, StatePairSpace, Stop,
+    StopReason, ZeroHeuristic,
 };
 pub use household::{Imitation, ImitationError, Plan, PolicyStep};

@@ -88,11 +88,20 @@ fn search_seed(learner_seed: u64, n: i64) -> u64 {
     z.wrapping_add(1) & ((1 << 53) - 1)
 }
 
-/// Sets its flag when dropped: held by [`Service::create_episode`]'s future, which hyper
-/// drops when the client disconnects (and the server's time limit when it expires), so the
-/// searches it started on blocking threads, which nothing else can interrupt, see the flag
-/// and give up instead of running on for a response nobody reads.
-struct CancelOnDrop(Arc<AtomicBool>);
+/// Sets its flag when dropped: held by the future of a request that searches
+/// ([`Service::create_episode`], and [`Service::create_task`]'s capability check), which
+/// hyper drops when the client disconnects (and the server's time limit when it expires), so
+/// the searches it started on blocking threads, which nothing else can interrupt, see the
+/// flag and give up instead of running on for a response nobody reads.
+pub(crate) struct CancelOnDrop(Arc<AtomicBool>);
+
+impl CancelOnDrop {
+    /// A guard and the stop that fires once it is dropped.
+    pub(crate) fn stop() -> (Self, Stop) {
+        let cancelled = Arc::new(AtomicBool::new(false));
+        (Self(Arc::clone(&cancelled)), Stop::when_set(cancelled))
+    }
+}
 
 impl Drop for CancelOnDrop {
     fn drop(&mut self) {
@@ -157,13 +166,27 @@ impl Service {
     }
 
     /// The best reward of a task for a learner (unknown for a task too large to search
-    /// exhaustively), checking once that it can finish the task.
-    async fn checked_best(&self, learner: &LearnerRow, task: &TaskRow) -> Result<Option<f64>, ServiceError> {
+    /// exhaustively), checking once that it can finish the task. The check gives up when
+    /// `stop` fires, as the episode's searches do, and is counted with them; only a finished
+    /// one is kept.
+    async fn checked_best(
+        &self,
+        learner: &LearnerRow,
+        task: &TaskRow,
+        stop: &Stop,
+    ) -> Result<Option<f64>, ServiceError> {
         if let Some(best) = self.cached_best_reward(learner.id, task.id) {
             return Ok(best);
         }
-        let (agent, t) = (learner.agent.clone(), task.learning_task());
-        let best = tokio::task::spawn_blocking(move || Imitation::new(&t, &agent).map(|i| i.best_reward())).await??;
+        let (agent, t, stop, service) = (learner.agent.clone(), task.learning_task(), stop.clone(), self.clone());
+        let best = tokio::task::spawn_blocking(move || {
+            let checked = Imitation::new_until(&t, &agent, &stop).map(|i| i.best_reward());
+            if let Err(error) = &checked {
+                service.searches().record(error);
+            }
+            checked
+        })
+        .await??;
         self.cache_best_reward(learner.id, task.id, best);
         Ok(best)
     }
@@ -178,11 +201,10 @@ impl Service {
         // Every search below gives up once this future is dropped; a request's also at its
         // time limit, counted from here (a practice job's outcome must not depend on how
         // busy the machine is, so it has none: its node budget bounds it, as before).
-        let cancelled = Arc::new(AtomicBool::new(false));
-        let _cancel_on_drop = CancelOnDrop(Arc::clone(&cancelled));
+        let (_cancel_on_drop, stop) = CancelOnDrop::stop();
         let stop = match practice_job {
-            None => Stop::when_set(cancelled).with_deadline(Instant::now() + self.limits().planning_time_limit),
-            Some(_) => Stop::when_set(cancelled),
+            None => stop.with_deadline(Instant::now() + self.limits().planning_time_limit),
+            Some(_) => stop,
         };
         let learner = self.learner(learner_id).await?;
         let task = match self.task(request.task_id).await {
@@ -190,7 +212,7 @@ impl Service {
             other => other?,
         };
         check_fits(&learner, &task)?;
-        let best = self.checked_best(&learner, &task).await?;
+        let best = self.checked_best(&learner, &task, &stop).await?;
         let version = learner.network_version;
         let network = self.network(learner.id, version).await?;
         let (agent, planner, t) = (learner.agent.clone(), learner.config.planner(), task.learning_task());

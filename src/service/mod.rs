@@ -22,7 +22,7 @@ pub mod worker;
 
 use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, Ordering};
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 use serde::Deserialize;
 
@@ -31,7 +31,7 @@ use cache::BoundedCache;
 use crate::domain::Domain;
 use crate::learning::{LearningConfig, LearningError};
 use crate::network::DistanceNetwork;
-use crate::planner::{Imitation, ImitationError, PlanError, StopReason};
+use crate::planner::{Imitation, ImitationError, PlanError, Stop, StopReason};
 use crate::storage::{Database, StorageError, learners, networks, tasks};
 use crate::task::catalog::Catalog;
 use crate::task::{Task, TaskSpec};
@@ -95,7 +95,8 @@ impl From<ImitationError> for ServiceError {
         match &error {
             ImitationError::Plan {
                 source: PlanError::NodeBudgetExceeded { .. } | PlanError::GaveUp { .. }, ..
-            } => ServiceError::SearchGaveUp(error.to_string()),
+            }
+            | ImitationError::CheckGaveUp { .. } => ServiceError::SearchGaveUp(error.to_string()),
             _ => ServiceError::Planning(error.to_string()),
         }
     }
@@ -192,8 +193,10 @@ impl SearchCounters {
     /// Counts how a search that gave up ended.
     pub(crate) fn record(&self, error: &ImitationError) {
         let slot = match error {
-            ImitationError::Plan { source: PlanError::GaveUp { reason: StopReason::Cancelled, .. }, .. } => 0,
-            ImitationError::Plan { source: PlanError::GaveUp { reason: StopReason::TimeLimit, .. }, .. } => 1,
+            ImitationError::Plan { source: PlanError::GaveUp { reason: StopReason::Cancelled, .. }, .. }
+            | ImitationError::CheckGaveUp { reason: StopReason::Cancelled, .. } => 0,
+            ImitationError::Plan { source: PlanError::GaveUp { reason: StopReason::TimeLimit, .. }, .. }
+            | ImitationError::CheckGaveUp { reason: StopReason::TimeLimit, .. } => 1,
             ImitationError::Plan { source: PlanError::NodeBudgetExceeded { .. }, .. } => 2,
             ImitationError::Plan { .. } | ImitationError::Incapable { .. } | ImitationError::UnknownAction { .. } => {
                 return;
@@ -468,8 +471,10 @@ impl Service {
             (None, Some(spec)) => {
                 let domain = named.domain().clone();
                 let service = self.clone();
+                let (_cancel_on_drop, stop) = episodes::CancelOnDrop::stop();
+                let stop = stop.with_deadline(Instant::now() + self.limits().planning_time_limit);
                 // A scripted demonstration runs the domain's actions and rules: off the runtime.
-                (tokio::task::spawn_blocking(move || service.build_task(spec, &domain)).await??, None)
+                (tokio::task::spawn_blocking(move || service.build_task(spec, &domain, &stop)).await??, None)
             }
             _ => return Err(ServiceError::Invalid("give exactly one of `catalog_id` and `task`".to_owned())),
         };
@@ -480,7 +485,7 @@ impl Service {
         Ok(views::Task::from(row))
     }
 
-    fn build_task(&self, spec: TaskSpec, domain: &Arc<Domain>) -> Result<Task, ServiceError> {
+    fn build_task(&self, spec: TaskSpec, domain: &Arc<Domain>, stop: &Stop) -> Result<Task, ServiceError> {
         let limits = self.limits();
         if spec.id.chars().count() > 200 {
             return Err(ServiceError::Invalid("a task's id has at most 200 characters".to_owned()));
@@ -514,11 +519,14 @@ impl Service {
         // Said when the task is posted, not when a learner first plans it: if the domain's
         // imitator with every action it has cannot reach what the demonstration shows, no
         // learner's agent can (an agent has a subset of those actions).
+        // The check stops when the client leaves or at the planning time limit (a stored task
+        // would meet the same search at its first episode, under the same limit).
         let imitator = AgentSpec::imitator_in(domain);
-        if let Err(e @ ImitationError::Incapable { .. }) = Imitation::new(&task, &imitator) {
-            return Err(ServiceError::Invalid(e.to_string()));
+        match Imitation::new_until(&task, &imitator, stop) {
+            Err(e @ ImitationError::Incapable { .. }) => Err(ServiceError::Invalid(e.to_string())),
+            Err(e @ ImitationError::CheckGaveUp { .. }) => Err(e.into()),
+            _ => Ok(task),
         }
-        Ok(task)
     }
 
     /// One task.

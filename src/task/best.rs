@@ -5,7 +5,8 @@
 //! scored state is the final one or an earlier visit of the goal, and going on from the goal
 //! only adds cost), so Dijkstra's algorithm over the whole reachable state graph, keeping the
 //! cheapest way to every state, covers every action sequence of every length. It is bounded
-//! by [`MAX_STATES`] reachable states (the report's tasks have under 100).
+//! by [`MAX_STATES`] reachable states (the report's tasks have under 100), and it stops when
+//! its [`Stop`] fires: the service runs it for requests whose clients may leave.
 
 use std::cmp::Reverse;
 use std::collections::{BinaryHeap, HashMap};
@@ -13,6 +14,7 @@ use std::collections::{BinaryHeap, HashMap};
 use serde::Serialize;
 
 use super::Task;
+use crate::planner::{STOP_CHECK_INTERVAL, Stop, StopReason};
 use crate::world::{Action, AgentSpec, NamedAction, Observation, WorldState, simulator};
 
 /// The most reachable states the search visits before giving up.
@@ -41,6 +43,16 @@ pub enum BestError {
         /// The task id.
         task: String,
     },
+    /// The search's [`Stop`] fired before it was done.
+    #[error("task {task}: the exhaustive search gave up after {states} states: {reason}")]
+    Stopped {
+        /// The task id.
+        task: String,
+        /// Why.
+        reason: StopReason,
+        /// How many states it had reached.
+        states: usize,
+    },
 }
 
 /// Total order on costs so they can key a heap; costs are finite and ≥ 0 by construction.
@@ -63,6 +75,12 @@ impl Ord for Cost {
 
 /// Finds the best reward `agent` can earn on `task`.
 pub fn best_reward(task: &Task, agent: &AgentSpec) -> Result<BestReward, BestError> {
+    best_reward_until(task, agent, &Stop::never())
+}
+
+/// [`best_reward`], giving up when `stop` fires (checked every [`STOP_CHECK_INTERVAL`]
+/// states, as A* checks its expansions).
+pub fn best_reward_until(task: &Task, agent: &AgentSpec, stop: &Stop) -> Result<BestReward, BestError> {
     let env = &task.environment;
     let scorer = task.scorer();
     let start = env.start().clone();
@@ -73,12 +91,19 @@ pub fn best_reward(task: &Task, agent: &AgentSpec) -> Result<BestReward, BestErr
     let mut parent: Vec<Option<(usize, Action)>> = vec![None];
     let mut done: Vec<bool> = vec![false];
     let mut heap = BinaryHeap::from([Reverse((Cost(0.0), 0usize))]);
+    let mut popped = 0usize;
 
     while let Some(Reverse((Cost(c), id))) = heap.pop() {
         if done[id] {
             continue;
         }
         done[id] = true;
+        popped += 1;
+        if popped % STOP_CHECK_INTERVAL == 0
+            && let Some(reason) = stop.reason()
+        {
+            return Err(BestError::Stopped { task: task.id.clone(), reason, states: states.len() });
+        }
         for (action, next, step_cost) in simulator::successors(env, agent, &states[id]) {
             let new_cost = c + step_cost;
             let next_id = match index.get(&next) {
@@ -155,6 +180,25 @@ mod tests {
         let shown: Vec<String> = best.actions.iter().map(ToString::to_string).collect();
         assert_eq!(shown, ["move(Toy)", "grab(Toy)", "move(ToyCorner)", "drop"]);
         assert_eq!(best.reward, 58.0);
+    }
+
+    #[test]
+    fn a_stop_that_fired_ends_the_search_and_one_that_never_fires_changes_nothing() {
+        let catalog = Catalog::builtin();
+        let agent = AgentSpec::imitator();
+        let largest = catalog
+            .tasks()
+            .iter()
+            .max_by_key(|t| best_reward(t, &agent).expect("small").reachable_states)
+            .expect("a catalog");
+        let whole = best_reward(largest, &agent).expect("small");
+        assert!(whole.reachable_states > 2 * STOP_CHECK_INTERVAL, "{} states", whole.reachable_states);
+        assert_eq!(best_reward_until(largest, &agent, &Stop::never()), Ok(whole));
+        let past = Stop::never().with_deadline(std::time::Instant::now());
+        match best_reward_until(largest, &agent, &past) {
+            Err(BestError::Stopped { reason: StopReason::TimeLimit, states, .. }) => assert!(states > 0),
+            other => panic!("a search past its deadline went on: {other:?}"),
+        }
     }
 
     #[test]

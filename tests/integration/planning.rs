@@ -1,6 +1,7 @@
 //! An episode's planning over real HTTP: bounded by the server's planning time limit,
 //! stopped when its client disconnects, and a search that gives up told apart from
-//! malformed input (`search_gave_up` against `invalid`).
+//! malformed input (`search_gave_up` against `invalid`); a task's capability check at
+//! `POST /v1/tasks` is bounded by the same limit.
 
 use std::time::{Duration, Instant};
 
@@ -70,7 +71,9 @@ const NODE_BUDGET: &str = "imitate_episode_searches_given_up_total{reason=\"node
 
 #[tokio::test]
 async fn a_search_past_the_planning_time_limit_gives_up_with_its_own_code_and_stores_nothing() {
-    let server = spawn_with(0, |config| config.limits.planning_time_limit = Duration::from_millis(500)).await;
+    // Two seconds: the capability checks at the task's post and the episode's first plan
+    // (0.12 s each for six pieces, measured on a busy 2-core machine) run under it too.
+    let server = spawn_with(0, |config| config.limits.planning_time_limit = Duration::from_secs(2)).await;
     let c = &server.client;
     let (learner, task) = hard_episode(c).await;
     let started = Instant::now();
@@ -80,14 +83,29 @@ async fn a_search_past_the_planning_time_limit_gives_up_with_its_own_code_and_st
     assert_eq!((status, body["error"]["code"].as_str()), (422, Some("search_gave_up")), "{body}");
     let message = body["error"]["message"].as_str().unwrap_or_default();
     assert!(message.contains("time limit"), "{message}");
-    // The capability check (bounded by its own state count) plus half a second of search,
-    // against tens of seconds to the node budget.
+    // The capability check and two seconds of search, against tens of seconds to the node
+    // budget.
     assert!(took < Duration::from_secs(15), "the request took {took:?}");
     assert_eq!(metric(c, TIME_LIMIT).await, 1);
     assert_eq!(metric(c, NODE_BUDGET).await, 0);
     assert_eq!(metric(c, RUNNING).await, 0);
     let episodes = c.get_ok(&format!("/v1/learners/{learner}/episodes")).await;
     assert_eq!(episodes.as_array().map(Vec::len), Some(0), "{episodes}");
+}
+
+#[tokio::test]
+async fn a_task_whose_capability_check_passes_the_time_limit_is_refused_with_its_own_code_and_not_stored() {
+    // No time at all: the check (an exhaustive search of what the imitator can reach, which
+    // for six pieces runs to its bound of 100,000 states) gives up at its first look.
+    let server = spawn_with(0, |config| config.limits.planning_time_limit = Duration::ZERO).await;
+    let c = &server.client;
+    let (status, body) = c.post("/v1/tasks", &json!({ "task": six_pieces() })).await;
+    assert_eq!((status, body["error"]["code"].as_str()), (422, Some("search_gave_up")), "{body}");
+    let message = body["error"]["message"].as_str().unwrap_or_default();
+    assert!(message.contains("the check of what the agent can reach gave up"), "{message}");
+    assert!(message.contains("time limit"), "{message}");
+    let tasks = c.get_ok("/v1/tasks").await;
+    assert_eq!(tasks.as_array().map(Vec::len), Some(0), "nothing stored: {tasks}");
 }
 
 #[tokio::test]

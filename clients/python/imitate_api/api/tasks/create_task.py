@@ -103,7 +103,9 @@ def sync_detailed(
     """Store a task
 
      404 when `catalog_id` names no catalog instance; 422 when the body gives both or neither of
-    `catalog_id` and `task`, or the task is not valid.
+    `catalog_id` and `task`, or the task is not valid (`invalid`; also when the domain's imitator, with
+    every action it has, cannot do it), or when that capability check passed the server's planning time
+    limit (`search_gave_up`).
 
     Args:
         body (CreateTaskFromCatalog | CreateTaskFromSpec): A request to store a task: exactly one
@@ -136,7 +138,9 @@ def sync(
     """Store a task
 
      404 when `catalog_id` names no catalog instance; 422 when the body gives both or neither of
-    `catalog_id` and `task`, or the task is not valid.
+    `catalog_id` and `task`, or the task is not valid (`invalid`; also when the domain's imitator, with
+    every action it has, cannot do it), or when that capability check passed the server's planning time
+    limit (`search_gave_up`).
 
     Args:
         body (CreateTaskFromCatalog | CreateTaskFromSpec): A request to store a task: exactly one
@@ -164,7 +168,9 @@ async def asyncio_detailed(
     """Store a task
 
      404 when `catalog_id` names no catalog instance; 422 when the body gives both or neither of
-    `catalog_id` and `task`, or the task is not valid.
+    `catalog_id` and `task`, or the task is not valid (`invalid`; also when the domain's imitator, with
+    every action it has, cannot do it), or when that capability check passed the server's planning time
+    limit (`search_gave_up`).
 
     Args:
         body (CreateTaskFromCatalog | CreateTaskFromSpec): A request to store a task: exactly one
@@ -195,7 +201,9 @@ async def asyncio(
     """Store a task
 
      404 when `catalog_id` names no catalog instance; 422 when the body gives both or neither of
-    `catalog_id` and `task`, or the task is not valid.
+    `catalog_id` and `task`, or the task is not valid (`invalid`; also when the domain's imitator, with
+    every action it has, cannot do it), or when that capability check passed the server's planning time
+    limit (`search_gave_up`).
 
     Args:
         body (CreateTaskFromCatalog | CreateTaskFromSpec): A request to store a task: exactly one
