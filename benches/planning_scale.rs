@@ -4,8 +4,9 @@
 //! counter and 1 to 9 mugs on the counter, every one slid into the cupboard), with the
 //! hand-coded distance (informed) and a random one (what an untrained network is like).
 //! Prints, per search, the nodes expanded and generated (kept), the time, and the reward of the
-//! plan executed; a search that passes its time limit or node budget says so, and the
-//! larger worlds of its series are not tried.
+//! plan executed, and beside it the capability check that comes before a task's first plan
+//! (its reachable states and time); a search that passes its time limit or node budget says
+//! so, and the larger worlds of its series are not tried.
 //!
 //! `cargo bench --bench planning_scale` (`IMITATE_SCALE_SECS`: the time limit of one search,
 //! 20 s by default). A command that prints its figures, not a criterion benchmark: one
@@ -17,6 +18,7 @@ use std::time::{Duration, Instant};
 use imitate::distance::{DistanceFunction, HandCodedDistance, RandomDistance};
 use imitate::domain::Domain;
 use imitate::planner::{Imitation, PlannerConfig, Stop};
+use imitate::task::best::{MAX_STATES, best_reward};
 use imitate::task::{Task, TaskSpec};
 use imitate::world::AgentSpec;
 use serde_json::{Value, json};
@@ -57,6 +59,19 @@ fn kitchen(domain: &Arc<Domain>, mugs: usize) -> Task {
     spec.build_in(domain).expect("a valid task")
 }
 
+/// The capability check that comes before a task's first plan (the service's, at
+/// `POST /v1/tasks` and at a learner's first episode of the task): an exhaustive search of
+/// what the agent can reach, bounded by `task::best::MAX_STATES`; its states and time.
+fn check(task: &Task, agent: &AgentSpec) -> String {
+    let started = Instant::now();
+    let found = best_reward(task, agent);
+    let secs = started.elapsed().as_secs_f64();
+    match found {
+        Ok(best) => format!("{} states, {secs:.3} s", best.reachable_states),
+        Err(_) => format!("> {MAX_STATES} states, {secs:.3} s"),
+    }
+}
+
 /// One search, printed as a row; whether it planned within its limits.
 fn row(
     domain: &str,
@@ -67,6 +82,7 @@ fn row(
     limit: Duration,
 ) -> bool {
     let imitation = Imitation::checked(task, agent, None);
+    let check = check(task, agent);
     let started = Instant::now();
     let planned =
         imitation.plan_until(distance, &PlannerConfig::default(), &Stop::never().with_deadline(started + limit));
@@ -75,7 +91,7 @@ fn row(
         Ok(plan) => {
             let reward = task.execute(agent, &plan.actions).map(|e| e.score.reward).unwrap_or(f64::NAN);
             println!(
-                "{domain:<9} {:>7} {name:<10} {:>9} {:>10} {:>10.3} s {:>8.1}  {}",
+                "{domain:<9} {:>7} {name:<10} {:>9} {:>10} {:>10.3} s {:>8.1} {:>8}  {check}",
                 task.n_objects(),
                 plan.search.expanded,
                 plan.search.nodes.len(),
@@ -87,7 +103,7 @@ fn row(
         }
         Err(e) => {
             println!(
-                "{domain:<9} {:>7} {name:<10} gave up after {:.3} s: {e}",
+                "{domain:<9} {:>7} {name:<10} gave up after {:.3} s: {e}; capability check {check}",
                 task.n_objects(),
                 elapsed.as_secs_f64()
             );
@@ -106,7 +122,7 @@ fn main() {
     let hand = HandCodedDistance::new();
     let random = RandomDistance::new(1);
     println!("one A* search per world, time limit {secs} s, default node budget");
-    println!("domain    objects distance    expanded      nodes       time   reward  actions");
+    println!("domain    objects distance    expanded      nodes       time   reward  actions  capability check");
     let household_agent = AgentSpec::imitator();
     let kitchen_agent = AgentSpec::imitator_in(&kitchen_domain);
     for (name, distance) in [("hand-coded", &hand as &dyn DistanceFunction), ("random", &random)] {
