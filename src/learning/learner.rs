@@ -344,12 +344,15 @@ impl<P: PairDistance<WorldState>> PairDistance<WorldState> for Contested<'_, P> 
     }
 }
 
-/// The distance targets gathered so far, one per distinct network input.
+/// The distance targets gathered so far, one per distinct network input, each input kept as
+/// its active indices (inputs are 0 or 1): the dense rows were the larger part of a
+/// learner's memory, twice over while an improvement keeps the set it would go back to.
 #[derive(Debug, Clone, Default)]
 struct TargetSet {
     index: HashMap<Vec<u32>, usize>,
     keys: Vec<Vec<u32>>,
-    rows: Vec<Vec<f64>>,
+    /// The inputs' width.
+    width: usize,
     targets: Vec<f64>,
     /// Rows added or changed since the set was restored: what a job hands on or stores.
     dirty: HashSet<usize>,
@@ -363,7 +366,10 @@ impl TargetSet {
     }
 
     /// Sets a target; `overwrite: false` only adds it when the input has none yet.
+    #[expect(clippy::float_cmp, reason = "inputs are exactly 0 or 1, which is what the keys keep")]
     fn set(&mut self, input: &[f64], target: f64, overwrite: bool) {
+        debug_assert!(input.iter().all(|v| *v == 0.0 || *v == 1.0), "network inputs are 0 or 1");
+        self.width = input.len();
         let key = Self::key(input);
         match self.index.get(&key) {
             Some(&i) if overwrite => {
@@ -372,10 +378,9 @@ impl TargetSet {
             }
             Some(_) => {}
             None => {
-                let i = self.rows.len();
+                let i = self.keys.len();
                 self.index.insert(key.clone(), i);
                 self.keys.push(key);
-                self.rows.push(input.to_vec());
                 self.targets.push(target);
                 self.dirty.insert(i);
             }
@@ -405,11 +410,11 @@ impl TargetSet {
     }
 
     fn len(&self) -> usize {
-        self.rows.len()
+        self.keys.len()
     }
 
     fn dataset(&self) -> Result<Dataset, DatasetError> {
-        Dataset::from_rows(&self.rows, &self.targets)
+        Dataset::from_active(self.width, &self.keys, &self.targets)
     }
 }
 

@@ -2,6 +2,7 @@
 //! per example, and for mostly-zero inputs such as one-hot state-pair encodings a sparse view
 //! of the same inputs ([`SparseInputs`]) that lets training skip the zeros.
 
+use std::sync::OnceLock;
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use nalgebra::{DMatrix, DVector};
@@ -33,6 +34,14 @@ pub enum DatasetError {
         /// Width of this example.
         found: usize,
     },
+    /// An example's active inputs are out of order, repeated or past the input width.
+    #[error("example {row} lists its active inputs out of order, twice, or past the {n_inputs} inputs")]
+    BadActive {
+        /// 0-based example index.
+        row: usize,
+        /// The input width.
+        n_inputs: usize,
+    },
     /// An input or target is NaN or infinite.
     #[error("example {row} contains a NaN or infinite value")]
     NonFinite {
@@ -49,15 +58,25 @@ pub struct Dataset {
     /// Unique to the examples built together (a clone keeps it, its examples being the
     /// same): a model that prepares a data set once for many epochs recognises it by this.
     id: u64,
-    inputs: DMatrix<f64>,
-    /// `inputs` transposed, kept because every gradient needs Xᵀ·δ and a matrix product with
-    /// a stored transpose is several times faster than one that transposes on the fly.
-    inputs_transposed: DMatrix<f64>,
+    n_inputs: usize,
+    /// The inputs as matrices, built when first asked for: a data set made from its active
+    /// inputs ([`Dataset::from_active`]) trains on the sparse view alone, and its dense
+    /// copies (two of 400 × 297 values in a learner's retraining) would be its largest memory.
+    dense: OnceLock<DenseInputs>,
     /// The non-zero inputs, present only when fewer than a quarter of the inputs are non-zero:
     /// below that, skipping zeros beats a dense matrix product, and above it the view would
     /// only cost memory.
     sparse: Option<SparseInputs>,
     targets: DVector<f64>,
+}
+
+/// The inputs one row per example, and transposed, kept because every dense gradient needs
+/// Xᵀ·δ and a matrix product with a stored transpose is several times faster than one that
+/// transposes on the fly.
+#[derive(Debug, Clone)]
+struct DenseInputs {
+    inputs: DMatrix<f64>,
+    transposed: DMatrix<f64>,
 }
 
 /// The non-zero inputs of a data set twice over: by example for the forward pass, and by
@@ -109,6 +128,44 @@ pub(crate) struct SparseRows {
 }
 
 impl SparseRows {
+    /// Rows whose non-zero entries are all 1, at the columns `active` lists (ascending,
+    /// without repeats), row by row.
+    fn of_active(active: &[Vec<u32>]) -> Self {
+        let mut row_starts = Vec::with_capacity(active.len() + 1);
+        row_starts.push(0);
+        let mut cols = Vec::with_capacity(active.iter().map(Vec::len).sum());
+        for row in active {
+            cols.extend(row.iter().map(|&c| c as usize));
+            row_starts.push(cols.len());
+        }
+        let vals = vec![1.0; cols.len()];
+        Self { row_starts, cols, vals, all_ones: true }
+    }
+
+    /// The same entries column by column, for `n_cols` columns: row `c` of the result lists
+    /// the rows in which column `c` is non-zero, ascending, as the transpose's rows do.
+    fn transposed(&self, n_cols: usize) -> Self {
+        let mut counts = vec![0usize; n_cols + 1];
+        for &c in &self.cols {
+            counts[c + 1] += 1;
+        }
+        for c in 0..n_cols {
+            counts[c + 1] += counts[c];
+        }
+        let row_starts = counts.clone();
+        let mut next = counts;
+        let mut cols = vec![0; self.cols.len()];
+        let mut vals = vec![0.0; self.vals.len()];
+        for (row, (row_cols, row_vals)) in self.rows().enumerate() {
+            for (&c, &v) in row_cols.iter().zip(row_vals) {
+                cols[next[c]] = row;
+                vals[next[c]] = v;
+                next[c] += 1;
+            }
+        }
+        Self { row_starts, cols, vals, all_ones: self.all_ones }
+    }
+
     /// The non-zero entries of `matrix`.
     #[expect(clippy::float_cmp, reason = "only exactly 1 leaves a product unchanged")]
     fn of(matrix: &DMatrix<f64>) -> Self {
@@ -163,9 +220,45 @@ impl Dataset {
         }
         let inputs_transposed = inputs.transpose();
         let sparse = SparseInputs::of_sparse(&inputs, &inputs_transposed);
-        static NEXT_ID: AtomicU64 = AtomicU64::new(0);
-        let id = NEXT_ID.fetch_add(1, Ordering::Relaxed);
-        Ok(Self { id, inputs, inputs_transposed, sparse, targets })
+        let n_inputs = inputs.ncols();
+        let dense = OnceLock::from(DenseInputs { inputs, transposed: inputs_transposed });
+        Ok(Self { id: next_id(), n_inputs, dense, sparse, targets })
+    }
+
+    /// Examples whose inputs are 0 or 1, each given by the columns that are 1 (ascending,
+    /// without repeats, below `n_inputs`), and their targets: the same data set as the dense
+    /// rows would give, built without them where it is sparse enough to train sparsely.
+    pub fn from_active(n_inputs: usize, active: &[Vec<u32>], targets: &[f64]) -> Result<Self, DatasetError> {
+        let well_formed =
+            |row: &Vec<u32>| row.windows(2).all(|w| w[0] < w[1]) && row.last().is_none_or(|&c| (c as usize) < n_inputs);
+        if let Some(row) = active.iter().position(|row| !well_formed(row)) {
+            return Err(DatasetError::BadActive { row, n_inputs });
+        }
+        let n_non_zero: usize = active.iter().map(Vec::len).sum();
+        if active.len() != targets.len()
+            || targets.is_empty()
+            || n_inputs == 0
+            || 4 * n_non_zero >= active.len() * n_inputs
+        {
+            // Dense, refused or not sparse enough: exactly what the rows would give.
+            let rows: Vec<Vec<f64>> = active
+                .iter()
+                .map(|row| {
+                    let mut dense = vec![0.0; n_inputs];
+                    row.iter().for_each(|&c| dense[c as usize] = 1.0);
+                    dense
+                })
+                .collect();
+            return Self::from_rows(&rows, targets);
+        }
+        if let Some(row) = targets.iter().position(|t| !t.is_finite()) {
+            return Err(DatasetError::NonFinite { row });
+        }
+        let by_row = SparseRows::of_active(active);
+        let by_column = by_row.transposed(n_inputs);
+        let sparse = Some(SparseInputs { by_row, by_column });
+        let targets = DVector::from_column_slice(targets);
+        Ok(Self { id: next_id(), n_inputs, dense: OnceLock::new(), sparse, targets })
     }
 
     /// An identity shared only by clones of this data set: examples built again from the same
@@ -186,12 +279,26 @@ impl Dataset {
 
     /// The inputs, one row per example.
     pub fn inputs(&self) -> &DMatrix<f64> {
-        &self.inputs
+        &self.dense().inputs
     }
 
     /// The inputs transposed: one column per example.
     pub fn inputs_transposed(&self) -> &DMatrix<f64> {
-        &self.inputs_transposed
+        &self.dense().transposed
+    }
+
+    fn dense(&self) -> &DenseInputs {
+        self.dense.get_or_init(|| {
+            let rows = self.sparse.as_ref().map(SparseInputs::by_row).expect("a data set without matrices is sparse");
+            let mut inputs = DMatrix::zeros(self.n_examples(), self.n_inputs);
+            for (row, (cols, vals)) in rows.rows().enumerate() {
+                for (&col, &value) in cols.iter().zip(vals) {
+                    inputs[(row, col)] = value;
+                }
+            }
+            let transposed = inputs.transpose();
+            DenseInputs { inputs, transposed }
+        })
     }
 
     /// The non-zero inputs, when the inputs are sparse enough for that to pay (fewer than a
@@ -212,7 +319,7 @@ impl Dataset {
 
     /// The number of inputs per example.
     pub fn n_inputs(&self) -> usize {
-        self.inputs.ncols()
+        self.n_inputs
     }
 
     /// The (population) variance of the targets: the MSE of always predicting their mean.
@@ -223,7 +330,7 @@ impl Dataset {
 
     /// The examples at these indices, in this order.
     pub fn select(&self, indices: &[usize]) -> Result<Self, DatasetError> {
-        let inputs = self.inputs.select_rows(indices);
+        let inputs = self.inputs().select_rows(indices);
         let targets = self.targets.select_rows(indices);
         Self::new(inputs, targets)
     }
@@ -232,8 +339,13 @@ impl Dataset {
 /// Data sets are equal when their examples are, whatever their identity.
 impl PartialEq for Dataset {
     fn eq(&self, other: &Self) -> bool {
-        self.inputs == other.inputs && self.targets == other.targets
+        self.inputs() == other.inputs() && self.targets == other.targets
     }
+}
+
+fn next_id() -> u64 {
+    static NEXT_ID: AtomicU64 = AtomicU64::new(0);
+    NEXT_ID.fetch_add(1, Ordering::Relaxed)
 }
 
 /// The mean squared error of predictions against targets (both the same length, not empty).
@@ -244,6 +356,50 @@ pub(crate) fn mean_squared_error(predictions: &DVector<f64>, targets: &DVector<f
 #[cfg(test)]
 mod tests {
     use super::*;
+    use rand::{RngExt, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    /// Active sets of `width` columns, `per_row` at most each, and their dense rows.
+    fn active_rows(rng: &mut ChaCha8Rng, n: usize, width: usize, per_row: usize) -> (Vec<Vec<u32>>, Vec<Vec<f64>>) {
+        let active: Vec<Vec<u32>> = (0..n)
+            .map(|_| {
+                let mut row: Vec<u32> =
+                    (0..rng.random_range(0..=per_row)).map(|_| rng.random_range(0..width as u32)).collect();
+                row.sort_unstable();
+                row.dedup();
+                row
+            })
+            .collect();
+        let dense = active
+            .iter()
+            .map(|row| (0..width).map(|c| if row.contains(&(c as u32)) { 1.0 } else { 0.0 }).collect())
+            .collect();
+        (active, dense)
+    }
+
+    #[test]
+    fn examples_from_their_active_inputs_are_those_of_their_dense_rows() {
+        let mut rng = ChaCha8Rng::seed_from_u64(4);
+        // Sparse (a few ones in 40 inputs), and dense enough that no sparse view is kept.
+        for per_row in [5, 30] {
+            let (active, dense) = active_rows(&mut rng, 30, 40, per_row);
+            let targets: Vec<f64> = (0..30).map(|i| f64::from(i) / 3.0).collect();
+            let from_active = Dataset::from_active(40, &active, &targets).expect("valid");
+            let from_rows = Dataset::from_rows(&dense, &targets).expect("valid");
+            assert_eq!(from_active.sparse_inputs(), from_rows.sparse_inputs());
+            assert_eq!(from_active.sparse_inputs().is_some(), per_row == 5);
+            assert_eq!(from_active.n_inputs(), 40);
+            // The matrices, built on demand from the sparse view, are the rows'.
+            assert_eq!(from_active, from_rows);
+            assert_eq!(from_active.inputs_transposed(), from_rows.inputs_transposed());
+        }
+        assert_eq!(
+            Dataset::from_active(4, &[vec![0, 2], vec![3, 1]], &[0.0, 1.0]),
+            Err(DatasetError::BadActive { row: 1, n_inputs: 4 })
+        );
+        assert_eq!(Dataset::from_active(4, &[vec![4]], &[0.0]), Err(DatasetError::BadActive { row: 0, n_inputs: 4 }));
+        assert_eq!(Dataset::from_active(4, &[vec![1]], &[f64::NAN]), Err(DatasetError::NonFinite { row: 0 }));
+    }
 
     #[test]
     fn refuses_empty_mismatched_and_non_finite_examples() {
