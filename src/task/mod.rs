@@ -27,6 +27,7 @@ pub use spec::{DemonstrationSpec, ObservedObjectSpec, ObservedStateSpec, Scripte
 
 use std::collections::BTreeMap;
 use std::fmt;
+use std::sync::Arc;
 
 use rand::seq::SliceRandom;
 use rand::{Rng, RngExt};
@@ -273,16 +274,32 @@ pub enum TaskError {
 
 /// A demonstration: the observed states, in order. The demonstrator's actions are not part
 /// of it.
+///
+/// The states are shared, never changed once built: a task is cloned wherever it is kept (a
+/// learner's learned policies, and again in the set an improvement may go back to; each run's
+/// catalog and scenarios), and its demonstration was the larger part of those copies.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(transparent)]
+#[serde(from = "Vec<Observation>", into = "Vec<Observation>")]
 pub struct Demonstration {
-    states: Vec<Observation>,
+    states: Arc<[Observation]>,
+}
+
+impl From<Vec<Observation>> for Demonstration {
+    fn from(states: Vec<Observation>) -> Self {
+        Self::new(states)
+    }
+}
+
+impl From<Demonstration> for Vec<Observation> {
+    fn from(demonstration: Demonstration) -> Self {
+        demonstration.states.to_vec()
+    }
 }
 
 impl Demonstration {
     /// A demonstration from its observed states (validated by [`Task::new`]).
     pub fn new(states: Vec<Observation>) -> Self {
-        Self { states }
+        Self { states: states.into() }
     }
 
     /// The observed states.
@@ -315,7 +332,7 @@ impl Demonstration {
     /// seen), in name order.
     pub fn objects(&self) -> BTreeMap<&str, &Features> {
         let mut objects = BTreeMap::new();
-        for state in &self.states {
+        for state in self.states.iter() {
             for object in state.objects() {
                 objects.entry(object.name.as_str()).or_insert(&object.features);
             }
