@@ -45,6 +45,10 @@ pub(crate) struct PairScore {
 /// The most objects the second side may have: the search is over its subsets.
 pub(crate) const MAX_OBJECTS: usize = 16;
 
+/// The most assignments tied in rank that are looked at (past it, the first in the
+/// search's order: a world of more look-alikes than any shipped one has).
+pub(crate) const MAX_TIED: usize = 64;
+
 /// One level of feature match in a pair's rank, for scores that rank features first and
 /// break ties by a small bit (whether two objects started alike): more than all the pairs'
 /// bits together, so that summed over an assignment the levels decide first.
@@ -255,6 +259,22 @@ pub(crate) fn best_assignment(
         state = from;
     }
     Some((value, partners, answer_tied))
+}
+
+/// The value of one assignment (each first-side object's partner among `n`, if any) under
+/// the scores of [`best_assignment`]: what that search sums for it.
+pub(crate) fn assignment_value(
+    partners: &[Option<usize>],
+    n: usize,
+    pair: impl Fn(usize, usize) -> Option<PairScore>,
+    left_over: (u32, f64),
+) -> Value {
+    let value = partners.iter().enumerate().fold(Value::ZERO, |value, (k, j)| {
+        let (rank, cost) = j.and_then(|j| pair(k, j)).map_or(left_over, |s| (s.rank, s.cost));
+        value.plus(rank, cost)
+    });
+    let left = n as u32 - partners.iter().flatten().count() as u32;
+    value.plus(left * left_over.0, f64::from(left) * left_over.1)
 }
 
 /// Every assignment of `m` first-side objects to `n` second-side ones whose rank is the

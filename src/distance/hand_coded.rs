@@ -36,8 +36,8 @@ use serde::{Deserialize, Serialize};
 
 use super::DistanceFunction;
 use super::assignment::{
-    MATCH_LEVEL as LEVEL, PairScore, Value, best_assignment, keep_most_links, least_rank_assignments, link_matches,
-    unkept,
+    MATCH_LEVEL as LEVEL, MAX_TIED, PairScore, Value, assignment_value, best_assignment, keep_most_links,
+    least_rank_assignments, link_matches, unkept,
 };
 use crate::domain::Domain;
 use crate::world::{FeatureMatch, Relation, Scene, SceneObject};
@@ -203,9 +203,6 @@ impl Quality {
 /// is a search over subsets of them. The service allows 8.
 const MAX_EXACT_OBJECTS: usize = 12;
 
-/// The most assignments tied by every pair score whose links are compared (past it, the
-/// first in the search's order).
-const MAX_TIED: usize = 64;
 const _: () = assert!(MAX_EXACT_OBJECTS <= super::assignment::MAX_OBJECTS);
 
 /// Whether the carry rule is being applied to an assignment.
@@ -326,16 +323,7 @@ impl HandCodedDistance {
                 let (tied, _) =
                     least_rank_assignments(os.len(), is.len(), pair, LEFT_OVER_RANK, |a, b| is[a] == is[b], MAX_TIED);
                 for mut other in tied {
-                    let (mut rank, mut cost) = (0, 0.0);
-                    for (k, j) in other.iter().enumerate() {
-                        let score = j.and_then(|j| pair(k, j));
-                        let (r, c) = score.map_or(left_over, |s| (s.rank, s.cost));
-                        (rank, cost) = (rank + r, cost + c);
-                    }
-                    let paired = other.iter().flatten().count() as u32;
-                    rank += (is.len() as u32 - paired) * left_over.0;
-                    cost += f64::from(is.len() as u32 - paired) * left_over.1;
-                    if (Value { rank, cost }) == value {
+                    if assignment_value(&other, is.len(), pair, left_over) == value {
                         disagree = disagree.min(links(&mut other));
                     }
                 }

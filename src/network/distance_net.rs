@@ -22,6 +22,7 @@
 
 use std::path::{Path, PathBuf};
 
+use nalgebra::DMatrix;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
@@ -326,21 +327,8 @@ impl DistanceFunction for DistanceNetwork {
         if internals.is_empty() {
             return Vec::new();
         }
-        let (inputs, owners) = self.encoder.encode_readings(observed, internals);
-        // A pair read several ways is as near as its nearest reading: the pairing that the
-        // network finds most alike is the one it is judged under, so targets derived for the
-        // pair teach that reading, and a wrong pairing that looks near is what they raise.
-        let mut nearest = vec![f64::INFINITY; internals.len()];
-        for (&owner, &distance) in owners.iter().zip(self.model.predict(&inputs).iter()) {
-            let distance = if distance.is_finite() {
-                distance
-            } else {
-                tracing::warn!(distance, "the network produced a non-finite distance");
-                NON_FINITE_DISTANCE
-            };
-            nearest[owner] = nearest[owner].min(distance);
-        }
-        nearest
+        let (_, nearest) = self.nearest_readings(observed, internals);
+        nearest.into_iter().map(|(_, distance)| distance).collect()
     }
 }
 
@@ -349,15 +337,30 @@ impl DistanceNetwork {
     /// of least distance (the first of them on a tie). A target derived for the pair is a
     /// target for this input.
     pub fn input(&self, observed: &Scene, internal: &Scene) -> nalgebra::DVector<f64> {
-        let (inputs, _) = self.encoder.encode_readings(observed, &[internal]);
-        let distances = self.model.predict(&inputs);
-        let mut best = 0;
-        for (row, distance) in distances.iter().enumerate() {
-            if distance.is_finite() && (!distances[best].is_finite() || *distance < distances[best]) {
-                best = row;
+        let (inputs, nearest) = self.nearest_readings(observed, &[internal]);
+        inputs.row(nearest[0].0).transpose()
+    }
+
+    /// Every reading of each pair as a row, and for each internal state the row of its
+    /// nearest reading (the first on a tie) with that distance. A pair read several ways is
+    /// as near as its nearest reading: the pairing that the network finds most alike is the
+    /// one it is judged under, so targets derived for the pair teach that reading, and a
+    /// wrong pairing that looks near is what they raise.
+    fn nearest_readings(&self, observed: &Scene, internals: &[&Scene]) -> (DMatrix<f64>, Vec<(usize, f64)>) {
+        let (inputs, owners) = self.encoder.encode_readings(observed, internals);
+        let mut nearest = vec![(0, f64::INFINITY); internals.len()];
+        for (row, (&owner, &distance)) in owners.iter().zip(self.model.predict(&inputs).iter()).enumerate() {
+            let distance = if distance.is_finite() {
+                distance
+            } else {
+                tracing::warn!(distance, "the network produced a non-finite distance");
+                NON_FINITE_DISTANCE
+            };
+            if distance < nearest[owner].1 {
+                nearest[owner] = (row, distance);
             }
         }
-        inputs.row(best).transpose()
+        (inputs, nearest)
     }
 }
 

@@ -95,7 +95,7 @@ use serde::{Deserialize, Serialize};
 
 use super::matched::{MAX_MATCHED_OBJECTS, MatchedLayout};
 use crate::distance::assignment::{
-    LinkMatch, MATCH_LEVEL, MAX_OBJECTS, PairScore, keep_most_links, least_rank_assignments,
+    LinkMatch, MATCH_LEVEL, MAX_OBJECTS, MAX_TIED, PairScore, keep_most_links, least_rank_assignments,
 };
 use crate::world::{Relation, Scene, SceneObject};
 
@@ -107,10 +107,6 @@ pub const MAX_ATTRIBUTES: usize = 4;
 
 /// The most relations between objects an encoder compares.
 pub const MAX_LINKS: usize = 8;
-
-/// The most assignments tied in rank the assigned input reads (past it, the first ones in
-/// the search's order: a world of more look-alikes than the report's ever has).
-const MAX_TIED: usize = 64;
 
 /// Bins per compared relation between objects: kept, missing, extra, each as it held in
 /// the side's first state or not.
