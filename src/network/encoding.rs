@@ -26,8 +26,9 @@
 //!
 //! The input describes an *assignment* of the observed objects to the internal ones: each
 //! object paired with at most one of the other side, an assignment that agrees best as a
-//! whole (most attributes agreed on, then pairs that started alike; the search of
-//! `distance::assignment`). No rule says which attribute matters: the network learns that
+//! whole (most attributes agreed on, then pairs that started alike and pairs whose objects
+//! stand alike among their own side: on which attributes some other object of the side
+//! shares the value; the search of `distance::assignment`). No rule says which attribute matters: the network learns that
 //! from which pairs it is shown. Where several assignments agree equally well but in
 //! different ways (the trash agrees with the demonstrated trash on colour, the decoy beside
 //! it on texture), each is a *reading* of the state pair, an input of its own
@@ -594,10 +595,13 @@ impl PairEncoder {
             return vec![self.counts_under(observed, internal, &vec![None; os.len()])];
         }
         let k = self.attributes.len() as u32;
+        let (observed_shares, internal_shares) = (self.shares(os), self.shares(is));
         let pair = |a: usize, b: usize| {
             let p = self.agreement(&os[a], &is[b]);
             (p != 0).then(|| PairScore {
-                rank: MATCH_LEVEL * (k - p.count_ones()) + u32::from(started_alike(&os[a], &is[b]).is_none()),
+                rank: MATCH_LEVEL * (k - p.count_ones())
+                    + u32::from(started_alike(&os[a], &is[b]).is_none())
+                    + u32::from(observed_shares[a] != internal_shares[b]),
                 cost: 0.0,
                 marked: false,
             })
@@ -637,6 +641,23 @@ impl PairEncoder {
             .map(|partners| self.counts_under(observed, internal, &partners))
             .collect();
         counts.into_iter().collect()
+    }
+
+    /// For each object of one side, the attributes on which some other object of that side
+    /// has the same value, as a bit mask: how the object stands among its own side's
+    /// objects (the demonstrated trash shares its colour with nothing; a red decoy of its
+    /// texture shares its colour with the red obstacle), compared across the sides as
+    /// values are, never recognised.
+    fn shares(&self, objects: &[SceneObject]) -> Vec<usize> {
+        (0..objects.len())
+            .map(|x| {
+                objects
+                    .iter()
+                    .enumerate()
+                    .filter(|(y, _)| *y != x)
+                    .fold(0, |mask, (_, other)| mask | self.agreement(&objects[x], other))
+            })
+            .collect()
     }
 
     /// The bins of one assignment (each observed object's partner, if any).
@@ -942,6 +963,42 @@ mod tests {
         let last = Scene::new(vec![toy(Next), distractor(Away), corner(Next)]);
         let grabbed = Scene::new(vec![toy(Held), distractor(Next), corner(Away)]);
         assert_ne!(encoder.encode(&first, &carried), encoder.encode(&last, &grabbed));
+    }
+
+    #[test]
+    fn an_object_that_stands_among_its_side_as_the_demonstrated_one_does_is_its_partner() {
+        // decided-trash-distractor: the green velvet can agrees with the demonstrated trash on
+        // colour, the red paper decoy on texture, so by agreement alone the two tie; the
+        // decoy shares its colour with the red obstacle, the demonstrated trash shares
+        // nothing with its side, nor does the can. Walking to the decoy leaves the trash
+        // unreached (an unsettled pair) whichever way the objects are spelt or listed.
+        let encoder = PairEncoder::default();
+        let observed = Scene::new(vec![
+            started(Next, Away, "GREEN", "PAPER"),
+            started(Away, Away, "RED", "WOOD"),
+            started(Away, Away, "BLACK", "PLASTIC"),
+        ]);
+        let world = |decoy, can| {
+            Scene::new(vec![
+                started(decoy, Away, "RED", "PAPER"),
+                started(can, Away, "GREEN", "VELVET"),
+                started(Away, Away, "RED", "WOOD"),
+                started(Away, Away, "BLACK", "PLASTIC"),
+            ])
+        };
+        let at_decoy = encoder.readings(&observed, &world(Next, Away));
+        let at_can = encoder.readings(&observed, &world(Away, Next));
+        assert_eq!(at_decoy.len(), 1, "one reading: the ranks choose the can");
+        assert_eq!(
+            at_can,
+            vec![{
+                let mut counts = vec![0; encoder.n_bins()];
+                counts[encoder.left_over_bin(1, Away)] = 1;
+                counts
+            }]
+        );
+        assert_eq!(at_decoy[0][encoder.unsettled_bin(Next, Away, 0b01, Some(Away))], 1);
+        assert_eq!(at_decoy[0][encoder.left_over_bin(1, Next)], 1);
     }
 
     #[test]
