@@ -50,7 +50,15 @@
 //!    of one piece of trash, or never had the obstacle, then reads like the worlds practised
 //!    (the price: which attribute such a pair agrees on is not seen either);
 //! 3. **left over**: per side (observed 0, internal 1) and relation, the objects without a
-//!    partner: 6 bins from `27·P`, bin `27·P + 3·side + r`;
+//!    partner: 6 bins from `27·P`, bin `27·P + 3·side + r`. Where a side's first state held
+//!    more objects than the other side's (the imitator's world has a decoy the
+//!    demonstration has no counterpart for), that many of its objects left over and still
+//!    in the relation they started in are not counted (away from the agent first, then
+//!    next to it, then held): a world with an extra object left alone reads like the
+//!    worlds practised, where an object is left over only when its counterpart has been
+//!    disposed of and it has not; one walked to or carried counts. The limit of a count:
+//!    once the imitator has disposed of the decoy, the trash it left alone reads as the
+//!    surplus (scenes do not keep what their disposed objects looked like);
 //! 4. **twins within a side**: two objects of one side alike in every attribute (the futon
 //!    on the sofa of its fabric), by side and unordered relation pair (NN 0, NA 1, NH 2, AA 3,
 //!    AH 4, HH 5): 12 bins from `27·P + 6`, bin `27·P + 6 + 6·side + pair`.
@@ -660,6 +668,42 @@ impl PairEncoder {
             .collect()
     }
 
+    /// Takes out of the left-over bins the objects a side holds beyond what the other
+    /// side's first state held, where they still stand as they started: the decoy left
+    /// beside the imitator's trash then reads as a world without it, the way a settled pair
+    /// that started alike is not counted, and unlike a partner whose counterpart has been
+    /// disposed of (which, in every practised world, is what a left-over object is). Of
+    /// the objects left over and unmoved, those away from the agent are taken first, then
+    /// those next to it, then a held one: which of them is the surplus a count cannot say.
+    fn excuse_surplus(
+        &self,
+        observed: &Scene,
+        internal: &Scene,
+        partners: &[Option<usize>],
+        taken: &[bool],
+        counts: &mut [usize],
+    ) {
+        let (Some(observed_first), Some(internal_first)) = (observed.first_len(), internal.first_len()) else {
+            return;
+        };
+        let observed_left: Vec<&SceneObject> =
+            observed.objects().iter().zip(partners).filter(|(_, p)| p.is_none()).map(|(o, _)| o).collect();
+        let internal_left: Vec<&SceneObject> =
+            internal.objects().iter().zip(taken).filter(|(_, t)| !**t).map(|(i, _)| i).collect();
+        let sides = [
+            (0, observed_left, observed_first.saturating_sub(internal_first)),
+            (1, internal_left, internal_first.saturating_sub(observed_first)),
+        ];
+        for (side, left, mut surplus) in sides {
+            for relation in [Relation::Away, Relation::Next, Relation::Held] {
+                let unmoved = left.iter().filter(|o| o.relation == relation && o.initial == Some(relation)).count();
+                let excused = unmoved.min(surplus);
+                counts[self.left_over_bin(side, relation)] -= excused;
+                surplus -= excused;
+            }
+        }
+    }
+
     /// The bins of one assignment (each observed object's partner, if any).
     fn counts_under(&self, observed: &Scene, internal: &Scene, partners: &[Option<usize>]) -> Vec<usize> {
         let mut counts = vec![0; self.n_bins()];
@@ -685,6 +729,7 @@ impl PairEncoder {
                 counts[self.left_over_bin(1, i.relation)] += 1;
             }
         }
+        self.excuse_surplus(observed, internal, partners, &taken, &mut counts);
         if !self.links.is_empty() {
             let mut partners = partners.to_vec();
             for (predicate, fate, initial) in keep_most_links(observed, internal, &mut partners) {
@@ -999,6 +1044,45 @@ mod tests {
         );
         assert_eq!(at_decoy[0][encoder.unsettled_bin(Next, Away, 0b01, Some(Away))], 1);
         assert_eq!(at_decoy[0][encoder.left_over_bin(1, Next)], 1);
+    }
+
+    #[test]
+    fn an_object_the_demonstration_has_no_counterpart_for_counts_only_once_moved() {
+        let encoder = PairEncoder::default();
+        let trash = |now| started(now, Away, "GREEN", "PAPER");
+        let obstacle = started(Away, Away, "RED", "WOOD");
+        let bin = started(Away, Away, "BLACK", "PLASTIC");
+        let observed = |objects: Vec<SceneObject>| Scene::new(objects).with_first_len(3);
+        let world = |decoy, can: Option<Relation>| {
+            let mut objects = vec![started(decoy, Away, "RED", "PAPER"), obstacle.clone(), bin.clone()];
+            objects.extend(can.map(|now| started(now, Away, "GREEN", "VELVET")));
+            Scene::new(objects).with_first_len(4)
+        };
+        let nothing = vec![0; encoder.n_bins()];
+        let left_over = |relation| {
+            let mut counts = nothing.clone();
+            counts[encoder.left_over_bin(1, relation)] = 1;
+            counts
+        };
+        let walked_to_trash = observed(vec![trash(Next), obstacle.clone(), bin.clone()]);
+        // The decoy left where it started reads as a world without it ...
+        assert_eq!(encoder.readings(&walked_to_trash, &world(Away, Some(Next))), vec![nothing.clone()]);
+        // ... and counts once walked to.
+        let at_decoy = encoder.readings(&walked_to_trash, &world(Next, Some(Away)));
+        assert_eq!(at_decoy.len(), 1);
+        assert_eq!(at_decoy[0][encoder.left_over_bin(1, Next)], 1);
+        assert_eq!(at_decoy[0][encoder.unsettled_bin(Next, Away, 0b01, Some(Away))], 1);
+        // The demonstrated trash disposed of: the can not yet disposed of still counts, and
+        // the imitator's can disposed of, the decoy left alone, reads as done.
+        let disposed = observed(vec![obstacle.clone(), bin.clone()]);
+        assert_eq!(encoder.readings(&disposed, &world(Away, Some(Away))), vec![left_over(Away)]);
+        assert_eq!(encoder.readings(&disposed, &world(Away, None)), vec![nothing.clone()]);
+        // Without the first states' sizes, every object left over counts, as before.
+        let unknown = Scene::new(vec![trash(Next), obstacle.clone(), bin.clone()]);
+        assert_eq!(
+            encoder.readings(&unknown, &Scene::new(world(Away, Some(Next)).objects().to_vec())),
+            vec![left_over(Away)]
+        );
     }
 
     #[test]

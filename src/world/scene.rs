@@ -62,6 +62,8 @@ pub struct SceneLink {
 pub struct Scene {
     objects: Vec<SceneObject>,
     links: Vec<SceneLink>,
+    /// How many objects its side's first state held, when known (see [`Scene::first_len`]).
+    first_len: Option<usize>,
 }
 
 impl Serialize for Scene {
@@ -88,7 +90,7 @@ impl Scene {
     /// A scene from its objects, in any order.
     pub fn new(mut objects: Vec<SceneObject>) -> Self {
         objects.sort();
-        Self { objects, links: Vec::new() }
+        Self { objects, links: Vec::new(), first_len: None }
     }
 
     /// A scene from its objects, in any order, and links between them by their places in
@@ -110,7 +112,7 @@ impl Scene {
         links.dedup();
         let mut objects: Vec<Option<SceneObject>> = objects.into_iter().map(Some).collect();
         let objects = order.iter().filter_map(|&i| objects[i].take()).collect();
-        Self { objects, links }
+        Self { objects, links, first_len: None }
     }
 
     /// The objects, in canonical order (by features, then relation).
@@ -136,6 +138,21 @@ impl Scene {
     /// The held object, if the gripper is not empty.
     pub fn held(&self) -> Option<&SceneObject> {
         self.objects.iter().find(|o| o.relation == Relation::Held)
+    }
+
+    /// How many objects the side's first state held (the demonstration's first observed
+    /// state; the imitator's start), when the scene was built with it: a side may hold
+    /// objects the other side's first state has no counterpart for (a decoy beside the
+    /// imitator's trash), which a count of the two first states tells from objects whose
+    /// counterparts have since been disposed of.
+    pub fn first_len(&self) -> Option<usize> {
+        self.first_len
+    }
+
+    /// The scene, told that its side's first state held `len` objects.
+    pub fn with_first_len(mut self, len: usize) -> Self {
+        self.first_len = Some(len);
+        self
     }
 }
 
@@ -255,7 +272,9 @@ impl Scene {
                 initial: first.relation(&o.name),
             })
             .collect();
-        Scene::with_links(objects, link_places(observation, Some(first)))
+        let mut scene = Scene::with_links(objects, link_places(observation, Some(first)));
+        scene.first_len = Some(first.objects().len());
+        scene
     }
 }
 
