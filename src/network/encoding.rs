@@ -675,6 +675,11 @@ impl PairEncoder {
     /// disposed of (which, in every practised world, is what a left-over object is). Of
     /// the objects left over and unmoved, those away from the agent are taken first, then
     /// those next to it, then a held one: which of them is the surplus a count cannot say.
+    ///
+    /// Returns, per side, which objects are taken out when every unmoved left-over object of
+    /// the side is (there is no choice to make then): those are left out of the twins too,
+    /// so that a crate alike in everything to the obstacle it stands beside, which the
+    /// demonstration does not have, does not read as a futon on its sofa.
     fn excuse_surplus(
         &self,
         observed: &Scene,
@@ -682,26 +687,29 @@ impl PairEncoder {
         partners: &[Option<usize>],
         taken: &[bool],
         counts: &mut [usize],
-    ) {
+    ) -> [Vec<bool>; 2] {
+        let mut excused = [vec![false; observed.len()], vec![false; internal.len()]];
         let (Some(observed_first), Some(internal_first)) = (observed.first_len(), internal.first_len()) else {
-            return;
+            return excused;
         };
-        let observed_left: Vec<&SceneObject> =
-            observed.objects().iter().zip(partners).filter(|(_, p)| p.is_none()).map(|(o, _)| o).collect();
-        let internal_left: Vec<&SceneObject> =
-            internal.objects().iter().zip(taken).filter(|(_, t)| !**t).map(|(i, _)| i).collect();
-        let sides = [
-            (0, observed_left, observed_first.saturating_sub(internal_first)),
-            (1, internal_left, internal_first.saturating_sub(observed_first)),
-        ];
-        for (side, left, mut surplus) in sides {
+        let left_over =
+            [partners.iter().map(Option::is_none).collect::<Vec<_>>(), taken.iter().map(|t| !t).collect::<Vec<_>>()];
+        let surpluses = [observed_first.saturating_sub(internal_first), internal_first.saturating_sub(observed_first)];
+        for (side, objects) in [observed.objects(), internal.objects()].into_iter().enumerate() {
+            let unmoved: Vec<bool> =
+                objects.iter().zip(&left_over[side]).map(|(o, left)| *left && o.initial == Some(o.relation)).collect();
+            let mut surplus = surpluses[side];
+            if surplus >= unmoved.iter().filter(|u| **u).count() {
+                excused[side] = unmoved.clone();
+            }
             for relation in [Relation::Away, Relation::Next, Relation::Held] {
-                let unmoved = left.iter().filter(|o| o.relation == relation && o.initial == Some(relation)).count();
-                let excused = unmoved.min(surplus);
-                counts[self.left_over_bin(side, relation)] -= excused;
-                surplus -= excused;
+                let here = objects.iter().zip(&unmoved).filter(|(o, u)| **u && o.relation == relation).count();
+                let taken_out = here.min(surplus);
+                counts[self.left_over_bin(side, relation)] -= taken_out;
+                surplus -= taken_out;
             }
         }
+        excused
     }
 
     /// The bins of one assignment (each observed object's partner, if any).
@@ -729,7 +737,7 @@ impl PairEncoder {
                 counts[self.left_over_bin(1, i.relation)] += 1;
             }
         }
-        self.excuse_surplus(observed, internal, partners, &taken, &mut counts);
+        let excused = self.excuse_surplus(observed, internal, partners, &taken, &mut counts);
         if !self.links.is_empty() {
             let mut partners = partners.to_vec();
             for (predicate, fate, initial) in keep_most_links(observed, internal, &mut partners) {
@@ -741,8 +749,8 @@ impl PairEncoder {
         }
         let all = self.agreements();
         for (side, objects) in [os, is].into_iter().enumerate() {
-            for (x, a) in objects.iter().enumerate() {
-                for b in &objects[x + 1..] {
+            for (x, a) in objects.iter().enumerate().filter(|(x, _)| !excused[side][*x]) {
+                for (_, b) in objects.iter().enumerate().skip(x + 1).filter(|(y, _)| !excused[side][*y]) {
                     if self.agreement(a, b) == all {
                         counts[self.twins_bin(side, a.relation, b.relation)] += 1;
                     }
@@ -1077,6 +1085,11 @@ mod tests {
         let disposed = observed(vec![obstacle.clone(), bin.clone()]);
         assert_eq!(encoder.readings(&disposed, &world(Away, Some(Away))), vec![left_over(Away)]);
         assert_eq!(encoder.readings(&disposed, &world(Away, None)), vec![nothing.clone()]);
+        // A crate alike in everything to the obstacle, left alone, is no twin of it.
+        let with_crate =
+            Scene::new(vec![trash(Next), obstacle.clone(), started(Away, Away, "RED", "WOOD"), bin.clone()])
+                .with_first_len(4);
+        assert_eq!(encoder.readings(&walked_to_trash, &with_crate), vec![nothing.clone()]);
         // Without the first states' sizes, every object left over counts, as before.
         let unknown = Scene::new(vec![trash(Next), obstacle.clone(), bin.clone()]);
         assert_eq!(
