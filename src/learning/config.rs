@@ -75,11 +75,15 @@ pub struct LearningConfig {
     /// pairs the assignment left, brings back trash-plastic (the trash shares the bin's
     /// texture); no pairs within a side at all, not even twins, lost every group.
     ///
-    /// What it still fails: decided-trash-distractor (a red object of the trash's texture) in
+    /// What it failed: decided-trash-distractor (a red object of the trash's texture) in
     /// 40–44 runs of 60: agreeing on colour only (the trash) and on texture only (the toy) are
     /// both right somewhere in practice, so nothing practised tells the two candidates apart,
     /// and the assignment ties; and, in 7–12 runs of 60, the toy's, futon's or two-sofas'
-    /// variants whose objects agree with the demonstration's on one attribute only.
+    /// variants whose objects agree with the demonstration's on one attribute only. Since
+    /// 2026-12-25 the decoy is told apart by how it stands among its side (it shares its
+    /// colour with the obstacle) and, left alone, no longer reads as an object not yet
+    /// disposed of: decided 411 and 401 of 420 pairs (seeds 1 and 2), the rest of the
+    /// table unchanged (docs/experiments.md).
     pub input: InputConfig,
     /// The relations between objects that the network compares under its assignment (a
     /// domain's observed predicates: a cup IN a cupboard; see [`crate::network::encoding`]).
