@@ -50,9 +50,8 @@ pub(crate) const MAX_OBJECTS: usize = 16;
 pub(crate) const MAX_TIED: usize = 64;
 
 /// One level of feature match in a pair's rank, for scores that rank features first and
-/// break ties by at most two small bits a pair (whether two objects started alike, whether
-/// they stand alike among their sides): more than all the pairs' bits together, so that
-/// summed over an assignment the levels decide first.
+/// break ties by a small bit (whether two objects started alike): more than all the pairs'
+/// bits together, so that summed over an assignment the levels decide first.
 pub(crate) const MATCH_LEVEL: u32 = 2 * (MAX_OBJECTS as u32 + 1);
 
 /// How a link of one side fares under an assignment of the two sides' objects.

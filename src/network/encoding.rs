@@ -26,9 +26,9 @@
 //!
 //! The input describes an *assignment* of the observed objects to the internal ones: each
 //! object paired with at most one of the other side, an assignment that agrees best as a
-//! whole (most attributes agreed on, then pairs that started alike and pairs whose objects
-//! stand alike among their own side: on which attributes some other object of the side
-//! shares the value; the search of `distance::assignment`). No rule says which attribute matters: the network learns that
+//! whole (most attributes agreed on, then most pairs that started alike, then most pairs
+//! whose objects stand alike among their own sides: on which attributes some other object
+//! of the side shares the value; the search of `distance::assignment`). No rule says which attribute matters: the network learns that
 //! from which pairs it is shown. Where several assignments agree equally well but in
 //! different ways (the trash agrees with the demonstrated trash on colour, the decoy beside
 //! it on texture), each is a *reading* of the state pair, an input of its own
@@ -50,15 +50,18 @@
 //!    of one piece of trash, or never had the obstacle, then reads like the worlds practised
 //!    (the price: which attribute such a pair agrees on is not seen either);
 //! 3. **left over**: per side (observed 0, internal 1) and relation, the objects without a
-//!    partner: 6 bins from `27·P`, bin `27·P + 3·side + r`. Where a side's first state held
-//!    more objects than the other side's (the imitator's world has a decoy the
-//!    demonstration has no counterpart for), that many of its objects left over and still
-//!    in the relation they started in are not counted (away from the agent first, then
-//!    next to it, then held): a world with an extra object left alone reads like the
+//!    partner: 6 bins from `27·P`, bin `27·P + 3·side + r`. Where a side has more objects in
+//!    all than the other (the imitator's world has a decoy the demonstration has no
+//!    counterpart for), that many of its objects left over and still in the relation they
+//!    started in are not counted, nor counted as twins when all of them are (away from the
+//!    agent first, then next to it, then held): a world with an extra object left alone reads like the
 //!    worlds practised, where an object is left over only when its counterpart has been
 //!    disposed of and it has not; one walked to or carried counts. The limit of a count:
 //!    once the imitator has disposed of the decoy, the trash it left alone reads as the
-//!    surplus (scenes do not keep what their disposed objects looked like);
+//!    surplus (scenes do not keep what their disposed objects looked like). Left-over
+//!    objects that have moved are taken to be the surplus first, and still count: the decoy
+//!    walked to leaves no excuse for the trash left alone. The links of a surplus object
+//!    still count (the household shows none);
 //! 4. **twins within a side**: two objects of one side alike in every attribute (the futon
 //!    on the sofa of its fabric), by side and unordered relation pair (NN 0, NA 1, NH 2, AA 3,
 //!    AH 4, HH 5): 12 bins from `27·P + 6`, bin `27·P + 6 + 6·side + pair`.
@@ -104,7 +107,7 @@ use serde::{Deserialize, Serialize};
 
 use super::matched::{MAX_MATCHED_OBJECTS, MatchedLayout};
 use crate::distance::assignment::{
-    LinkMatch, MATCH_LEVEL, MAX_OBJECTS, MAX_TIED, PairScore, keep_most_links, least_rank_assignments,
+    LinkMatch, MAX_OBJECTS, MAX_TIED, PairScore, keep_most_links, least_rank_assignments,
 };
 use crate::world::{Relation, Scene, SceneObject};
 
@@ -126,6 +129,15 @@ use super::matched::RELATIONS;
 
 /// Unordered pairs of relations.
 const RELATION_PAIRS: usize = 6;
+
+/// In the assigned input's pairing, what a pair that did not start alike adds to its rank:
+/// more than every pair's standing bit together (whether its objects stand alike among
+/// their sides), so that starts decide before standing.
+const START_RANK: u32 = MAX_OBJECTS as u32 + 1;
+
+/// One attribute not agreed on, in the same ranks: more than every pair's start and
+/// standing together, so that agreements decide first.
+const AGREEMENT_RANK: u32 = (START_RANK + 1) * (MAX_OBJECTS as u32 + 1);
 
 fn relation_index(relation: Relation) -> usize {
     match relation {
@@ -598,7 +610,7 @@ impl PairEncoder {
     fn assigned_readings(&self, observed: &Scene, internal: &Scene) -> Vec<Vec<usize>> {
         let (os, is) = (observed.objects(), internal.objects());
         // Beyond the exact search's size (the service allows 8 objects, the search 16),
-        // every object reads as left over.
+        // every object reads as left over (but for a side's surplus, as always).
         if is.len() > MAX_OBJECTS {
             return vec![self.counts_under(observed, internal, &vec![None; os.len()])];
         }
@@ -607,15 +619,15 @@ impl PairEncoder {
         let pair = |a: usize, b: usize| {
             let p = self.agreement(&os[a], &is[b]);
             (p != 0).then(|| PairScore {
-                rank: MATCH_LEVEL * (k - p.count_ones())
-                    + u32::from(started_alike(&os[a], &is[b]).is_none())
+                rank: AGREEMENT_RANK * (k - p.count_ones())
+                    + START_RANK * u32::from(started_alike(&os[a], &is[b]).is_none())
                     + u32::from(observed_shares[a] != internal_shares[b]),
                 cost: 0.0,
                 marked: false,
             })
         };
         let (candidates, _) =
-            least_rank_assignments(os.len(), is.len(), pair, MATCH_LEVEL * (k + 1), |a, b| is[a] == is[b], MAX_TIED);
+            least_rank_assignments(os.len(), is.len(), pair, AGREEMENT_RANK * (k + 1), |a, b| is[a] == is[b], MAX_TIED);
         // Assignments that pair every observed object with partners it agrees with in the
         // same way are one reading of the state pair; of each, the one whose pairs differ in
         // fewest relations (two pieces of trash: the held one stands for the held one).
@@ -668,13 +680,17 @@ impl PairEncoder {
             .collect()
     }
 
-    /// Takes out of the left-over bins the objects a side holds beyond what the other
-    /// side's first state held, where they still stand as they started: the decoy left
-    /// beside the imitator's trash then reads as a world without it, the way a settled pair
-    /// that started alike is not counted, and unlike a partner whose counterpart has been
-    /// disposed of (which, in every practised world, is what a left-over object is). Of
-    /// the objects left over and unmoved, those away from the agent are taken first, then
-    /// those next to it, then a held one: which of them is the surplus a count cannot say.
+    /// Takes out of the left-over bins the objects a side holds beyond what the other side
+    /// has in all ([`Scene::side_len`]), where they still stand as they started: the decoy
+    /// left beside the imitator's trash then reads as a world without it, the way a settled
+    /// pair that started alike is not counted, and unlike a partner whose counterpart has
+    /// been disposed of (which, in every practised world, is what a left-over object is).
+    /// Which objects are the surplus a count cannot say, so the objects left over that have
+    /// moved are taken to be surplus first (and still count): the decoy walked to after the
+    /// demonstration disposed of its trash leaves no surplus for the imitator's trash left
+    /// alone, which then counts, rather than reading as disposed of. Of the objects left over
+    /// and unmoved, those away from the agent are taken out first, then those next to it,
+    /// then a held one.
     ///
     /// Returns, per side, which objects are taken out when every unmoved left-over object of
     /// the side is (there is no choice to make then): those are left out of the twins too,
@@ -689,16 +705,17 @@ impl PairEncoder {
         counts: &mut [usize],
     ) -> [Vec<bool>; 2] {
         let mut excused = [vec![false; observed.len()], vec![false; internal.len()]];
-        let (Some(observed_first), Some(internal_first)) = (observed.first_len(), internal.first_len()) else {
+        let (Some(observed_all), Some(internal_all)) = (observed.side_len(), internal.side_len()) else {
             return excused;
         };
         let left_over =
             [partners.iter().map(Option::is_none).collect::<Vec<_>>(), taken.iter().map(|t| !t).collect::<Vec<_>>()];
-        let surpluses = [observed_first.saturating_sub(internal_first), internal_first.saturating_sub(observed_first)];
+        let surpluses = [observed_all.saturating_sub(internal_all), internal_all.saturating_sub(observed_all)];
         for (side, objects) in [observed.objects(), internal.objects()].into_iter().enumerate() {
             let unmoved: Vec<bool> =
                 objects.iter().zip(&left_over[side]).map(|(o, left)| *left && o.initial == Some(o.relation)).collect();
-            let mut surplus = surpluses[side];
+            let moved = left_over[side].iter().zip(&unmoved).filter(|(left, unmoved)| **left && !**unmoved).count();
+            let mut surplus = surpluses[side].saturating_sub(moved);
             if surplus >= unmoved.iter().filter(|u| **u).count() {
                 excused[side] = unmoved.clone();
             }
@@ -1024,7 +1041,7 @@ mod tests {
         // colour, the red paper decoy on texture, so by agreement alone the two tie; the
         // decoy shares its colour with the red obstacle, the demonstrated trash shares
         // nothing with its side, nor does the can. Walking to the decoy leaves the trash
-        // unreached (an unsettled pair) whichever way the objects are spelt or listed.
+        // unreached (an unsettled pair).
         let encoder = PairEncoder::default();
         let observed = Scene::new(vec![
             started(Next, Away, "GREEN", "PAPER"),
@@ -1060,11 +1077,11 @@ mod tests {
         let trash = |now| started(now, Away, "GREEN", "PAPER");
         let obstacle = started(Away, Away, "RED", "WOOD");
         let bin = started(Away, Away, "BLACK", "PLASTIC");
-        let observed = |objects: Vec<SceneObject>| Scene::new(objects).with_first_len(3);
+        let observed = |objects: Vec<SceneObject>| Scene::new(objects).with_side_len(3);
         let world = |decoy, can: Option<Relation>| {
             let mut objects = vec![started(decoy, Away, "RED", "PAPER"), obstacle.clone(), bin.clone()];
             objects.extend(can.map(|now| started(now, Away, "GREEN", "VELVET")));
-            Scene::new(objects).with_first_len(4)
+            Scene::new(objects).with_side_len(4)
         };
         let nothing = vec![0; encoder.n_bins()];
         let left_over = |relation| {
@@ -1085,10 +1102,16 @@ mod tests {
         let disposed = observed(vec![obstacle.clone(), bin.clone()]);
         assert_eq!(encoder.readings(&disposed, &world(Away, Some(Away))), vec![left_over(Away)]);
         assert_eq!(encoder.readings(&disposed, &world(Away, None)), vec![nothing.clone()]);
+        // The decoy walked to is taken as the surplus: the can left alone still counts, and
+        // disposing of it is still a step.
+        let mut walked_to_decoy = left_over(Next);
+        walked_to_decoy[encoder.left_over_bin(1, Away)] = 1;
+        assert_eq!(encoder.readings(&disposed, &world(Next, Some(Away))), vec![walked_to_decoy]);
+        assert_eq!(encoder.readings(&disposed, &world(Next, None)), vec![left_over(Next)]);
         // A crate alike in everything to the obstacle, left alone, is no twin of it.
         let with_crate =
             Scene::new(vec![trash(Next), obstacle.clone(), started(Away, Away, "RED", "WOOD"), bin.clone()])
-                .with_first_len(4);
+                .with_side_len(4);
         assert_eq!(encoder.readings(&walked_to_trash, &with_crate), vec![nothing.clone()]);
         // Without the first states' sizes, every object left over counts, as before.
         let unknown = Scene::new(vec![trash(Next), obstacle.clone(), bin.clone()]);

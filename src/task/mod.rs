@@ -325,7 +325,9 @@ impl Demonstration {
     /// The observed states as a distance function sees them.
     pub fn scenes(&self) -> Vec<Scene> {
         let Some(first) = self.states.first() else { return Vec::new() };
-        self.states.iter().map(|s| s.scene(first)).collect()
+        // An object may show first in a later state: the side's objects are all it shows.
+        let objects = self.objects().len();
+        self.states.iter().map(|s| s.scene(first).with_side_len(objects)).collect()
     }
 
     /// Every object the demonstration shows, by its name there, with its features (as first
@@ -557,4 +559,25 @@ fn fresh_name(rng: &mut impl Rng) -> String {
     let first = LETTERS[rng.random_range(0..LETTERS.len())] as char;
     let second = LETTERS[rng.random_range(0..LETTERS.len())] as char;
     format!("{first}{second}{:02}", rng.random_range(0..100u32))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::world::{ObservedObject, Relation};
+
+    #[test]
+    fn the_scenes_of_a_demonstration_count_an_object_it_shows_first_later() {
+        let object = |name: &str, color: &str| ObservedObject {
+            name: name.into(),
+            features: Features::new([("color", color), ("texture", "PAPER")]),
+            relation: Relation::Away,
+        };
+        let demonstration = Demonstration::new(vec![
+            Observation::new(vec![object("bin", "BLACK")]),
+            Observation::new(vec![object("bin", "BLACK"), object("trash", "GREEN")]),
+        ]);
+        let lens: Vec<_> = demonstration.scenes().iter().map(Scene::side_len).collect();
+        assert_eq!(lens, vec![Some(2), Some(2)]);
+    }
 }

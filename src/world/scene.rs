@@ -62,8 +62,8 @@ pub struct SceneLink {
 pub struct Scene {
     objects: Vec<SceneObject>,
     links: Vec<SceneLink>,
-    /// How many objects its side's first state held, when known (see [`Scene::first_len`]).
-    first_len: Option<usize>,
+    /// How many objects its side has in all, when known (see [`Scene::side_len`]).
+    side_len: Option<usize>,
 }
 
 impl Serialize for Scene {
@@ -90,7 +90,7 @@ impl Scene {
     /// A scene from its objects, in any order.
     pub fn new(mut objects: Vec<SceneObject>) -> Self {
         objects.sort();
-        Self { objects, links: Vec::new(), first_len: None }
+        Self { objects, links: Vec::new(), side_len: None }
     }
 
     /// A scene from its objects, in any order, and links between them by their places in
@@ -112,7 +112,7 @@ impl Scene {
         links.dedup();
         let mut objects: Vec<Option<SceneObject>> = objects.into_iter().map(Some).collect();
         let objects = order.iter().filter_map(|&i| objects[i].take()).collect();
-        Self { objects, links, first_len: None }
+        Self { objects, links, side_len: None }
     }
 
     /// The objects, in canonical order (by features, then relation).
@@ -140,18 +140,18 @@ impl Scene {
         self.objects.iter().find(|o| o.relation == Relation::Held)
     }
 
-    /// How many objects the side's first state held (the demonstration's first observed
-    /// state; the imitator's start), when the scene was built with it: a side may hold
-    /// objects the other side's first state has no counterpart for (a decoy beside the
-    /// imitator's trash), which a count of the two first states tells from objects whose
-    /// counterparts have since been disposed of.
-    pub fn first_len(&self) -> Option<usize> {
-        self.first_len
+    /// How many objects its side has in all, when known: every object any of the side's
+    /// states shows (the imitator's start holds all of its objects; a demonstration may show
+    /// an object first in a later state). A side may hold objects the other side has no
+    /// counterpart for (a decoy beside the imitator's trash), which the two sides' counts
+    /// tell from objects whose counterparts have since been disposed of.
+    pub fn side_len(&self) -> Option<usize> {
+        self.side_len
     }
 
-    /// The scene, told that its side's first state held `len` objects.
-    pub fn with_first_len(mut self, len: usize) -> Self {
-        self.first_len = Some(len);
+    /// The scene, told that its side has `len` objects in all.
+    pub fn with_side_len(mut self, len: usize) -> Self {
+        self.side_len = Some(len);
         self
     }
 }
@@ -261,7 +261,8 @@ pub(crate) fn next_permutation(items: &mut [usize]) -> bool {
 
 impl Scene {
     /// The scene of a state of one side, each object with its relation in `first`, the
-    /// side's first state (by the side's own names: the only use of names a scene makes).
+    /// side's first state (by the side's own names: the only use of names a scene makes),
+    /// and as many objects in all as `first` holds (see [`Scene::side_len`]).
     pub fn of(observation: &Observation, first: &Observation) -> Self {
         let objects = observation
             .objects()
@@ -273,7 +274,7 @@ impl Scene {
             })
             .collect();
         let mut scene = Scene::with_links(objects, link_places(observation, Some(first)));
-        scene.first_len = Some(first.objects().len());
+        scene.side_len = Some(first.objects().len());
         scene
     }
 }
