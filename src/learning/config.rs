@@ -82,7 +82,7 @@ pub struct LearningConfig {
     /// variants whose objects agree with the demonstration's on one attribute only. Since
     /// 2026-12-25 the decoy is told apart by how it stands among its side (it shares its
     /// colour with the obstacle) and, left alone, no longer reads as an object not yet
-    /// disposed of: decided 411 and 401 of 420 pairs (seeds 1 and 2), the rest of the
+    /// disposed of: decided 409 and 398 of 420 pairs (seeds 1 and 2), the rest of the
     /// table unchanged (docs/experiments.md).
     pub input: InputConfig,
     /// The relations between objects that the network compares under its assignment (a
