@@ -1113,7 +1113,17 @@ mod tests {
             Scene::new(vec![trash(Next), obstacle.clone(), started(Away, Away, "RED", "WOOD"), bin.clone()])
                 .with_side_len(4);
         assert_eq!(encoder.readings(&walked_to_trash, &with_crate), vec![nothing.clone()]);
-        // Without the first states' sizes, every object left over counts, as before.
+        // Carried, the decoy counts too.
+        let carrying_decoy = encoder.readings(&walked_to_trash, &world(Held, Some(Away)));
+        assert_eq!(carrying_decoy.len(), 1);
+        assert_eq!(carrying_decoy[0][encoder.left_over_bin(1, Held)], 1);
+        // The demonstration's own surplus left where it started reads as a world without it.
+        let demonstrated_decoy =
+            Scene::new(vec![trash(Next), started(Away, Away, "RED", "PAPER"), obstacle.clone(), bin.clone()])
+                .with_side_len(4);
+        let without = Scene::new(vec![trash(Next), obstacle.clone(), bin.clone()]).with_side_len(3);
+        assert_eq!(encoder.readings(&demonstrated_decoy, &without), vec![nothing.clone()]);
+        // Without the sides' counts, every object left over counts, as before.
         let unknown = Scene::new(vec![trash(Next), obstacle.clone(), bin.clone()]);
         assert_eq!(
             encoder.readings(&unknown, &Scene::new(world(Away, Some(Next)).objects().to_vec())),
