@@ -680,66 +680,69 @@ impl PairEncoder {
             .collect()
     }
 
-    /// Takes out of the left-over bins the objects a side holds beyond what the other side
-    /// has in all ([`Scene::side_len`]), where they still stand as they started: the decoy
-    /// left beside the imitator's trash then reads as a world without it, the way a settled
-    /// pair that started alike is not counted, and unlike a partner whose counterpart has
-    /// been disposed of (which, in every practised world, is what a left-over object is).
-    /// Which objects are the surplus a count cannot say, so the objects left over that have
-    /// moved are taken to be surplus first (and still count): the decoy walked to after the
-    /// demonstration disposed of its trash leaves no surplus for the imitator's trash left
-    /// alone, which then counts, rather than reading as disposed of. Of the objects left over
-    /// and unmoved, those away from the agent are taken out first, then those next to it,
-    /// then a held one.
+    /// Which objects left over are not counted: the objects a side holds beyond what the
+    /// other side has in all ([`Scene::side_len`]), where they still stand as they started.
+    /// The decoy left beside the imitator's trash then reads as a world without it, the way a
+    /// settled pair that started alike is not counted, and unlike a partner whose
+    /// counterpart has been disposed of (which, in every practised world, is what a
+    /// left-over object is). Which objects are the surplus a count cannot say, so the
+    /// objects left over that have moved are taken to be surplus first (and still count):
+    /// the decoy walked to after the demonstration disposed of its trash leaves no surplus
+    /// for the imitator's trash left alone, which then counts, rather than reading as
+    /// disposed of. Of the objects left over and unmoved, those away from the agent are
+    /// taken first, then those next to it, then a held one (among those in one relation,
+    /// which is taken changes no count).
     ///
-    /// Returns, per side, which objects are taken out when every unmoved left-over object of
-    /// the side is (there is no choice to make then): those are left out of the twins too,
-    /// so that a crate alike in everything to the obstacle it stands beside, which the
-    /// demonstration does not have, does not read as a futon on its sofa.
-    fn excuse_surplus(
-        &self,
-        observed: &Scene,
-        internal: &Scene,
-        partners: &[Option<usize>],
-        taken: &[bool],
-        counts: &mut [usize],
-    ) -> [Vec<bool>; 2] {
-        let mut excused = [vec![false; observed.len()], vec![false; internal.len()]];
+    /// Also says, per side, whether every unmoved left-over object of the side was taken
+    /// (there was no choice to make): those are then left out of the twins too, so that a
+    /// crate alike in everything to the obstacle it stands beside, which the demonstration
+    /// does not have, does not read as a futon on its sofa.
+    fn surplus(&self, observed: &Scene, internal: &Scene, left_over: &[Vec<bool>; 2]) -> ([Vec<bool>; 2], [bool; 2]) {
+        let mut surplus = [vec![false; observed.len()], vec![false; internal.len()]];
+        let mut every_unmoved = [false; 2];
         let (Some(observed_all), Some(internal_all)) = (observed.side_len(), internal.side_len()) else {
-            return excused;
+            return (surplus, every_unmoved);
         };
-        let left_over =
-            [partners.iter().map(Option::is_none).collect::<Vec<_>>(), taken.iter().map(|t| !t).collect::<Vec<_>>()];
-        let surpluses = [observed_all.saturating_sub(internal_all), internal_all.saturating_sub(observed_all)];
+        let beyond = [observed_all.saturating_sub(internal_all), internal_all.saturating_sub(observed_all)];
         for (side, objects) in [observed.objects(), internal.objects()].into_iter().enumerate() {
             let unmoved: Vec<bool> =
                 objects.iter().zip(&left_over[side]).map(|(o, left)| *left && o.initial == Some(o.relation)).collect();
             let moved = left_over[side].iter().zip(&unmoved).filter(|(left, unmoved)| **left && !**unmoved).count();
-            let mut surplus = surpluses[side].saturating_sub(moved);
-            if surplus >= unmoved.iter().filter(|u| **u).count() {
-                excused[side] = unmoved.clone();
-            }
+            let mut remaining = beyond[side].saturating_sub(moved);
+            every_unmoved[side] = remaining >= unmoved.iter().filter(|u| **u).count();
             for relation in [Relation::Away, Relation::Next, Relation::Held] {
-                let here = objects.iter().zip(&unmoved).filter(|(o, u)| **u && o.relation == relation).count();
-                let taken_out = here.min(surplus);
-                counts[self.left_over_bin(side, relation)] -= taken_out;
-                surplus -= taken_out;
+                for (x, object) in objects.iter().enumerate() {
+                    if remaining > 0 && unmoved[x] && object.relation == relation {
+                        surplus[side][x] = true;
+                        remaining -= 1;
+                    }
+                }
             }
         }
-        excused
+        (surplus, every_unmoved)
     }
 
     /// The bins of one assignment (each observed object's partner, if any).
     fn counts_under(&self, observed: &Scene, internal: &Scene, partners: &[Option<usize>]) -> Vec<usize> {
         let mut counts = vec![0; self.n_bins()];
         let (os, is) = (observed.objects(), internal.objects());
-        let mut taken = vec![false; is.len()];
+        let mut left_over = [vec![true; os.len()], vec![true; is.len()]];
+        for (x, &partner) in partners.iter().enumerate() {
+            if let Some(j) = partner {
+                left_over[0][x] = false;
+                left_over[1][j] = false;
+            }
+        }
+        let (surplus, every_unmoved) = self.surplus(observed, internal, &left_over);
+        for (side, objects) in [os, is].into_iter().enumerate() {
+            for (x, object) in objects.iter().enumerate() {
+                if left_over[side][x] && !surplus[side][x] {
+                    counts[self.left_over_bin(side, object.relation)] += 1;
+                }
+            }
+        }
         for (o, partner) in os.iter().zip(partners) {
-            let Some(j) = *partner else {
-                counts[self.left_over_bin(0, o.relation)] += 1;
-                continue;
-            };
-            taken[j] = true;
+            let Some(j) = *partner else { continue };
             let i = &is[j];
             let p = self.agreement(o, i);
             let started = started_alike(o, i);
@@ -749,12 +752,6 @@ impl PairEncoder {
                 counts[self.settled_bin(o.relation, p)] += 1;
             }
         }
-        for (i, taken) in is.iter().zip(&taken) {
-            if !taken {
-                counts[self.left_over_bin(1, i.relation)] += 1;
-            }
-        }
-        let excused = self.excuse_surplus(observed, internal, partners, &taken, &mut counts);
         if !self.links.is_empty() {
             let mut partners = partners.to_vec();
             for (predicate, fate, initial) in keep_most_links(observed, internal, &mut partners) {
@@ -766,8 +763,9 @@ impl PairEncoder {
         }
         let all = self.agreements();
         for (side, objects) in [os, is].into_iter().enumerate() {
-            for (x, a) in objects.iter().enumerate().filter(|(x, _)| !excused[side][*x]) {
-                for (_, b) in objects.iter().enumerate().skip(x + 1).filter(|(y, _)| !excused[side][*y]) {
+            let twin_candidate = |x: &usize| !(every_unmoved[side] && surplus[side][*x]);
+            for (x, a) in objects.iter().enumerate().filter(|(x, _)| twin_candidate(x)) {
+                for (_, b) in objects.iter().enumerate().skip(x + 1).filter(|(y, _)| twin_candidate(y)) {
                     if self.agreement(a, b) == all {
                         counts[self.twins_bin(side, a.relation, b.relation)] += 1;
                     }
