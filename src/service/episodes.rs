@@ -15,8 +15,9 @@ use crate::learning::comparison::{Comparison, Verdict};
 use crate::learning::derivation::policy_path;
 use crate::planner::household::ObservedDistance;
 use crate::planner::{Imitation, ImitationError, Plan, Stop};
+use crate::storage::Writer;
 use crate::storage::episodes::{self, EpisodeMode, NewEpisode, PreparedEpisode};
-use crate::storage::jobs::{self, JobKind, JobRow};
+use crate::storage::jobs::{JobKind, JobRow};
 use crate::storage::learners::LearnerRow;
 use crate::storage::tasks::TaskRow;
 use crate::storage::{Lock, networks, tasks};
@@ -282,9 +283,9 @@ impl Service {
             }));
             let stored = self
                 .db()
-                .transact(move |conn| {
+                .transact(move |mut writer| {
                     let new = Arc::clone(&new);
-                    Box::pin(async move { episodes::insert_prepared(conn, &new).await })
+                    Box::pin(async move { writer.insert_episode(&new).await })
                 })
                 .await?;
             match stored {
@@ -397,9 +398,9 @@ impl Service {
             let service = self.clone();
             let posted = self
                 .db()
-                .transact(move |conn| {
+                .transact(move |mut writer| {
                     let service = service.clone();
-                    Box::pin(async move { service.record_reward(conn, episode_id, reward).await })
+                    Box::pin(async move { service.record_reward(&mut writer, episode_id, reward).await })
                 })
                 .await?;
             if let Some(outcome) = posted {
@@ -419,15 +420,14 @@ impl Service {
     /// one's read and its write.
     async fn record_reward(
         &self,
-        tx: &mut sqlx::AnyConnection,
+        tx: &mut Writer<'_>,
         episode_id: i64,
         reward: f64,
     ) -> Result<Option<RewardOutcome>, ServiceError> {
-        let row = episodes::get(&mut *tx, episode_id)
-            .await?
-            .ok_or_else(|| ServiceError::NotFound(format!("no episode {episode_id}")))?;
+        let row =
+            tx.episode(episode_id).await?.ok_or_else(|| ServiceError::NotFound(format!("no episode {episode_id}")))?;
         let task = self
-            .shared_task_on(&mut *tx, row.planned.task_id)
+            .shared_task_on(tx, row.planned.task_id)
             .await?
             .ok_or_else(|| ServiceError::NotFound(format!("episode {episode_id}'s task is gone")))?;
         if let Some(accepted) = row.reward {
@@ -444,12 +444,12 @@ impl Service {
                 "episode {episode_id} already has reward {accepted}; a reward is accepted once"
             )));
         }
-        if !episodes::set_reward(&mut *tx, episode_id, reward).await? {
+        if !tx.set_reward(episode_id, reward).await? {
             return Ok(None);
         }
         let p = &row.planned;
         let (mut expected, mut best, current_version) =
-            episodes::reward_context(&mut *tx, p.learner_id, p.task_id, &p.greedy_actions).await?;
+            tx.reward_context(p.learner_id, p.task_id, &p.greedy_actions).await?;
         let mut job = None;
         let comparison = |expected: Option<f64>, best: Option<f64>| Comparison {
             exploratory: p.mode == EpisodeMode::Explore,
@@ -467,9 +467,8 @@ impl Service {
         // learner's row (a job's final write takes the lock, then that row). What decided was
         // read without the lock: read again under it.
         if comparison(expected, best).verdict() == Verdict::Improvement {
-            self.db().lock(&mut *tx, Lock::Learner(p.learner_id)).await?;
-            (expected, best, _) =
-                episodes::reward_context(&mut *tx, p.learner_id, p.task_id, &p.greedy_actions).await?;
+            tx.lock(Lock::Learner(p.learner_id)).await?;
+            (expected, best, _) = tx.reward_context(p.learner_id, p.task_id, &p.greedy_actions).await?;
         }
         match comparison(expected, best).verdict() {
             // Only a greedy policy of the current version: the network is known to yield it.
@@ -481,7 +480,7 @@ impl Service {
                     path: p.path.clone(),
                     network_version: p.network_version,
                 };
-                networks::upsert_learned(&mut *tx, p.learner_id, &learned, None).await?;
+                tx.upsert_learned(p.learner_id, &learned).await?;
             }
             Verdict::Improvement => {
                 // Derivations of one task that wait in the queue coalesce: only the best
@@ -489,24 +488,23 @@ impl Service {
                 let payload = DerivationPayload { episode_id, reward };
                 let payload = serde_json::to_value(payload).map_err(|e| ServiceError::Background(e.to_string()))?;
                 let subject = format!("task:{}", p.task_id);
-                job = match jobs::find_queued(&mut *tx, p.learner_id, JobKind::Derivation, &subject).await? {
+                job = match tx.find_queued(p.learner_id, JobKind::Derivation, &subject).await? {
                     Some(queued)
                         if DerivationPayload::deserialize(&queued.payload).is_ok_and(|q| q.reward >= reward) =>
                     {
                         Some(queued)
                     }
-                    Some(queued) => jobs::replace_queued_payload(&mut *tx, queued.id, &payload).await?,
+                    Some(queued) => tx.replace_queued_payload(queued.id, &payload).await?,
                     None => None,
                 };
                 if job.is_none() {
-                    let queued =
-                        jobs::enqueue(&mut *tx, p.learner_id, JobKind::Derivation, Some(&subject), &payload, 3);
+                    let queued = tx.enqueue(p.learner_id, JobKind::Derivation, Some(&subject), &payload, 3);
                     job = Some(queued.await?);
                 }
             }
             Verdict::Nothing => {}
         }
-        episodes::count_reward(&mut *tx, p.learner_id).await?;
+        tx.count_reward(p.learner_id).await?;
         let mut row = row;
         row.reward = Some(reward);
         row.rewarded_at = Some(crate::storage::now_ms());

@@ -32,7 +32,7 @@ use crate::domain::Domain;
 use crate::learning::{LearningConfig, LearningError};
 use crate::network::DistanceNetwork;
 use crate::planner::{Imitation, ImitationError, PlanError, Stop, StopReason};
-use crate::storage::{Database, StorageError, learners, networks, tasks};
+use crate::storage::{Database, StorageError, Writer, learners, networks, tasks};
 use crate::task::catalog::Catalog;
 use crate::task::{Task, TaskSpec};
 use crate::world::{AgentSpec, AgentSpecFile};
@@ -546,19 +546,21 @@ impl Service {
         conn: &mut sqlx::AnyConnection,
         id: i64,
     ) -> Result<Option<tasks::TaskRow>, ServiceError> {
-        Ok(self.shared_task_on(conn, id).await?.map(|task| (*task).clone()))
+        let mut writer = Writer::Sqlx { conn, backend: self.db().backend() };
+        Ok(self.shared_task_on(&mut writer, id).await?.map(|task| (*task).clone()))
     }
 
-    /// [`Service::task_on`] without copying the task out of the cache.
+    /// [`Service::task_on`] without copying the task out of the cache, on a write's
+    /// connection.
     pub(crate) async fn shared_task_on(
         &self,
-        conn: &mut sqlx::AnyConnection,
+        writer: &mut Writer<'_>,
         id: i64,
     ) -> Result<Option<Arc<tasks::TaskRow>>, ServiceError> {
         if let Some(task) = self.inner.tasks.get(&id) {
             return Ok(Some(task));
         }
-        let Some(task) = tasks::get(conn, id).await? else { return Ok(None) };
+        let Some(task) = writer.task(id).await? else { return Ok(None) };
         let task = Arc::new(task);
         self.inner.tasks.insert(id, Arc::clone(&task));
         Ok(Some(task))

@@ -97,6 +97,20 @@ pub(crate) fn sqlite_url(address: &str) -> Result<String, StorageError> {
     Ok(format!("sqlite://{encoded}?mode=rwc"))
 }
 
+/// The SQLite URI (`file:`) of a [`sqlite_url`], for the committer's own connection
+/// (rusqlite's): the same file and query (`mode`, `cache`, `immutable` and `vfs` are SQLite's
+/// own), the path as sqlx reads it (`sqlite://x.db` is relative, like `sqlite:x.db`; its
+/// percent-encoding is SQLite's too).
+pub(crate) fn sqlite_uri(url: &str) -> String {
+    let rest = url.strip_prefix("sqlite:").unwrap_or(url);
+    match rest.strip_prefix("//") {
+        // `sqlite:///abs`: `file:///abs`, an empty authority.
+        Some(path) if path.starts_with('/') => format!("file:{rest}"),
+        Some(path) => format!("file:{path}"),
+        None => format!("file:{rest}"),
+    }
+}
+
 /// Sets up a new connection. SQLite: WAL, `synchronous = FULL` (see the module
 /// documentation of `storage`), a 10 s busy timeout and foreign keys, which sqlx's `Any`
 /// driver cannot be told through its URL. PostgreSQL: nothing beyond its defaults (READ
@@ -177,6 +191,13 @@ mod tests {
         assert_eq!(url, "sqlite:///data/a%20b/what%3F%23%25.db?mode=rwc");
         let relative = sqlite_url("imitate.db").expect("a URL");
         assert!(relative.starts_with("sqlite:///") && relative.ends_with("/imitate.db?mode=rwc"), "{relative}");
+    }
+
+    #[test]
+    fn the_committers_uri_names_the_file_the_url_names() {
+        assert_eq!(sqlite_uri("sqlite:///data/a%20b/x.db?mode=rwc"), "file:///data/a%20b/x.db?mode=rwc");
+        assert_eq!(sqlite_uri("sqlite://x.db?mode=ro"), "file:x.db?mode=ro");
+        assert_eq!(sqlite_uri("sqlite:x.db?mode=rwc"), "file:x.db?mode=rwc");
     }
 
     #[test]

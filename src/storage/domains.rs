@@ -69,10 +69,10 @@ pub fn resolve(text: &str) -> Result<Arc<Domain>, StorageError> {
 }
 
 /// The domain of a row that has a `domain_spec` column (NULL: the household's).
-pub(crate) fn of_row(row: &AnyRow) -> Result<Arc<Domain>, StorageError> {
-    match row.try_get::<Option<String>, _>("domain_spec")? {
+pub(crate) fn of_row(row: &impl super::columns::Columns) -> Result<Arc<Domain>, StorageError> {
+    match row.opt_text("domain_spec")? {
         None => Ok(Domain::household().clone()),
-        Some(text) => resolve(&text),
+        Some(text) => resolve(text),
     }
 }
 

@@ -1,9 +1,9 @@
 //! The `episodes` table: the policies handed out and the rewards posted for them.
 
 use serde::Serialize;
-use sqlx::any::AnyRow;
 use sqlx::{AnyConnection, Row};
 
+use super::columns::Columns;
 use super::{StorageError, from_json, now_ms, to_json};
 use crate::learning::derivation::PathPair;
 use crate::world::Action;
@@ -80,27 +80,27 @@ pub struct EpisodeRow {
     pub created_at: i64,
 }
 
-fn row(row: &AnyRow) -> Result<EpisodeRow, StorageError> {
+pub(crate) fn row(row: &impl Columns) -> Result<EpisodeRow, StorageError> {
     Ok(EpisodeRow {
-        id: row.try_get("id")?,
+        id: row.int("id")?,
         planned: NewEpisode {
-            learner_id: row.try_get("learner_id")?,
-            task_id: row.try_get("task_id")?,
-            mode: EpisodeMode::parse(row.try_get("mode")?)?,
-            network_version: row.try_get("network_version")?,
-            sigma: row.try_get("sigma")?,
-            search_seed: row.try_get::<i64, _>("search_seed")? as u64,
-            exploration: row.try_get("exploration")?,
-            actions: from_json("episode actions", row.try_get("actions")?)?,
-            path: from_json("episode path", row.try_get("path")?)?,
-            greedy_actions: from_json("episode greedy actions", row.try_get("greedy_actions")?)?,
-            total_cost: row.try_get("total_cost")?,
-            nodes_expanded: row.try_get::<i64, _>("nodes_expanded")? as u64,
-            job_id: row.try_get("job_id")?,
+            learner_id: row.int("learner_id")?,
+            task_id: row.int("task_id")?,
+            mode: EpisodeMode::parse(row.text("mode")?)?,
+            network_version: row.int("network_version")?,
+            sigma: row.float("sigma")?,
+            search_seed: row.int("search_seed")? as u64,
+            exploration: row.opt_int("exploration")?,
+            actions: from_json("episode actions", row.text("actions")?)?,
+            path: from_json("episode path", row.text("path")?)?,
+            greedy_actions: from_json("episode greedy actions", row.text("greedy_actions")?)?,
+            total_cost: row.float("total_cost")?,
+            nodes_expanded: row.int("nodes_expanded")? as u64,
+            job_id: row.opt_int("job_id")?,
         },
-        reward: row.try_get("reward")?,
-        rewarded_at: row.try_get("rewarded_at")?,
-        created_at: row.try_get("created_at")?,
+        reward: row.opt_float("reward")?,
+        rewarded_at: row.opt_int("rewarded_at")?,
+        created_at: row.int("created_at")?,
     })
 }
 
@@ -117,10 +117,10 @@ pub async fn insert(conn: &mut AnyConnection, e: &NewEpisode) -> Result<Option<E
 /// that a write that may wait its turn (SQLite's committer) does no more than write.
 #[derive(Debug, Clone)]
 pub struct PreparedEpisode {
-    episode: NewEpisode,
-    actions: String,
-    path: String,
-    greedy_actions: String,
+    pub(crate) episode: NewEpisode,
+    pub(crate) actions: String,
+    pub(crate) path: String,
+    pub(crate) greedy_actions: String,
 }
 
 impl PreparedEpisode {
@@ -132,6 +132,30 @@ impl PreparedEpisode {
     }
 }
 
+/// The statements of [`insert_prepared`], shared with the SQLite committer's
+/// (`storage::writer`): the episode, unless its exploration n is taken.
+pub(crate) const INSERT: &str =
+    "INSERT INTO episodes (learner_id, task_id, mode, network_version, sigma, search_seed, actions, path,
+                           greedy_actions, total_cost, nodes_expanded, job_id, created_at, exploration)
+     VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9, $10, $11, $12, $13, $14)
+     ON CONFLICT (learner_id, exploration) DO NOTHING RETURNING id";
+/// The learner's counts: one more handed out, the exploration count past `$2` (-1 for none).
+pub(crate) const COUNT_HANDED_OUT: &str = "UPDATE learners SET episodes_handed_out = episodes_handed_out + 1,
+         explorations = CASE WHEN $2 >= explorations THEN $2 + 1 ELSE explorations END
+     WHERE id = $1";
+/// The task's count of the learner's episodes. Ids are handed out before commit, so on
+/// PostgreSQL two inserts may reach this row in either order: keep the larger.
+pub(crate) const COUNT_OF_TASK: &str = "UPDATE task_episodes SET episodes = episodes + 1,
+         last_episode_id = CASE WHEN $3 > last_episode_id THEN $3 ELSE last_episode_id END
+     WHERE learner_id = $1 AND task_id = $2";
+/// When [`COUNT_OF_TASK`] found no row: the learner's first episode of this task, which takes
+/// the next ordinal, the key learning knows it by (see `task_ordinals`). Counting is safe on
+/// PostgreSQL too: the learner's row, updated before, stays locked until the transaction
+/// ends, so a concurrent first episode of another task waits and then counts this row.
+pub(crate) const FIRST_OF_TASK: &str =
+    "INSERT INTO task_episodes (learner_id, task_id, episodes, last_episode_id, ordinal)
+     VALUES ($1, $2, 1, $3, (SELECT COUNT(*) FROM task_episodes WHERE learner_id = $1))";
+
 /// [`insert`] of a prepared episode.
 pub async fn insert_prepared(
     conn: &mut AnyConnection,
@@ -139,74 +163,46 @@ pub async fn insert_prepared(
 ) -> Result<Option<EpisodeRow>, StorageError> {
     let e = &prepared.episode;
     let created_at = now_ms();
-    let r = sqlx::query(
-        "INSERT INTO episodes (learner_id, task_id, mode, network_version, sigma, search_seed, actions, path,
-                               greedy_actions, total_cost, nodes_expanded, job_id, created_at, exploration)
-         VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9, $10, $11, $12, $13, $14)
-         ON CONFLICT (learner_id, exploration) DO NOTHING RETURNING id",
-    )
-    .bind(e.learner_id)
-    .bind(e.task_id)
-    .bind(e.mode.as_str())
-    .bind(e.network_version)
-    .bind(e.sigma)
-    .bind(e.search_seed as i64)
-    .bind(&prepared.actions)
-    .bind(&prepared.path)
-    .bind(&prepared.greedy_actions)
-    .bind(e.total_cost)
-    .bind(e.nodes_expanded as i64)
-    .bind(e.job_id)
-    .bind(created_at)
-    .bind(e.exploration)
-    .fetch_optional(&mut *conn)
-    .await?;
+    let r = sqlx::query(INSERT)
+        .bind(e.learner_id)
+        .bind(e.task_id)
+        .bind(e.mode.as_str())
+        .bind(e.network_version)
+        .bind(e.sigma)
+        .bind(e.search_seed as i64)
+        .bind(&prepared.actions)
+        .bind(&prepared.path)
+        .bind(&prepared.greedy_actions)
+        .bind(e.total_cost)
+        .bind(e.nodes_expanded as i64)
+        .bind(e.job_id)
+        .bind(created_at)
+        .bind(e.exploration)
+        .fetch_optional(&mut *conn)
+        .await?;
     let Some(r) = r else { return Ok(None) };
     // Built from what was written rather than read back: its JSON need not be parsed again.
     let episode = EpisodeRow { id: r.try_get("id")?, planned: e.clone(), reward: None, rewarded_at: None, created_at };
-    sqlx::query(
-        "UPDATE learners SET episodes_handed_out = episodes_handed_out + 1,
-             explorations = CASE WHEN $2 >= explorations THEN $2 + 1 ELSE explorations END
-         WHERE id = $1",
-    )
-    .bind(e.learner_id)
-    // No exploration: -1, below every count.
-    .bind(e.exploration.unwrap_or(-1))
-    .execute(&mut *conn)
-    .await?;
-    // Ids are handed out before commit, so on PostgreSQL two inserts may reach this row in
-    // either order: keep the larger.
-    let counted = sqlx::query(
-        "UPDATE task_episodes SET episodes = episodes + 1,
-             last_episode_id = CASE WHEN $3 > last_episode_id THEN $3 ELSE last_episode_id END
-         WHERE learner_id = $1 AND task_id = $2",
-    )
-    .bind(e.learner_id)
-    .bind(e.task_id)
-    .bind(episode.id)
-    .execute(&mut *conn)
-    .await?;
-    if counted.rows_affected() == 0 {
-        // The learner's first episode of this task: the task takes the next ordinal, the
-        // key learning knows it by (see `task_ordinals`). Counting is safe on PostgreSQL
-        // too: the learner's row, updated above, stays locked until this transaction ends,
-        // so a concurrent first episode of another task waits and then counts this row.
-        sqlx::query(
-            "INSERT INTO task_episodes (learner_id, task_id, episodes, last_episode_id, ordinal)
-             VALUES ($1, $2, 1, $3, (SELECT COUNT(*) FROM task_episodes WHERE learner_id = $1))",
-        )
+    sqlx::query(COUNT_HANDED_OUT)
         .bind(e.learner_id)
-        .bind(e.task_id)
-        .bind(episode.id)
+        // No exploration: -1, below every count.
+        .bind(e.exploration.unwrap_or(-1))
         .execute(&mut *conn)
         .await?;
+    let counted =
+        sqlx::query(COUNT_OF_TASK).bind(e.learner_id).bind(e.task_id).bind(episode.id).execute(&mut *conn).await?;
+    if counted.rows_affected() == 0 {
+        sqlx::query(FIRST_OF_TASK).bind(e.learner_id).bind(e.task_id).bind(episode.id).execute(&mut *conn).await?;
     }
     Ok(Some(episode))
 }
 
+/// [`get`]'s statement.
+pub(crate) const GET: &str = "SELECT * FROM episodes WHERE id = $1";
+
 /// One episode.
 pub async fn get(conn: &mut AnyConnection, id: i64) -> Result<Option<EpisodeRow>, StorageError> {
-    let r = sqlx::query("SELECT * FROM episodes WHERE id = $1").bind(id).fetch_optional(conn).await?;
+    let r = sqlx::query(GET).bind(id).fetch_optional(conn).await?;
     r.as_ref().map(row).transpose()
 }
 
@@ -241,38 +237,33 @@ pub async fn unrewarded_of_job(
     rows.iter().map(row).collect()
 }
 
+/// [`set_reward`]'s statements: the episode's reward, if it has none yet ...
+pub(crate) const SET_REWARD: &str =
+    "UPDATE episodes SET reward = $2, rewarded_at = $3 WHERE id = $1 AND reward IS NULL";
+/// ... and then its policy's best reward.
+pub(crate) const KEEP_POLICY_REWARD: &str = "INSERT INTO policy_rewards (learner_id, task_id, actions, reward)
+     SELECT learner_id, task_id, actions, reward FROM episodes WHERE id = $1
+     ON CONFLICT (learner_id, task_id, actions) DO UPDATE SET
+         reward = CASE WHEN excluded.reward > policy_rewards.reward THEN excluded.reward ELSE policy_rewards.reward END";
+/// [`count_reward`]'s statement.
+pub(crate) const COUNT_REWARD: &str = "UPDATE learners SET episodes_rewarded = episodes_rewarded + 1 WHERE id = $1";
+
 /// Records the reward of an episode that has none yet; false if it already had one. The
 /// policy's best reward moves with it; the learner's count of rewards is [`count_reward`]'s,
 /// in the same transaction (apart, so that a caller can write the learner's row last: on
 /// PostgreSQL it stays locked until the transaction ends).
 pub async fn set_reward(conn: &mut AnyConnection, id: i64, reward: f64) -> Result<bool, StorageError> {
-    let done = sqlx::query("UPDATE episodes SET reward = $2, rewarded_at = $3 WHERE id = $1 AND reward IS NULL")
-        .bind(id)
-        .bind(reward)
-        .bind(now_ms())
-        .execute(&mut *conn)
-        .await?;
+    let done = sqlx::query(SET_REWARD).bind(id).bind(reward).bind(now_ms()).execute(&mut *conn).await?;
     if done.rows_affected() == 0 {
         return Ok(false);
     }
-    sqlx::query(
-        "INSERT INTO policy_rewards (learner_id, task_id, actions, reward)
-         SELECT learner_id, task_id, actions, reward FROM episodes WHERE id = $1
-         ON CONFLICT (learner_id, task_id, actions) DO UPDATE SET
-             reward = CASE WHEN excluded.reward > policy_rewards.reward THEN excluded.reward ELSE policy_rewards.reward END",
-    )
-    .bind(id)
-    .execute(&mut *conn)
-    .await?;
+    sqlx::query(KEEP_POLICY_REWARD).bind(id).execute(&mut *conn).await?;
     Ok(true)
 }
 
 /// Counts one more rewarded episode of the learner (with [`set_reward`]).
 pub async fn count_reward(conn: &mut AnyConnection, learner_id: i64) -> Result<(), StorageError> {
-    sqlx::query("UPDATE learners SET episodes_rewarded = episodes_rewarded + 1 WHERE id = $1")
-        .bind(learner_id)
-        .execute(&mut *conn)
-        .await?;
+    sqlx::query(COUNT_REWARD).bind(learner_id).execute(&mut *conn).await?;
     Ok(())
 }
 
@@ -293,6 +284,12 @@ pub async fn known_reward(
     Ok(reward)
 }
 
+/// [`reward_context`]'s statement.
+pub(crate) const REWARD_CONTEXT: &str =
+    "SELECT (SELECT reward FROM policy_rewards WHERE learner_id = $1 AND task_id = $2 AND actions = $3) AS expected,
+            (SELECT reward FROM learned_policies WHERE learner_id = $1 AND task_id = $2) AS best,
+            (SELECT network_version FROM learners WHERE id = $1) AS version";
+
 /// What a reward post compares its reward with, in one query: the greedy policy's known
 /// reward (R̄ₖ), the task's learned best, and the learner's current network version.
 pub async fn reward_context(
@@ -301,16 +298,12 @@ pub async fn reward_context(
     task_id: i64,
     greedy_actions: &[Action],
 ) -> Result<(Option<f64>, Option<f64>, Option<i64>), StorageError> {
-    let r = sqlx::query(
-        "SELECT (SELECT reward FROM policy_rewards WHERE learner_id = $1 AND task_id = $2 AND actions = $3) AS expected,
-                (SELECT reward FROM learned_policies WHERE learner_id = $1 AND task_id = $2) AS best,
-                (SELECT network_version FROM learners WHERE id = $1) AS version",
-    )
-    .bind(learner_id)
-    .bind(task_id)
-    .bind(to_json(&greedy_actions))
-    .fetch_one(conn)
-    .await?;
+    let r = sqlx::query(REWARD_CONTEXT)
+        .bind(learner_id)
+        .bind(task_id)
+        .bind(to_json(&greedy_actions))
+        .fetch_one(conn)
+        .await?;
     Ok((r.try_get("expected")?, r.try_get("best")?, r.try_get("version")?))
 }
 

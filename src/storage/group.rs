@@ -2,8 +2,8 @@
 //! fsync.
 //!
 //! SQLite has one writer, and with `synchronous = FULL` every commit is an fsync. A request
-//! that commits on its own therefore waits behind every other request's fsync. Here one task,
-//! the committer, owns a write connection: requests hand it their write as a job
+//! that commits on its own therefore waits behind every other request's fsync. Here one
+//! thread, the committer, owns a write connection: requests hand it their write as a job
 //! ([`super::Database::transact`]); it takes every job waiting, begins one `BEGIN IMMEDIATE`
 //! transaction, runs each job inside a savepoint of its own (a job that fails is rolled back
 //! to its savepoint, and the others' writes stay), commits once, and only then answers each
@@ -11,6 +11,14 @@
 //! fails fails every job of its group (nothing of them was written). While one group commits
 //! the next one gathers, so a group is as large as the writes that arrived during the last
 //! fsync: one alone when the service is quiet (no delay is added), dozens under load.
+//!
+//! The committer's connection is rusqlite's, in the committer's own thread, not one of
+//! sqlx's: sqlx runs each SQLite connection in a worker thread of its own, so every
+//! statement of a group was a round trip between two threads, and with 50 trainers the
+//! committer spent 78-82 % of its time in its statements while using a fifth of a core
+//! (`cargo bench --bench history`: waiting for the other thread to be scheduled, on two
+//! cores busy planning). A job is a [`Writer`] future that never waits, run to its end the
+//! first time it is polled.
 //!
 //! The committer and every other writer of the process ([`super::Database::write`]) take
 //! turns through one fair queue (`Turn`), so that a job's final write waits its turn rather
@@ -21,12 +29,12 @@ use std::future::Future;
 use std::panic::AssertUnwindSafe;
 use std::pin::Pin;
 use std::sync::Arc;
-use std::task::{Context, Poll};
+use std::task::{Context, Poll, Waker};
 
-use sqlx::{AnyConnection, AnyPool, Executor};
 use tokio::sync::{Mutex, mpsc, oneshot};
 
 use super::StorageError;
+use super::writer::Writer;
 
 /// A boxed future that borrows for `'a`: what a write job's closure returns.
 pub type BoxFuture<'a, T> = Pin<Box<dyn Future<Output = T> + Send + 'a>>;
@@ -45,7 +53,7 @@ struct Ran {
     answer: Box<dyn FnOnce(Result<(), String>) + Send>,
 }
 
-type Job = Box<dyn for<'c> FnOnce(&'c mut AnyConnection) -> BoxFuture<'c, Ran> + Send>;
+type Job = Box<dyn FnOnce(&mut rusqlite::Connection) -> Ran + Send>;
 
 /// What the committer's queue carries. A close comes in the same queue as the writes, so
 /// the writes it commits before it ends are exactly those submitted before it.
@@ -63,12 +71,6 @@ pub(crate) struct Committer {
     submitted: Arc<std::sync::atomic::AtomicU64>,
 }
 
-impl std::fmt::Debug for Ran {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("Ran").field("keep", &self.keep).finish()
-    }
-}
-
 /// The observed size of the groups committed, for `/metrics` and the benchmarks.
 #[derive(Debug, Default)]
 pub struct GroupStats {
@@ -83,22 +85,14 @@ pub struct GroupStats {
 }
 
 impl Committer {
-    /// Starts the committer on a thread of its own, writing through a connection of `pool`.
-    ///
-    /// A thread, not a task of the server's runtime: every statement of a group is a round
-    /// trip to the connection's SQLite thread, and a task woken by each answer waits behind
-    /// every request task ready to run (with 50 trainers, `cargo bench --bench history`
-    /// measured 85-87 % of the committer's time in its statements and 12-13 % in its commits
-    /// that way). Alone on its runtime it resumes as soon as the answer arrives.
-    pub(crate) fn start(pool: AnyPool, turn: Turn, stats: Arc<GroupStats>) -> Result<Self, StorageError> {
+    /// Starts the committer on a thread of its own, writing through a connection of its own
+    /// to the SQLite database at `uri` (a SQLite URI, `file:...`), opened when the first
+    /// write comes and again after a group that broke it.
+    pub(crate) fn start(uri: String, turn: Turn, stats: Arc<GroupStats>) -> Result<Self, StorageError> {
         let (jobs, queue) = mpsc::unbounded_channel();
-        let runtime = tokio::runtime::Builder::new_current_thread()
-            .enable_all()
-            .build()
-            .map_err(|e| StorageError::GroupCommit(format!("cannot start the committer's runtime: {e}")))?;
         std::thread::Builder::new()
             .name("sqlite-committer".to_owned())
-            .spawn(move || runtime.block_on(run(queue, pool, turn, stats)))
+            .spawn(move || run(queue, &uri, &turn, &stats))
             .map_err(|e| StorageError::GroupCommit(format!("cannot start the committer's thread: {e}")))?;
         Ok(Self { jobs, submitted: Arc::default() })
     }
@@ -126,24 +120,29 @@ impl Committer {
     where
         T: Send + 'static,
         E: From<StorageError> + Send + 'static,
-        F: for<'c> FnOnce(&'c mut AnyConnection) -> BoxFuture<'c, Result<T, E>> + Send + 'static,
+        F: for<'c> FnOnce(Writer<'c>) -> BoxFuture<'c, Result<T, E>> + Send + 'static,
     {
         let (send, receive) = oneshot::channel::<Result<T, E>>();
         let job: Job = Box::new(move |conn| {
-            Box::pin(async move {
-                let result = work(conn).await;
-                let keep = result.is_ok();
-                let answer = Box::new(move |committed: Result<(), String>| {
-                    let out = match (result, committed) {
-                        (Ok(value), Ok(())) => Ok(value),
-                        (Ok(_), Err(why)) => Err(E::from(StorageError::GroupCommit(why))),
-                        (Err(error), _) => Err(error),
-                    };
-                    // The caller may have gone (its client disconnected): its write stands.
-                    let _ = send.send(out);
-                });
-                Ran { keep, answer }
-            })
+            let result = match work(Writer::Sqlite(conn)).as_mut().poll(&mut Context::from_waker(Waker::noop())) {
+                Poll::Ready(result) => result,
+                // Its statements never wait: something else in it did, which the committer's
+                // thread cannot wait for.
+                Poll::Pending => Err(E::from(StorageError::GroupCommit(
+                    "the write waited on something other than the database".to_owned(),
+                ))),
+            };
+            let keep = result.is_ok();
+            let answer = Box::new(move |committed: Result<(), String>| {
+                let out = match (result, committed) {
+                    (Ok(value), Ok(())) => Ok(value),
+                    (Ok(_), Err(why)) => Err(E::from(StorageError::GroupCommit(why))),
+                    (Err(error), _) => Err(error),
+                };
+                // The caller may have gone (its client disconnected): its write stands.
+                let _ = send.send(out);
+            });
+            Ran { keep, answer }
         });
         self.submitted.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
         if self.jobs.send(Message::Write(job)).is_err() {
@@ -157,30 +156,31 @@ impl Committer {
     }
 }
 
-/// Catches a panic of a job's future, so that one bad job does not stop the committer.
-struct CatchUnwind<F>(F);
-
-impl<F: Future + Unpin> Future for CatchUnwind<F> {
-    type Output = Option<F::Output>;
-
-    fn poll(mut self: Pin<&mut Self>, cx: &mut Context<'_>) -> Poll<Self::Output> {
-        let inner = &mut self.0;
-        match std::panic::catch_unwind(AssertUnwindSafe(|| Pin::new(&mut *inner).poll(cx))) {
-            Ok(Poll::Pending) => Poll::Pending,
-            Ok(Poll::Ready(out)) => Poll::Ready(Some(out)),
-            Err(_) => Poll::Ready(None),
-        }
-    }
+/// The committer's connection, set as every connection of the pool is (`dialect::configure`).
+fn connect(uri: &str) -> Result<rusqlite::Connection, rusqlite::Error> {
+    use rusqlite::OpenFlags;
+    // The URI's `mode` says what the connection may do (SQLite refuses a mode the flags do
+    // not allow, so the flags allow what any mode asks; the pool has created the file).
+    let flags = OpenFlags::SQLITE_OPEN_READ_WRITE
+        | OpenFlags::SQLITE_OPEN_CREATE
+        | OpenFlags::SQLITE_OPEN_URI
+        | OpenFlags::SQLITE_OPEN_NO_MUTEX;
+    let conn = rusqlite::Connection::open_with_flags(uri, flags)?;
+    conn.execute_batch(
+        "PRAGMA journal_mode = WAL; PRAGMA synchronous = FULL; PRAGMA busy_timeout = 10000; \
+         PRAGMA foreign_keys = ON;",
+    )?;
+    Ok(conn)
 }
 
-async fn run(mut queue: mpsc::UnboundedReceiver<Message>, pool: AnyPool, turn: Turn, stats: Arc<GroupStats>) {
-    let mut conn: Option<AnyConnection> = None;
+fn run(mut queue: mpsc::UnboundedReceiver<Message>, uri: &str, turn: &Turn, stats: &GroupStats) {
+    let mut conn: Option<rusqlite::Connection> = None;
     let mut batch: Vec<Job> = Vec::new();
     // Who asked the committer to close: answered once what came before it is committed.
     let mut closing: Option<oneshot::Sender<()>> = None;
     while closing.is_none() || !batch.is_empty() {
         if batch.is_empty() {
-            match queue.recv().await {
+            match queue.blocking_recv() {
                 Some(Message::Write(job)) => batch.push(job),
                 Some(Message::Close(done)) => {
                     closing = Some(done);
@@ -189,7 +189,7 @@ async fn run(mut queue: mpsc::UnboundedReceiver<Message>, pool: AnyPool, turn: T
                 None => break,
             }
         }
-        let _turn = turn.lock().await;
+        let _turn = turn.blocking_lock();
         // What arrived while the last group committed, or while this one waited its turn.
         while closing.is_none() && batch.len() < MAX_GROUP {
             match queue.try_recv() {
@@ -199,9 +199,8 @@ async fn run(mut queue: mpsc::UnboundedReceiver<Message>, pool: AnyPool, turn: T
             }
         }
         if conn.is_none() {
-            match pool.acquire().await {
-                // Its own connection, outside the pool's count: reads keep the whole pool.
-                Ok(c) => conn = Some(c.detach()),
+            match connect(uri) {
+                Ok(c) => conn = Some(c),
                 Err(error) => {
                     fail_all(&mut batch, &error.to_string());
                     continue;
@@ -209,7 +208,7 @@ async fn run(mut queue: mpsc::UnboundedReceiver<Message>, pool: AnyPool, turn: T
             }
         }
         let Some(c) = conn.as_mut() else { continue };
-        if !run_group(c, &mut batch, &stats).await {
+        if !run_group(c, &mut batch, stats) {
             // The connection may be in any state: a fresh one for the next group.
             conn = None;
         }
@@ -229,7 +228,9 @@ async fn run(mut queue: mpsc::UnboundedReceiver<Message>, pool: AnyPool, turn: T
         tracing::warn!(writes = late, "writes submitted while the database closed were not run");
     }
     if let Some(c) = conn {
-        let _ = sqlx::Connection::close(c).await;
+        if let Err((_, error)) = c.close() {
+            tracing::warn!(%error, "the committer's connection did not close cleanly");
+        }
     }
     for done in answers {
         let _ = done.send(());
@@ -247,54 +248,56 @@ fn fail_all(batch: &mut Vec<Job>, why: &str) {
 /// Runs the jobs of `batch` in one transaction and commits it. Jobs not run because the
 /// transaction broke stay in `batch` for the next group. False if the connection should be
 /// replaced.
-async fn run_group(conn: &mut AnyConnection, batch: &mut Vec<Job>, stats: &GroupStats) -> bool {
+fn run_group(conn: &mut rusqlite::Connection, batch: &mut Vec<Job>, stats: &GroupStats) -> bool {
     let started = std::time::Instant::now();
-    // Each statement is a round trip to the connection's thread: a job's savepoint is
-    // released (or rolled back to) in the same round trip that opens the next one's.
-    if let Err(error) = conn.execute("BEGIN IMMEDIATE; SAVEPOINT job").await {
-        let _ = conn.execute("ROLLBACK").await;
+    if let Err(error) = conn.execute_batch("BEGIN IMMEDIATE") {
+        let _ = conn.execute_batch("ROLLBACK");
         fail_all(batch, &error.to_string());
         return false;
     }
     let mut answers = Vec::with_capacity(batch.len());
     let mut broken: Option<String> = None;
-    let jobs: Vec<Job> = std::mem::take(batch);
-    let mut jobs = jobs.into_iter().peekable();
-    while let Some(job) = jobs.next() {
-        let close = match CatchUnwind(job(conn)).await {
-            Some(Ran { keep: true, answer }) => {
+    let mut jobs = std::mem::take(batch).into_iter();
+    for job in jobs.by_ref() {
+        if let Err(error) = conn.execute_batch("SAVEPOINT job") {
+            broken = Some(error.to_string());
+            // Not run: it goes to the next group with those after it.
+            batch.push(job);
+            break;
+        }
+        let close = match std::panic::catch_unwind(AssertUnwindSafe(|| job(&mut *conn))) {
+            Ok(Ran { keep: true, answer }) => {
                 answers.push(answer);
                 "RELEASE job"
             }
-            Some(Ran { keep: false, answer }) => {
+            Ok(Ran { keep: false, answer }) => {
                 // A failed job's answer (its error) does not wait for the commit.
                 answer(Ok(()));
                 "ROLLBACK TO job; RELEASE job"
             }
-            None => {
+            Err(_) => {
                 tracing::error!("a write job panicked; its writes are rolled back");
                 "ROLLBACK TO job; RELEASE job"
             }
         };
-        let statement = if jobs.peek().is_some() { format!("{close}; SAVEPOINT job") } else { close.to_owned() };
-        if let Err(error) = conn.execute(statement.as_str()).await {
-            // The jobs not run yet go to the next group.
+        if let Err(error) = conn.execute_batch(close) {
             broken = Some(error.to_string());
             break;
         }
     }
+    // The jobs not run yet go to the next group.
     batch.extend(jobs);
     let n = answers.len() as u64;
     let ran = started.elapsed();
     let committed = match broken {
         Some(why) => {
-            let _ = conn.execute("ROLLBACK").await;
+            let _ = conn.execute_batch("ROLLBACK");
             Err(why)
         }
-        None => match conn.execute("COMMIT").await {
-            Ok(_) => Ok(()),
+        None => match conn.execute_batch("COMMIT") {
+            Ok(()) => Ok(()),
             Err(error) => {
-                let _ = conn.execute("ROLLBACK").await;
+                let _ = conn.execute_batch("ROLLBACK");
                 Err(error.to_string())
             }
         },
@@ -333,7 +336,8 @@ mod tests {
     #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
     async fn a_group_commits_once_answers_after_its_commit_and_one_failing_write_fails_alone() {
         let dir = tempfile::tempdir().expect("temp dir");
-        let db = Database::open(&dir.path().join("group.db").display().to_string()).await.expect("opens");
+        let path = dir.path().join("group.db");
+        let db = Database::open(&path.display().to_string()).await.expect("opens");
         sqlx::raw_sql("CREATE TABLE marks (id BIGINT PRIMARY KEY)").execute(db.pool()).await.expect("table");
         let (groups_before, ..) = db.group_stats().expect("SQLite groups its writes");
         // Another writer of the process holds the turn: the committer waits for it, and
@@ -343,17 +347,21 @@ mod tests {
         let writes: Vec<_> = (0..12_i64)
             .map(|i| {
                 let (db, answered) = (db.clone(), std::sync::Arc::clone(&answered));
+                let path = path.clone();
                 tokio::spawn(async move {
-                    let reader = db.pool().clone();
                     let seen_answered = std::sync::Arc::clone(&answered);
                     let result = db
-                        .transact(move |conn| {
-                            let (reader, seen_answered) = (reader.clone(), std::sync::Arc::clone(&seen_answered));
+                        .transact(move |mut writer| {
+                            let (path, seen_answered) = (path.clone(), std::sync::Arc::clone(&seen_answered));
                             Box::pin(async move {
-                                sqlx::query("INSERT INTO marks (id) VALUES ($1)").bind(i).execute(&mut *conn).await?;
-                                // Within the group: nothing committed, nobody answered.
-                                let visible: i64 =
-                                    sqlx::query_scalar("SELECT COUNT(*) FROM marks").fetch_one(&reader).await?;
+                                writer.execute("INSERT INTO marks (id) VALUES ($1)", &[i]).await?;
+                                // Within the group: nothing committed (another connection
+                                // sees no row), nobody answered.
+                                let visible: i64 = rusqlite::Connection::open(&path)?.query_row(
+                                    "SELECT COUNT(*) FROM marks",
+                                    [],
+                                    |r| r.get(0),
+                                )?;
                                 let answered_yet = seen_answered.load(Ordering::SeqCst);
                                 if i == 4 {
                                     return Err(StorageError::Address("the fifth write fails".to_owned()));
@@ -416,9 +424,9 @@ mod tests {
         let insert = |db: &Database, i: i64| {
             let db = db.clone();
             async move {
-                db.transact(move |conn| {
+                db.transact(move |mut writer| {
                     Box::pin(async move {
-                        sqlx::query("INSERT INTO marks (id) VALUES ($1)").bind(i).execute(&mut *conn).await?;
+                        writer.execute("INSERT INTO marks (id) VALUES ($1)", &[i]).await?;
                         Ok::<_, StorageError>(())
                     })
                 })

@@ -11,9 +11,9 @@
 //! practice jobs only plan episodes and post rewards, so they run beside them.
 
 use serde::Serialize;
-use sqlx::any::AnyRow;
 use sqlx::{AnyConnection, Row};
 
+use super::columns::Columns;
 use super::{Backend, Lock, StorageError, dialect, from_json, to_json};
 
 /// What a job does.
@@ -126,30 +126,28 @@ pub struct JobRow {
     pub finished_at: Option<i64>,
 }
 
-fn row(r: &AnyRow) -> Result<JobRow, StorageError> {
-    let result: Option<String> = r.try_get("result")?;
-    let progress: Option<String> = r.try_get("progress")?;
+pub(crate) fn row(r: &impl Columns) -> Result<JobRow, StorageError> {
     Ok(JobRow {
-        id: r.try_get("id")?,
-        learner_id: r.try_get("learner_id")?,
-        kind: JobKind::parse(r.try_get("kind")?)?,
-        subject: r.try_get("subject")?,
-        status: JobStatus::parse(r.try_get("status")?)?,
-        payload: from_json("job payload", r.try_get("payload")?)?,
-        result: result.map(|t| from_json("job result", &t)).transpose()?,
-        error: r.try_get("error")?,
-        progress: progress.map(|t| from_json("job progress", &t)).transpose()?,
-        attempts: r.try_get("attempts")?,
-        max_attempts: r.try_get("max_attempts")?,
-        takeovers: r.try_get("takeovers")?,
-        max_takeovers: r.try_get("max_takeovers")?,
-        stalled_takeovers: r.try_get("stalled_takeovers")?,
-        run_after: r.try_get("run_after")?,
-        lease_owner: r.try_get("lease_owner")?,
-        lease_until: r.try_get("lease_until")?,
-        created_at: r.try_get("created_at")?,
-        started_at: r.try_get("started_at")?,
-        finished_at: r.try_get("finished_at")?,
+        id: r.int("id")?,
+        learner_id: r.int("learner_id")?,
+        kind: JobKind::parse(r.text("kind")?)?,
+        subject: r.opt_text("subject")?.map(str::to_owned),
+        status: JobStatus::parse(r.text("status")?)?,
+        payload: from_json("job payload", r.text("payload")?)?,
+        result: r.opt_text("result")?.map(|t| from_json("job result", t)).transpose()?,
+        error: r.opt_text("error")?.map(str::to_owned),
+        progress: r.opt_text("progress")?.map(|t| from_json("job progress", t)).transpose()?,
+        attempts: r.int("attempts")?,
+        max_attempts: r.int("max_attempts")?,
+        takeovers: r.int("takeovers")?,
+        max_takeovers: r.int("max_takeovers")?,
+        stalled_takeovers: r.int("stalled_takeovers")?,
+        run_after: r.int("run_after")?,
+        lease_owner: r.opt_text("lease_owner")?.map(str::to_owned),
+        lease_until: r.opt_int("lease_until")?,
+        created_at: r.int("created_at")?,
+        started_at: r.opt_int("started_at")?,
+        finished_at: r.opt_int("finished_at")?,
     })
 }
 
@@ -165,6 +163,18 @@ const LEARNING_JOB_RUNS: &str = "SELECT 1 FROM jobs o WHERE o.learner_id = j.lea
 /// never given up for its workers' deaths alone.
 pub const MAX_TAKEOVERS: i64 = 10;
 
+/// [`enqueue`]'s statement.
+pub(crate) const ENQUEUE: &str =
+    "INSERT INTO jobs (learner_id, kind, subject, status, payload, attempts, max_attempts, takeovers,
+                       max_takeovers, run_after, created_at)
+     VALUES ($1, $2, $3, 'queued', $4, 0, $5, 0, $6, $7, $7) RETURNING *";
+/// [`find_queued`]'s statement.
+pub(crate) const FIND_QUEUED: &str =
+    "SELECT * FROM jobs WHERE learner_id = $1 AND kind = $2 AND status = 'queued' AND subject = $3 ORDER BY id LIMIT 1";
+/// [`replace_queued_payload`]'s statement.
+pub(crate) const REPLACE_QUEUED_PAYLOAD: &str =
+    "UPDATE jobs SET payload = $2 WHERE id = $1 AND status = 'queued' RETURNING *";
+
 /// Queues a job; `subject` names what it is about (e.g. `task:12`), `max_attempts` how often
 /// it may fail; it may be taken over [`MAX_TAKEOVERS`] times.
 pub async fn enqueue(
@@ -176,20 +186,16 @@ pub async fn enqueue(
     max_attempts: i64,
 ) -> Result<JobRow, StorageError> {
     let now = dialect::clock_ms(&mut *conn).await?;
-    let r = sqlx::query(
-        "INSERT INTO jobs (learner_id, kind, subject, status, payload, attempts, max_attempts, takeovers,
-                           max_takeovers, run_after, created_at)
-         VALUES ($1, $2, $3, 'queued', $4, 0, $5, 0, $6, $7, $7) RETURNING *",
-    )
-    .bind(learner_id)
-    .bind(kind.as_str())
-    .bind(subject)
-    .bind(to_json(payload))
-    .bind(max_attempts)
-    .bind(MAX_TAKEOVERS)
-    .bind(now)
-    .fetch_one(conn)
-    .await?;
+    let r = sqlx::query(ENQUEUE)
+        .bind(learner_id)
+        .bind(kind.as_str())
+        .bind(subject)
+        .bind(to_json(payload))
+        .bind(max_attempts)
+        .bind(MAX_TAKEOVERS)
+        .bind(now)
+        .fetch_one(conn)
+        .await?;
     row(&r)
 }
 
@@ -200,15 +206,7 @@ pub async fn find_queued(
     kind: JobKind,
     subject: &str,
 ) -> Result<Option<JobRow>, StorageError> {
-    let r = sqlx::query(
-        "SELECT * FROM jobs WHERE learner_id = $1 AND kind = $2 AND status = 'queued' AND subject = $3
-         ORDER BY id LIMIT 1",
-    )
-    .bind(learner_id)
-    .bind(kind.as_str())
-    .bind(subject)
-    .fetch_optional(conn)
-    .await?;
+    let r = sqlx::query(FIND_QUEUED).bind(learner_id).bind(kind.as_str()).bind(subject).fetch_optional(conn).await?;
     r.as_ref().map(row).transpose()
 }
 
@@ -218,11 +216,7 @@ pub async fn replace_queued_payload(
     id: i64,
     payload: &serde_json::Value,
 ) -> Result<Option<JobRow>, StorageError> {
-    let r = sqlx::query("UPDATE jobs SET payload = $2 WHERE id = $1 AND status = 'queued' RETURNING *")
-        .bind(id)
-        .bind(to_json(payload))
-        .fetch_optional(conn)
-        .await?;
+    let r = sqlx::query(REPLACE_QUEUED_PAYLOAD).bind(id).bind(to_json(payload)).fetch_optional(conn).await?;
     r.as_ref().map(row).transpose()
 }
 

@@ -24,6 +24,7 @@
 //! rollback, also when the process dies; the job claim takes its row with `FOR UPDATE SKIP
 //! LOCKED`. On SQLite the lock is the write transaction itself.
 
+mod columns;
 pub mod dialect;
 pub mod domains;
 pub mod episodes;
@@ -32,6 +33,7 @@ pub mod jobs;
 pub mod learners;
 pub mod networks;
 pub mod tasks;
+pub mod writer;
 
 use std::time::{Duration, SystemTime, UNIX_EPOCH};
 
@@ -42,6 +44,7 @@ use sqlx::{Any, AnyConnection, AnyPool, Transaction};
 
 pub use dialect::{Backend, Lock};
 pub use group::{BoxFuture, GroupStats};
+pub use writer::Writer;
 
 /// A write transaction: begun with `BEGIN IMMEDIATE` on SQLite (after its turn among the
 /// process's writers: see [`group`]), with its lock taken on PostgreSQL. It reads and writes
@@ -119,6 +122,9 @@ pub enum StorageError {
         /// Why.
         message: String,
     },
+    /// SQLite refused or failed, on the committer's own connection (see [`group`]).
+    #[error("database error: {0}")]
+    Sqlite(#[from] rusqlite::Error),
     /// The group commit that held this write failed, or the write was abandoned (see
     /// [`group`]): nothing of it was written.
     #[error("the write's group commit failed: {0}")]
@@ -245,7 +251,8 @@ impl Database {
             Backend::Sqlite => {
                 let turn = group::Turn::default();
                 let stats = Arc::new(GroupStats::default());
-                let committer = group::Committer::start(pool.clone(), Arc::clone(&turn), Arc::clone(&stats))?;
+                let committer =
+                    group::Committer::start(dialect::sqlite_uri(&url), Arc::clone(&turn), Arc::clone(&stats))?;
                 Some(SqliteWriters { turn, committer, stats })
             }
             Backend::Postgres => None,
@@ -288,7 +295,7 @@ impl Database {
     where
         T: Send + 'static,
         E: From<StorageError> + Conflict + std::fmt::Display + Send + 'static,
-        F: for<'c> Fn(&'c mut AnyConnection) -> BoxFuture<'c, Result<T, E>> + Send + Sync + 'static,
+        F: for<'c> Fn(Writer<'c>) -> BoxFuture<'c, Result<T, E>> + Send + Sync + 'static,
     {
         match &self.sqlite {
             Some(w) => w.committer.submit(work).await,
@@ -296,7 +303,7 @@ impl Database {
                 let work = &work;
                 retry_conflicts(|| async move {
                     let mut tx = self.write().await?;
-                    let value = work(&mut tx).await?;
+                    let value = work(Writer::Sqlx { conn: &mut tx, backend: self.backend }).await?;
                     tx.commit().await.map_err(StorageError::from)?;
                     Ok(value)
                 })

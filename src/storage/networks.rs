@@ -235,13 +235,8 @@ pub async fn upsert_learned(
     // optional float: sqlx's `Any` driver sends a missing f64 to PostgreSQL as a float4, and
     // a statement first prepared that way then refuses an f64 ("incorrect binary data
     // format").
-    const UPSERT: &str = "INSERT INTO learned_policies (learner_id, task_id, reward, actions, path, network_version)
-         VALUES ($1, $2, $3, $4, $5, $6)
-         ON CONFLICT (learner_id, task_id) DO UPDATE SET reward = excluded.reward, actions = excluded.actions,
-             path = excluded.path, network_version = excluded.network_version
-         WHERE excluded.reward >= learned_policies.reward";
-    let lowering = lowered_from.map(|_| format!("{UPSERT} OR learned_policies.reward = $7"));
-    let query = sqlx::query(lowering.as_deref().unwrap_or(UPSERT))
+    let lowering = lowered_from.map(|_| format!("{UPSERT_LEARNED} OR learned_policies.reward = $7"));
+    let query = sqlx::query(lowering.as_deref().unwrap_or(UPSERT_LEARNED))
         .bind(learner_id)
         .bind(policy.task_id)
         .bind(policy.reward)
@@ -255,6 +250,15 @@ pub async fn upsert_learned(
     let done = query.execute(conn).await?;
     Ok(done.rows_affected() == 1)
 }
+
+/// [`upsert_learned`]'s statement: a learned policy, replacing the task's only if its
+/// reward is no lower.
+pub(crate) const UPSERT_LEARNED: &str =
+    "INSERT INTO learned_policies (learner_id, task_id, reward, actions, path, network_version)
+     VALUES ($1, $2, $3, $4, $5, $6)
+     ON CONFLICT (learner_id, task_id) DO UPDATE SET reward = excluded.reward, actions = excluded.actions,
+         path = excluded.path, network_version = excluded.network_version
+     WHERE excluded.reward >= learned_policies.reward";
 
 /// An improvement that failed verification, as stored.
 #[derive(Debug, Clone, PartialEq, Eq)]

@@ -1,11 +1,11 @@
 //! The `tasks` table.
 
 use serde::Serialize;
-use sqlx::any::AnyRow;
-use sqlx::{AnyConnection, Row};
+use sqlx::AnyConnection;
 
 use std::sync::Arc;
 
+use super::columns::Columns;
 use super::domains::{self, HOUSEHOLD_ID};
 use super::{StorageError, now_ms, to_json};
 use crate::domain::Domain;
@@ -41,24 +41,23 @@ impl TaskRow {
 }
 
 /// What every read of tasks selects: the task and its domain's file beside it.
-const SELECT: &str =
+pub(crate) const SELECT: &str =
     "SELECT tasks.*, domains.spec AS domain_spec FROM tasks LEFT JOIN domains ON domains.id = tasks.domain_id";
 
-fn row(row: &AnyRow, domain: Option<Arc<Domain>>) -> Result<TaskRow, StorageError> {
+pub(crate) fn row(row: &impl Columns, domain: Option<Arc<Domain>>) -> Result<TaskRow, StorageError> {
     let domain = match domain {
         Some(domain) => domain,
         None => domains::of_row(row)?,
     };
-    let spec: &str = row.try_get("spec")?;
-    let task =
-        Task::from_json_in(spec, &domain).map_err(|message| StorageError::OutOfDomain { what: "task", message })?;
+    let task = Task::from_json_in(row.text("spec")?, &domain)
+        .map_err(|message| StorageError::OutOfDomain { what: "task", message })?;
     Ok(TaskRow {
-        id: row.try_get("id")?,
-        name: row.try_get("name")?,
-        catalog_id: row.try_get("catalog_id")?,
-        domain_id: row.try_get::<Option<i64>, _>("domain_id")?.unwrap_or(HOUSEHOLD_ID),
+        id: row.int("id")?,
+        name: row.text("name")?.to_owned(),
+        catalog_id: row.opt_text("catalog_id")?.map(str::to_owned),
+        domain_id: row.opt_int("domain_id")?.unwrap_or(HOUSEHOLD_ID),
         task,
-        created_at: row.try_get("created_at")?,
+        created_at: row.int("created_at")?,
     })
 }
 
