@@ -217,11 +217,19 @@ impl Service {
         let version = learner.network_version;
         let network = self.network(learner.id, version).await?;
         let (agent, planner, t) = (learner.agent.clone(), learner.config.planner(), task.learning_task());
-        let greedy: Plan = {
-            let network = network.clone();
-            let (agent, t, stop) = (agent.clone(), t.clone(), stop.clone());
-            self.plan_blocking(move || Imitation::checked(&t, &agent, best).plan_until(&*network, &planner, &stop))
-                .await?
+        let greedy_key = (learner.id, task.id, version);
+        let greedy: Arc<Plan> = match self.cached_greedy(greedy_key) {
+            Some(plan) => plan,
+            None => {
+                let network = network.clone();
+                let (agent, t, stop) = (agent.clone(), t.clone(), stop.clone());
+                let plan = self
+                    .plan_blocking(move || Imitation::checked(&t, &agent, best).plan_until(&*network, &planner, &stop))
+                    .await?;
+                let plan = Arc::new(plan);
+                self.cache_greedy(greedy_key, Arc::clone(&plan));
+                plan
+            }
         };
         let mode = match request.mode {
             RequestedMode::Exploit => EpisodeMode::Exploit,
@@ -242,7 +250,7 @@ impl Service {
         let mut conflicts = 0;
         let row = loop {
             let (plan, sigma, seed, exploration) = match mode {
-                EpisodeMode::Exploit => (greedy.clone(), 0.0, 0, None),
+                EpisodeMode::Exploit => ((*greedy).clone(), 0.0, 0, None),
                 EpisodeMode::Explore => {
                     let n = self.explorations().reserve(learner.id, stored_count);
                     let exploration = learner.config.exploration(n as u64);

@@ -272,6 +272,8 @@ const NETWORK_CACHE: usize = 256;
 const BEST_REWARD_CACHE: usize = 65_536;
 /// Stored tasks a process keeps parsed.
 const TASK_CACHE: usize = 4096;
+/// Greedy policies, each of a (learner, task, network version), a process keeps.
+const GREEDY_CACHE: usize = 1024;
 
 struct Inner {
     db: Database,
@@ -283,6 +285,10 @@ struct Inner {
     best_rewards: BoundedCache<(i64, i64), Option<f64>>,
     /// Stored tasks, which never change once stored.
     tasks: BoundedCache<i64, Arc<tasks::TaskRow>>,
+    /// The greedy plan of (learner, task, network version): A* on one network's distances
+    /// is deterministic, and every episode of a task plans it (an exploratory one to
+    /// store it beside its own, and to choose its mode), so it is searched once per version.
+    greedy_plans: BoundedCache<(i64, i64, i64), Arc<crate::planner::household::Plan>>,
     /// Wakes idle workers when a job is queued.
     job_queued: tokio::sync::Notify,
     /// Episode searches running and given up.
@@ -327,6 +333,7 @@ impl Service {
                 networks: BoundedCache::new(NETWORK_CACHE),
                 best_rewards: BoundedCache::new(BEST_REWARD_CACHE),
                 tasks: BoundedCache::new(TASK_CACHE),
+                greedy_plans: BoundedCache::new(GREEDY_CACHE),
                 job_queued: tokio::sync::Notify::new(),
                 searches: SearchCounters::default(),
                 explorations: Explorations::default(),
@@ -637,5 +644,15 @@ impl Service {
 
     pub(crate) fn cache_best_reward(&self, learner_id: i64, task_id: i64, best: Option<f64>) {
         self.inner.best_rewards.insert((learner_id, task_id), best);
+    }
+
+    /// The greedy plan of a learner's task under a network version, if this process has
+    /// searched it.
+    pub(crate) fn cached_greedy(&self, key: (i64, i64, i64)) -> Option<Arc<crate::planner::household::Plan>> {
+        self.inner.greedy_plans.get(&key)
+    }
+
+    pub(crate) fn cache_greedy(&self, key: (i64, i64, i64), plan: Arc<crate::planner::household::Plan>) {
+        self.inner.greedy_plans.insert(key, plan);
     }
 }
