@@ -290,3 +290,113 @@ fn query_optional<T>(
     while rows.next()?.is_some() {}
     Ok(first)
 }
+
+#[cfg(test)]
+mod tests {
+    use std::sync::Arc;
+
+    use serde_json::json;
+
+    use super::super::episodes::{EpisodeMode, NewEpisode};
+    use super::super::{Database, domains, learners, test_database};
+    use super::*;
+    use crate::learning::LearningConfig;
+    use crate::task::catalog::Catalog;
+    use crate::world::AgentSpec;
+
+    /// Runs `work` as a request's write ([`Database::transact`]: on SQLite the committer's
+    /// own connection, on PostgreSQL sqlx's).
+    async fn write<T: Send + 'static>(
+        db: &Database,
+        work: impl for<'c> Fn(Writer<'c>) -> super::super::BoxFuture<'c, Result<T, StorageError>> + Send + Sync + 'static,
+    ) -> T {
+        db.transact(work).await.expect("the write commits")
+    }
+
+    async fn insert(db: &Database, prepared: &Arc<PreparedEpisode>) -> Option<EpisodeRow> {
+        let prepared = Arc::clone(prepared);
+        write(db, move |mut w| {
+            let p = Arc::clone(&prepared);
+            Box::pin(async move { w.insert_episode(&p).await })
+        })
+        .await
+    }
+
+    /// What the request writes store reads back the same through sqlx's rows (every read of
+    /// the service), field by field: an episode (its seed past `i64::MAX` included), the
+    /// learner's counts its insert moved (a statement that names `$2` before `$1`), its
+    /// reward, the task with its domain, and a derivation job queued and replaced.
+    #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+    async fn the_writes_read_back_as_sqlx_reads_them() {
+        let dir = tempfile::tempdir().expect("temp dir");
+        let db = test_database(dir.path()).await;
+        let task = Catalog::builtin().get("trash-metal").expect("a catalog task").clone();
+        let (learner, task) = {
+            let mut tx = db.write().await.expect("tx");
+            let household = domains::DomainRow::household();
+            let config = LearningConfig::default();
+            let learner = learners::insert(&mut tx, &household, "l", &AgentSpec::imitator(), &config, 1).await;
+            let task = tasks::insert(&mut tx, &task, Some("trash-metal"), domains::HOUSEHOLD_ID).await;
+            let (learner, task) = (learner.expect("learner"), task.expect("task"));
+            tx.commit().await.expect("commit");
+            (learner.id, task.id)
+        };
+        let prepared = Arc::new(PreparedEpisode::new(NewEpisode {
+            learner_id: learner,
+            task_id: task,
+            mode: EpisodeMode::Explore,
+            network_version: 0,
+            sigma: 0.25,
+            search_seed: u64::MAX - 3,
+            exploration: Some(4),
+            actions: Vec::new(),
+            path: Vec::new(),
+            greedy_actions: Vec::new(),
+            total_cost: 1.5,
+            nodes_expanded: 7,
+            job_id: None,
+        }));
+        let stored = insert(&db, &prepared).await.expect("stored");
+        assert_eq!(insert(&db, &prepared).await.map(|e| e.id), None, "exploration 4 is taken");
+
+        let mut conn = db.pool().acquire().await.expect("a connection");
+        let read = episodes::get(&mut conn, stored.id).await.expect("read").expect("the episode");
+        assert_eq!(format!("{read:?}"), format!("{stored:?}"));
+        let id = stored.id;
+        let through_writer = write(&db, move |mut w| Box::pin(async move { w.episode(id).await })).await;
+        assert_eq!(format!("{through_writer:?}"), format!("{:?}", Some(&read)));
+        let row = learners::get(&mut conn, learner).await.expect("read").expect("the learner");
+        assert_eq!((row.explorations, row.counters.steps), (5, 1), "the learner's counts");
+
+        let set = || write(&db, move |mut w| Box::pin(async move { w.set_reward(id, 0.75).await }));
+        assert!(set().await, "the first reward is set");
+        assert!(!set().await, "a second is not");
+        let context =
+            write(&db, move |mut w| Box::pin(async move { w.reward_context(learner, task, &[]).await })).await;
+        assert_eq!(context, (Some(0.75), None, Some(0)), "the policy's reward, no learned best, version 0");
+        let read = episodes::get(&mut conn, id).await.expect("read").expect("the episode");
+        assert_eq!(read.reward, Some(0.75));
+
+        let by_writer = write(&db, move |mut w| Box::pin(async move { w.task(task).await })).await.expect("the task");
+        let by_pool = tasks::get(&mut conn, task).await.expect("read").expect("the task");
+        assert_eq!(
+            (by_writer.id, &by_writer.name, &by_writer.catalog_id, by_writer.domain_id, by_writer.created_at),
+            (by_pool.id, &by_pool.name, &by_pool.catalog_id, by_pool.domain_id, by_pool.created_at)
+        );
+        assert_eq!(to_json(&by_writer.task), to_json(&by_pool.task));
+
+        let queued = write(&db, move |mut w| {
+            Box::pin(async move {
+                let first = json!({ "episode_id": 1, "reward": 0.5 });
+                w.enqueue(learner, JobKind::Derivation, Some("task:1"), &first, 3).await?;
+                let found = w.find_queued(learner, JobKind::Derivation, "task:1").await?.expect("queued");
+                w.replace_queued_payload(found.id, &json!({ "episode_id": 2, "reward": 0.9 })).await
+            })
+        })
+        .await
+        .expect("replaced");
+        let read = jobs::get(&mut conn, queued.id).await.expect("read").expect("the job");
+        assert_eq!(format!("{read:?}"), format!("{queued:?}"));
+        assert_eq!(read.payload, json!({ "episode_id": 2, "reward": 0.9 }));
+    }
+}
