@@ -218,17 +218,17 @@ impl Service {
         let network = self.network(learner.id, version).await?;
         let (agent, planner, t) = (learner.agent.clone(), learner.config.planner(), task.learning_task());
         let greedy_key = (learner.id, task.id, version);
-        let greedy: Arc<Plan> = match self.cached_greedy(greedy_key) {
-            Some(plan) => plan,
+        let greedy: Arc<Policy> = match self.cached_greedy(greedy_key) {
+            Some(policy) => policy,
             None => {
                 let network = network.clone();
                 let (agent, t, stop) = (agent.clone(), t.clone(), stop.clone());
                 let plan = self
                     .plan_blocking(move || Imitation::checked(&t, &agent, best).plan_until(&*network, &planner, &stop))
                     .await?;
-                let plan = Arc::new(plan);
-                self.cache_greedy(greedy_key, Arc::clone(&plan));
-                plan
+                let policy = Arc::new(Policy::of(plan));
+                self.cache_greedy(greedy_key, Arc::clone(&policy));
+                policy
             }
         };
         let mode = match request.mode {
@@ -249,7 +249,7 @@ impl Service {
         let mut stored_count = learner.explorations;
         let mut conflicts = 0;
         let row = loop {
-            let (plan, sigma, seed, exploration) = match mode {
+            let (policy, sigma, seed, exploration) = match mode {
                 EpisodeMode::Exploit => ((*greedy).clone(), 0.0, 0, None),
                 EpisodeMode::Explore => {
                     let n = self.explorations().reserve(learner.id, stored_count);
@@ -271,7 +271,7 @@ impl Service {
                             )
                         })
                         .await?;
-                    (plan, sigma, seed, Some(n))
+                    (Policy::of(plan), sigma, seed, Some(n))
                 }
             };
             let new = Arc::new(PreparedEpisode::new(NewEpisode {
@@ -282,11 +282,11 @@ impl Service {
                 sigma,
                 search_seed: seed,
                 exploration,
-                path: policy_path(&plan.search),
-                actions: plan.actions,
+                path: policy.path,
+                actions: policy.actions,
                 greedy_actions: greedy.actions.clone(),
-                total_cost: plan.total_cost,
-                nodes_expanded: plan.search.expanded as u64,
+                total_cost: policy.total_cost,
+                nodes_expanded: policy.expanded,
                 job_id: practice_job,
             }));
             let stored = self
@@ -522,5 +522,25 @@ impl Service {
             expected_reward: expected,
             job,
         }))
+    }
+}
+
+/// What an episode keeps of a plan: its policy, not the search tree behind it.
+#[derive(Debug, Clone)]
+pub(crate) struct Policy {
+    actions: Vec<crate::world::Action>,
+    path: Vec<crate::learning::derivation::PathPair>,
+    total_cost: f64,
+    expanded: u64,
+}
+
+impl Policy {
+    fn of(plan: Plan) -> Self {
+        Self {
+            path: policy_path(&plan.search),
+            actions: plan.actions,
+            total_cost: plan.total_cost,
+            expanded: plan.search.expanded as u64,
+        }
     }
 }

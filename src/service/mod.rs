@@ -285,10 +285,11 @@ struct Inner {
     best_rewards: BoundedCache<(i64, i64), Option<f64>>,
     /// Stored tasks, which never change once stored.
     tasks: BoundedCache<i64, Arc<tasks::TaskRow>>,
-    /// The greedy plan of (learner, task, network version): A* on one network's distances
+    /// The greedy policy of (learner, task, network version): A* on one network's distances
     /// is deterministic, and every episode of a task plans it (an exploratory one to
     /// store it beside its own, and to choose its mode), so it is searched once per version.
-    greedy_plans: BoundedCache<(i64, i64, i64), Arc<crate::planner::household::Plan>>,
+    /// The policy only, not the search tree behind it (up to the node budget's nodes).
+    greedy_plans: BoundedCache<(i64, i64, i64), Arc<episodes::Policy>>,
     /// Wakes idle workers when a job is queued.
     job_queued: tokio::sync::Notify,
     /// Episode searches running and given up.
@@ -648,11 +649,11 @@ impl Service {
 
     /// The greedy plan of a learner's task under a network version, if this process has
     /// searched it.
-    pub(crate) fn cached_greedy(&self, key: (i64, i64, i64)) -> Option<Arc<crate::planner::household::Plan>> {
+    pub(crate) fn cached_greedy(&self, key: (i64, i64, i64)) -> Option<Arc<episodes::Policy>> {
         self.inner.greedy_plans.get(&key)
     }
 
-    pub(crate) fn cache_greedy(&self, key: (i64, i64, i64), plan: Arc<crate::planner::household::Plan>) {
+    pub(crate) fn cache_greedy(&self, key: (i64, i64, i64), plan: Arc<episodes::Policy>) {
         self.inner.greedy_plans.insert(key, plan);
     }
 }
