@@ -117,14 +117,14 @@ pub(crate) fn sqlite_uri(url: &str) -> String {
 /// COMMITTED, synchronous commit on).
 pub(crate) async fn configure(conn: &mut AnyConnection, backend: Backend) -> Result<(), sqlx::Error> {
     if backend == Backend::Sqlite {
-        conn.execute(
-            "PRAGMA journal_mode = WAL; PRAGMA synchronous = FULL; PRAGMA busy_timeout = 10000; \
-             PRAGMA foreign_keys = ON;",
-        )
-        .await?;
+        conn.execute(SQLITE_SETUP).await?;
     }
     Ok(())
 }
+
+/// What every SQLite connection is set to, the pool's and the committer's (`group`).
+pub(crate) const SQLITE_SETUP: &str =
+    "PRAGMA journal_mode = WAL; PRAGMA synchronous = FULL; PRAGMA busy_timeout = 10000; PRAGMA foreign_keys = ON;";
 
 /// How a write transaction begins.
 pub(crate) fn begin_statement(backend: Backend) -> &'static str {

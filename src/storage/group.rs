@@ -156,7 +156,7 @@ impl Committer {
     }
 }
 
-/// The committer's connection, set as every connection of the pool is (`dialect::configure`).
+/// The committer's connection, set as every connection of the pool is.
 fn connect(uri: &str) -> Result<rusqlite::Connection, rusqlite::Error> {
     use rusqlite::OpenFlags;
     // The URI's `mode` says what the connection may do (SQLite refuses a mode the flags do
@@ -166,10 +166,7 @@ fn connect(uri: &str) -> Result<rusqlite::Connection, rusqlite::Error> {
         | OpenFlags::SQLITE_OPEN_URI
         | OpenFlags::SQLITE_OPEN_NO_MUTEX;
     let conn = rusqlite::Connection::open_with_flags(uri, flags)?;
-    conn.execute_batch(
-        "PRAGMA journal_mode = WAL; PRAGMA synchronous = FULL; PRAGMA busy_timeout = 10000; \
-         PRAGMA foreign_keys = ON;",
-    )?;
+    conn.execute_batch(super::dialect::SQLITE_SETUP)?;
     Ok(conn)
 }
 

@@ -251,6 +251,11 @@ impl Writer<'_> {
     }
 }
 
+/// The names of the parameters [`statement`] binds, `$1` first: the most any statement of
+/// the table modules takes (the episode insert's 14) and some to spare.
+const PARAMETER_NAMES: [&str; 16] =
+    ["$1", "$2", "$3", "$4", "$5", "$6", "$7", "$8", "$9", "$10", "$11", "$12", "$13", "$14", "$15", "$16"];
+
 /// A cached statement of `sql` with `params` bound: `params[i]` to `$i+1`, by name, as sqlx
 /// binds them (SQLite numbers named parameters in the order they first appear, which need
 /// not be theirs). A parameter the statement does not name is left out.
@@ -260,8 +265,11 @@ fn statement<'c>(
     params: &[&dyn ToSql],
 ) -> Result<rusqlite::CachedStatement<'c>, StorageError> {
     let mut statement = conn.prepare_cached(sql)?;
-    for (i, value) in params.iter().enumerate() {
-        if let Some(index) = statement.parameter_index(&format!("${}", i + 1))? {
+    if params.len() > PARAMETER_NAMES.len() {
+        return Err(StorageError::Sqlite(rusqlite::Error::InvalidParameterCount(params.len(), PARAMETER_NAMES.len())));
+    }
+    for (name, value) in PARAMETER_NAMES.iter().zip(params) {
+        if let Some(index) = statement.parameter_index(name)? {
             statement.raw_bind_parameter(index, value)?;
         }
     }
